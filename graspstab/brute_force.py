@@ -1,0 +1,180 @@
+"""An independent Hessian: symbolic derivatives of the exact spring energy.
+
+This module shares no formula with eqs (18)-(30) nor with the frame algebra
+of eqs (2), (7)-(12) that they are built on.  It places both objects in one
+world frame Sigma_c (origin at the contact point, x axis along object 1's
+outward normal), moves them by finite homogeneous transforms, measures each
+spring's compression, and lets sympy differentiate the energy:
+
+1. Object i's motion, for finite alpha: a turn s_i = kappa_coi alpha_4
+   (object 1) or kappa_coi alpha_5 (object 2) about the centre of its circle
+   of curvature at the object contact, then the turn alpha_3 about the contact
+   point and the shift (alpha_1, alpha_2): the parameters of the paper's
+   Figure 2 and eq (6).
+2. Finger ij's centre after the motion: on the circle of radius
+   1/kappa_cij + 1/kappa_fij about the moved centre of the object's circle of
+   curvature at the finger, in the direction beta_ij measured from the
+   initial normal (the fingertip does not turn, assumption 6).
+3. Its spring energy, 1/2 (x0 + d)^T K (x0 + d) with x0 = K^{-1} f and d the
+   centre's displacement in the finger frame [n, t].
+4. Gradient and Hessian in (alpha_1 .. alpha_5, beta_ij) at zero: exact
+   derivatives by sympy of the expression of steps 1-3 (``lambdify``).
+5. Constraints, applied to those numbers: a rolling fingertip has
+   beta = kappa_f / (kappa_c + kappa_f) x (its object's turn), the no-slip
+   condition (equal arcs on both circles; the same relation as eq (21),
+   written here from the arcs); a sliding fingertip's beta is eliminated
+   as the energy minimum, i.e. by the Schur complement
+   H_aa - H_ab H_bb^{-1} H_ba; with friction between the objects,
+   alpha_5 = -alpha_4 (eq 27).
+
+The result is the Hessian of U(epsilon) (and its gradient) that the closed
+forms must reproduce.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import NamedTuple
+
+import numpy as np
+
+from .model import Grasp
+
+MOTION = ("a1", "a2", "a3", "s", "b")  # shift, turn about contact, spin, fingertip direction
+PARAMS = ("Ox", "Cx", "Cy", "nx", "ny", "L", "kx", "ky", "fx", "fy")
+
+
+@lru_cache(maxsize=1)
+def _symbolic():
+    """Gradient and Hessian of one spring's energy in MOTION at zero, as numpy functions."""
+    import sympy as sp
+
+    a1, a2, a3, s, b = motion = sp.symbols(MOTION, real=True)
+    Ox, Cx, Cy, nx, ny, L, kx, ky, fx, fy = params = sp.symbols(PARAMS, real=True)
+
+    def turn(angle):
+        return sp.Matrix([[sp.cos(angle), -sp.sin(angle), 0],
+                          [sp.sin(angle), sp.cos(angle), 0], [0, 0, 1]])
+
+    def shift(x, y):
+        return sp.Matrix([[1, 0, x], [0, 1, y], [0, 0, 1]])
+
+    # Step 1: spin about the centre (Ox, 0), then turn about the contact point, then shift.
+    motion_T = shift(a1, a2) * turn(a3) * shift(Ox, 0) * turn(s) * shift(-Ox, 0)
+    centre = sp.Matrix([Cx, Cy, 1])
+    moved = motion_T * centre
+    # Step 2: the fingertip's centre, before and after.
+    n = sp.Matrix([nx, ny])
+    t = sp.Matrix([-ny, nx])
+    before = sp.Matrix([Cx, Cy]) + L * n
+    direction = sp.Matrix([[sp.cos(b), -sp.sin(b)], [sp.sin(b), sp.cos(b)]]) * n
+    after = sp.Matrix([moved[0], moved[1]]) + L * direction
+    d = after - before
+    # Step 3: the spring, compressed by K^{-1} f at the start.
+    x = sp.Matrix([fx / kx + n.dot(d), fy / ky + t.dot(d)])
+    U = (kx * x[0] ** 2 + ky * x[1] ** 2) / 2
+    # Step 4: exact derivatives at zero motion.
+    at_zero = {m: 0 for m in motion}
+    grad = [sp.simplify(sp.diff(U, m).subs(at_zero)) for m in motion]
+    hess = [[sp.simplify(sp.diff(U, m1, m2).subs(at_zero)) for m2 in motion] for m1 in motion]
+    return (sp.lambdify(params, grad, "numpy"), sp.lambdify(params, hess, "numpy"))
+
+
+class FingerCheck(NamedTuple):
+    """One finger's brute-force derivatives in z = (alpha_1 .. alpha_5, beta)."""
+
+    grad: np.ndarray  # (..., 6)
+    hess: np.ndarray  # (..., 6, 6)
+
+
+def _world_placement(grasp: Grasp, i: int):
+    """Rotation Q and origin shift taking object i's own frame to the world frame Sigma_c."""
+    c = grasp.objects[i].contact
+    n = c.normal
+    sign = 1.0 if i == 0 else -1.0  # object 1's normal along +x, object 2's along -x
+    Q = sign * np.stack([np.stack([n[..., 0], n[..., 1]], -1),
+                         np.stack([-n[..., 1], n[..., 0]], -1)], -2)
+    return Q, c.position
+
+
+def _apply(Q, origin, point):
+    return np.einsum("...ij,...j->...i", Q, point - origin)
+
+
+def finger_check(grasp: Grasp, i: int, finger) -> FingerCheck:
+    """Brute-force gradient and Hessian of finger ij's energy in (alpha, beta)."""
+    grad_f, hess_f = _symbolic()
+    Q, origin = _world_placement(grasp, i)
+    kco = grasp.objects[i].contact.curvature
+    Ox = (-1.0 if i == 0 else 1.0) / kco  # centre of the circle at the object contact (world)
+    C = _apply(Q, origin, finger.position - finger.normal / finger.curvature[..., None])
+    n = np.einsum("...ij,...j->...i", Q, finger.normal)
+    L = 1.0 / finger.curvature + 1.0 / finger.finger_curvature
+    args = np.broadcast_arrays(Ox, C[..., 0], C[..., 1], n[..., 0], n[..., 1], L,
+                               finger.stiffness[..., 0], finger.stiffness[..., 1],
+                               finger.force[..., 0], finger.force[..., 1])
+    shape = args[0].shape
+    g_m = np.stack([np.broadcast_to(v, shape) for v in grad_f(*args)], -1)
+    h_m = np.stack([np.stack([np.broadcast_to(v, shape) for v in row], -1)
+                    for row in hess_f(*args)], -2)
+    # Motion variables (a1, a2, a3, s, b) in terms of z = (alpha_1..alpha_5, beta).
+    M = np.zeros(shape + (5, 6))
+    M[..., 0, 0] = M[..., 1, 1] = M[..., 2, 2] = M[..., 4, 5] = 1.0
+    M[..., 3, 3 if i == 0 else 4] = kco
+    return FingerCheck(grad=np.einsum("...m,...mz->...z", g_m, M),
+                       hess=np.swapaxes(M, -1, -2) @ h_m @ M)
+
+
+def reduce_finger(check: FingerCheck, grasp: Grasp, i: int, finger):
+    """Eliminate beta: rolling by the no-slip arcs, sliding by the energy minimum.
+
+    Returns (gradient (..., 5), Hessian (..., 5, 5)) in alpha, and the
+    curvature of the energy along beta (for a sliding finger, eq 17.b asks
+    that it be positive).
+    """
+    g, H = check.grad, check.hess
+    if finger.friction:
+        ratio = finger.finger_curvature / (finger.curvature + finger.finger_curvature)
+        kco = grasp.objects[i].contact.curvature
+        P = np.zeros(np.broadcast_shapes(np.shape(ratio), np.shape(kco), g.shape[:-1]) + (6, 5))
+        P[..., range(5), range(5)] = 1.0
+        P[..., 5, 2] = ratio  # beta follows the object's turn alpha_3 + kappa_co alpha_{4|5}
+        P[..., 5, 3 if i == 0 else 4] = ratio * kco
+        return (np.einsum("...z,...za->...a", g, P), np.swapaxes(P, -1, -2) @ H @ P, H[..., 5, 5])
+    H_aa, H_ab, H_bb = H[..., :5, :5], H[..., :5, 5], H[..., 5, 5]
+    schur = H_aa - H_ab[..., :, None] * H_ab[..., None, :] / H_bb[..., None, None]
+    return g[..., :5], schur, H_bb
+
+
+class BruteForce(NamedTuple):
+    """The brute-force results for a whole grasp."""
+
+    hessian: np.ndarray  # (..., n, n), n = 5 or 4
+    gradient: np.ndarray  # (..., n)
+    beta_curvature: dict  # (i, j) -> d^2 U_ij / d beta^2 for each sliding finger
+
+
+#: epsilon -> alpha when the objects roll on each other (eq 27): alpha = B epsilon.
+ROLLING_OBJECTS = np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0], [0, 0, 1.0, 0],
+                            [0, 0, 0, 1.0], [0, 0, 0, -1.0]])
+
+
+def brute_force(grasp: Grasp) -> BruteForce:
+    """Hessian and gradient of U(epsilon) from the exact energy, independently of eqs (18)-(30)."""
+    shape = grasp.batch_shape
+    H, G, curv = np.zeros(shape + (5, 5)), np.zeros(shape + (5,)), {}
+    for i, j, finger in grasp.fingers:
+        g_i, H_i, c = reduce_finger(finger_check(grasp, i, finger), grasp, i, finger)
+        H, G = H + H_i, G + g_i
+        if not finger.friction:
+            curv[(i, j)] = c
+    if grasp.object_friction:
+        B = ROLLING_OBJECTS
+        H, G = B.T @ H @ B, G @ B
+    return BruteForce(hessian=H, gradient=G, beta_curvature=curv)
+
+
+def relative_difference(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """max |a - b| / max |b| over the last two axes (or last axis for vectors)."""
+    axes = (-1, -2) if np.ndim(b) >= 2 else (-1,)
+    return np.max(np.abs(a - b), axis=axes) / np.max(np.abs(b), axis=axes)

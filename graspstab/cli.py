@@ -1,0 +1,190 @@
+"""The command line: ``python -m graspstab COMMAND ...``.
+
+Commands: ``analyze`` a grasp file, print the paper's ``example`` as a grasp
+file, ``table1``, the ``critical`` kappa_co of each case, and write the
+``figures`` 5-10.  Bad input ends with exit status 2 and one line on stderr,
+never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from . import grasp_file, paper
+from .errors import GraspError
+from .stability import analyze
+
+PROG = "graspstab"
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose usage errors are one line, exit status 2."""
+
+    def error(self, message):
+        sys.stderr.write(f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+        sys.exit(2)
+
+
+def _param(text: str):
+    name, sep, value = text.partition("=")
+    if not sep or name not in paper.OVERRIDES:
+        raise argparse.ArgumentTypeError(
+            f"expected NAME=VALUE with NAME one of {', '.join(paper.OVERRIDES)} (got {text!r})")
+    try:
+        number = float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{name}: {value!r} is not a number") from None
+    if not np.isfinite(number):
+        raise argparse.ArgumentTypeError(f"{name}: must be a finite number (got {value})")
+    return name, number
+
+
+def _positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (np.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0 (got {text})")
+    return value
+
+
+def _add_params(p: argparse.ArgumentParser):
+    p.add_argument("--param", type=_param, action="append", default=[], metavar="NAME=VALUE",
+                   help="override a value of eq (35): " + ", ".join(paper.OVERRIDES)
+                   + " (SI units; repeatable), e.g. --param phi=1.2")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog=PROG, description=(
+        "Grasp stability of two objects with friction and frictionless contacts in 2-D: "
+        "Hessian of the springs' energy, its eigenvalues, the paper's example, Table 1 and "
+        "Figures 5-10."))
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser,
+                                metavar="COMMAND")
+
+    p = sub.add_parser("analyze", help="Hessian, eigenvalues, G and verdict of a grasp file",
+                       description="Analyse a grasp file (JSON, SI units; see `graspstab "
+                       "example` for one): Hessian (eq 24 or 29), eigenvalues, gradient G "
+                       "(eq 37), stable or not, and why.")
+    p.add_argument("grasp", metavar="GRASP.json", help="the grasp file")
+    p.add_argument("--json", action="store_true",
+                   help="print one JSON object with keys hessian, eigenvalues, gradient, stable, reason")
+
+    p = sub.add_parser("example", help="print the paper's example grasp as a grasp file",
+                       description="Print the 4-finger grasp of eqs (31)-(35) for a case of "
+                       "Table 1 as a grasp file: a starting point for your own grasps.")
+    p.add_argument("--case", type=int, required=True, choices=range(1, 7), metavar="N",
+                   help="case 1-6 of Table 1")
+    p.add_argument("--kappa-co", type=_positive, required=True, metavar="K",
+                   help="curvature of the objects at their contact, 1/m")
+    _add_params(p)
+
+    p = sub.add_parser("table1", help="print Table 1", description="Print Table 1 of the paper, "
+                       "built from the case definitions.")
+    p.add_argument("--format", choices=("markdown", "csv"), default="markdown")
+
+    p = sub.add_parser("critical", help="each case's critical kappa_co",
+                       description="For each case of Table 1, the kappa_co in [lo, hi] at which "
+                       "the smallest eigenvalue first reaches zero (to 1e-9 1/m).")
+    p.add_argument("--lo", type=_positive, default=1.0, help="lower end, 1/m (default 1)")
+    p.add_argument("--hi", type=_positive, default=100.0, help="upper end, 1/m (default 100)")
+    _add_params(p)
+
+    p = sub.add_parser("figures", help="write Figures 5-10",
+                       description="Write Figures 5-10 (eigenvalues against kappa_co, panels "
+                       "(a) and (b)), one file per figure, one progress line per figure.")
+    p.add_argument("--out", required=True, metavar="DIR", help="folder to write into (made if missing)")
+    p.add_argument("--format", choices=("png", "svg", "pdf"), default="png")
+    _add_params(p)
+    return parser
+
+
+def _finite_or_none(a):
+    return [_finite_or_none(x) for x in a] if np.ndim(a) else (float(a) if np.isfinite(a) else None)
+
+
+def cmd_analyze(args) -> int:
+    grasp = grasp_file.load_grasp(args.grasp)
+    a = analyze(grasp)
+    if args.json:
+        print(json.dumps({"hessian": _finite_or_none(a.hessian),
+                          "eigenvalues": _finite_or_none(a.eigenvalues),
+                          "gradient": _finite_or_none(a.gradient),
+                          "stable": bool(a.stable), "reason": a.reason}, indent=2))
+        return 0
+    n = grasp.n_coordinates
+    kind = ("the objects roll on each other: epsilon = alpha_1..alpha_4, eq (28), H = H^or of eq (29)"
+            if grasp.object_friction else
+            "the objects may slide on each other: epsilon = alpha_1..alpha_5, eq (16), H = H^os of eq (24)")
+    with np.printoptions(precision=6, suppress=False, linewidth=120, floatmode="maxprec"):
+        print(f"grasp: {args.grasp} ({kind})")
+        print(f"Hessian H ({n} x {n}, SI units):")
+        print(a.hessian)
+        print(f"eigenvalues: {a.eigenvalues}")
+        print(f"gradient G (eq 37): {a.gradient}")
+    print(f"stable: {'yes' if a.stable else 'no'}")
+    print(f"reason: {a.reason}")
+    return 0
+
+
+def cmd_example(args) -> int:
+    print(grasp_file.dumps(paper.example_grasp(args.case, args.kappa_co, **dict(args.param))))
+    return 0
+
+
+def cmd_table1(args) -> int:
+    table = paper.table1()
+    print(table.to_csv(index=False) if args.format == "csv" else table.to_markdown(index=False),
+          end="" if args.format == "csv" else "\n")
+    return 0
+
+
+def cmd_critical(args) -> int:
+    if not args.lo < args.hi:
+        raise GraspError("--lo, --hi", f"need lo < hi (got {args.lo}, {args.hi})")
+    for case in paper.CASES:
+        k = paper.critical_curvature(case, args.lo, args.hi, **dict(args.param))
+        where = (f"loses stability at kappa_co = {k:.9f} 1/m" if k is not None else
+                 f"stays stable for kappa_co in [{args.lo:g}, {args.hi:g}] 1/m")
+        print(f"case {case}: {where}")
+    return 0
+
+
+def cmd_figures(args) -> int:
+    import matplotlib.pyplot as plt
+
+    from .figures import eigenvalue_figure
+
+    out = Path(args.out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise GraspError("--out", f"cannot make folder {out} ({exc.strerror})") from None
+    for case, spec in paper.CASES.items():
+        fig = eigenvalue_figure(case, **dict(args.param))
+        path = out / f"figure{spec.figure:02d}_case{case}.{args.format}"
+        fig.savefig(path, dpi=150, facecolor="white")
+        plt.close(fig)
+        print(f"wrote {path} (Figure {spec.figure}, case {case})", flush=True)
+    return 0
+
+
+COMMANDS = {"analyze": cmd_analyze, "example": cmd_example, "table1": cmd_table1,
+            "critical": cmd_critical, "figures": cmd_figures}
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return COMMANDS[args.command](args)
+    except GraspError as exc:
+        sys.stderr.write(f"{PROG} {args.command}: error: {exc}\n")
+        return 2
+    except BrokenPipeError:  # e.g. piped into `head`
+        return 0

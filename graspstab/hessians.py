@@ -1,0 +1,290 @@
+"""Closed-form Hessians and gradient: eqs (16)-(30) and (37).
+
+Eqs (18) and (22) share one shape.  With v_a = E_coi [0,0,1]^T,
+
+    H^*_ij = E_coi M^*_ij E_coi^T + s_bij v_b v_b^T,
+    M^*_ij = W^*_ij K^*_ij (W^*_ij)^T + s^*_aij [0,0,1]^T [0,0,1],
+
+where * is "fs" (sliding fingertip: W^fs, K^fs, s^fs_a of eq 19) or "fr"
+(rolling fingertip: W^fr, K_ij, s^fr_a of eq 23).  E_coi belongs to the
+object, not to the finger, so the whole grasp is
+
+    H^os = sum_i E_coi (sum_j M^*_ij) E_coi^T + (sum_ij s_bij) v_b v_b^T   (24)
+
+and H^or of eq (29) is the same with A E_coi in place of E_coi.  The
+functions named after the paper's symbols return those matrices (batch on
+the leading axes).  Internally the small matrices are held with their rows
+and columns *first* and the batch last (``_cf`` below), so that every
+operation runs over contiguous arrays; :func:`hessian` assembles a large
+batch in chunks that fit in the processor's cache.
+
+Reading notes, each decided by the independent check of
+:mod:`graspstab.brute_force` (tests/test_closed_forms.py):
+
+* "fs" is the sliding (frictionless) fingertip, although the sentence after
+  eq (20) calls it "friction contact";
+* in eq (18) the last term is ``E W K^fs (E W)^T``; the printed
+  ``(W^fs E_coi)^T`` does not conform (W is 3 x 2, E is 5 x 3);
+* ``v_bi`` of eq (22) is ``v_b`` of eq (19) (it does not depend on i);
+* ``{R u_1}{f}`` of eq (23) is the dot product (R u_1) . (R f) = f_x;
+* the gradient G of eq (37) is ``sum_ij E_coi W^*_ij f_ij`` (derived here:
+  the first-order term of eq (15)), with ``A`` applied as in eq (29).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .frames import FingerFrame, finger_frame
+from .model import Grasp
+
+#: v_b = [0, 0, 1, 0, 0]^T of eq (19).
+V_B = np.array([0.0, 0.0, 1.0, 0.0, 0.0])
+#: A of eq (30): with alpha_5 = -alpha_4 (eq 27), alpha = A^T epsilon^or.
+A = np.array([
+    [1.0, 0.0, 0.0, 0.0, 0.0],
+    [0.0, 1.0, 0.0, 0.0, 0.0],
+    [0.0, 0.0, 1.0, 0.0, 0.0],
+    [0.0, 0.0, 0.0, 1.0, -1.0],
+])
+#: Grasps assembled at a time by hessian() and eigenvalues().
+CHUNK = 16384
+
+
+# -- small matrices with the batch last ("component first") ----------------------------
+def _cf(rows) -> np.ndarray:
+    """A (r, c, *batch) array from nested lists of numbers and batch arrays."""
+    shape = np.broadcast_shapes(*[np.shape(x) for row in rows for x in row])
+    out = np.empty((len(rows), len(rows[0])) + shape)
+    for a, row in enumerate(rows):
+        for b, x in enumerate(row):
+            out[a, b] = x
+    return out
+
+
+def _leading(m: np.ndarray) -> np.ndarray:
+    """(r, c, *batch) -> (*batch, r, c)."""
+    return np.moveaxis(m, (0, 1), (-2, -1))
+
+
+def _sandwich(E: np.ndarray, M: np.ndarray) -> np.ndarray:
+    """E M E^T for an E of the form of eq (19), (n, 3, *b), and a (3, 3, *b) M.
+
+    E_coi (and A E_coi) has rows [1 0 0], [0 1 0], [e_0 e_1 1] and then only
+    multiples of [0 0 1]; the product uses that form, which keeps a batch of
+    grasps cheap.  Symmetric up to rounding: see :func:`_symmetric`.
+    """
+    n, e0, e1, tail = E.shape[0], E[2, 0], E[2, 1], E[3:, 2]
+    P = np.empty((n, 3) + M.shape[2:])  # P = E M
+    P[0], P[1] = M[0], M[1]
+    P[2] = e0 * M[0] + e1 * M[1] + M[2]
+    P[3:] = tail[:, None] * M[2][None]
+    H = np.empty((n, n) + M.shape[2:])  # H = P E^T
+    H[:, 0], H[:, 1] = P[:, 0], P[:, 1]
+    H[:, 2] = e0 * P[:, 0] + e1 * P[:, 1] + P[:, 2]
+    H[:, 3:] = P[:, 2][:, None] * tail[None]
+    return H
+
+
+def _symmetric(H: np.ndarray) -> np.ndarray:
+    """(H + H^T) / 2 over the first two axes: H = H^T to the last bit."""
+    H += np.swapaxes(H, 0, 1)
+    H *= 0.5
+    return H
+
+
+def _E_cf(frame: FingerFrame, rolling_objects: bool = False) -> np.ndarray:
+    """E_coi of eq (19) (or A E_coi when the objects roll, eq 29), rows and columns first."""
+    c, kappa, g = frame.c_co, np.asarray(frame.kappa_co, float), frame.gamma
+    rows = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [c[..., 1], -c[..., 0], 1.0]]  # [I_2 0; -[c x] 1]
+    if rolling_objects:  # A E_coi: the last row is row 4 minus row 5 of E_coi
+        rows.append([0.0, 0.0, g * kappa])
+    else:
+        rows += [[0.0, 0.0, (1 + g) * kappa / 2], [0.0, 0.0, (1 - g) * kappa / 2]]
+    return _cf(rows)
+
+
+def _W_cf(frame: FingerFrame, friction: bool) -> np.ndarray:
+    """W^fs_ij = [I_2; [coi p_cij x]] coi R_cij of eq (19), or W^fr_ij of eq (23)."""
+    R, p = frame.R_c, frame.p_c
+    r00, r01, r10, r11 = R[..., 0, 0], R[..., 0, 1], R[..., 1, 0], R[..., 1, 1]
+    px, py = p[..., 0], p[..., 1]
+    last = [px * r10 - py * r00, px * r11 - py * r01]  # [p x] R
+    if friction:
+        last[1] = last[1] + 1.0 / frame.kappa_c  # + [(kappa_cij^{-1} u_1) x] = [0, 1/kappa_cij]
+    return _cf([[r00, r01], [r10, r11], last])
+
+
+def _M_cf(frame: FingerFrame, friction: bool):
+    """M^*_ij = W K W^T + s_a e_3 e_3^T (3, 3, *b), and s_bij."""
+    W = _W_cf(frame, friction)
+    s_a, s_b = s_fr(frame) if friction else s_fs(frame)
+    k = frame.K if friction else K_fs(frame)
+    with np.errstate(invalid="ignore"):  # an infinite K^fs (edge of condition 20) gives nan
+        M = (W[:, 0] * k[..., 0])[:, None] * W[None, :, 0] + (W[:, 1] * k[..., 1])[:, None] * W[None, :, 1]
+    M[2, 2] = M[2, 2] + s_a
+    return M, s_b
+
+
+# -- the paper's symbols, one finger ------------------------------------------------------
+def E_co(frame: FingerFrame) -> np.ndarray:
+    """E_coi of eq (19), shape (..., 5, 3): E_coi^T alpha = [delta x_coi; delta zeta_coi] (eq 6, linear)."""
+    return _leading(_E_cf(frame))
+
+
+def W_fs(frame: FingerFrame) -> np.ndarray:
+    """W^fs_ij = [I_2; [coi p_cij x]] coi R_cij of eq (19), shape (..., 3, 2)."""
+    return _leading(_W_cf(frame, friction=False))
+
+
+def W_fr(frame: FingerFrame) -> np.ndarray:
+    """W^fr_ij = W^fs_ij + [0_{2x2}; [(kappa_cij^{-1} u_1) x]] of eq (23), shape (..., 3, 2)."""
+    return _leading(_W_cf(frame, friction=True))
+
+
+def s_fs(frame: FingerFrame):
+    """s^fs_aij = -(coi p_cij)^T coi f_ij and s^fs_bij = (coi c_coi)^T coi f_ij of eq (19)."""
+    p, c, f = frame.p_c, frame.c_co, frame.f_co
+    s_a = -(p[..., 0] * f[..., 0] + p[..., 1] * f[..., 1])
+    s_b = c[..., 0] * f[..., 0] + c[..., 1] * f[..., 1]
+    return s_a, s_b
+
+
+def s_fr(frame: FingerFrame):
+    """s^fr_aij = s^fs_aij - kappa~ kappa_cij^{-2} f_x and s^fr_bij = s^fs_bij of eq (23)."""
+    s_a, s_b = s_fs(frame)
+    return s_a - frame.kappa_t / frame.kappa_c**2 * frame.f[..., 0], s_b
+
+
+def sliding_denominator(frame: FingerFrame) -> np.ndarray:
+    """k_yij - kappa~_ij f_xij: condition (20) asks that it be positive."""
+    return frame.K[..., 1] - frame.kappa_t * frame.f[..., 0]
+
+
+def K_fs(frame: FingerFrame) -> np.ndarray:
+    """The diagonal of K^fs_ij of eq (19): [k_x, -kappa~ f_x k_y / (k_y - kappa~ f_x)], (..., 2)."""
+    ky = frame.K[..., 1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        kfs = -frame.kappa_t * frame.f[..., 0] * ky / sliding_denominator(frame)
+    return np.stack([np.broadcast_to(frame.K[..., 0], kfs.shape), kfs], -1)
+
+
+def _finger_hessian(frame: FingerFrame, friction: bool) -> np.ndarray:
+    M, s_b = _M_cf(frame, friction)
+    with np.errstate(invalid="ignore"):
+        H = _symmetric(_sandwich(_E_cf(frame), M))
+    H[2, 2] = H[2, 2] + s_b  # s_b v_b v_b^T
+    return _leading(H)
+
+
+def H_fs(frame: FingerFrame) -> np.ndarray:
+    """H^fs_ij of eq (18), (..., 5, 5): a fingertip that slides on the object."""
+    return _finger_hessian(frame, friction=False)
+
+
+def H_fr(frame: FingerFrame) -> np.ndarray:
+    """H^fr_ij of eq (22), (..., 5, 5): a fingertip that rolls on the object."""
+    return _finger_hessian(frame, friction=True)
+
+
+def w_fd(frame: FingerFrame) -> np.ndarray:
+    """w^fd_ij of eq (26), shape (..., 3)."""
+    w = W_fs(frame)[..., :, 1].copy()
+    w[..., 2] += (1.0 / frame.kappa_c) * sliding_denominator(frame) / frame.K[..., 1]
+    return w
+
+
+def H_fd(frame: FingerFrame) -> np.ndarray:
+    """H^fd_ij = H^fr_ij - H^fs_ij of eq (25), (..., 5, 5): what friction at finger ij adds.
+
+    It is (k_y^2 / (k_y - kappa~ f_x)) (E w^fd)(E w^fd)^T, positive
+    semi-definite whenever condition (20) holds.
+    """
+    v = np.einsum("...ij,...j->...i", E_co(frame), w_fd(frame))
+    weight = frame.K[..., 1] ** 2 / sliding_denominator(frame)
+    return weight[..., None, None] * v[..., :, None] * v[..., None, :]
+
+
+def finger_gradient(frame: FingerFrame, friction: bool) -> np.ndarray:
+    """Finger ij's part of G in eq (37): E_coi W^*_ij f_ij, shape (..., 5)."""
+    return np.einsum("...ij,...jk,...k->...i", E_co(frame), W_fr(frame) if friction else W_fs(frame),
+                     frame.f)
+
+
+# -- the whole grasp ------------------------------------------------------------------------
+def _grasp_hessian_cf(grasp: Grasp) -> np.ndarray:
+    """Eq (24) or (29) for a (small) batch, rows and columns first: (n, n, *batch)."""
+    n = grasp.n_coordinates
+    H = np.zeros((n, n) + grasp.batch_shape)
+    s_b = 0.0
+    with np.errstate(invalid="ignore"):  # nan where condition (20) is at its edge
+        for i, obj in enumerate(grasp.objects):
+            M, E = 0.0, None
+            for finger in obj.fingers:
+                frame = finger_frame(grasp, i, finger)
+                M_ij, s_bij = _M_cf(frame, finger.friction)
+                M, s_b = M + M_ij, s_b + s_bij
+                E = _E_cf(frame, grasp.object_friction) if E is None else E
+            if E is not None:
+                H += _sandwich(E, M)
+        H = _symmetric(H)
+    H[2, 2] += s_b  # (sum s_b) v_b v_b^T; A v_b = v_b's first four entries
+    return H
+
+
+def _assemble(grasp: Grasp, block, tail) -> np.ndarray:
+    """Apply ``block`` (sub-grasp -> (*b, *tail)) chunk by chunk into one output array."""
+    out = np.empty(grasp.batch_shape + tail)
+    for index, part in grasp.chunks(CHUNK):
+        out[index] = block(part)
+    return out
+
+
+def hessian(grasp: Grasp) -> np.ndarray:
+    """The Hessian H of eq (37) in epsilon: H^os (eq 24) or H^or (eq 29).
+
+    Shape (..., 5, 5) when the objects slide on each other, (..., 4, 4) when
+    they roll, in the order alpha_1 .. alpha_5 of eq (16) / (28); alpha_1,
+    alpha_2, alpha_4, alpha_5 are lengths (m), alpha_3 an angle (rad).  It is
+    returned whether or not the grasp is in equilibrium.  Where a sliding
+    finger has k_y - kappa~ f_x = 0 exactly (the edge of condition 20) the
+    Hessian is undefined and holds inf or nan.
+
+    >>> from graspstab.paper import example_grasp
+    >>> hessian(example_grasp(4, kappa_co=30.0)).shape
+    (4, 4)
+    """
+    n = grasp.n_coordinates
+    return _assemble(grasp, lambda g: _leading(_grasp_hessian_cf(g)), (n, n))
+
+
+def H_os(grasp: Grasp) -> np.ndarray:
+    """H^os = sum_ij H^*_ij of eq (24), (..., 5, 5): the objects slide on each other."""
+    return hessian(Grasp(grasp.objects, object_friction=False))
+
+
+def H_or(grasp: Grasp) -> np.ndarray:
+    """H^or = A (sum_ij H^*_ij) A^T of eq (29), (..., 4, 4): the objects roll on each other."""
+    return hessian(Grasp(grasp.objects, object_friction=True))
+
+
+def eigenvalues_of_hessian(grasp: Grasp) -> np.ndarray:
+    """Eigenvalues of :func:`hessian`, ascending, assembled and solved chunk by chunk."""
+    n = grasp.n_coordinates
+    return _assemble(grasp, lambda g: np.linalg.eigvalsh(_leading(_grasp_hessian_cf(g))), (n,))
+
+
+def gradient(grasp: Grasp) -> np.ndarray:
+    """G of eq (37): the gradient of U(epsilon) at epsilon = 0, same order as :func:`hessian`.
+
+    Units: N for alpha_1, alpha_2, alpha_4, alpha_5; N m for alpha_3.  G = 0
+    is the equilibrium of the Appendix (condition 1).
+
+    >>> from graspstab.paper import example_grasp
+    >>> bool(np.allclose(gradient(example_grasp(1, kappa_co=30.0)), 0.0))
+    True
+    """
+    G = np.zeros(grasp.batch_shape + (5,))
+    for i, _, f in grasp.fingers:
+        G = G + finger_gradient(finger_frame(grasp, i, f), f.friction)
+    return G @ A.T if grasp.object_friction else G

@@ -1,0 +1,352 @@
+"""The grasp description: two objects touching at one point, held by fingers.
+
+Section 2 of the paper.  A :class:`Grasp` is two :class:`GraspedObject`
+records (object 1 first), each made of the :class:`Contact` it makes with the
+other object and the :class:`Finger` records that hold it.  Every position and
+normal is written in that object's own frame Sigma_oi; only the contact
+between the objects ties the two frames together, so each object may be
+described in whatever frame is convenient for it.
+
+Every number may be a numpy array (a *batch*): all of them broadcast
+together, vectors carrying their two components on the last axis, and the
+analysis then returns one result per element of the batch.  A sweep over
+kappa_co, phi, f_x, a stiffness ... is therefore one call, not a Python loop.
+
+The records check themselves when a :class:`Grasp` is made: a grasp that is
+made at all is one the model of the paper can analyse.  Problems raise
+:class:`~graspstab.errors.GraspError` naming the field, e.g.
+``objects[1].fingers[0].stiffness``.
+
+Example
+-------
+>>> g = Grasp(
+...     objects=(
+...         GraspedObject(
+...             Contact(position=[0.02, 0.0], normal=[1.0, 0.0], curvature=30.0),
+...             (Finger(position=[-0.02, 0.0], normal=[-1.0, 0.0], curvature=50.0,
+...                     finger_curvature=200.0, stiffness=[500.0, 500.0],
+...                     force=[3.0, 0.0], friction=True, name="11"),)),
+...         GraspedObject(
+...             Contact(position=[-0.02, 0.0], normal=[-1.0, 0.0], curvature=30.0),
+...             (Finger(position=[0.02, 0.0], normal=[1.0, 0.0], curvature=50.0,
+...                     finger_curvature=200.0, stiffness=[500.0, 500.0],
+...                     force=[3.0, 0.0], friction=True, name="21"),)),
+...     ),
+...     object_friction=False,
+... )
+>>> g.batch_shape, g.n_coordinates
+((), 5)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, fields, replace
+
+import numpy as np
+
+from .errors import GraspError
+
+#: Tolerance on the length of a unit normal, |n| = 1 to this.
+UNIT_NORMAL_TOL = 1e-9
+#: A frictionless finger's tangential force counts as zero below this fraction of |f|.
+TANGENTIAL_FORCE_TOL = 1e-12
+
+
+def _as_float_array(value, name: str) -> np.ndarray:
+    try:
+        arr = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise GraspError(name, f"must be a number or an array of numbers (got {value!r})") from None
+    arr.flags.writeable = False
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class Contact:
+    """The contact of object i with the other object (eqs 1-2, 7)."""
+
+    position: np.ndarray  # oi c_coi: contact point in Sigma_oi, (..., 2), m
+    normal: np.ndarray  # oi n_coi: outward unit normal of object i there, (..., 2)
+    curvature: np.ndarray  # kappa_coi: curvature of object i there, (...), 1/m (< 0: concave)
+
+    def __post_init__(self):
+        for f in fields(self):
+            object.__setattr__(self, f.name, _as_float_array(getattr(self, f.name), f.name))
+
+
+@dataclass(frozen=True, eq=False)
+class Finger:
+    """Finger j holding object i: its contact and its 2-D spring (eqs 1-2, 5)."""
+
+    position: np.ndarray  # oi c_cij: contact point in Sigma_oi, (..., 2), m
+    normal: np.ndarray  # oi n_cij: outward unit normal of the object there, (..., 2)
+    curvature: np.ndarray  # kappa_cij: curvature of the object there, (...), 1/m
+    finger_curvature: np.ndarray  # kappa_fij: curvature of the fingertip, (...), 1/m
+    stiffness: np.ndarray  # [k_xij, k_yij]: spring stiffness along Sigma_fij, (..., 2), N/m
+    force: np.ndarray  # f_ij of eq (5) in Sigma_fij: [along n (>0 presses), along t], (..., 2), N
+    friction: bool  # True: the fingertip rolls on the object; False: it slides
+    name: str = ""  # label used in messages, e.g. "11" for finger 1 on object 1
+
+    def __post_init__(self):
+        for f in fields(self):
+            if f.name not in ("friction", "name"):
+                object.__setattr__(self, f.name, _as_float_array(getattr(self, f.name), f.name))
+        object.__setattr__(self, "friction", bool(self.friction))
+        object.__setattr__(self, "name", str(self.name))
+
+
+@dataclass(frozen=True, eq=False)
+class GraspedObject:
+    """One grasped object: its contact with the other object and its fingers."""
+
+    contact: Contact  # the contact with the other object
+    fingers: tuple[Finger, ...] = field(default_factory=tuple)  # the fingers holding it
+
+    def __post_init__(self):
+        object.__setattr__(self, "fingers", tuple(self.fingers))
+
+
+@dataclass(frozen=True, eq=False)
+class Grasp:
+    """Two objects in contact with each other, held by fingers (section 2).
+
+    ``object_friction`` selects the parameterisation of the objects' motion:
+    without friction the objects may slide on each other and the motion has the
+    five parameters of eq (16); with friction they roll (eq 27) and four remain
+    (eq 28).
+    """
+
+    objects: tuple[GraspedObject, GraspedObject]  # object 1, object 2
+    object_friction: bool  # friction at the contact between the objects
+
+    def __post_init__(self):
+        object.__setattr__(self, "objects", tuple(self.objects))
+        object.__setattr__(self, "object_friction", bool(self.object_friction))
+        object.__setattr__(self, "_batch_shape", _validate(self))
+
+    # -- shape of the description ---------------------------------------
+    @property
+    def batch_shape(self) -> tuple[int, ...]:
+        """Shape of the batch: () for a single grasp."""
+        return self._batch_shape
+
+    @property
+    def n_coordinates(self) -> int:
+        """Number of independent motion parameters: 5 (eq 16) or 4 (eq 28)."""
+        return 4 if self.object_friction else 5
+
+    @property
+    def fingers(self) -> list[tuple[int, int, Finger]]:
+        """Every finger as (object index 0/1, finger index within the object, Finger)."""
+        return [(i, j, f) for i, obj in enumerate(self.objects) for j, f in enumerate(obj.fingers)]
+
+    def finger_label(self, i: int, j: int) -> str:
+        """How messages name finger j of object i: its field path and its name."""
+        name = self.objects[i].fingers[j].name
+        return f"objects[{i}].fingers[{j}]" + (f" ('{name}')" if name else "")
+
+    # -- batches ----------------------------------------------------------
+    def item(self, index) -> Grasp:
+        """One grasp (or a smaller batch) out of a batch, by numpy index."""
+        shape = self.batch_shape
+
+        def pick(arr: np.ndarray, vector: bool) -> np.ndarray:
+            full = np.broadcast_to(arr, shape + ((2,) if vector else ()))
+            return np.array(full[index])
+
+        def pick_record(rec):
+            changes = {}
+            for f in fields(rec):
+                value = getattr(rec, f.name)
+                if isinstance(value, np.ndarray):
+                    changes[f.name] = pick(value, f.name in _VECTOR_FIELDS)
+            return replace(rec, **changes)
+
+        objects = tuple(
+            GraspedObject(pick_record(o.contact), tuple(pick_record(f) for f in o.fingers))
+            for o in self.objects
+        )
+        return Grasp(objects, self.object_friction)
+
+    def chunks(self, size: int):
+        """Split a large batch into parts of about ``size`` grasps: yields (index, part).
+
+        ``part`` is the grasp restricted to ``batch[index]``; no array is
+        copied beyond the part itself.  A batch of at most ``size`` grasps is
+        one part, with index ``...``.
+        """
+        shape = self.batch_shape
+        if int(np.prod(shape)) <= size:
+            yield (Ellipsis,), self
+            return
+        k = 0  # the first axis whose trailing block fits in a part
+        while int(np.prod(shape[k + 1:])) > size:
+            k += 1
+        step = max(1, size // int(np.prod(shape[k + 1:])))
+        for lead in np.ndindex(*shape[:k]):
+            for start in range(0, shape[k], step):
+                index = lead + (slice(start, start + step),)
+                yield index, self._restricted(index)
+
+    def _restricted(self, index: tuple) -> Grasp:
+        """The grasp at batch[index] for an index of ints and one slice (no re-validation)."""
+        n = len(self.batch_shape)
+
+        def take(arr: np.ndarray, vector: bool) -> np.ndarray:
+            own = arr.ndim - (1 if vector else 0)  # the array's batch axes are the last `own` of n
+            picks = []
+            for axis, pick in enumerate(index):
+                if axis < n - own:
+                    continue
+                size = arr.shape[axis - (n - own)]
+                picks.append(pick if size > 1 else (0 if isinstance(pick, int) else slice(None)))
+            return arr[tuple(picks)]
+
+        def restrict(rec):
+            copy = object.__new__(type(rec))  # already checked: skip __post_init__
+            for f in fields(rec):
+                value = getattr(rec, f.name)
+                if isinstance(value, np.ndarray):
+                    value = take(value, f.name in _VECTOR_FIELDS)
+                object.__setattr__(copy, f.name, value)
+            return copy
+
+        objects = tuple(GraspedObject(restrict(o.contact), tuple(restrict(f) for f in o.fingers))
+                        for o in self.objects)
+        part = object.__new__(Grasp)
+        object.__setattr__(part, "objects", objects)
+        object.__setattr__(part, "object_friction", self.object_friction)
+        shape = np.broadcast_to(np.empty((), bool), self.batch_shape)[index].shape
+        object.__setattr__(part, "_batch_shape", shape)
+        return part
+
+    # -- the grasp file -----------------------------------------------------
+    def to_dict(self) -> dict:
+        """The grasp as a grasp-file dictionary; ``load_grasp`` reads it back.
+
+        Only a single grasp (batch shape ``()``) has a file form; pick one out
+        of a batch with :meth:`item`.
+        """
+        if self.batch_shape != ():
+            raise GraspError(
+                "", f"to_dict() needs a single grasp; this one holds a batch of shape "
+                f"{self.batch_shape}: pick one with grasp.item(index)")
+
+        def vec(a):
+            return [float(x) for x in a]
+
+        def finger_dict(f: Finger) -> dict:
+            d = {"name": f.name} if f.name else {}
+            d.update(position=vec(f.position), normal=vec(f.normal), curvature=float(f.curvature),
+                     finger_curvature=float(f.finger_curvature), stiffness=vec(f.stiffness),
+                     force=vec(f.force), friction=f.friction)
+            return d
+
+        return {
+            "object_contact": {"friction": self.object_friction},
+            "objects": [
+                {"contact": {"position": vec(o.contact.position), "normal": vec(o.contact.normal),
+                             "curvature": float(o.contact.curvature)},
+                 "fingers": [finger_dict(f) for f in o.fingers]}
+                for o in self.objects
+            ],
+        }
+
+
+_VECTOR_FIELDS = {"position", "normal", "stiffness", "force"}
+
+
+def _first_bad(mask: np.ndarray, values: np.ndarray) -> str:
+    """The first value where mask holds, for the message."""
+    mask = np.asarray(mask)
+    return f"{float(np.broadcast_to(values, mask.shape)[mask].flat[0]):.10g}"
+
+
+def _validate(g: Grasp) -> tuple[int, ...]:
+    """Check what the model needs of a grasp; return its batch shape.
+
+    The JSON schema (``grasp.schema.json``) checks the form of a grasp file;
+    this checks what a schema cannot express, for files and for grasps made in
+    Python alike: finite numbers, vectors of two components, unit normals,
+    positive stiffness, non-zero curvature (eqs 1-2 divide by it), contacts
+    that can touch at one point, and no tangential force on a frictionless
+    finger (it would slide away: no equilibrium).
+    """
+    if len(g.objects) != 2:
+        raise GraspError("objects", f"must hold exactly two objects (got {len(g.objects)})")
+    shapes = []
+
+    def check_vector(arr, path):
+        if arr.ndim == 0 or arr.shape[-1] != 2:
+            raise GraspError(path, f"must be a vector of 2 numbers (got shape {arr.shape})")
+        shapes.append(arr.shape[:-1])
+
+    def check_finite(arr, path):
+        if not np.all(np.isfinite(arr)):
+            bad = arr[~np.isfinite(arr)].flat[0]
+            raise GraspError(path, f"must be a finite number (got {bad})")
+
+    def check_normal(arr, path):
+        length = np.hypot(arr[..., 0], arr[..., 1])
+        bad = np.abs(length - 1.0) > UNIT_NORMAL_TOL
+        if np.any(bad):
+            raise GraspError(path, f"must be a unit vector (got length {_first_bad(bad, length)})")
+
+    def check_curvature(arr, path):
+        if np.any(arr == 0.0):
+            raise GraspError(
+                path, "curvature 0 (a flat surface) is outside the curvature-centre "
+                "formulation of eqs (1)-(2), which divides by the curvature")
+        shapes.append(arr.shape)
+
+    for i, obj in enumerate(g.objects):
+        if not isinstance(obj, GraspedObject):
+            raise GraspError(f"objects[{i}]", "must be a GraspedObject")
+        c = obj.contact
+        base = f"objects[{i}].contact"
+        for name in ("position", "normal", "curvature"):
+            check_finite(getattr(c, name), f"{base}.{name}")
+        check_vector(c.position, f"{base}.position")
+        check_vector(c.normal, f"{base}.normal")
+        check_normal(c.normal, f"{base}.normal")
+        check_curvature(c.curvature, f"{base}.curvature")
+        for j, f in enumerate(obj.fingers):
+            base = f"objects[{i}].fingers[{j}]"
+            for name in ("position", "normal", "curvature", "finger_curvature", "stiffness", "force"):
+                check_finite(getattr(f, name), f"{base}.{name}")
+            for name in ("position", "normal", "stiffness", "force"):
+                check_vector(getattr(f, name), f"{base}.{name}")
+            check_normal(f.normal, f"{base}.normal")
+            check_curvature(f.curvature, f"{base}.curvature")
+            check_curvature(f.finger_curvature, f"{base}.finger_curvature")
+            if np.any(f.stiffness <= 0):
+                raise GraspError(f"{base}.stiffness",
+                                 f"must be > 0 (got {_first_bad(f.stiffness <= 0, f.stiffness)})")
+            if np.any(f.force[..., 0] < 0):
+                fx = f.force[..., 0]
+                raise GraspError(f"{base}.force",
+                                 f"force[0] = {_first_bad(fx < 0, fx)} < 0 would pull the object; "
+                                 "a fingertip can only press (force[0] >= 0)")
+            total = f.curvature + f.finger_curvature
+            if np.any(total <= 0):
+                raise GraspError(
+                    base, f"curvature + finger_curvature = {_first_bad(total <= 0, total)} <= 0: "
+                    "the fingertip cannot touch the object at a single point")
+            if not f.friction:
+                ft, fn = np.abs(f.force[..., 1]), np.hypot(f.force[..., 0], f.force[..., 1])
+                bad = ft > TANGENTIAL_FORCE_TOL * fn
+                if np.any(bad):
+                    raise GraspError(
+                        f"{base}.force",
+                        f"a frictionless finger cannot carry a tangential force (force[1] = "
+                        f"{_first_bad(bad, f.force[..., 1])}): it would slide, so there is no "
+                        "equilibrium")
+    total = g.objects[0].contact.curvature + g.objects[1].contact.curvature
+    if np.any(total <= 0):
+        raise GraspError(
+            "objects[0].contact.curvature + objects[1].contact.curvature",
+            f"= {_first_bad(total <= 0, total)} <= 0: the objects cannot touch at a single point")
+    try:
+        return tuple(int(n) for n in np.broadcast_shapes(*shapes))
+    except ValueError:
+        raise GraspError("", f"the arrays of this batch do not broadcast together (shapes {shapes})") from None

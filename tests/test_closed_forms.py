@@ -1,0 +1,202 @@
+"""The closed forms (18)-(30), (37) against the independent brute-force energy Hessian."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import graspstab as gs
+from graspstab import brute_force as bf
+from graspstab import hessians, paper
+from graspstab.frames import finger_frame
+from graspstab.model import Contact, Finger, Grasp, GraspedObject
+from graspstab.random_grasps import random_grasp, random_grasps
+
+RTOL = 1e-7
+N_RANDOM = 250
+
+
+@pytest.mark.parametrize("case", sorted(paper.CASES))
+@pytest.mark.parametrize("kappa_co", [2.0, 20.0, 49.0, 50.0, 53.5, 75.0, 100.0])
+def test_hessian_matches_brute_force_on_the_paper_example(case, kappa_co):
+    g = paper.example_grasp(case, kappa_co)
+    ref = bf.brute_force(g)
+    assert bf.relative_difference(gs.hessian(g), ref.hessian) < RTOL
+    assert gs.hessian(g).shape == ((4, 4) if case >= 4 else (5, 5))
+
+
+@pytest.fixture(scope="module")
+def random_set():
+    return random_grasps(N_RANDOM, seed=20261214)
+
+
+def test_random_set_covers_what_the_issue_asks(random_set):
+    fingers = [f for g in random_set for _, _, f in g.fingers]
+    counts = {len(o.fingers) for g in random_set for o in g.objects}
+    assert counts == {1, 2, 3}
+    assert {g.object_friction for g in random_set} == {True, False}
+    assert {f.friction for f in fingers} == {True, False}
+    assert any(f.curvature < 0 for f in fingers) and any(f.finger_curvature < 0 for f in fingers)
+    assert any(g.objects[0].contact.curvature < 0 or g.objects[1].contact.curvature < 0
+               for g in random_set)
+    assert any(f.friction and f.force[1] != 0 for f in fingers)
+    not_in_equilibrium = [not gs.analyze(g).in_equilibrium for g in random_set]
+    assert sum(not_in_equilibrium) > 0.9 * len(random_set)
+    # some random sliding fingers violate (20): the closed forms must hold there too
+    assert any(not f.friction and hessians.sliding_denominator(finger_frame(g, i, f)) < 0
+               for g in random_set for i, _, f in g.fingers)
+
+
+def test_hessian_matches_brute_force_on_random_grasps(random_set):
+    errors = [bf.relative_difference(gs.hessian(g), bf.brute_force(g).hessian) for g in random_set]
+    worst = int(np.argmax(errors))
+    assert errors[worst] < RTOL, f"random grasp {worst}: relative difference {errors[worst]:.3g}"
+
+
+def test_gradient_matches_brute_force_on_random_grasps(random_set):
+    for k, g in enumerate(random_set):
+        ref = bf.brute_force(g).gradient
+        scale = np.max(np.abs(ref))
+        assert np.max(np.abs(gs.gradient(g) - ref)) <= RTOL * scale, f"random grasp {k}"
+
+
+def test_condition_17b_is_condition_20(random_set):
+    """The brute-force curvature of U_ij along beta is positive exactly when (20) holds."""
+    for g in random_set:
+        curv = bf.brute_force(g).beta_curvature
+        for i, j, f in g.fingers:
+            if not f.friction:
+                d = hessians.sliding_denominator(finger_frame(g, i, f))
+                assert (curv[(i, j)] > 0) == (d > 0)
+
+
+def test_batched_hessian_matches_brute_force_on_a_batch():
+    kappa = np.linspace(5.0, 95.0, 7)[:, None]
+    phi = np.linspace(0.4, 1.4, 5)[None, :]
+    g = paper.example_grasp(2, kappa, phi=phi)
+    assert g.batch_shape == (7, 5)
+    assert np.all(bf.relative_difference(gs.hessian(g), bf.brute_force(g).hessian) < RTOL)
+
+
+def test_gradient_vanishes_for_the_paper_example():
+    for case in paper.CASES:
+        g = paper.example_grasp(case, np.linspace(1.0, 100.0, 50))
+        G = gs.gradient(g)
+        assert np.max(np.abs(G)) < 1e-12  # N and N m; the forces are 3 N, the lengths 2 cm
+        assert np.all(gs.analyze(g).in_equilibrium)
+
+
+def test_brute_force_gradient_vanishes_for_the_paper_example():
+    g = paper.example_grasp(5, np.array([10.0, 50.0, 90.0]))
+    assert np.max(np.abs(bf.brute_force(g).gradient)) < 1e-12
+
+
+# -- eq (25): the effect of friction at a finger ------------------------------------------
+def _one_finger_frames(random_set):
+    for g in random_set:
+        for i, _, f in g.fingers:
+            yield g, i, f, finger_frame(g, i, f)
+
+
+def test_H_fd_equals_H_fr_minus_H_fs(random_set):
+    for _g, _i, _f, fr in _one_finger_frames(random_set):
+        diff = hessians.H_fr(fr) - hessians.H_fs(fr)
+        assert np.max(np.abs(hessians.H_fd(fr) - diff)) <= 1e-9 * np.max(np.abs(diff))
+
+
+def test_H_fd_is_positive_semidefinite_when_condition_20_holds(random_set):
+    checked = 0
+    for _g, _i, _f, fr in _one_finger_frames(random_set):
+        H = hessians.H_fd(fr)
+        lam = np.linalg.eigvalsh(H)
+        d = hessians.sliding_denominator(fr)
+        if d > 0:
+            assert lam[0] >= -1e-10 * np.max(np.abs(lam))
+            assert np.linalg.matrix_rank(H, tol=1e-9 * np.max(np.abs(lam))) == 1
+            checked += 1
+        else:  # (20) violated: one negative eigenvalue, friction then *lowers* H
+            assert lam[0] < 0
+    assert checked > 100
+
+
+def test_brute_force_difference_of_rolling_and_sliding_is_positive_semidefinite(random_set):
+    """The same statement from the brute force alone: make one finger rolling, then sliding."""
+    from dataclasses import replace
+
+    for g in random_set[:60]:
+        objs = list(g.objects)
+        f = objs[0].fingers[0]
+        if hessians.sliding_denominator(finger_frame(g, 0, f)) <= 0:
+            continue
+        f = replace(f, force=np.array([f.force[0], 0.0]))
+        pair = []
+        for flag in (True, False):
+            fingers = (replace(f, friction=flag),) + objs[0].fingers[1:]
+            pair.append(Grasp((GraspedObject(objs[0].contact, fingers), objs[1]), g.object_friction))
+        d = bf.brute_force(pair[0]).hessian - bf.brute_force(pair[1]).hessian
+        lam = np.linalg.eigvalsh(d)
+        assert lam[0] >= -1e-9 * np.max(np.abs(lam))
+
+
+# -- invariance -----------------------------------------------------------------------------
+def _move_object_frame(g: Grasp, i: int, angle: float, shift) -> Grasp:
+    """The same grasp with object i described in a frame turned by angle and shifted."""
+    R = np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
+    shift = np.asarray(shift, float)
+    o = g.objects[i]
+    from dataclasses import replace
+
+    c = Contact(R @ o.contact.position + shift, R @ o.contact.normal, o.contact.curvature)
+    fingers = tuple(replace(f, position=R @ f.position + shift, normal=R @ f.normal) for f in o.fingers)
+    objs = list(g.objects)
+    objs[i] = GraspedObject(c, fingers)
+    return Grasp(tuple(objs), g.object_friction)
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 2**31), angle=st.floats(-np.pi, np.pi), i=st.sampled_from([0, 1]),
+       sx=st.floats(-1, 1), sy=st.floats(-1, 1))
+def test_eigenvalues_unchanged_when_an_object_frame_is_rotated(seed, angle, i, sx, sy):
+    g = random_grasp(np.random.default_rng(seed))
+    moved = _move_object_frame(g, i, angle, [sx, sy])
+    lam, lam_moved = gs.eigenvalues(g), gs.eigenvalues(moved)
+    assert np.max(np.abs(lam - lam_moved)) <= 1e-9 * np.max(np.abs(lam))
+    # H itself is unchanged: epsilon is measured in Sigma_c, which the objects' frames do not touch
+    assert np.max(np.abs(gs.hessian(g) - gs.hessian(moved))) <= 1e-9 * np.max(np.abs(gs.hessian(g)))
+
+
+def test_eigenvalues_change_when_only_the_normal_is_rotated():
+    """The invariance test can fail: turning a normal without its position changes the grasp."""
+    g = paper.example_grasp(3, 30.0)
+    from dataclasses import replace
+
+    o = g.objects[0]
+    f = o.fingers[0]
+    a = 0.2
+    R = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+    bent = Grasp((GraspedObject(o.contact, (replace(f, normal=R @ f.normal),) + o.fingers[1:]),
+                  g.objects[1]), False)
+    assert np.max(np.abs(gs.eigenvalues(bent) - gs.eigenvalues(g))) > 1e-3
+
+
+def test_hessian_is_symmetric(random_set):
+    for g in random_set:
+        H = gs.hessian(g)
+        assert np.array_equal(H, np.swapaxes(H, -1, -2))
+
+
+def test_rolling_objects_hessian_is_A_H_A_T(random_set):
+    """eq (29) against eq (24) of the same grasp with the objects sliding."""
+    for g in random_set[:40]:
+        sliding = Grasp(g.objects, object_friction=False)
+        rolling = Grasp(g.objects, object_friction=True)
+        expected = hessians.A @ gs.hessian(sliding) @ hessians.A.T
+        assert np.allclose(gs.hessian(rolling), expected, rtol=1e-12, atol=1e-12 * np.abs(expected).max())
+
+
+def test_one_finger_grasp_matches_brute_force():
+    f = Finger(position=[0.0, 0.03], normal=[0.0, 1.0], curvature=-20.0, finger_curvature=90.0,
+               stiffness=[300.0, 800.0], force=[2.0, 0.7], friction=True)
+    g = Grasp((GraspedObject(Contact([0.01, 0.0], [1.0, 0.0], 40.0), (f,)),
+               GraspedObject(Contact([0.0, 0.0], [0.0, -1.0], 25.0), ())), object_friction=False)
+    assert bf.relative_difference(gs.hessian(g), bf.brute_force(g).hessian) < RTOL
