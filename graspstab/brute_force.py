@@ -154,7 +154,7 @@ class BruteForce(NamedTuple):
     beta_curvature: dict  # (i, j) -> d^2 U_ij / d beta^2 for each sliding finger
 
 
-#: epsilon -> alpha when the objects roll on each other (eq 27): alpha = B epsilon.
+#: The matrix B with alpha = B epsilon when the objects roll on each other (eq 27).
 ROLLING_OBJECTS = np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0], [0, 0, 1.0, 0],
                             [0, 0, 0, 1.0], [0, 0, 0, -1.0]])
 
@@ -175,6 +175,6 @@ def brute_force(grasp: Grasp) -> BruteForce:
 
 
 def relative_difference(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """max |a - b| / max |b| over the last two axes (or last axis for vectors)."""
+    """``max(abs(a - b)) / max(abs(b))`` over the last two axes (the last axis for vectors)."""
     axes = (-1, -2) if np.ndim(b) >= 2 else (-1,)
     return np.max(np.abs(a - b), axis=axes) / np.max(np.abs(b), axis=axes)

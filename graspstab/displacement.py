@@ -73,6 +73,18 @@ def object_contact_displacement(alpha: np.ndarray, frame: FingerFrame):
     return dx, dzeta
 
 
+def object_transform(alpha: np.ndarray, frame: FingerFrame) -> np.ndarray:
+    """oi T_oi'(delta X_oi) of eq (8): the motion of object i in its own frame, 3 x 3.
+
+    From eq (8) with oi'T_coi' = oi T_coi (assumption 1):
+    oi T_oi' = {oi T_coi} {coi T_coi'(delta X_coi)} {oi T_coi}^{-1}.
+    ``frame`` must carry the object's ``R_co`` and ``p_co`` (a FingerFrame does).
+    """
+    dx_co, dzeta = object_contact_displacement(alpha, frame)
+    T_o_co = homogeneous(frame.R_co, frame.p_co)
+    return T_o_co @ homogeneous(rot(dzeta), dx_co) @ np.linalg.inv(T_o_co)
+
+
 def finger_contact_displacement(alpha: np.ndarray, frame: FingerFrame):
     """delta x_cij (11.a) and delta zeta_cij (11.b): Sigma_cij after the motion alpha.
 

@@ -26,21 +26,27 @@ def finger_energy(alpha: np.ndarray, beta, frame: FingerFrame) -> np.ndarray:
     return 0.5 * np.sum(frame.K * x * x, -1)
 
 
+def beta_derivatives(alpha: np.ndarray, beta, frame: FingerFrame):
+    """dU_ij/dbeta and d^2U_ij/dbeta^2 at (alpha, beta): the quantities of eq (17).
+
+    Exact derivatives of eqs (13) and (15) in beta, for finite alpha and beta.
+    """
+    x = spring_precompression(frame) + finger_displacement(alpha, beta, frame)
+    d1 = np.einsum("...ij,...j->...i", rot(beta + np.pi / 2), frame.p_f)  # d(13)/dbeta
+    d2 = -np.einsum("...ij,...j->...i", rot(beta), frame.p_f)  # d^2(13)/dbeta^2
+    return np.sum(frame.K * x * d1, -1), np.sum(frame.K * (d1 * d1 + x * d2), -1)
+
+
 def sliding_beta(alpha: np.ndarray, frame: FingerFrame, iterations: int = 50) -> np.ndarray:
     """beta_ij of a sliding fingertip: the stationary point of U_ij near beta = 0, eq (17.a).
 
-    Newton's method on dU_ij/dbeta, started at beta = 0 (the initial
-    configuration), with the exact derivatives of eq (13) in beta.  It is a
-    minimum, eq (17.b), exactly when condition (20) holds.
+    Newton's method on dU_ij/dbeta (:func:`beta_derivatives`), started at
+    beta = 0 (the initial configuration).  It is a minimum, eq (17.b),
+    exactly when condition (20) holds.
     """
-    x0 = spring_precompression(frame)
     beta = np.zeros(np.broadcast_shapes(np.shape(alpha)[:-1], frame.kappa_t.shape))
     for _ in range(iterations):
-        x = x0 + finger_displacement(alpha, beta, frame)
-        d1 = np.einsum("...ij,...j->...i", rot(beta + np.pi / 2), frame.p_f)  # d(13)/dbeta
-        d2 = -np.einsum("...ij,...j->...i", rot(beta), frame.p_f)  # d^2(13)/dbeta^2
-        grad = np.sum(frame.K * x * d1, -1)
-        curv = np.sum(frame.K * (d1 * d1 + x * d2), -1)
+        grad, curv = beta_derivatives(alpha, beta, frame)
         step = grad / curv
         beta = beta - step
         if np.all(np.abs(step) < 1e-15 * (1 + np.abs(beta))):

@@ -12,18 +12,11 @@ from __future__ import annotations
 class GraspError(ValueError):
     """A grasp description that graspstab cannot analyse.
 
-    Attributes
-    ----------
-    field : str
-        Path of the offending field, e.g. ``objects[1].fingers[0].stiffness``
-        (empty for a problem with the whole document).
-    problem : str
-        What is wrong, in words.
-    source : str or None
-        The file the grasp came from, when it came from one.
+    ``field`` is the path of the offending field, e.g.
+    ``objects[1].fingers[0].stiffness`` (empty for a problem with the whole
+    document); ``problem`` says what is wrong, in words; ``source`` is the
+    file the grasp came from, or None.
 
-    Example
-    -------
     >>> str(GraspError("objects[0].fingers[1].stiffness", "must be > 0 (got -3)", "g.json"))
     'g.json: objects[0].fingers[1].stiffness: must be > 0 (got -3)'
     """

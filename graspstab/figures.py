@@ -13,8 +13,8 @@ import numpy as np
 
 from . import paper
 
-#: The kappa_co axis of Figures 5-10, 1/m (the paper's curves end near 100).
-KAPPA_CO = np.linspace(1.0, 100.0, 397)
+#: The kappa_co axis of Figures 5-10, 1/m (:data:`graspstab.paper.KAPPA_CO`).
+KAPPA_CO = paper.KAPPA_CO
 #: The eigenvalues carry mixed units, because epsilon mixes lengths and an angle.
 EIGENVALUE_LABEL = "eigenvalue of H (SI: N/m, N, N m mixed)"
 

@@ -92,6 +92,10 @@ class FingerFrame(NamedTuple):
     """Everything eqs (6)-(30) need of finger j on object i, in Sigma_coi."""
 
     gamma: float  # gamma_i of eq (2)
+    R_co: np.ndarray  # oi R_coi of eq (2), (..., 2, 2)
+    p_co: np.ndarray  # oi p_coi of eq (2): centre of object i's circle at the object contact, (..., 2), m
+    R_c_o: np.ndarray  # oi R_cij of eq (2), (..., 2, 2)
+    p_c_o: np.ndarray  # oi p_cij of eq (2): centre of the object's circle at finger j, (..., 2), m
     kappa_co: np.ndarray  # kappa_coi, (...), 1/m
     c_co: np.ndarray  # coi c_coi of eq (7), (..., 2), m
     R_c: np.ndarray  # coi R_cij = (oi R_coi)^T oi R_cij, (..., 2, 2)
@@ -119,6 +123,7 @@ def finger_frame(grasp: Grasp, i: int, finger: Finger) -> FingerFrame:
     kt = kappa_tilde(finger.curvature, finger.finger_curvature)
     f_co = np.einsum("...ij,...j->...i", R_c, finger.force)
     return FingerFrame(
-        gamma=gamma, kappa_co=contact.curvature, c_co=c_co_in_co(contact.curvature, gamma),
-        R_c=R_c, p_c=p_c, kappa_c=finger.curvature, kappa_f=finger.finger_curvature,
+        gamma=gamma, R_co=R_co, p_co=p_co, R_c_o=R_c_o, p_c_o=p_c_o, kappa_co=contact.curvature,
+        c_co=c_co_in_co(contact.curvature, gamma), R_c=R_c, p_c=p_c, kappa_c=finger.curvature,
+        kappa_f=finger.finger_curvature,
         kappa_t=kt, p_f=(1.0 / kt)[..., None] * U1, K=finger.stiffness, f=finger.force, f_co=f_co)

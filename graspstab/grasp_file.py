@@ -8,8 +8,8 @@ point, no tangential force on a frictionless finger) is checked in code by
 :class:`~graspstab.errors.GraspError` with one line naming the file, the field
 path and what is wrong.
 
-Example
--------
+For example:
+
 >>> from graspstab.paper import example_grasp
 >>> d = example_grasp(2, kappa_co=30.0).to_dict()
 >>> load_grasp(d).to_dict() == d
@@ -96,7 +96,7 @@ def _non_finite(value, path=()):
 
 
 def grasp_from_dict(doc) -> Grasp:
-    """A :class:`Grasp` from a parsed grasp file (raises GraspError on bad input)."""
+    """A :class:`~graspstab.model.Grasp` from a parsed grasp file (raises GraspError on bad input)."""
     found = _non_finite(doc)
     if found:
         where, value = found
@@ -118,7 +118,7 @@ def grasp_from_dict(doc) -> Grasp:
 
 
 def load_grasp(path_or_dict) -> Grasp:
-    """Read a grasp file (a path) or a grasp-file dictionary into a :class:`Grasp`.
+    """Read a grasp file (a path) or a grasp-file dictionary into a :class:`~graspstab.model.Grasp`.
 
     Raises :class:`~graspstab.errors.GraspError` (a ValueError) with one line
     naming the file, the field and the problem.

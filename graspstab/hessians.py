@@ -40,7 +40,7 @@ from .model import Grasp
 
 #: v_b = [0, 0, 1, 0, 0]^T of eq (19).
 V_B = np.array([0.0, 0.0, 1.0, 0.0, 0.0])
-#: A of eq (30): with alpha_5 = -alpha_4 (eq 27), alpha = A^T epsilon^or.
+#: The matrix A of eq (30); with alpha_5 = -alpha_4 (eq 27), alpha = A^T epsilon^or.
 A = np.array([
     [1.0, 0.0, 0.0, 0.0, 0.0],
     [0.0, 1.0, 0.0, 0.0, 0.0],

@@ -17,8 +17,8 @@ made at all is one the model of the paper can analyse.  Problems raise
 :class:`~graspstab.errors.GraspError` naming the field, e.g.
 ``objects[1].fingers[0].stiffness``.
 
-Example
--------
+For example:
+
 >>> g = Grasp(
 ...     objects=(
 ...         GraspedObject(
@@ -48,7 +48,7 @@ from .errors import GraspError
 
 #: Tolerance on the length of a unit normal, |n| = 1 to this.
 UNIT_NORMAL_TOL = 1e-9
-#: A frictionless finger's tangential force counts as zero below this fraction of |f|.
+#: A frictionless finger's tangential force counts as zero below this fraction of the force.
 TANGENTIAL_FORCE_TOL = 1e-12
 
 
@@ -127,12 +127,12 @@ class Grasp:
     # -- shape of the description ---------------------------------------
     @property
     def batch_shape(self) -> tuple[int, ...]:
-        """Shape of the batch: () for a single grasp."""
+        """The shape of the batch, () for a single grasp."""
         return self._batch_shape
 
     @property
     def n_coordinates(self) -> int:
-        """Number of independent motion parameters: 5 (eq 16) or 4 (eq 28)."""
+        """The number of independent motion parameters, 5 (eq 16) or 4 (eq 28)."""
         return 4 if self.object_friction else 5
 
     @property

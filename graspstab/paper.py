@@ -25,10 +25,13 @@ from scipy.optimize import brentq
 
 from .errors import GraspError
 from .model import Contact, Finger, Grasp, GraspedObject
+from .report import number
 
 #: The parameter values of eq (35) (SI units).
 PARAMETERS = {"r": 0.02, "phi": np.pi / 3, "kappa_f": 200.0, "k": 500.0, "f_x": 3.0}
-#: What example_grasp accepts besides kappa_co: eq (35) and the objects' curvature at the fingers.
+#: The kappa_co axis of Figures 5-10, 1/m (the paper's curves end near 100).
+KAPPA_CO = np.linspace(1.0, 100.0, 397)
+#: The overrides example_grasp accepts besides kappa_co (eq 35, and the objects' curvature at the fingers).
 OVERRIDES = ("r", "phi", "kappa_f", "k", "f_x", "kappa_c")
 
 
@@ -49,7 +52,7 @@ CASES = {
     5: Case(True, (True, False, False, True), 9),
     6: Case(True, (True, True, True, True), 10),
 }
-#: Fingers of eq (33): (object index, name, phi_ij as a function of phi).
+#: The fingers of eq (33), each as (object index, name, phi_ij as a function of phi).
 FINGERS = (
     (0, "11", lambda phi: np.pi - phi),
     (0, "12", lambda phi: np.pi + phi),
@@ -192,3 +195,29 @@ def critical_curvature(case: int, lo: float = 1.0, hi: float = 100.0, samples: i
     if lam[k] == 0:
         return float(grid[k])
     return float(brentq(f, grid[k - 1], grid[k], xtol=1e-9, rtol=4 * np.finfo(float).eps))
+
+
+#: kappa_co (1/m) at which the book prints the numbers behind each figure.
+FIGURE_SAMPLES = (5.0, 25.0, 45.0, 55.0, 75.0, 95.0)
+
+
+def figure_numbers(case: int, kappa_co=FIGURE_SAMPLES, **overrides) -> str:
+    """The numbers behind the case's figure, as text: eigenvalues at a few kappa_co, the critical one.
+
+    Five significant digits; rounding noise (below 1e-10 of the largest
+    eigenvalue at that kappa_co) prints as 0.
+
+    >>> print(figure_numbers(6, kappa_co=(30.0,)).splitlines()[1])
+    kappa_co =  30.0 1/m: 2.088  433.66  2000  2025.5
+    """
+    spec = _case(case)
+    kappa = np.asarray(kappa_co, float)
+    lam = sweep(case, kappa, **overrides)
+    lines = [f"Figure {spec.figure}, case {case}: eigenvalues of H, ascending (5 significant digits)"]
+    for k, row in zip(kappa, lam, strict=True):
+        scale = float(np.max(np.abs(row)))
+        lines.append(f"kappa_co = {k:5.1f} 1/m: " + "  ".join(number(x, 5, scale) for x in row))
+    crit = critical_curvature(case, **overrides)
+    lines.append("critical kappa_co in [1, 100] 1/m: "
+                 + (f"{crit:.6f} 1/m" if crit is not None else "none (stable throughout)"))
+    return "\n".join(lines)

@@ -36,7 +36,7 @@ def _pair_curvatures(rng, concave_probability):
 def random_grasp(rng: np.random.Generator, concave_probability: float = 0.3) -> Grasp:
     """One random grasp (see the module docstring).
 
-    Condition (20) is kept away from its edge, |k_y - kappa~ f_x| >= 0.05 k_y,
+    Condition (20) is kept away from its edge, ``abs(k_y - kappa~ f_x) >= 0.05 k_y``,
     so that the Hessian is well conditioned; it may fail, on purpose.
 
     >>> g = random_grasp(np.random.default_rng(0))

@@ -15,11 +15,12 @@ import numpy as np
 from .frames import finger_frame
 from .hessians import A, eigenvalues_of_hessian, gradient, hessian, sliding_denominator
 from .model import Grasp
+from .report import clean, sign_fixed
 
-#: G_k counts as zero when |G_k| <= EQUILIBRIUM_TOL x the grasp's own scale of G_k
+#: G_k counts as zero when ``abs(G_k) <= EQUILIBRIUM_TOL * scale_k``, with the grasp's own scale of G_k
 #: (see :func:`equilibrium_scale`).
 EQUILIBRIUM_TOL = 1e-9
-#: An eigenvalue counts as positive when > POSITIVE_TOL x the largest |eigenvalue|.
+#: An eigenvalue counts as positive when above POSITIVE_TOL times the largest ``abs(eigenvalue)``.
 POSITIVE_TOL = 1e-12
 #: Names of the coordinates of epsilon, eq (16).
 COORDINATES = ("alpha_1", "alpha_2", "alpha_3", "alpha_4", "alpha_5")
@@ -38,11 +39,11 @@ def eigenvalues(grasp: Grasp) -> np.ndarray:
 def equilibrium_scale(grasp: Grasp) -> np.ndarray:
     """The scale G is compared with, made of the grasp's own forces and lengths, shape (..., n).
 
-    With F = sum_ij |f_ij| (N) and L the longest moment arm, the largest of
-    |coi p_cij| + |coi c_coi| + 1/|kappa~_ij| over the fingers (m): F for
-    alpha_1 and alpha_2, F L for alpha_3 (a moment), F L |kappa_coi| for
-    alpha_4 and alpha_5 (a moment per unit arc), combined by |A| when the
-    objects roll (eq 29).
+    With ``F = sum_ij norm(f_ij)`` (N) and ``L`` the longest moment arm, the
+    largest of ``norm(coi p_cij) + norm(coi c_coi) + 1 / abs(kappa~_ij)`` over
+    the fingers (m): ``F`` for alpha_1 and alpha_2, ``F L`` for alpha_3 (a
+    moment), ``F L abs(kappa_coi)`` for alpha_4 and alpha_5 (a moment per unit
+    arc), combined by ``abs(A)`` when the objects roll (eq 29).
     """
     shape = grasp.batch_shape
     F, L = np.zeros(shape), np.zeros(shape)
@@ -69,7 +70,7 @@ class Analysis:
     grasp: Grasp  # the grasp analysed
     hessian: np.ndarray  # H of eq (24) or (29), (..., n, n)
     eigenvalues: np.ndarray  # ascending, (..., n); nan where H is undefined
-    eigenvectors: np.ndarray  # unit columns matching the eigenvalues, (..., n, n)
+    eigenvectors: np.ndarray  # unit columns matching the eigenvalues, largest entry > 0, (..., n, n)
     gradient: np.ndarray  # G of eq (37), (..., n)
     gradient_scale: np.ndarray  # the grasp's own scale of G, see equilibrium_scale, (..., n)
     sliding_margin: dict  # (i, j) -> k_y - kappa~ f_x of each sliding finger, condition (20)
@@ -80,7 +81,7 @@ class Analysis:
 
     @property
     def reason(self):
-        """Why: the first condition that fails, or the smallest eigenvalue when stable."""
+        """Why the grasp is or is not stable: the first condition that fails, or the smallest eigenvalue."""
         shape = self.stable.shape
         if shape == ():
             return self.reason_at(())
@@ -106,7 +107,7 @@ class Analysis:
                         f"k_y - kappa~ f_x = {d[index]:.6g} N/m <= 0 (its spring's energy is not "
                         "a minimum along the surface, eq 17.b)")
         if not self.positive_definite[index]:
-            v = np.array2string(vec[:, 0], precision=4, suppress_small=True, separator=", ")
+            v = np.array2string(clean(vec[:, 0], 1.0), precision=4, suppress_small=True, separator=", ")
             return (f"Hessian not positive definite: eigenvalue 1 of {n} is {lam[0]:.6g} <= 0, "
                     f"eigenvector {v}")
         return (f"stable: G = 0 and all {n} eigenvalues of the Hessian are positive "
@@ -125,6 +126,7 @@ def analyze(grasp: Grasp) -> Analysis:
     finite = np.all(np.isfinite(H), (-1, -2))
     lam, vec = np.linalg.eigh(np.where(finite[..., None, None], H, 0.0))
     lam = np.where(finite[..., None], lam, np.nan)
+    vec = sign_fixed(vec)
     G = np.broadcast_to(gradient(grasp), shape + (grasp.n_coordinates,))
     scale = np.broadcast_to(equilibrium_scale(grasp), G.shape)
     in_eq = np.all(np.abs(G) <= EQUILIBRIUM_TOL * scale, -1)

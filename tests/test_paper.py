@@ -61,11 +61,34 @@ def test_cases_with_all_fingers_rolling_stay_stable_over_the_plotted_range(case)
 
 
 @pytest.mark.parametrize("without, with_", [(1, 4), (2, 5), (3, 6)])
-def test_friction_between_the_objects_raises_the_smallest_eigenvalue(without, with_):
-    """Section 5's comparison, at equal kappa_co wherever the grasp without friction is stable."""
-    k = paper.critical_curvature(without) or KAPPA[-1]
-    stable = KAPPA[KAPPA < k]
-    assert np.all(paper.smallest_eigenvalue(with_, stable) > paper.smallest_eigenvalue(without, stable))
+def test_friction_between_the_objects_never_lowers_the_smallest_eigenvalue(without, with_):
+    """Section 5's comparison, at equal kappa_co wherever the grasp without friction is stable.
+
+    On a fine axis: the two curves touch at isolated kappa_co (cases 2/5 near 29.9, 3/6 near
+    25.9), where the softest motion of the sliding pair happens to be a rolling one.
+    """
+    kappa = np.linspace(1.0, 100.0, 20001)
+    k = paper.critical_curvature(without) or kappa[-1]
+    stable = kappa[kappa < k]
+    lam_without, lam_with = paper.smallest_eigenvalue(without, stable), paper.smallest_eigenvalue(with_, stable)
+    assert np.all(lam_with >= lam_without - 1e-9 * np.abs(lam_without))
+    assert np.mean(lam_with > lam_without + 1e-6) > 0.99  # strictly higher almost everywhere
+
+
+def test_rolling_objects_never_lower_a_positive_smallest_eigenvalue_on_random_grasps():
+    """Why: A A^T = diag(1, 1, 1, 2) >= I, so v.(A H A^T).v = w.H.w >= lambda_min(H) |w|^2 >= lambda_min(H)
+    for a unit v, w = A^T v, whenever lambda_min(H) >= 0 (an argument, checked here numerically)."""
+    from graspstab.model import Grasp
+    from graspstab.random_grasps import random_grasps
+
+    seen = 0
+    for g in random_grasps(300, seed=99):
+        lam_os = gs.eigenvalues(Grasp(g.objects, False))[0]
+        lam_or = gs.eigenvalues(Grasp(g.objects, True))[0]
+        if lam_os >= 0:
+            seen += 1
+            assert lam_or >= lam_os * (1 - 1e-9)
+    assert seen >= 5
 
 
 def test_all_fingers_sliding_loses_stability_exactly_at_one_over_r():

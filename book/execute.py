@@ -1,0 +1,60 @@
+"""Re-execute every notebook of the book in place, top to bottom, in a fresh kernel each.
+
+    python book/execute.py              # every chapter
+    python book/execute.py examples     # only book/examples.ipynb
+
+The outputs are what nbval (in the tests) compares and what the book
+publishes (execute_notebooks: "off" in _config.yml).  Running it twice in a
+row changes no byte: timings are not recorded and every printed number has a
+fixed precision.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import nbformat
+from nbclient import NotebookClient
+
+BOOK = Path(__file__).resolve().parent
+
+
+def merge_streams(outputs: list) -> list:
+    """Join consecutive stdout (or stderr) outputs: how the kernel splits them depends on timing."""
+    merged = []
+    for out in outputs:
+        if (out.output_type == "stream" and merged and merged[-1].output_type == "stream"
+                and merged[-1].name == out.name):
+            merged[-1].text += out.text
+        else:
+            merged.append(out)
+    return merged
+
+
+def execute(path: Path) -> None:
+    nb = nbformat.read(path, as_version=4)
+    client = NotebookClient(nb, timeout=600, kernel_name="python3", record_timing=False,
+                            resources={"metadata": {"path": str(BOOK)}})
+    client.execute()
+    for cell in nb.cells:
+        cell.metadata.pop("execution", None)
+        if cell.cell_type == "code":
+            cell.outputs = merge_streams(cell.outputs)
+    nb.metadata.pop("widgets", None)
+    nbformat.write(nb, path)
+
+
+def main(argv: list[str]) -> int:
+    paths = [BOOK / f"{name.removesuffix('.ipynb')}.ipynb" for name in argv] or sorted(BOOK.glob("*.ipynb"))
+    for path in paths:
+        if not path.exists():
+            sys.stderr.write(f"execute.py: error: no notebook {path}\n")
+            return 2
+        execute(path)
+        print(f"executed {path.relative_to(BOOK.parent)}", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
