@@ -14,15 +14,21 @@ spring's compression, and lets sympy differentiate the energy:
 2. Finger ij's centre after the motion: on the circle of radius
    1/kappa_cij + 1/kappa_fij about the moved centre of the object's circle of
    curvature at the finger, in the direction beta_ij measured from the
-   initial normal (the fingertip does not turn, assumption 6).
+   initial normal (the fingertip does not turn, assumption 6).  A flat
+   contact is modelled directly, as a line, not as a circle: on a flat face
+   the fingertip's centre stays one tip radius from the moved face, at an
+   arc q along it; a flat fingertip is a pad whose normal stays fixed,
+   tangent to the moved circle of the object, shifted by q along itself
+   (:data:`MODELS`).
 3. Its spring energy, 1/2 (x0 + d)^T K (x0 + d) with x0 = K^{-1} f and d the
    centre's displacement in the finger frame [n, t].
-4. Gradient and Hessian in (alpha_1 .. alpha_5, beta_ij) at zero: exact
+4. Gradient and Hessian in (alpha_1 .. alpha_5, q) at zero (q = beta_ij for circles): exact
    derivatives by sympy of the expression of steps 1-3 (``lambdify``).
 5. Constraints, applied to those numbers: a rolling fingertip has
    beta = kappa_f / (kappa_c + kappa_f) x (its object's turn), the no-slip
    condition (equal arcs on both circles; the same relation as eq (21),
-   written here from the arcs); a sliding fingertip's beta is eliminated
+   written here from the arcs; :func:`rolling_ratio` for the flat models);
+   a sliding fingertip's q is eliminated
    as the energy minimum, i.e. by the Schur complement
    H_aa - H_ab H_bb^{-1} H_ba; with friction between the objects,
    alpha_5 = -alpha_4 (eq 27).
@@ -40,48 +46,103 @@ import numpy as np
 
 from .model import Grasp
 
-MOTION = ("a1", "a2", "a3", "s", "b")  # shift, turn about contact, spin, fingertip direction
-PARAMS = ("Ox", "Cx", "Cy", "nx", "ny", "L", "kx", "ky", "fx", "fy")
+MOTION = ("a1", "a2", "a3", "s", "q")  # shift, turn about contact, spin, the fingertip's free parameter
+PARAMS = ("Ox", "Px", "Py", "nx", "ny", "kc", "kf", "kx", "ky", "fx", "fy")
+#: The contact models of a finger and what the fingertip's free parameter q is in each.  Each
+#: circle model measures q where its surface is the flatter one, so that no term 1/kappa is large.
+MODELS = {
+    "circle, arc on the object": "both round, the object the flatter: q = the arc slid on the object",
+    "circle, arc on the tip": "both round, the fingertip the flatter: q = the arc slid on the fingertip",
+    "flat face": "the object is flat there (a line): q = the arc slid along the face",
+    "flat tip": "the fingertip is flat (a pad that does not turn): q = the pad's extra shift along itself",
+}
 
 
-@lru_cache(maxsize=1)
-def _symbolic():
-    """Gradient and Hessian of one spring's energy in MOTION at zero, as numpy functions."""
+@lru_cache(maxsize=None)
+def _symbolic(model: str):
+    """Gradient and Hessian of one spring's energy in MOTION at zero, as numpy functions.
+
+    P is the contact point, n the object's outward normal there, kc and kf
+    the curvatures of the object and of the fingertip (a flat one never
+    appears as a divisor: the line models take its place).
+    """
     import sympy as sp
 
-    a1, a2, a3, s, b = motion = sp.symbols(MOTION, real=True)
-    Ox, Cx, Cy, nx, ny, L, kx, ky, fx, fy = params = sp.symbols(PARAMS, real=True)
+    a1, a2, a3, s, q = motion = sp.symbols(MOTION, real=True)
+    Ox, Px, Py, nx, ny, kc, kf, kx, ky, fx, fy = params = sp.symbols(PARAMS, real=True)
 
     def turn(angle):
         return sp.Matrix([[sp.cos(angle), -sp.sin(angle), 0],
                           [sp.sin(angle), sp.cos(angle), 0], [0, 0, 1]])
+
+    def rot(angle):
+        return sp.Matrix([[sp.cos(angle), -sp.sin(angle)], [sp.sin(angle), sp.cos(angle)]])
 
     def shift(x, y):
         return sp.Matrix([[1, 0, x], [0, 1, y], [0, 0, 1]])
 
     # Step 1: spin about the centre (Ox, 0), then turn about the contact point, then shift.
     motion_T = shift(a1, a2) * turn(a3) * shift(Ox, 0) * turn(s) * shift(-Ox, 0)
-    centre = sp.Matrix([Cx, Cy, 1])
-    moved = motion_T * centre
-    # Step 2: the fingertip's centre, before and after.
-    n = sp.Matrix([nx, ny])
-    t = sp.Matrix([-ny, nx])
-    before = sp.Matrix([Cx, Cy]) + L * n
-    direction = sp.Matrix([[sp.cos(b), -sp.sin(b)], [sp.sin(b), sp.cos(b)]]) * n
-    after = sp.Matrix([moved[0], moved[1]]) + L * direction
-    d = after - before
+    moved = motion_T * sp.Matrix([Px, Py, 1])
+    P, P_moved = sp.Matrix([Px, Py]), sp.Matrix([moved[0], moved[1]])
+    n, t = sp.Matrix([nx, ny]), sp.Matrix([-ny, nx])
+    theta = a3 + s  # the object's turn
+    # Step 2: the fingertip's displacement d (its centre's, or the pad's).
+    if model.startswith("circle"):
+        # The object's centre P - n/kc moves rigidly; the tip's centre stays 1/kc + 1/kf from it, in
+        # the direction beta, which turns by kc q (arc q on the object) or by kf q (arc q on the tip).
+        beta = theta + kc * q if model == "circle, arc on the object" else kf * q
+        tip = P_moved + (rot(beta) - rot(theta)) * n / kc + rot(beta) * n / kf
+        d = tip - (P + n / kf)
+    elif model == "flat face":  # the tip's centre at 1/kf from the moved face, q along it
+        d = P_moved + q * rot(theta) * t + rot(theta) * n / kf - (P + n / kf)
+    elif model == "flat tip":  # the pad stays normal to n, tangent to the moved circle; q slides it
+        centre_shift = P_moved - P - (rot(theta) - sp.eye(2)) * n / kc
+        d = n.dot(centre_shift) * n + (t.dot(centre_shift) + q) * t
+    else:
+        raise ValueError(f"unknown contact model {model!r} (choose from {', '.join(MODELS)})")
     # Step 3: the spring, compressed by K^{-1} f at the start.
     x = sp.Matrix([fx / kx + n.dot(d), fy / ky + t.dot(d)])
     U = (kx * x[0] ** 2 + ky * x[1] ** 2) / 2
     # Step 4: exact derivatives at zero motion.
     at_zero = {m: 0 for m in motion}
-    grad = [sp.simplify(sp.diff(U, m).subs(at_zero)) for m in motion]
-    hess = [[sp.simplify(sp.diff(U, m1, m2).subs(at_zero)) for m2 in motion] for m1 in motion]
+    grad = [sp.diff(U, m).subs(at_zero) for m in motion]
+    hess = [[sp.diff(U, m1, m2).subs(at_zero) for m2 in motion] for m1 in motion]
     return (sp.lambdify(params, grad, "numpy"), sp.lambdify(params, hess, "numpy"))
 
 
+def contact_model(finger) -> str:
+    """Which model of :data:`MODELS` the brute force uses for a finger (the same over its batch)."""
+    kc, kf = np.abs(finger.curvature), np.abs(finger.finger_curvature)
+    for name, where in (("flat face", kc == 0), ("flat tip", kf == 0),
+                        ("circle, arc on the object", (kc <= kf) & (kc > 0) & (kf > 0)),
+                        ("circle, arc on the tip", (kc > kf) & (kc > 0) & (kf > 0))):
+        if np.all(where):
+            return name
+        if np.any(where):
+            raise ValueError("a batch whose finger needs several contact models: check it grasp by grasp")
+    raise AssertionError("unreachable")
+
+
+def rolling_ratio(finger) -> np.ndarray:
+    """q of a rolling fingertip per unit turn of its object: the no-slip condition of each model.
+
+    The arcs run off on the two surfaces are equal (circles: beta = kappa_f /
+    (kappa_c + kappa_f) x turn, which is eq (21) written from the arcs); a
+    pad moves with the object's surface, 1/kappa_c x turn further than the
+    centre's own shift.
+    """
+    model = contact_model(finger)
+    kc, kf = finger.curvature, finger.finger_curvature
+    if model == "flat tip":
+        return 1.0 / kc
+    if model == "circle, arc on the tip":
+        return 1.0 / (kc + kf)
+    return -1.0 / (kc + kf)  # arc on the object or on a flat face
+
+
 class FingerCheck(NamedTuple):
-    """One finger's brute-force derivatives in z = (alpha_1 .. alpha_5, beta)."""
+    """One finger's brute-force derivatives in z = (alpha_1 .. alpha_5, q)."""
 
     grad: np.ndarray  # (..., 6)
     hess: np.ndarray  # (..., 6, 6)
@@ -102,22 +163,21 @@ def _apply(Q, origin, point):
 
 
 def finger_check(grasp: Grasp, i: int, finger) -> FingerCheck:
-    """Brute-force gradient and Hessian of finger ij's energy in (alpha, beta)."""
-    grad_f, hess_f = _symbolic()
+    """Brute-force gradient and Hessian of finger ij's energy in (alpha, q)."""
+    grad_f, hess_f = _symbolic(contact_model(finger))
     Q, origin = _world_placement(grasp, i)
     kco = grasp.objects[i].contact.curvature
     Ox = (-1.0 if i == 0 else 1.0) / kco  # centre of the circle at the object contact (world)
-    C = _apply(Q, origin, finger.position - finger.normal / finger.curvature[..., None])
     n = np.einsum("...ij,...j->...i", Q, finger.normal)
-    L = 1.0 / finger.curvature + 1.0 / finger.finger_curvature
-    args = np.broadcast_arrays(Ox, C[..., 0], C[..., 1], n[..., 0], n[..., 1], L,
-                               finger.stiffness[..., 0], finger.stiffness[..., 1],
+    P = _apply(Q, origin, finger.position)
+    args = np.broadcast_arrays(Ox, P[..., 0], P[..., 1], n[..., 0], n[..., 1], finger.curvature,
+                               finger.finger_curvature, finger.stiffness[..., 0], finger.stiffness[..., 1],
                                finger.force[..., 0], finger.force[..., 1])
     shape = args[0].shape
     g_m = np.stack([np.broadcast_to(v, shape) for v in grad_f(*args)], -1)
     h_m = np.stack([np.stack([np.broadcast_to(v, shape) for v in row], -1)
                     for row in hess_f(*args)], -2)
-    # Motion variables (a1, a2, a3, s, b) in terms of z = (alpha_1..alpha_5, beta).
+    # Motion variables (a1, a2, a3, s, q) in terms of z = (alpha_1..alpha_5, q).
     M = np.zeros(shape + (5, 6))
     M[..., 0, 0] = M[..., 1, 1] = M[..., 2, 2] = M[..., 4, 5] = 1.0
     M[..., 3, 3 if i == 0 else 4] = kco
@@ -126,7 +186,7 @@ def finger_check(grasp: Grasp, i: int, finger) -> FingerCheck:
 
 
 def reduce_finger(check: FingerCheck, grasp: Grasp, i: int, finger):
-    """Eliminate beta: rolling by the no-slip arcs, sliding by the energy minimum.
+    """Eliminate the fingertip's parameter q: rolling by the no-slip condition, sliding by the energy minimum.
 
     Returns (gradient (..., 5), Hessian (..., 5, 5)) in alpha, and the
     curvature of the energy along beta (for a sliding finger, eq 17.b asks
@@ -134,11 +194,11 @@ def reduce_finger(check: FingerCheck, grasp: Grasp, i: int, finger):
     """
     g, H = check.grad, check.hess
     if finger.friction:
-        ratio = finger.finger_curvature / (finger.curvature + finger.finger_curvature)
+        ratio = rolling_ratio(finger)
         kco = grasp.objects[i].contact.curvature
         P = np.zeros(np.broadcast_shapes(np.shape(ratio), np.shape(kco), g.shape[:-1]) + (6, 5))
         P[..., range(5), range(5)] = 1.0
-        P[..., 5, 2] = ratio  # beta follows the object's turn alpha_3 + kappa_co alpha_{4|5}
+        P[..., 5, 2] = ratio  # q follows the object's turn alpha_3 + kappa_co alpha_{4|5}
         P[..., 5, 3 if i == 0 else 4] = ratio * kco
         return (np.einsum("...z,...za->...a", g, P), np.swapaxes(P, -1, -2) @ H @ P, H[..., 5, 5])
     H_aa, H_ab, H_bb = H[..., :5, :5], H[..., :5, 5], H[..., 5, 5]

@@ -80,7 +80,7 @@ def kappa_tilde(kappa_c, kappa_f):
     >>> kappa_tilde(50.0, 200.0)
     40.0
     """
-    return kappa_c * kappa_f / (kappa_c + kappa_f)
+    return kappa_c * kappa_f / (kappa_c + kappa_f)  # 0 when one surface is flat
 
 
 def c_co_in_co(kappa_co, gamma: float) -> np.ndarray:
@@ -98,12 +98,14 @@ class FingerFrame(NamedTuple):
     p_c_o: np.ndarray  # oi p_cij of eq (2): centre of the object's circle at finger j, (..., 2), m
     kappa_co: np.ndarray  # kappa_coi, (...), 1/m
     c_co: np.ndarray  # coi c_coi of eq (7), (..., 2), m
+    c_c: np.ndarray  # coi c_cij: finger j's contact point in Sigma_coi, (..., 2), m
     R_c: np.ndarray  # coi R_cij = (oi R_coi)^T oi R_cij, (..., 2, 2)
-    p_c: np.ndarray  # coi p_cij of eq (12), (..., 2), m
+    p_c: np.ndarray  # coi p_cij of eq (12), (..., 2), m (infinite where the object is flat there)
     kappa_c: np.ndarray  # kappa_cij, (...), 1/m
     kappa_f: np.ndarray  # kappa_fij, (...), 1/m
-    kappa_t: np.ndarray  # kappa~_ij of eq (2), (...), 1/m
-    p_f: np.ndarray  # cij p_fij = kappa~^{-1} u_1 of eq (2), (..., 2), m
+    kappa_t: np.ndarray  # kappa~_ij of eq (2), (...), 1/m (0 where one surface is flat)
+    kappa_sum: np.ndarray  # kappa_cij + kappa_fij, (...), 1/m (> 0 for a feasible contact)
+    p_f: np.ndarray  # cij p_fij = kappa~^{-1} u_1 of eq (2), (..., 2), m (infinite where a surface is flat)
     K: np.ndarray  # [k_xij, k_yij], (..., 2), N/m
     f: np.ndarray  # f_ij in Sigma_fij, (..., 2), N
     f_co: np.ndarray  # coi f_ij = coi R_cij f_ij of eq (19), (..., 2), N
@@ -116,14 +118,20 @@ def finger_frame(grasp: Grasp, i: int, finger: Finger) -> FingerFrame:
     R_co = contact_rotation(contact.normal, gamma)
     p_co = curvature_centre(contact.position, contact.normal, contact.curvature)
     R_c_o = contact_rotation(finger.normal)
-    p_c_o = curvature_centre(finger.position, finger.normal, finger.curvature)
+    with np.errstate(divide="ignore", invalid="ignore"):  # a flat face has its centre at infinity
+        p_c_o = curvature_centre(finger.position, finger.normal, finger.curvature)
     R_co_T = np.swapaxes(R_co, -1, -2)
     R_c = R_co_T @ R_c_o
-    p_c = np.einsum("...ij,...j->...i", R_co_T, p_c_o - p_co)  # eq (12)
+    with np.errstate(invalid="ignore"):
+        p_c = np.einsum("...ij,...j->...i", R_co_T, p_c_o - p_co)  # eq (12)
+    c_c = np.einsum("...ij,...j->...i", R_co_T, finger.position - p_co)
     kt = kappa_tilde(finger.curvature, finger.finger_curvature)
     f_co = np.einsum("...ij,...j->...i", R_c, finger.force)
+    with np.errstate(divide="ignore", invalid="ignore"):  # a flat surface: the tip's centre is at infinity
+        p_f = (1.0 / kt)[..., None] * U1
     return FingerFrame(
         gamma=gamma, R_co=R_co, p_co=p_co, R_c_o=R_c_o, p_c_o=p_c_o, kappa_co=contact.curvature,
-        c_co=c_co_in_co(contact.curvature, gamma), R_c=R_c, p_c=p_c, kappa_c=finger.curvature,
+        c_co=c_co_in_co(contact.curvature, gamma), c_c=c_c, R_c=R_c, p_c=p_c, kappa_c=finger.curvature,
         kappa_f=finger.finger_curvature,
-        kappa_t=kt, p_f=(1.0 / kt)[..., None] * U1, K=finger.stiffness, f=finger.force, f_co=f_co)
+        kappa_t=kt, kappa_sum=finger.curvature + finger.finger_curvature, p_f=p_f, K=finger.stiffness,
+        f=finger.force, f_co=f_co)

@@ -73,8 +73,9 @@ def _describe(error: jsonschema.ValidationError) -> tuple[str, str]:
         return _path(path[:-1]), (f"force[0] = {_short(value)} < 0 would pull the object; "
                                   "a fingertip can only press (force[0] >= 0)")
     if v == "not":
-        return _path(path), ("curvature 0 (a flat surface) is outside the curvature-centre "
-                             "formulation of eqs (1)-(2), which divides by the curvature")
+        return _path(path), ("curvature 0 (a flat surface) at the contact between the objects is outside "
+                             "the model: eq (6) moves each object about the centre of its circle of "
+                             "curvature there, which a flat surface does not have")
     return _path(path), error.message
 
 

@@ -18,6 +18,23 @@ and columns *first* and the batch last (``_cf`` below), so that every
 operation runs over contiguous arrays; :func:`hessian` assembles a large
 batch in chunks that fit in the processor's cache.
 
+The paper's form puts every frame at a centre of curvature, so it divides
+by the curvatures: a flat object face or a flat fingertip is out of its
+reach, and a nearly flat one loses digits when large terms (the distance to
+a far centre) cancel.  The assembly here therefore uses the same Hessians
+rearranged around the contact point (:func:`H_finger`; derived and checked
+with sympy in :mod:`graspstab.contact_form`), which has no such term: with
+``c`` the contact point, ``n`` and ``t`` its normal and tangent, all in
+Sigma_coi, ``w_x = [n; c x n]``, ``w_t = [t; c x t]``,
+``lambda = kappa_f / (kappa_c + kappa_f)`` and ``D = k_y - kappa~ f_x``,
+
+* rolling:  ``M^fr = k_x w_x w_x^T + k_y w_t w_t^T + (f_x / (kappa_c + kappa_f) - c.f) e_3 e_3^T``;
+* sliding:  ``M^fs = k_x w_x w_x^T + K w_t w_t^T + (lambda f_x k_y / D) (w_t e_3^T + e_3 w_t^T)
+  + (f_x (k_y / (kappa_c + kappa_f) - lambda f_x) / D - c.f) e_3 e_3^T``, ``K = -kappa~ f_x k_y / D``;
+
+and the two forms agree to rounding wherever both are accurate
+(tests/test_flat_contacts.py).
+
 Reading notes, each decided by the independent check of
 :mod:`graspstab.brute_force` (tests/test_closed_forms.py):
 
@@ -115,8 +132,50 @@ def _W_cf(frame: FingerFrame, friction: bool) -> np.ndarray:
     return _cf([[r00, r01], [r10, r11], last])
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+
+def _W_contact_cf(frame: FingerFrame) -> np.ndarray:
+    """[w_x, w_t]: W^fs_ij written about the contact point, rows and columns first, (3, 2, *b).
+
+    w_x = [n; c x n] is the first column of W^fs (eq 19) and of W^fr (eq 23);
+    w_t = [t; c x t] is the second column of W^fr, and W^fs's second column is
+    w_t - kappa_cij^{-1} e_3.  c, n, t: the contact point, normal and tangent in Sigma_coi.
+    """
+    c, n, t = frame.c_c, frame.R_c[..., :, 0], frame.R_c[..., :, 1]
+    return _cf([[n[..., 0], t[..., 0]], [n[..., 1], t[..., 1]], [_cross(c, n), _cross(c, t)]])
+
+
+def _M_contact_cf(frame: FingerFrame, friction: bool):
+    """M^*_ij of eq (18) or (22) rearranged about the contact point (3, 3, *b), and s_bij.
+
+    Finite for a flat object face (kappa_cij = 0) or a flat fingertip
+    (kappa_fij = 0), and free of cancellation when either is nearly flat.
+    """
+    W = _W_contact_cf(frame)
+    wx, wt = W[:, 0], W[:, 1]
+    fx, kx, ky = frame.f[..., 0], frame.K[..., 0], frame.K[..., 1]
+    c_dot_f = np.sum(frame.c_c * frame.f_co, -1)
+    s_b = np.sum(frame.c_co * frame.f_co, -1)
+    with np.errstate(divide="ignore", invalid="ignore"):  # D = 0: the edge of condition (20) gives inf/nan
+        if friction:
+            M = (kx * wx)[:, None] * wx[None, :] + (ky * wt)[:, None] * wt[None, :]
+            M[2, 2] = M[2, 2] + fx / frame.kappa_sum - c_dot_f
+        else:
+            lam = frame.kappa_f / frame.kappa_sum
+            D = ky - frame.kappa_t * fx
+            K = -frame.kappa_t * fx * ky / D
+            M = (kx * wx)[:, None] * wx[None, :] + (K * wt)[:, None] * wt[None, :]
+            cross_term = lam * fx * ky / D  # = -K / kappa_c, finite as kappa_c -> 0
+            M[2, :] = M[2, :] + cross_term * wt
+            M[:, 2] = M[:, 2] + cross_term * wt
+            M[2, 2] = M[2, 2] + fx * (ky / frame.kappa_sum - lam * fx) / D - c_dot_f
+    return M, s_b
+
+
 def _M_cf(frame: FingerFrame, friction: bool):
-    """M^*_ij = W K W^T + s_a e_3 e_3^T (3, 3, *b), and s_bij."""
+    """M^*_ij = W K W^T + s_a e_3 e_3^T (3, 3, *b) in the paper's form (eqs 19, 23), and s_bij."""
     W = _W_cf(frame, friction)
     s_a, s_b = s_fr(frame) if friction else s_fs(frame)
     k = frame.K if friction else K_fs(frame)
@@ -177,6 +236,19 @@ def _finger_hessian(frame: FingerFrame, friction: bool) -> np.ndarray:
     return _leading(H)
 
 
+def H_finger(frame: FingerFrame, friction: bool) -> np.ndarray:
+    """H^fr_ij (friction) or H^fs_ij (no friction), (..., 5, 5), in the contact-point form.
+
+    Equal to :func:`H_fr` / :func:`H_fs` (eqs 18, 22), and finite for a flat
+    object face or a flat fingertip; this is what :func:`hessian` sums.
+    """
+    M, s_b = _M_contact_cf(frame, friction)
+    with np.errstate(invalid="ignore"):
+        H = _symmetric(_sandwich(_E_cf(frame), M))
+    H[2, 2] = H[2, 2] + s_b
+    return _leading(H)
+
+
 def H_fs(frame: FingerFrame) -> np.ndarray:
     """H^fs_ij of eq (18), (..., 5, 5): a fingertip that slides on the object."""
     return _finger_hessian(frame, friction=False)
@@ -206,9 +278,14 @@ def H_fd(frame: FingerFrame) -> np.ndarray:
 
 
 def finger_gradient(frame: FingerFrame, friction: bool) -> np.ndarray:
-    """Finger ij's part of G in eq (37): E_coi W^*_ij f_ij, shape (..., 5)."""
-    return np.einsum("...ij,...jk,...k->...i", E_co(frame), W_fr(frame) if friction else W_fs(frame),
-                     frame.f)
+    """Finger ij's part of G in eq (37): E_coi W^*_ij f_ij, shape (..., 5).
+
+    Written about the contact point: W^fr f = f_x w_x + f_y w_t, and a sliding
+    finger has f_y = 0, so W^fs f = f_x w_x; finite for flat contacts.
+    """
+    W = _leading(_W_contact_cf(frame))
+    f = frame.f if friction else frame.f * np.array([1.0, 0.0])
+    return np.einsum("...ij,...jk,...k->...i", E_co(frame), W, f)
 
 
 # -- the whole grasp ------------------------------------------------------------------------
@@ -222,7 +299,7 @@ def _grasp_hessian_cf(grasp: Grasp) -> np.ndarray:
             M, E = 0.0, None
             for finger in obj.fingers:
                 frame = finger_frame(grasp, i, finger)
-                M_ij, s_bij = _M_cf(frame, finger.friction)
+                M_ij, s_bij = _M_contact_cf(frame, finger.friction)
                 M, s_b = M + M_ij, s_b + s_bij
                 E = _E_cf(frame, grasp.object_friction) if E is None else E
             if E is not None:

@@ -268,9 +268,11 @@ def _validate(g: Grasp) -> tuple[int, ...]:
     The JSON schema (``grasp.schema.json``) checks the form of a grasp file;
     this checks what a schema cannot express, for files and for grasps made in
     Python alike: finite numbers, vectors of two components, unit normals,
-    positive stiffness, non-zero curvature (eqs 1-2 divide by it), contacts
-    that can touch at one point, and no tangential force on a frictionless
-    finger (it would slide away: no equilibrium).
+    positive stiffness, a non-zero curvature at the contact between the
+    objects (eq 6 turns each object about its centre of curvature there),
+    finger contacts that touch at one point (a flat object face or a flat
+    fingertip, but not both: that is a line contact), and no tangential force
+    on a frictionless finger (it would slide away: no equilibrium).
     """
     if len(g.objects) != 2:
         raise GraspError("objects", f"must hold exactly two objects (got {len(g.objects)})")
@@ -292,11 +294,12 @@ def _validate(g: Grasp) -> tuple[int, ...]:
         if np.any(bad):
             raise GraspError(path, f"must be a unit vector (got length {_first_bad(bad, length)})")
 
-    def check_curvature(arr, path):
-        if np.any(arr == 0.0):
+    def check_curvature(arr, path, flat_allowed: bool):
+        if not flat_allowed and np.any(arr == 0.0):
             raise GraspError(
-                path, "curvature 0 (a flat surface) is outside the curvature-centre "
-                "formulation of eqs (1)-(2), which divides by the curvature")
+                path, "curvature 0 (a flat surface) at the contact between the objects is outside the "
+                "model: eq (6) moves each object about the centre of its circle of curvature there, which "
+                "a flat surface does not have, and two flats in contact cannot roll on each other")
         shapes.append(arr.shape)
 
     for i, obj in enumerate(g.objects):
@@ -309,7 +312,7 @@ def _validate(g: Grasp) -> tuple[int, ...]:
         check_vector(c.position, f"{base}.position")
         check_vector(c.normal, f"{base}.normal")
         check_normal(c.normal, f"{base}.normal")
-        check_curvature(c.curvature, f"{base}.curvature")
+        check_curvature(c.curvature, f"{base}.curvature", flat_allowed=False)
         for j, f in enumerate(obj.fingers):
             base = f"objects[{i}].fingers[{j}]"
             for name in ("position", "normal", "curvature", "finger_curvature", "stiffness", "force"):
@@ -317,8 +320,8 @@ def _validate(g: Grasp) -> tuple[int, ...]:
             for name in ("position", "normal", "stiffness", "force"):
                 check_vector(getattr(f, name), f"{base}.{name}")
             check_normal(f.normal, f"{base}.normal")
-            check_curvature(f.curvature, f"{base}.curvature")
-            check_curvature(f.finger_curvature, f"{base}.finger_curvature")
+            check_curvature(f.curvature, f"{base}.curvature", flat_allowed=True)
+            check_curvature(f.finger_curvature, f"{base}.finger_curvature", flat_allowed=True)
             if np.any(f.stiffness <= 0):
                 raise GraspError(f"{base}.stiffness",
                                  f"must be > 0 (got {_first_bad(f.stiffness <= 0, f.stiffness)})")
@@ -327,6 +330,12 @@ def _validate(g: Grasp) -> tuple[int, ...]:
                 raise GraspError(f"{base}.force",
                                  f"force[0] = {_first_bad(fx < 0, fx)} < 0 would pull the object; "
                                  "a fingertip can only press (force[0] >= 0)")
+            both_flat = (f.curvature == 0) & (f.finger_curvature == 0)
+            if np.any(both_flat):
+                raise GraspError(
+                    base, "a flat fingertip on a flat face (curvature = finger_curvature = 0) is a line "
+                    "contact: the object cannot turn against the non-rotating fingertip, and the Hessian "
+                    "grows without bound as both curvatures tend to 0; it is outside the point-contact model")
             total = f.curvature + f.finger_curvature
             if np.any(total <= 0):
                 raise GraspError(

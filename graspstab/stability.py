@@ -40,19 +40,18 @@ def equilibrium_scale(grasp: Grasp) -> np.ndarray:
     """The scale G is compared with, made of the grasp's own forces and lengths, shape (..., n).
 
     With ``F = sum_ij norm(f_ij)`` (N) and ``L`` the longest moment arm, the
-    largest of ``norm(coi p_cij) + norm(coi c_coi) + 1 / abs(kappa~_ij)`` over
-    the fingers (m): ``F`` for alpha_1 and alpha_2, ``F L`` for alpha_3 (a
-    moment), ``F L abs(kappa_coi)`` for alpha_4 and alpha_5 (a moment per unit
-    arc), combined by ``abs(A)`` when the objects roll (eq 29).
+    largest of ``norm(coi c_cij) + norm(coi c_coi)`` over the fingers (m; the
+    contact points seen from the centres of the objects' circles): ``F`` for
+    alpha_1 and alpha_2, ``F L`` for alpha_3 (a moment), ``F L abs(kappa_coi)``
+    for alpha_4 and alpha_5 (a moment per unit arc), combined by ``abs(A)``
+    when the objects roll (eq 29).
     """
     shape = grasp.batch_shape
     F, L = np.zeros(shape), np.zeros(shape)
     for i, _, f in grasp.fingers:
         fr = finger_frame(grasp, i, f)
         F = F + np.hypot(f.force[..., 0], f.force[..., 1])
-        arm = (np.linalg.norm(fr.p_c, axis=-1) + np.linalg.norm(fr.c_co, axis=-1)
-               + np.abs(1.0 / fr.kappa_t))
-        L = np.maximum(L, arm)
+        L = np.maximum(L, np.linalg.norm(fr.c_c, axis=-1) + np.linalg.norm(fr.c_co, axis=-1))
     k1, k2 = (np.abs(o.contact.curvature) for o in grasp.objects)
     one = np.ones(shape)
     scale = np.stack([F * one, F * one, F * L, F * L * k1, F * L * k2], -1)
@@ -95,7 +94,7 @@ class Analysis:
         G, scale = self.gradient[index], self.gradient_scale[index]
         lam, vec = self.eigenvalues[index], self.eigenvectors[index]
         n = lam.shape[-1]
-        off = np.abs(G) > EQUILIBRIUM_TOL * scale
+        off = ~(np.abs(G) <= EQUILIBRIUM_TOL * scale)  # the same test as in_equilibrium
         if np.any(off):
             k = int(np.argmax(np.where(off, np.abs(G) / scale, -1.0)))
             unit = "N m" if k == 2 else "N"
@@ -153,3 +152,33 @@ def is_stable(grasp: Grasp):
     """
     stable = analyze(grasp).stable
     return bool(stable) if stable.shape == () else stable
+
+
+def first_zero(grasps_at, lo: float, hi: float, samples: int = 2001) -> float | None:
+    """The first value in [lo, hi] of a parameter at which the smallest eigenvalue reaches zero.
+
+    ``grasps_at(values)`` builds the batch of grasps at an array of values of
+    the parameter.  The smallest eigenvalue is sampled at ``samples`` points
+    (one batched call); the first sign change is refined by Brent's method
+    (scipy.optimize.brentq) to 1e-9 absolute.  Returns ``lo`` when it is
+    already <= 0 there and None when it stays positive on [lo, hi].
+    """
+    from scipy.optimize import brentq
+
+    if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
+        raise ValueError(f"need finite lo < hi (got lo={lo}, hi={hi})")
+    grid = np.linspace(lo, hi, samples)
+    lam = eigenvalues(grasps_at(grid))[..., 0]
+    if lam[0] <= 0:
+        return float(lo)
+    below = np.nonzero(lam <= 0)[0]
+    if below.size == 0:
+        return None
+    k = below[0]
+    if lam[k] == 0:
+        return float(grid[k])
+
+    def f(value):
+        return float(eigenvalues(grasps_at(np.array(value)))[..., 0])
+
+    return float(brentq(f, grid[k - 1], grid[k], xtol=1e-9, rtol=4 * np.finfo(float).eps))

@@ -41,6 +41,15 @@ def test_good_file_loads_and_matches_the_schema(tmp_path):
     assert g.objects[0].fingers[0].name == "1" and g.objects[1].fingers[0].name == ""
 
 
+@pytest.mark.parametrize("field", ["curvature", "finger_curvature"])
+def test_a_flat_finger_contact_is_accepted(tmp_path, field):
+    """A flat object face or a flat fingertip (one of the two) is inside the model."""
+    p = tmp_path / "flat.json"
+    p.write_text(json.dumps(_set(GOOD, F + (field,), 0.0)))
+    g = gs.load_grasp(p)
+    assert np.all(np.isfinite(gs.hessian(g)))
+
+
 def test_schema_is_a_valid_draft_2020_12_schema():
     jsonschema.Draft202012Validator.check_schema(grasp_file.schema())
 
@@ -100,8 +109,8 @@ BAD = [
      "objects[0].contact.normal", "unit vector"),
     ("zero stiffness", _set(GOOD, F + ("stiffness",), [0.0, 500.0]), "objects[1].fingers[0].stiffness", "> 0"),
     ("negative stiffness", _set(GOOD, F + ("stiffness",), [500.0, -1.0]), "objects[1].fingers[0].stiffness", "> 0"),
-    ("flat object at finger", _set(GOOD, F + ("curvature",), 0), "objects[1].fingers[0].curvature", "flat"),
-    ("flat fingertip", _set(GOOD, F + ("finger_curvature",), 0.0), "objects[1].fingers[0].finger_curvature", "flat"),
+    ("flat tip on flat face", _set(_set(GOOD, F + ("curvature",), 0), F + ("finger_curvature",), 0.0),
+     "objects[1].fingers[0]", "line contact"),
     ("flat object contact", _set(GOOD, ("objects", 0, "contact", "curvature"), 0.0),
      "objects[0].contact.curvature", "flat"),
     ("objects cannot touch", _set(GOOD, ("objects", 1, "contact", "curvature"), -40.0),

@@ -1,0 +1,113 @@
+"""A grasp the paper's formulation could not analyse: two boxes, flat faces, flat-tipped fingers.
+
+Two rectangular boxes side by side (box 1 on the left), each 2a wide and 2b
+high with corners rounded to a radius rho, touch each other on slightly
+crowned faces (curvature kappa_co, so that the contact between the boxes is a
+point: two flat faces in contact would be a line).  Each box is held by four
+fingers, the same way up and down:
+
+* two round-tipped fingers (curvature kappa_f) press on its top and bottom
+  faces, which are flat there (kappa_c = 0);
+* two flat-tipped fingers (kappa_f = 0, pads) press on its two outer rounded
+  corners (kappa_c = 1/rho), along the diagonals.
+
+Every finger presses with f_x along the normal.  The grasp is symmetric
+about the x axis and the pair is mirror-symmetric, so it is in equilibrium.
+Frames: Sigma_oi at the centre of box i.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from .errors import GraspError
+from .model import Contact, Finger, Grasp, GraspedObject
+
+#: The boxes' values (SI): half-width a, half-height b, corner radius, the crowned faces' curvature,
+#: the round tips' curvature, the springs' stiffness and the fingers' force.
+BOX = {"a": 0.02, "b": 0.015, "corner": 0.003, "kappa_co": 5.0, "kappa_f": 200.0, "k": 500.0, "f_x": 3.0}
+
+
+class BoxCase(NamedTuple):
+    """Where there is friction in a box grasp."""
+
+    objects: bool  # friction between the boxes
+    round_tips: bool  # friction at the round-tipped fingers (on the flat faces)
+    flat_tips: bool  # friction at the flat-tipped fingers (on the rounded corners)
+
+
+#: The friction cases analysed in the book, in the order of the paper's Table 1.
+BOX_CASES = {
+    1: BoxCase(False, False, False),
+    2: BoxCase(False, True, False),
+    3: BoxCase(False, True, True),
+    4: BoxCase(True, False, False),
+    5: BoxCase(True, True, False),
+    6: BoxCase(True, True, True),
+}
+
+
+def box_pair(case: int, **overrides) -> Grasp:
+    """The two-box grasp for a friction case of :data:`BOX_CASES`; overrides replace :data:`BOX`.
+
+    >>> g = box_pair(2)
+    >>> [(f.name, float(f.curvature), float(f.finger_curvature)) for f in g.objects[0].fingers][:2]
+    [('1 top', 0.0, 200.0), ('1 bottom', 0.0, 200.0)]
+    """
+    if case not in BOX_CASES:
+        raise GraspError("case", f"must be one of {sorted(BOX_CASES)} (got {case!r})")
+    unknown = set(overrides) - set(BOX)
+    if unknown:
+        raise GraspError(", ".join(sorted(unknown)), f"not a value of the box grasp (choose from {', '.join(BOX)})")
+    p = {**BOX, **overrides}
+    spec = BOX_CASES[case]
+    a, b, rho = p["a"], p["b"], p["corner"]
+    stiffness, force = [p["k"], p["k"]], [p["f_x"], 0.0]
+    objects = []
+    for i, side in ((0, -1.0), (1, 1.0)):  # box 1 is held from the left, box 2 from the right
+        contact = Contact(position=[-side * a, 0.0], normal=[-side, 0.0], curvature=p["kappa_co"])
+        fingers = []
+        for name, y in (("top", 1.0), ("bottom", -1.0)):
+            fingers.append(Finger(position=[side * a / 2, y * b], normal=[0.0, y], curvature=0.0,
+                                  finger_curvature=p["kappa_f"], stiffness=stiffness, force=force,
+                                  friction=spec.round_tips, name=f"{i + 1} {name}"))
+        for name, y in (("upper corner", 1.0), ("lower corner", -1.0)):
+            n = np.array([side, y]) / np.sqrt(2.0)
+            centre = np.array([side * (a - rho), y * (b - rho)])
+            fingers.append(Finger(position=centre + rho * n, normal=n, curvature=1.0 / rho,
+                                  finger_curvature=0.0, stiffness=stiffness, force=force,
+                                  friction=spec.flat_tips, name=f"{i + 1} {name}"))
+        objects.append(GraspedObject(contact, tuple(fingers)))
+    return Grasp(tuple(objects), object_friction=spec.objects)
+
+
+def box_table(**overrides):
+    """Every friction case of the box grasp: its verdict and its eigenvalues (a pandas DataFrame)."""
+    import pandas as pd
+
+    from .report import number
+    from .stability import analyze
+
+    rows = []
+    for case, spec in BOX_CASES.items():
+        a = analyze(box_pair(case, **overrides))
+        lam = a.eigenvalues
+        scale = float(np.max(np.abs(lam)))
+        rows.append({
+            "case": case,
+            "between the boxes": "w/" if spec.objects else "w/o",
+            "round tips (faces)": "w/" if spec.round_tips else "w/o",
+            "flat tips (corners)": "w/" if spec.flat_tips else "w/o",
+            "eigenvalues of H": "  ".join(number(x, 4, scale) for x in lam),
+            "stable": bool(a.stable),
+        })
+    return pd.DataFrame(rows).set_index("case")
+
+
+def critical_crown(case: int, lo: float = 1.0, hi: float = 200.0, **overrides) -> float | None:
+    """The crown curvature kappa_co (1/m) in [lo, hi] at which the box grasp first loses stability."""
+    from .stability import first_zero
+
+    return first_zero(lambda k: box_pair(case, **{**overrides, "kappa_co": k}), lo, hi)

@@ -1,0 +1,124 @@
+"""What the eigenvalues mean: units, Sylvester's law of inertia, and a unit-free margin.
+
+The Hessian is written in mixed coordinates: alpha_1, alpha_2, alpha_4 and
+alpha_5 are lengths, alpha_3 an angle.  Its eigenvalues therefore change
+with the unit of length (and with any other choice of parameters), while
+the number of negative, zero and positive ones does not (Sylvester's law of
+inertia): the verdict is unit-free, the numbers are not.
+
+A margin that does not depend on the parameters chosen is the generalized
+eigenvalue problem H v = lambda M v against a metric M of the objects'
+motion: for each object, the squared displacement of a reference point plus
+L^2 times its squared turn.  The reference point of object i is the centroid
+of its contact points (the object contact and its fingers), and L its radius
+of gyration: the root mean square distance of those points from it.  Then
+lambda has the units of a stiffness (N/m); divided by the mean spring
+stiffness it is a pure number, :func:`unit_free_eigenvalues`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .frames import finger_frame
+from .hessians import A, E_co, hessian
+from .model import Grasp
+
+#: Which entries of epsilon are lengths (the rest, alpha_3, is an angle).
+LENGTHS = {5: np.array([1.0, 1.0, 0.0, 1.0, 1.0]), 4: np.array([1.0, 1.0, 0.0, 1.0])}
+
+
+def hessian_in_units(grasp: Grasp, metres_per_unit: float) -> np.ndarray:
+    """The Hessian with the lengths of epsilon measured in another unit (1e-3 for mm).
+
+    If a length is x m = x / u units, H becomes D H D with D = diag(u or 1).
+
+    >>> from graspstab.paper import example_grasp
+    >>> H = hessian_in_units(example_grasp(1, 30.0), 1e-3)
+    >>> round(float(H[0, 0] / hessian(example_grasp(1, 30.0))[0, 0]), 12)
+    1e-06
+    """
+    n = grasp.n_coordinates
+    d = np.where(LENGTHS[n] > 0, metres_per_unit, 1.0)
+    return hessian(grasp) * d[:, None] * d[None, :]
+
+
+def inertia(H: np.ndarray, tol: float = 1e-12) -> np.ndarray:
+    """(negative, zero, positive) eigenvalue counts of symmetric H, batched: Sylvester's inertia.
+
+    An eigenvalue counts as zero below tol times the largest one in magnitude.
+    """
+    lam = np.linalg.eigvalsh(H)
+    scale = tol * np.max(np.abs(lam), axis=-1, keepdims=True)
+    return np.stack([np.sum(lam < -scale, -1), np.sum(np.abs(lam) <= scale, -1), np.sum(lam > scale, -1)], -1)
+
+
+def reference_points(grasp: Grasp):
+    """Per object, in Sigma_coi: the centroid q_i of its contact points and their radius of gyration L_i."""
+    out = []
+    for i, obj in enumerate(grasp.objects):
+        pts = [np.zeros(grasp.batch_shape + (2,))]  # the object contact point itself
+        for f in obj.fingers:
+            fr = finger_frame(grasp, i, f)
+            pts.append(np.broadcast_to(fr.c_c - fr.c_co, grasp.batch_shape + (2,)))
+        pts = np.stack(pts, -2)  # positions relative to the object contact point, Sigma_c axes
+        q = pts.mean(-2)
+        L = np.sqrt(np.mean(np.sum((pts - q[..., None, :]) ** 2, -1), -1))
+        out.append((q, L))
+    return out
+
+
+def motion_metric(grasp: Grasp) -> np.ndarray:
+    """M of the generalized problem H v = lambda M v, shape (..., n, n).
+
+    Sum over the objects of |displacement of q_i|^2 + L_i^2 (turn of object i)^2,
+    for the linearised motion (eq 6) of each object.
+    """
+    n = grasp.n_coordinates
+    M = np.zeros(grasp.batch_shape + (5, 5))
+    for i, (obj, (q, L)) in enumerate(zip(grasp.objects, reference_points(grasp), strict=True)):
+        if obj.fingers:
+            E = E_co(finger_frame(grasp, i, obj.fingers[0]))
+        else:
+            raise ValueError(f"objects[{i}] has no finger: the metric needs one of its frames")
+        c = finger_frame(grasp, i, obj.fingers[0]).c_co
+        arm = q + c  # q relative to the centre of the circle at the object contact
+        # displacement of q: dx_co + dzeta J arm; the turn scaled by L
+        B = np.zeros(grasp.batch_shape + (3, 3))
+        B[..., 0, 0] = B[..., 1, 1] = 1.0
+        B[..., 0, 2], B[..., 1, 2] = -arm[..., 1], arm[..., 0]
+        B[..., 2, 2] = L
+        EB = E @ np.swapaxes(B, -1, -2)  # (5 x 3): alpha -> (motion of q, L turn)
+        M = M + EB @ np.swapaxes(EB, -1, -2)
+    return A @ M @ A.T if n == 4 else M
+
+
+def stiffness_scale(grasp: Grasp) -> np.ndarray:
+    """The mean of every spring's k_x and k_y, N/m: what the unit-free eigenvalues are measured in."""
+    ks = [f.stiffness for _, _, f in grasp.fingers]
+    return np.mean(np.stack([np.broadcast_to(k, grasp.batch_shape + (2,)) for k in ks], -2), axis=(-1, -2))
+
+
+def unit_free_eigenvalues(grasp: Grasp) -> np.ndarray:
+    """Eigenvalues of H v = lambda M v divided by the mean spring stiffness: pure numbers, ascending.
+
+    They do not change with the unit of length nor with the parameterisation
+    of the motion (a change of parameters changes H and M alike), and they
+    have the same signs as the eigenvalues of H.
+    """
+    H, M = hessian(grasp), motion_metric(grasp)
+    Lc = np.linalg.cholesky(M)
+    X = np.linalg.solve(Lc, H)  # L^-1 H
+    S = np.linalg.solve(Lc, np.swapaxes(X, -1, -2))  # L^-1 H L^-T (H symmetric)
+    S = 0.5 * (S + np.swapaxes(S, -1, -2))
+    return np.linalg.eigvalsh(S) / stiffness_scale(grasp)[..., None]
+
+
+def unit_free_margin(grasp: Grasp) -> np.ndarray:
+    """The smallest unit-free eigenvalue: > 0 exactly when H is positive definite.
+
+    >>> from graspstab.paper import example_grasp
+    >>> bool(unit_free_margin(example_grasp(1, 30.0)) > 0), bool(unit_free_margin(example_grasp(1, 80.0)) > 0)
+    (True, False)
+    """
+    return unit_free_eigenvalues(grasp)[..., 0]
