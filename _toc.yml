@@ -1,13 +1,22 @@
-# Table of contents: the paper's order, one chapter per part.
+# Table of contents: the paper's order, one chapter per part; then what goes beyond it.
 format: jb-book
 root: book/intro
-chapters:
-  - file: book/formulation
-  - file: book/displacement
-  - file: book/energy
-  - file: book/frictionless_objects
-  - file: book/friction_objects
-  - file: book/examples
-  - file: book/verification
-  - file: book/api
-  - file: book/bibliography
+parts:
+  - caption: The paper
+    chapters:
+      - file: book/formulation
+      - file: book/displacement
+      - file: book/energy
+      - file: book/frictionless_objects
+      - file: book/friction_objects
+      - file: book/examples
+      - file: book/verification
+  - caption: Beyond the paper
+    chapters:
+      - file: book/eigenvalues
+      - file: book/design
+      - file: book/flat_contacts
+  - caption: Reference
+    chapters:
+      - file: book/api
+      - file: book/bibliography

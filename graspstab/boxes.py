@@ -11,6 +11,9 @@ fingers, the same way up and down:
 * two flat-tipped fingers (kappa_f = 0, pads) press on its two outer rounded
   corners (kappa_c = 1/rho), along the diagonals.
 
+The fingers of box i are named i1 (top face), i2 (bottom face), i3 (upper
+corner) and i4 (lower corner).
+
 Every finger presses with f_x along the normal.  The grasp is symmetric
 about the x axis and the pair is mirror-symmetric, so it is in equilibrium.
 Frames: Sigma_oi at the centre of box i.
@@ -54,7 +57,7 @@ def box_pair(case: int, **overrides) -> Grasp:
 
     >>> g = box_pair(2)
     >>> [(f.name, float(f.curvature), float(f.finger_curvature)) for f in g.objects[0].fingers][:2]
-    [('1 top', 0.0, 200.0), ('1 bottom', 0.0, 200.0)]
+    [('11', 0.0, 200.0), ('12', 0.0, 200.0)]
     """
     if case not in BOX_CASES:
         raise GraspError("case", f"must be one of {sorted(BOX_CASES)} (got {case!r})")
@@ -69,16 +72,16 @@ def box_pair(case: int, **overrides) -> Grasp:
     for i, side in ((0, -1.0), (1, 1.0)):  # box 1 is held from the left, box 2 from the right
         contact = Contact(position=[-side * a, 0.0], normal=[-side, 0.0], curvature=p["kappa_co"])
         fingers = []
-        for name, y in (("top", 1.0), ("bottom", -1.0)):
+        for name, y in (("1", 1.0), ("2", -1.0)):  # top and bottom faces
             fingers.append(Finger(position=[side * a / 2, y * b], normal=[0.0, y], curvature=0.0,
                                   finger_curvature=p["kappa_f"], stiffness=stiffness, force=force,
-                                  friction=spec.round_tips, name=f"{i + 1} {name}"))
-        for name, y in (("upper corner", 1.0), ("lower corner", -1.0)):
+                                  friction=spec.round_tips, name=f"{i + 1}{name}"))
+        for name, y in (("3", 1.0), ("4", -1.0)):  # upper and lower corners
             n = np.array([side, y]) / np.sqrt(2.0)
             centre = np.array([side * (a - rho), y * (b - rho)])
             fingers.append(Finger(position=centre + rho * n, normal=n, curvature=1.0 / rho,
                                   finger_curvature=0.0, stiffness=stiffness, force=force,
-                                  friction=spec.flat_tips, name=f"{i + 1} {name}"))
+                                  friction=spec.flat_tips, name=f"{i + 1}{name}"))
         objects.append(GraspedObject(contact, tuple(fingers)))
     return Grasp(tuple(objects), object_friction=spec.objects)
 
@@ -111,3 +114,29 @@ def critical_crown(case: int, lo: float = 1.0, hi: float = 200.0, **overrides) -
     from .stability import first_zero
 
     return first_zero(lambda k: box_pair(case, **{**overrides, "kappa_co": k}), lo, hi)
+
+
+def box_outline(**overrides) -> np.ndarray:
+    """The outline of a box in its own frame (m): a rectangle 2a x 2b with rounded corners, (k, 2)."""
+    p = {**BOX, **overrides}
+    a, b, rho = p["a"], p["b"], p["corner"]
+    pieces = []
+    for cx, cy, start in ((a - rho, b - rho, 0.0), (-a + rho, b - rho, 0.5), (-a + rho, -b + rho, 1.0),
+                          (a - rho, -b + rho, 1.5)):
+        angle = np.pi * (start + np.linspace(0.0, 0.5, 16))
+        pieces.append(np.stack([cx + rho * np.cos(angle), cy + rho * np.sin(angle)], -1))
+    outline = np.concatenate(pieces)
+    return np.vstack([outline, outline[:1]])
+
+
+def box_drawing(case: int = 2, **overrides):
+    """The box grasp drawn to scale with the boxes' outlines (graspstab.drawing.draw_grasp)."""
+    from .drawing import draw_grasp
+
+    outline = box_outline(**overrides)
+    fig = draw_grasp(box_pair(case, **overrides), outlines={0: outline, 1: outline})
+    spec = BOX_CASES[case]
+    fig.axes[0].set_title(f"Two boxes, case {case}: friction between the boxes {'w/' if spec.objects else 'w/o'},"
+                          f" at the round tips {'w/' if spec.round_tips else 'w/o'},"
+                          f" at the flat tips {'w/' if spec.flat_tips else 'w/o'}", fontsize=10)
+    return fig

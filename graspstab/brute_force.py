@@ -39,7 +39,7 @@ forms must reproduce.
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 from typing import NamedTuple
 
 import numpy as np
@@ -58,7 +58,7 @@ MODELS = {
 }
 
 
-@lru_cache(maxsize=None)
+@cache
 def _symbolic(model: str):
     """Gradient and Hessian of one spring's energy in MOTION at zero, as numpy functions.
 

@@ -1,9 +1,9 @@
 """The command line: ``python -m graspstab COMMAND ...``.
 
 Commands: ``analyze`` a grasp file, print the paper's ``example`` as a grasp
-file, ``table1``, the ``critical`` kappa_co of each case, and write the
-``figures`` 5-10.  Bad input ends with exit status 2 and one line on stderr,
-never a traceback.
+file, ``table1``, the ``critical`` kappa_co of each case, write the
+``figures`` 5-10, and draw a stability ``map`` over two parameters.  Bad
+input ends with exit status 2 and one line on stderr, never a traceback.
 """
 
 from __future__ import annotations
@@ -54,6 +54,59 @@ def _positive(text: str) -> float:
     return value
 
 
+#: The most points an axis of ``map`` may have (a 2000 x 2000 map takes some 10 s).
+MAP_POINTS = 2000
+
+
+def _map_axis(text: str):
+    """NAME:LO:HI:N (or NAME alone, for its default range and 400 points) -> (name, values)."""
+    from . import design
+
+    name, *rest = text.split(":")
+    if name not in design.PARAMETERS:
+        raise argparse.ArgumentTypeError(
+            f"expected NAME:LO:HI:N with NAME one of {', '.join(design.PARAMETERS)} (got {text!r})")
+    if not rest:
+        return name, np.linspace(*design.DEFAULT_RANGES[name], 400)
+    if len(rest) != 3:
+        lo, hi = design.DEFAULT_RANGES[name]
+        raise argparse.ArgumentTypeError(f"expected NAME:LO:HI:N, e.g. {name}:{lo:g}:{hi:g}:400 (got {text!r})")
+    try:
+        lo, hi = float(rest[0]), float(rest[1])
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{name}: LO and HI must be numbers (got {text!r})") from None
+    try:
+        n = int(rest[2])
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{name}: N must be a whole number (got {rest[2]!r})") from None
+    if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
+        raise argparse.ArgumentTypeError(f"{name}: need finite LO < HI (got {rest[0]}, {rest[1]})")
+    if not 2 <= n <= MAP_POINTS:
+        raise argparse.ArgumentTypeError(f"{name}: need N >= 2 points, at most {MAP_POINTS} (got {n})")
+    return name, np.linspace(lo, hi, n)
+
+
+def _map_param(text: str):
+    """NAME=VALUE for any parameter of a map, kappa_co included."""
+    from . import design
+
+    name, sep, value = text.partition("=")
+    if not sep or name not in design.PARAMETERS:
+        raise argparse.ArgumentTypeError(
+            f"expected NAME=VALUE with NAME one of {', '.join(design.PARAMETERS)} (got {text!r})")
+    return name, _number(name, value)
+
+
+def _number(name: str, value: str) -> float:
+    try:
+        number = float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{name}: {value!r} is not a number") from None
+    if not np.isfinite(number):
+        raise argparse.ArgumentTypeError(f"{name}: must be a finite number (got {value})")
+    return number
+
+
 def _add_params(p: argparse.ArgumentParser):
     p.add_argument("--param", type=_param, action="append", default=[], metavar="NAME=VALUE",
                    help="override a value of eq (35): " + ", ".join(paper.OVERRIDES)
@@ -102,6 +155,27 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, metavar="DIR", help="folder to write into (made if missing)")
     p.add_argument("--format", choices=("png", "svg", "pdf"), default="png")
     _add_params(p)
+
+    p = sub.add_parser("map", help="write a stability map of a case over two parameters",
+                       description="Write a map of the smallest eigenvalue of a case's Hessian over a grid of "
+                       "two parameters (filled contours, red unstable, blue stable), with the stability "
+                       "boundary: for each y, the first x where the smallest eigenvalue reaches zero (to "
+                       "1e-9). Grid points where the model does not apply (kappa_co = 0, or a sliding finger "
+                       "violating condition (20)) are left blank, with a note on stderr. Parameters: "
+                       "kappa_co (1/m), phi (rad), f_x (N), kappa_f (1/m), k (N/m), r (m), kappa_c (1/m).")
+    p.add_argument("--case", type=int, required=True, choices=range(1, 7), metavar="N",
+                   help="case 1-6 of Table 1")
+    p.add_argument("--x", type=_map_axis, default="kappa_co:0:100:400", metavar="NAME:LO:HI:N",
+                   help=f"the horizontal axis: N points (2 to {MAP_POINTS}) from LO to HI, SI units; NAME alone "
+                   "takes its default range and 400 points (default kappa_co:0:100:400)")
+    p.add_argument("--y", type=_map_axis, default="phi:0.3:1.5:400", metavar="NAME:LO:HI:N",
+                   help="the vertical axis (default phi:0.3:1.5:400)")
+    p.add_argument("--out", required=True, metavar="FILE",
+                   help="the file to write: .png, .svg or .pdf (by its suffix)")
+    p.add_argument("--measure", choices=("eigenvalue", "unit-free"), default="eigenvalue",
+                   help="the smallest eigenvalue of H (mixed SI units, default) or the unit-free margin")
+    p.add_argument("--param", type=_map_param, action="append", default=[], metavar="NAME=VALUE",
+                   help="fix a parameter that is not an axis (SI units; repeatable), e.g. --param kappa_co=30")
     return parser
 
 
@@ -175,8 +249,56 @@ def cmd_figures(args) -> int:
     return 0
 
 
+def _boundary_summary(data) -> str:
+    """One phrase: where the map's boundary lies."""
+    from . import design
+
+    unit, n = design.UNITS[data.x], data.boundary.size
+    crossed = data.crossed
+    start = np.isfinite(data.boundary) & ~crossed
+    none = n - np.count_nonzero(crossed) - np.count_nonzero(start)
+    where = (f"{data.x} = {np.min(data.boundary[crossed]):.6g} to {np.max(data.boundary[crossed]):.6g} {unit} "
+             f"for {np.count_nonzero(crossed)} of {n} {data.y} values" if np.any(crossed)
+             else f"no change of sign from stable to unstable along {data.x} for any of {n} {data.y} values")
+    return f"boundary: {where} ({np.count_nonzero(start)} unstable from the start, {none} without a zero)"
+
+
+def cmd_map(args) -> int:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from . import design
+
+    out = Path(args.out)
+    if out.suffix.lower() not in (".png", ".svg", ".pdf"):
+        raise GraspError("--out", f"must end in .png, .svg or .pdf (got {str(out)!r})")
+    data = design.map_data(args.case, args.x, args.y, args.measure, **dict(args.param))
+    fig = design.figure_from(data)
+    try:
+        fig.savefig(out, dpi=150, facecolor="white")
+    except OSError as exc:
+        raise GraspError("--out", f"cannot write {out} ({exc.strerror or exc})") from None
+    finally:
+        plt.close(fig)
+    what = "smallest eigenvalue" if data.measure == "eigenvalue" else "unit-free margin"
+    print(f"wrote {out} (case {data.case}, {what} over {data.x} x {data.y}, {data.xs.size} x {data.ys.size} "
+          f"points); {_boundary_summary(data)}")
+    if data.blank:
+        parts = []
+        if np.any(data.flat):
+            parts.append(f"{np.count_nonzero(data.flat)} with kappa_co = 0 (a flat contact is outside the model)")
+        if np.any(data.sliding):
+            parts.append(f"{np.count_nonzero(data.sliding)} where a sliding finger violates condition (20) "
+                         "(k - kappa~ f_x <= 0: no energy minimum)")
+        sys.stderr.write(f"{PROG} map: note: {data.blank} of {data.values.size} grid points left blank: "
+                         + ", ".join(parts) + "\n")
+    return 0
+
+
 COMMANDS = {"analyze": cmd_analyze, "example": cmd_example, "table1": cmd_table1,
-            "critical": cmd_critical, "figures": cmd_figures}
+            "critical": cmd_critical, "figures": cmd_figures, "map": cmd_map}
 
 
 def main(argv=None) -> int:

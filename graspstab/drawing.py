@@ -102,9 +102,10 @@ def finger_geometry(pose: ObjectPose, finger: Finger) -> FingerGeometry:
     n = pose.direction(finger.normal)
     kc, kf = float(finger.curvature), float(finger.finger_curvature)
     contact = pose.point(finger.position)
-    return FingerGeometry(contact=contact, normal=n, axes=np.stack([n, tangent(n)], -1),
-                          centre=pose.point(curvature_centre(finger.position, finger.normal, kc)),
-                          tip_centre=contact + n / kf, kappa_c=kc, kappa_f=kf)
+    far = np.full(2, np.inf)  # a flat surface has its centre of curvature at infinity
+    centre = pose.point(curvature_centre(finger.position, finger.normal, kc)) if kc != 0 else far
+    return FingerGeometry(contact=contact, normal=n, axes=np.stack([n, tangent(n)], -1), centre=centre,
+                          tip_centre=contact + n / kf if kf != 0 else far, kappa_c=kc, kappa_f=kf)
 
 
 def finger_name(grasp: Grasp, i: int, j: int) -> str:
@@ -213,32 +214,44 @@ def _draw_frames(ax, frames: list[_Frame], length: float, points=(), fontsize=8)
         ax.update_datalim(np.vstack([o, t * MM, best * MM]))  # annotations and texts do not widen the view
 
 
-def _scene_size(grasp: Grasp) -> float:
-    """A length (m) for the decorations: a tenth of the grasp's extent about Sigma_c."""
+def _extent(grasp: Grasp) -> float:
+    """How far the grasp's contacts, fingertips and object frames reach from Sigma_c (m)."""
     points = [np.zeros(2)]
     for i, obj in enumerate(grasp.objects):
         pose = object_pose(grasp, i)
-        points += [pose.point(np.zeros(2)), -pose.c_co]
-        points += [finger_geometry(pose, f).tip_centre for f in obj.fingers]
-    extent = np.max(np.abs(np.array(points)))
-    return 0.1 * float(extent) if extent > 0 else 1e-3
+        points.append(pose.point(np.zeros(2)))
+        points += [finger_geometry(pose, f).tip_centre for f in obj.fingers if f.finger_curvature != 0]
+        points += [finger_geometry(pose, f).contact for f in obj.fingers]
+    extent = float(np.max(np.abs(np.array(points))))
+    return extent if extent > 0 else 1e-2
 
 
-# -- Figure 1 and 4 --------------------------------------------------------------
-def draw_grasp(grasp: Grasp, ax=None, virtual_radius=None, frames=True):
+def _scene_size(grasp: Grasp) -> float:
+    """A length (m) for the decorations: a tenth of the grasp's extent about Sigma_c."""
+    return 0.1 * _extent(grasp)
+
+
+def draw_grasp(grasp: Grasp, ax=None, virtual_radius=None, frames=True, outlines=None):
     """Draw a single grasp in Sigma_c, to scale, in mm (the paper's Figure 1); returns the Figure.
 
     For each object: bold arcs (+-45 degrees) of its circles of curvature at
-    every contact, centred at oi p_coi and oi p_cij of eq (2) and placed in
+    every contact (a straight piece where the object is flat), centred at oi p_coi and oi p_cij of eq (2) and placed in
     Sigma_c by R_coi^T (x - p_coi) - c_coi (eqs 2, 7).  For each finger: the
     fingertip's circle, radius 1/kappa_fij about Sigma_fij = Sigma_cij +
     kappa~_ij^{-1} n (eq 2), tangent to the object's circle at the contact;
-    a zig-zag spring (eq 5) from the fingertip's centre along the normal; the
-    contact point.  Fingertips with friction (rolling) and without (sliding)
+    a flat fingertip as a pad tangent at the contact; a zig-zag spring (eq 5)
+    from the fingertip's centre (or the pad) along the normal; the contact
+    point.  Frames whose origin is a centre of curvature at infinity (a flat
+    surface's) are left out.  Fingertips with friction (rolling) and without (sliding)
     have their own colours.  With ``frames`` the frames of section 2.2 are
     drawn (x axis red, y axis green): Sigma_c, Sigma_coi, Sigma_oi, Sigma_cij,
     Sigma_fij.  ``virtual_radius`` (m) adds for each object the dashed circle
     of that radius about Sigma_oi on which the example's contacts lie (eq 32).
+    ``outlines`` maps an object index (0, 1) to a polyline (k, 2) in that
+    object's own frame, drawn as its outline (the model itself knows each body
+    only at its contacts).  The circle of curvature at the contact between the
+    objects is drawn only as far as the grasp reaches, and its centre's frame
+    Sigma_coi only when it lies within three times that reach.
     ``ax`` is an existing Axes to draw in (otherwise a new 10 x 5.5 inch figure).
     """
     if grasp.batch_shape != ():
@@ -259,7 +272,12 @@ def draw_grasp(grasp: Grasp, ax=None, virtual_radius=None, frames=True):
         pose = object_pose(grasp, i)
         colour = OBJECT_COLOURS[i]
         label = f"object {i + 1}: its circles of curvature"
-        arc = _contact_arc(-pose.c_co, np.zeros(2))
+        reach = _extent(grasp)
+        radius = abs(1.0 / pose.kappa_co)
+        arc = _contact_arc(-pose.c_co, np.zeros(2), half_width=min(ARC_HALF_WIDTH, 0.8 * reach / radius))
+        if outlines is not None and i in outlines:
+            ax.plot(*_mm(pose.point(np.asarray(outlines[i], float))), color=colour, lw=1.0, alpha=0.7,
+                    label=once(f"object {i + 1}: outline"), gid=f"outline:{i + 1}")
         ax.plot(*_mm(arc), color=colour, lw=2.6, solid_capstyle="round", label=once(label), gid=f"object_arc:{i + 1}")
         if virtual_radius is not None:
             ax.plot(*_mm(_circle(pose.point(np.zeros(2)), virtual_radius)), color="0.6", lw=0.9, ls="--", zorder=1,
@@ -268,27 +286,41 @@ def draw_grasp(grasp: Grasp, ax=None, virtual_radius=None, frames=True):
         for j, finger in enumerate(obj.fingers):
             name = finger_name(grasp, i, j)
             g = finger_geometry(pose, finger)
-            ax.plot(*_mm(_contact_arc(g.centre, g.contact)), color=colour, lw=2.6, solid_capstyle="round",
-                    label=once(label), gid=f"object_arc:{name}")
+            t = g.axes[:, 1]
+            if g.kappa_c != 0:
+                surface = _contact_arc(g.centre, g.contact)
+            else:  # a flat face: a straight piece of it
+                surface = g.contact + np.outer(np.linspace(-1.0, 1.0, 3) * 1.8 * size, t)
+            ax.plot(*_mm(surface), color=colour, lw=2.6, solid_capstyle="round", label=once(label),
+                    gid=f"object_arc:{name}")
             fill, edge = TIP_COLOURS[finger.friction]
-            if g.kappa_f > 0:
+            pad = 0.6 * size  # thickness of a flat fingertip's pad
+            if g.kappa_f == 0:  # a flat fingertip: a pad, tangent to the object at the contact
+                corners = g.contact + np.array([[-1.2, 0.0], [1.2, 0.0], [1.2, 1.0], [-1.2, 1.0]]) @ np.stack(
+                    [t * size, g.normal * pad])
+                ax.add_patch(Polygon(np.column_stack(_mm(corners)), closed=True, fc=fill, ec=edge, lw=1.0,
+                                     zorder=1.5, label=once(TIP_LABELS[finger.friction]), gid=f"fingertip:{name}"))
+            elif g.kappa_f > 0:
                 ax.add_patch(Polygon(np.column_stack(_mm(_circle(g.tip_centre, 1 / g.kappa_f))), closed=True,
                                      fc=fill, ec=edge, lw=1.0, zorder=1.5, label=once(TIP_LABELS[finger.friction]),
                                      gid=f"fingertip:{name}"))
             else:  # a concave fingertip: its arc only
                 ax.plot(*_mm(_contact_arc(g.tip_centre, g.contact)), color=edge, lw=2.0,
                         label=once(TIP_LABELS[finger.friction]), gid=f"fingertip:{name}")
-            start = g.contact + g.normal * max(1 / g.kappa_f, 0.0)
+            start = g.contact + g.normal * (pad if g.kappa_f == 0 else max(1 / g.kappa_f, 0.0))
             ax.plot(*_mm(_spring(start, g.normal, 2.5 * size, 0.25 * size)), color="0.35", lw=0.9,
                     label=once("spring (eq 5)"), gid=f"spring:{name}")
             ax.plot(*_mm(g.contact), "o", color="black", ms=3.5, zorder=4, label=once("contact point"),
                     gid=f"contact:{name}")
             points.append(g.contact)
-            frame_list += [_Frame(g.centre, g.axes, f"c{name}"),
-                           _Frame(g.tip_centre, g.axes, f"f{name}", away=-g.axes[:, 1],
-                                  distance=abs(1 / g.kappa_f) + 0.9 * size)]  # beside the fingertip
-        frame_list += [_Frame(-pose.c_co, np.eye(2), f"co{i + 1}", away=(-pose.gamma, 1.0)),
-                       _Frame(pose.point(np.zeros(2)), pose.R_co.T, f"o{i + 1}")]
+            if g.kappa_c != 0:  # a flat face has no Sigma_cij (its centre is at infinity)
+                frame_list.append(_Frame(g.centre, g.axes, f"c{name}"))
+            if g.kappa_f != 0:  # nor has a flat fingertip a Sigma_fij
+                frame_list.append(_Frame(g.tip_centre, g.axes, f"f{name}", away=-g.axes[:, 1],
+                                         distance=abs(1 / g.kappa_f) + 0.9 * size))  # beside the fingertip
+        if radius <= 3 * reach:
+            frame_list.append(_Frame(-pose.c_co, np.eye(2), f"co{i + 1}", away=(-pose.gamma, 1.0)))
+        frame_list.append(_Frame(pose.point(np.zeros(2)), pose.R_co.T, f"o{i + 1}"))
     ax.plot(0.0, 0.0, "o", color="black", ms=3.5, zorder=4, label=once("contact point"), gid="contact:objects")
     if frames:
         _draw_frames(ax, [_Frame(np.zeros(2), np.eye(2), "c", away=(0.3, -1.0)), *frame_list], size, points)

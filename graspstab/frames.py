@@ -129,9 +129,17 @@ def finger_frame(grasp: Grasp, i: int, finger: Finger) -> FingerFrame:
     f_co = np.einsum("...ij,...j->...i", R_c, finger.force)
     with np.errstate(divide="ignore", invalid="ignore"):  # a flat surface: the tip's centre is at infinity
         p_f = (1.0 / kt)[..., None] * U1
-    return FingerFrame(
+    frame = FingerFrame(
         gamma=gamma, R_co=R_co, p_co=p_co, R_c_o=R_c_o, p_c_o=p_c_o, kappa_co=contact.curvature,
         c_co=c_co_in_co(contact.curvature, gamma), c_c=c_c, R_c=R_c, p_c=p_c, kappa_c=finger.curvature,
         kappa_f=finger.finger_curvature,
         kappa_t=kt, kappa_sum=finger.curvature + finger.finger_curvature, p_f=p_f, K=finger.stiffness,
         f=finger.force, f_co=f_co)
+    # Every array to the grasp's whole batch shape (plus its own trailing axes): the Hessians hold
+    # their small matrices with the batch last, where arrays of fewer batch axes would misalign.
+    batch = grasp.batch_shape
+    trailing = {"R_co": 2, "p_co": 1, "R_c_o": 2, "p_c_o": 1, "c_co": 1, "c_c": 1, "R_c": 2, "p_c": 1,
+                "p_f": 1, "K": 1, "f": 1, "f_co": 1}
+    return frame._replace(**{
+        name: np.broadcast_to(value, batch + np.shape(value)[np.ndim(value) - trailing.get(name, 0):])
+        for name, value in frame._asdict().items() if name != "gamma"})

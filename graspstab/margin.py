@@ -71,8 +71,8 @@ def reference_points(grasp: Grasp):
 def motion_metric(grasp: Grasp) -> np.ndarray:
     """M of the generalized problem H v = lambda M v, shape (..., n, n).
 
-    Sum over the objects of |displacement of q_i|^2 + L_i^2 (turn of object i)^2,
-    for the linearised motion (eq 6) of each object.
+    Sum over the objects of the squared displacement of q_i plus L_i^2 times
+    the squared turn of object i, for the linearised motion (eq 6) of each object.
     """
     n = grasp.n_coordinates
     M = np.zeros(grasp.batch_shape + (5, 5))

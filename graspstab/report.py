@@ -12,14 +12,16 @@ import numpy as np
 
 #: Entries smaller than this fraction of the largest one are rounding noise.
 NOISE = 1e-10
+#: The same for eigenvectors, whose small entries carry the eigenvalue problem's own error.
+VECTOR_NOISE = 1e-6
 
 
-def clean(x, scale=None) -> np.ndarray:
-    """x with rounding noise (``abs(x) <= NOISE * scale``, scale by default the largest ``abs(x)``) set to 0."""
+def clean(x, scale=None, noise: float = NOISE) -> np.ndarray:
+    """x with rounding noise (``abs(x) <= noise * scale``, scale by default the largest ``abs(x)``) set to 0."""
     x = np.array(x, dtype=float)
     if scale is None:
         scale = np.max(np.abs(x)) if x.size else 0.0
-    x[np.abs(x) <= NOISE * scale] = 0.0
+    x[np.abs(x) <= noise * scale] = 0.0
     return x + 0.0  # no negative zeros
 
 
@@ -34,13 +36,13 @@ def number(x: float, digits: int = 6, scale=None) -> str:
     return f"{float(x) + 0.0:.{digits}g}"
 
 
-def vector(v, digits: int = 4, scale=None) -> str:
+def vector(v, digits: int = 4, scale=None, noise: float = NOISE) -> str:
     """A vector in scientific notation with ``digits`` decimals, noise printed as 0.
 
     >>> vector([1.0, -2.5e-17, 3.25e2], 3)
     '[ 1.000e+00  0.000e+00  3.250e+02]'
     """
-    v = clean(v, scale)
+    v = clean(v, scale, noise)
     return "[" + " ".join(f"{x: .{digits}e}" for x in v) + "]"
 
 
@@ -57,15 +59,18 @@ def matrix(m, digits: int = 4, scale=None) -> str:
 
 
 def sign_fixed(vectors: np.ndarray) -> np.ndarray:
-    """Eigenvectors (columns) with their largest component made positive.
+    """Eigenvectors (columns) with their first large component (at least half the largest) made positive.
 
     An eigenvector is defined up to its sign, which LAPACK may choose
-    differently on another machine; fixing it makes printed vectors repeatable.
+    differently on another machine; fixing it makes printed vectors
+    repeatable (the first large component, not the largest, so that two
+    components of nearly equal size do not make the choice depend on rounding).
     """
     v = np.asarray(vectors, float)
-    idx = np.argmax(np.abs(v), axis=-2)
-    big = np.take_along_axis(v, idx[..., None, :], axis=-2)
-    return v * np.where(big < 0, -1.0, 1.0)
+    a = np.abs(v)
+    idx = np.argmax(a >= 0.5 * np.max(a, axis=-2, keepdims=True), axis=-2)
+    first = np.take_along_axis(v, idx[..., None, :], axis=-2)
+    return v * np.where(first < 0, -1.0, 1.0)
 
 
 def fingers_table(grasp):

@@ -15,7 +15,7 @@ import numpy as np
 from .frames import finger_frame
 from .hessians import A, eigenvalues_of_hessian, gradient, hessian, sliding_denominator
 from .model import Grasp
-from .report import clean, sign_fixed
+from .report import VECTOR_NOISE, clean, sign_fixed
 
 #: G_k counts as zero when ``abs(G_k) <= EQUILIBRIUM_TOL * scale_k``, with the grasp's own scale of G_k
 #: (see :func:`equilibrium_scale`).
@@ -106,7 +106,8 @@ class Analysis:
                         f"k_y - kappa~ f_x = {d[index]:.6g} N/m <= 0 (its spring's energy is not "
                         "a minimum along the surface, eq 17.b)")
         if not self.positive_definite[index]:
-            v = np.array2string(clean(vec[:, 0], 1.0), precision=4, suppress_small=True, separator=", ")
+            v = np.array2string(clean(vec[:, 0], 1.0, VECTOR_NOISE), precision=4, suppress_small=True,
+                                separator=", ")
             return (f"Hessian not positive definite: eigenvalue 1 of {n} is {lam[0]:.6g} <= 0, "
                     f"eigenvector {v}")
         return (f"stable: G = 0 and all {n} eigenvalues of the Hessian are positive "

@@ -108,3 +108,77 @@ def test_top_level_help_and_no_command():
     assert r.returncode == 0 and "analyze" in r.stdout and "figures" in r.stdout
     r = subprocess.run([sys.executable, "-m", "graspstab"], capture_output=True, text=True)
     assert r.returncode == 2 and r.stderr.count("\n") == 1 and "Traceback" not in r.stderr
+
+
+# -- map ------------------------------------------------------------------------------------------
+def test_map_writes_the_figure_and_says_where_the_boundary_is(tmp_path, capsys):
+    from graspstab import design
+
+    out = tmp_path / "map.png"
+    code, stdout, err = run(capsys, "map", "--case", "2", "--x", "kappa_co:0:100:41", "--y", "phi:0.3:1.5:9",
+                            "--out", str(out))
+    assert code == 0 and out.stat().st_size > 10_000 and out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert stdout.count("\n") == 1
+    assert stdout.startswith(f"wrote {out} (case 2, smallest eigenvalue over kappa_co x phi, 41 x 9 points); ")
+    b = design.boundary(2, ("kappa_co", np.linspace(0, 100, 41)), ("phi", np.linspace(0.3, 1.5, 9)))
+    assert f"kappa_co = {b.min():.6g} to {b.max():.6g} 1/m for 9 of 9 phi values" in stdout
+    assert err == "graspstab map: note: 9 of 369 grid points left blank: 9 with kappa_co = 0 (a flat contact " \
+                  "is outside the model)\n"
+
+
+@pytest.mark.parametrize("suffix, magic", [(".svg", b"<?xml"), (".pdf", b"%PDF")])
+def test_map_format_follows_the_suffix(tmp_path, capsys, suffix, magic):
+    out = tmp_path / f"m{suffix}"
+    code, stdout, err = run(capsys, "map", "--case", "6", "--x", "kappa_co:1:100:11", "--y", "f_x:0.5:3:5",
+                            "--out", str(out))
+    assert code == 0 and out.read_bytes().startswith(magic) and err == ""
+    assert "no change of sign" in stdout and "(0 unstable from the start, 5 without a zero)" in stdout
+
+
+def test_map_params_measure_and_the_condition_20_note(tmp_path, capsys):
+    out = tmp_path / "m.png"
+    code, stdout, err = run(capsys, "map", "--case", "1", "--x", "k:100:1000:10", "--y", "f_x:1:10:10",
+                            "--param", "kappa_co=30", "--param", "phi=1.0", "--measure", "unit-free",
+                            "--out", str(out))
+    assert code == 0 and out.exists() and "unit-free margin over k x f_x, 10 x 10 points" in stdout
+    assert err.count("\n") == 1 and "where a sliding finger violates condition (20)" in err
+
+
+@pytest.mark.parametrize("argv, word", [
+    (["--x", "mu:0:1:10"], "NAME:LO:HI:N"),
+    (["--x", "kappa_co:0:100:1"], "N >= 2"),
+    (["--x", "kappa_co:0:100:ten"], "whole number"),
+    (["--x", "kappa_co:50:10:10"], "LO < HI"),
+    (["--x", "kappa_co:a:10:10"], "numbers"),
+    (["--x", "kappa_co:0:10"], "NAME:LO:HI:N"),
+    (["--y", "kappa_co:0:100:10"], "same parameter"),
+    (["--x", "k:-5:100:10"], "must be > 0"),
+    (["--x", "phi:0.3:1.5:10", "--y", "f_x:1:5:10"], "kappa_co"),
+    (["--param", "phi=1"], "phi"),
+    (["--param", "mu=1"], "NAME=VALUE"),
+    (["--param", "k=soft"], "not a number"),
+    (["--case", "7"], "--case"),
+    (["--case", "two"], "--case"),
+    (["--measure", "log"], "--measure"),
+    (["--out", "map.txt"], ".png, .svg or .pdf"),
+])
+def test_map_bad_input_is_one_line(tmp_path, capsys, argv, word):
+    base = {"--case": "2", "--x": "kappa_co:0:100:10", "--y": "phi:0.3:1.5:5", "--out": str(tmp_path / "m.png")}
+    for name, value in zip(argv[::2], argv[1::2], strict=True):
+        base[name] = value if name != "--out" else str(tmp_path / value)
+    code, stdout, err = run(capsys, "map", *[a for pair in base.items() for a in pair])
+    assert code == 2 and stdout == "" and err.count("\n") == 1 and "Traceback" not in err
+    assert err.startswith("graspstab map: error:") and word in err
+
+
+def test_map_into_a_missing_folder_is_one_line(tmp_path, capsys):
+    code, _, err = run(capsys, "map", "--case", "1", "--x", "kappa_co:1:100:5", "--y", "phi:0.5:1:3",
+                       "--out", str(tmp_path / "no" / "m.png"))
+    assert code == 2 and err.count("\n") == 1 and "--out" in err
+
+
+def test_map_help():
+    r = subprocess.run([sys.executable, "-m", "graspstab", "map", "--help"], capture_output=True, text=True)
+    assert r.returncode == 0 and r.stdout.startswith("usage: graspstab map")
+    for word in ("NAME:LO:HI:N", "--measure", "--param", "condition (20)"):
+        assert word in r.stdout

@@ -125,3 +125,17 @@ def test_box_pair_loses_stability_with_a_sharper_crown_unless_friction_is_everyw
     assert crowns[6] is None
     assert all(crowns[c] is not None and 20 < crowns[c] < 150 for c in (1, 2, 3, 4, 5))
     assert crowns[1] < crowns[2] < crowns[3]  # each friction added at the fingers helps
+
+
+def test_box_drawing_shows_outlines_pads_and_no_frames_at_infinity():
+    import matplotlib.pyplot as plt
+
+    fig = boxes.box_drawing(2)
+    ax = fig.axes[0]
+    gids = {a.get_gid() for a in ax.get_children() if a.get_gid()}
+    assert {"outline:1", "outline:2"} <= gids
+    assert {f"fingertip:{i}{j}" for i in (1, 2) for j in (1, 2, 3, 4)} <= gids
+    labels = {t.get_text() for t in ax.texts}
+    assert r"$\Sigma_{c13}$" in labels and r"$\Sigma_{f11}$" in labels  # round surfaces have their frames
+    assert r"$\Sigma_{c11}$" not in labels and r"$\Sigma_{f13}$" not in labels  # a flat one's is at infinity
+    plt.close(fig)

@@ -156,3 +156,14 @@ def test_eigenvalue_figure_has_both_panels(case):
     assert fig.get_facecolor()[:3] == (1.0, 1.0, 1.0) and a.get_facecolor()[:3] == (1.0, 1.0, 1.0)
     assert f"Figure {paper.CASES[case].figure}" in fig.texts[0].get_text()
     plt.close(fig)
+
+
+@pytest.mark.parametrize("case", sorted(paper.CASES))
+def test_batches_of_any_rank_broadcast_like_a_loop(case):
+    """A scalar kappa_co with an array phi, and arrays on different axes, give what a loop gives."""
+    phi, kappa, fx = np.linspace(1.0, 1.2, 3), np.linspace(10.0, 90.0, 4), np.linspace(1.0, 5.0, 2)
+    one = gs.eigenvalues(paper.example_grasp(case, 30.0, phi=phi))
+    assert np.allclose(one, [gs.eigenvalues(paper.example_grasp(case, 30.0, phi=p)) for p in phi], rtol=1e-12)
+    two = gs.hessian(paper.example_grasp(case, kappa[None, :], f_x=fx[:, None]))
+    loop = [[gs.hessian(paper.example_grasp(case, k, f_x=f)) for k in kappa] for f in fx]
+    assert two.shape == (2, 4) + two.shape[-2:] and np.allclose(two, loop, rtol=1e-12, atol=1e-12)
