@@ -6,7 +6,7 @@ logo: ""
 description: >-
   An executable edition of "Grasp Stability Analysis of Two Objects with both Friction and
   Frictionless Contacts in Two Dimensions": every equation walked through and evaluated.
-exclude_patterns: [_build, "**.ipynb_checkpoints", README.md, "tests/**", "benchmarks/**", "graspstab/**"]
+exclude_patterns: [_build, "**.ipynb_checkpoints", README.md, "tests/**", "benchmarks/**", "graspstab/**", "book/student/**"]
 only_build_toc_files: true
 
 execute:
@@ -46,7 +46,9 @@ sphinx:
   extra_extensions:
     - sphinx.ext.autodoc
     - sphinx.ext.viewcode
+    - sphinx_exercise
   config:
+    hide_solutions: false  # book/student_edition.py builds the edition without solutions
     html_context:
       default_mode: light
     html_show_copyright: true

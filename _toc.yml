@@ -16,6 +16,10 @@ parts:
       - file: book/eigenvalues
       - file: book/design
       - file: book/flat_contacts
+  - caption: For courses
+    chapters:
+      - file: book/exercises
+      - file: book/instructors
   - caption: Reference
     chapters:
       - file: book/api

@@ -1,0 +1,128 @@
+"""Write the exercises chapter and the student notebooks from graspstab.exercises (the one source).
+
+    python book/make_exercises.py && python book/execute.py exercises
+
+book/exercises.ipynb is the book's chapter: every exercise with its solution,
+folded (sphinx-exercise); book/student/<chapter>.ipynb has, for each chapter
+with exercises, the statements and an empty cell per exercise to fill in and
+check.  Nothing here is edited by hand: change graspstab/exercises.py and run
+this again (tests/test_exercises.py fails when the two are out of step).
+"""
+
+from __future__ import annotations
+
+import re
+import sys
+from pathlib import Path
+
+import nbformat
+
+BOOK = Path(__file__).resolve().parent
+STUDENT = BOOK / "student"
+sys.path.insert(0, str(BOOK.parent))
+
+from graspstab.exercises import EXERCISES  # noqa: E402
+
+SETUP = "from graspstab import exercises\nfrom graspstab.exercises import check"
+KERNEL = {"kernelspec": {"display_name": "Python 3", "language": "python", "name": "python3"},
+          "language_info": {"name": "python"}}
+
+
+def chapter_title(chapter: str) -> str:
+    """The first heading of a chapter's notebook."""
+    nb = nbformat.read(BOOK / f"{chapter}.ipynb", as_version=4)
+    for cell in nb.cells:
+        m = re.search(r"^# (.+)$", cell.source, re.M) if cell.cell_type == "markdown" else None
+        if m:
+            return m.group(1).strip()
+    raise ValueError(f"{chapter}.ipynb has no title")
+
+
+def plain(text: str) -> str:
+    """MyST roles as plain text, for Jupyter: {ref}`(2) <eq-2>` -> (2), {doc}`x` -> x."""
+    text = re.sub(r"\{ref\}`([^<`]+?)\s*<[^>]+>`", r"\1", text)
+    return re.sub(r"\{(?:doc|ref)\}`([^`]+)`", r"\1", text)
+
+
+def _notebook(cells, stem: str):
+    for k, c in enumerate(cells):
+        c["id"] = f"{stem}-{k:02d}"
+    nb = nbformat.v4.new_notebook(cells=cells)
+    nb.metadata = KERNEL
+    return nb
+
+
+def toc_order() -> list[str]:
+    """The chapters' file names in the order of _toc.yml."""
+    import yaml
+
+    toc = yaml.safe_load((BOOK.parent / "_toc.yml").read_text())
+    return [c["file"].removeprefix("book/") for part in toc["parts"] for c in part["chapters"]]
+
+
+def by_chapter():
+    """The exercises grouped by chapter, the chapters in the book's order."""
+    order = toc_order()
+    chapters = {}
+    for e in sorted(EXERCISES.values(), key=lambda e: order.index(e.chapter)):
+        chapters.setdefault(e.chapter, []).append(e)
+    return chapters
+
+
+def book_chapter():
+    md, code = nbformat.v4.new_markdown_cell, nbformat.v4.new_code_cell
+    chapters = by_chapter()
+    downloads = "\n".join(f"- {chapter_title(c)}: {{download}}`student/{c}.ipynb`" for c in chapters)
+    cells = [md(
+        "# Exercises\n\n"
+        "Exercises for each chapter, from derivations to design. Every exercise with a numeric (or set, or grasp)\n"
+        "answer has a checker: `check(\"exercise-id\", answer)` says `correct`, or `not correct:` with a hint\n"
+        "that points at the mistake without giving the answer away. The solutions are folded: open one on\n"
+        "purpose, after trying. {doc}`instructors` explains how to hand out a student edition without them.\n\n"
+        "A notebook per chapter with the statements and an empty cell for each exercise, to download and fill\n"
+        "in:\n\n" + downloads), code(SETUP)]
+    for chapter, items in chapters.items():
+        cells.append(md(f"## {chapter_title(chapter)}\n\nAfter the chapter {{doc}}`{chapter}`."))
+        for e in items:
+            cells.append(md(f":::{{exercise}} {e.title}\n:label: ex-{e.id}\n\n{e.statement}\n\n"
+                            f"Check your answer with `{e.starter.splitlines()[-1]}`.\n:::"))
+            cells.append(md(f"```{{solution-start}} ex-{e.id}\n:class: dropdown\n```\n\n{e.solution_text}"))
+            cells.append(code(e.solution_code))
+            cells.append(md("```{solution-end}\n```"))
+    return _notebook(cells, "exercises")
+
+
+def student_notebook(chapter: str, items):
+    md, code = nbformat.v4.new_markdown_cell, nbformat.v4.new_code_cell
+    cells = [md(f"# Exercises: {chapter_title(chapter)}\n\n"
+                "Fill in each empty cell and run it: `check` says `correct`, or gives a hint.\n"
+                "The solutions are in the book's exercises chapter, folded."), code(SETUP)]
+    for e in items:
+        cells.append(md(f"## {e.title}\n\n{plain(e.statement)}"))
+        cells.append(code(e.starter))
+    return _notebook(cells, f"student-{chapter}")
+
+
+def write(nb, path: Path) -> None:
+    """Write a notebook, keeping the stored outputs of a cell whose source did not change."""
+    if path.exists():
+        old = {c["id"]: c for c in nbformat.read(path, as_version=4).cells}
+        for cell in nb.cells:
+            previous = old.get(cell["id"])
+            if cell.cell_type == "code" and previous is not None and previous.source == cell.source:
+                cell.outputs, cell.execution_count = previous.outputs, previous.execution_count
+    nbformat.write(nb, path)
+
+
+def main() -> int:
+    STUDENT.mkdir(exist_ok=True)
+    write(book_chapter(), BOOK / "exercises.ipynb")
+    print("wrote book/exercises.ipynb")
+    for chapter, items in by_chapter().items():
+        write(student_notebook(chapter, items), STUDENT / f"{chapter}.ipynb")
+        print(f"wrote book/student/{chapter}.ipynb")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
