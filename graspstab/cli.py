@@ -35,13 +35,7 @@ def _param(text: str):
     if not sep or name not in paper.OVERRIDES:
         raise argparse.ArgumentTypeError(
             f"expected NAME=VALUE with NAME one of {', '.join(paper.OVERRIDES)} (got {text!r})")
-    try:
-        number = float(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{name}: {value!r} is not a number") from None
-    if not np.isfinite(number):
-        raise argparse.ArgumentTypeError(f"{name}: must be a finite number (got {value})")
-    return name, number
+    return name, _number(name, value)
 
 
 def _positive(text: str) -> float:

@@ -122,3 +122,25 @@ def unit_free_margin(grasp: Grasp) -> np.ndarray:
     (True, False)
     """
     return unit_free_eigenvalues(grasp)[..., 0]
+
+
+def in_units(grasp: Grasp, metres_per_unit: float) -> Grasp:
+    """The same grasp with every length in another unit (1e-3: millimetres); forces stay in N.
+
+    Positions are divided by the unit, curvatures multiplied by it, and
+    stiffnesses (N per unit of length) multiplied by it.  The unit-free
+    eigenvalues do not change; the paper's eigenvalues do.
+    """
+    from dataclasses import replace
+
+    from .model import Contact, GraspedObject
+
+    u = float(metres_per_unit)
+    objects = []
+    for o in grasp.objects:
+        fingers = tuple(replace(f, position=f.position / u, curvature=f.curvature * u,
+                                finger_curvature=f.finger_curvature * u, stiffness=f.stiffness * u)
+                        for f in o.fingers)
+        contact = Contact(o.contact.position / u, o.contact.normal, o.contact.curvature * u)
+        objects.append(GraspedObject(contact, fingers))
+    return Grasp(tuple(objects), grasp.object_friction)

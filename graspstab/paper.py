@@ -21,7 +21,6 @@ from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
-from scipy.optimize import brentq
 
 from .errors import GraspError
 from .model import Contact, Finger, Grasp, GraspedObject
@@ -178,23 +177,11 @@ def critical_curvature(case: int, lo: float = 1.0, hi: float = 100.0, samples: i
     >>> round(critical_curvature(1), 3) > 40.0
     True
     """
+    from .stability import first_zero
+
     if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi):
         raise GraspError("lo, hi", f"need 0 < lo < hi (got lo={lo}, hi={hi})")
-    grid = np.linspace(lo, hi, samples)
-    lam = smallest_eigenvalue(case, grid, **overrides)
-    if lam[0] <= 0:
-        return float(lo)
-    below = np.nonzero(lam <= 0)[0]
-    if below.size == 0:
-        return None
-    k = below[0]
-
-    def f(kappa):
-        return float(smallest_eigenvalue(case, kappa, **overrides))
-
-    if lam[k] == 0:
-        return float(grid[k])
-    return float(brentq(f, grid[k - 1], grid[k], xtol=1e-9, rtol=4 * np.finfo(float).eps))
+    return first_zero(lambda kappa: example_grasp(case, kappa, **overrides), lo, hi, samples)
 
 
 #: kappa_co (1/m) at which the book prints the numbers behind each figure.

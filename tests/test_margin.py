@@ -75,3 +75,10 @@ def test_as_kappa_co_tends_to_zero_the_parameterisation_degenerates_not_the_gras
     v = a.eigenvectors[:, 0]  # alpha_2 against alpha_4 (and alpha_5): one motion, named twice
     assert abs(v[1]) > 0.5 and abs(v[3]) > 0.5 and abs(v[0]) < 1e-3 and abs(v[2]) < 1e-3
     assert v @ margin.motion_metric(paper.example_grasp(case, 1e-4)) @ v < 1e-10  # it barely moves the objects
+
+
+def test_in_units_rewrites_every_length():
+    g = random_grasps(1, seed=12)[0]
+    mine, theirs = _in_other_units(g, 1000.0), margin.in_units(g, 1e-3)
+    assert mine.to_dict() == theirs.to_dict() or np.allclose(gs.hessian(mine), gs.hessian(theirs), rtol=1e-12)
+    assert np.allclose(margin.unit_free_eigenvalues(theirs), margin.unit_free_eigenvalues(g), rtol=1e-9)
