@@ -75,7 +75,7 @@ def section5_claims(kappa_co=None) -> list[Claim]:
     parts, ok = [], True
     for without, with_ in ((1, 4), (2, 5), (3, 6)):
         k = crit[without] if crit[without] is not None else np.inf
-        stable = kappa < k
+        stable = kappa < k - 1e-6  # clear of the boundary, where both smallest eigenvalues are 0
         gain = lam[with_][stable] - lam[without][stable]
         ok = ok and bool(np.all(gain >= -1e-9 * np.abs(lam[without][stable])))
         parts.append(f"case {with_} - case {without}: at least {number(np.min(gain), 3)}")

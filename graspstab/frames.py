@@ -88,6 +88,12 @@ def c_co_in_co(kappa_co, gamma: float) -> np.ndarray:
     return (gamma / np.asarray(kappa_co))[..., None] * U1
 
 
+def _matvec(R: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """R v for stacks of 2 x 2 matrices and 2-vectors, written out (faster than einsum for 2 x 2)."""
+    return np.stack([R[..., 0, 0] * v[..., 0] + R[..., 0, 1] * v[..., 1],
+                     R[..., 1, 0] * v[..., 0] + R[..., 1, 1] * v[..., 1]], -1)
+
+
 class FingerFrame(NamedTuple):
     """Everything eqs (6)-(30) need of finger j on object i, in Sigma_coi."""
 
@@ -121,12 +127,12 @@ def finger_frame(grasp: Grasp, i: int, finger: Finger) -> FingerFrame:
     with np.errstate(divide="ignore", invalid="ignore"):  # a flat face has its centre at infinity
         p_c_o = curvature_centre(finger.position, finger.normal, finger.curvature)
     R_co_T = np.swapaxes(R_co, -1, -2)
-    R_c = R_co_T @ R_c_o
+    R_c = _matvec(R_co_T[..., None, :, :], np.swapaxes(R_c_o, -1, -2)).swapaxes(-1, -2)  # R_co^T R_c_o
     with np.errstate(invalid="ignore"):
-        p_c = np.einsum("...ij,...j->...i", R_co_T, p_c_o - p_co)  # eq (12)
-    c_c = np.einsum("...ij,...j->...i", R_co_T, finger.position - p_co)
+        p_c = _matvec(R_co_T, p_c_o - p_co)  # eq (12)
+    c_c = _matvec(R_co_T, finger.position - p_co)
     kt = kappa_tilde(finger.curvature, finger.finger_curvature)
-    f_co = np.einsum("...ij,...j->...i", R_c, finger.force)
+    f_co = _matvec(R_c, finger.force)
     with np.errstate(divide="ignore", invalid="ignore"):  # a flat surface: the tip's centre is at infinity
         p_f = (1.0 / kt)[..., None] * U1
     frame = FingerFrame(

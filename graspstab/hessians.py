@@ -85,28 +85,30 @@ def _leading(m: np.ndarray) -> np.ndarray:
 
 
 def _sandwich(E: np.ndarray, M: np.ndarray) -> np.ndarray:
-    """E M E^T for an E of the form of eq (19), (n, 3, *b), and a (3, 3, *b) M.
+    """E M E^T for an E of the form of eq (19), (n, 3, *b), and a symmetric (3, 3, *b) M.
 
     E_coi (and A E_coi) has rows [1 0 0], [0 1 0], [e_0 e_1 1] and then only
-    multiples of [0 0 1]; the product uses that form, which keeps a batch of
-    grasps cheap.  Symmetric up to rounding: see :func:`_symmetric`.
+    multiples t_k of [0 0 1]; the product is written out for that form, from
+    the upper triangle of M, which keeps a batch of grasps cheap and makes the
+    result symmetric to the last bit.
     """
     n, e0, e1, tail = E.shape[0], E[2, 0], E[2, 1], E[3:, 2]
-    P = np.empty((n, 3) + M.shape[2:])  # P = E M
-    P[0], P[1] = M[0], M[1]
-    P[2] = e0 * M[0] + e1 * M[1] + M[2]
-    P[3:] = tail[:, None] * M[2][None]
-    H = np.empty((n, n) + M.shape[2:])  # H = P E^T
-    H[:, 0], H[:, 1] = P[:, 0], P[:, 1]
-    H[:, 2] = e0 * P[:, 0] + e1 * P[:, 1] + P[:, 2]
-    H[:, 3:] = P[:, 2][:, None] * tail[None]
-    return H
-
-
-def _symmetric(H: np.ndarray) -> np.ndarray:
-    """(H + H^T) / 2 over the first two axes: H = H^T to the last bit."""
-    H += np.swapaxes(H, 0, 1)
-    H *= 0.5
+    m00, m01, m02, m11, m12, m22 = M[0, 0], M[0, 1], M[0, 2], M[1, 1], M[1, 2], M[2, 2]
+    h02 = e0 * m00 + e1 * m01 + m02  # row 0 of M against row 2 of E
+    h12 = e0 * m01 + e1 * m11 + m12
+    q = e0 * m02 + e1 * m12 + m22  # row 2 of E M, last column
+    H = np.empty((n, n) + np.broadcast_shapes(M.shape[2:], E.shape[2:]))
+    H[0, 0], H[0, 1], H[1, 0], H[1, 1] = m00, m01, m01, m11
+    H[0, 2] = H[2, 0] = h02
+    H[1, 2] = H[2, 1] = h12
+    H[2, 2] = e0 * h02 + e1 * h12 + q
+    for k in range(n - 3):
+        t = tail[k]
+        H[0, 3 + k] = H[3 + k, 0] = m02 * t
+        H[1, 3 + k] = H[3 + k, 1] = m12 * t
+        H[2, 3 + k] = H[3 + k, 2] = q * t
+        for j in range(k, n - 3):
+            H[3 + k, 3 + j] = H[3 + j, 3 + k] = m22 * t * tail[j]
     return H
 
 
@@ -156,8 +158,9 @@ def _M_contact_cf(frame: FingerFrame, friction: bool):
     W = _W_contact_cf(frame)
     wx, wt = W[:, 0], W[:, 1]
     fx, kx, ky = frame.f[..., 0], frame.K[..., 0], frame.K[..., 1]
-    c_dot_f = np.sum(frame.c_c * frame.f_co, -1)
-    s_b = np.sum(frame.c_co * frame.f_co, -1)
+    c, cco, f = frame.c_c, frame.c_co, frame.f_co
+    c_dot_f = c[..., 0] * f[..., 0] + c[..., 1] * f[..., 1]
+    s_b = cco[..., 0] * f[..., 0] + cco[..., 1] * f[..., 1]
     with np.errstate(divide="ignore", invalid="ignore"):  # D = 0: the edge of condition (20) gives inf/nan
         if friction:
             M = (kx * wx)[:, None] * wx[None, :] + (ky * wt)[:, None] * wt[None, :]
@@ -231,7 +234,7 @@ def K_fs(frame: FingerFrame) -> np.ndarray:
 def _finger_hessian(frame: FingerFrame, friction: bool) -> np.ndarray:
     M, s_b = _M_cf(frame, friction)
     with np.errstate(invalid="ignore"):
-        H = _symmetric(_sandwich(_E_cf(frame), M))
+        H = _sandwich(_E_cf(frame), M)
     H[2, 2] = H[2, 2] + s_b  # s_b v_b v_b^T
     return _leading(H)
 
@@ -244,7 +247,7 @@ def H_finger(frame: FingerFrame, friction: bool) -> np.ndarray:
     """
     M, s_b = _M_contact_cf(frame, friction)
     with np.errstate(invalid="ignore"):
-        H = _symmetric(_sandwich(_E_cf(frame), M))
+        H = _sandwich(_E_cf(frame), M)
     H[2, 2] = H[2, 2] + s_b
     return _leading(H)
 
@@ -304,7 +307,6 @@ def _grasp_hessian_cf(grasp: Grasp) -> np.ndarray:
                 E = _E_cf(frame, grasp.object_friction) if E is None else E
             if E is not None:
                 H += _sandwich(E, M)
-        H = _symmetric(H)
     H[2, 2] += s_b  # (sum s_b) v_b v_b^T; A v_b = v_b's first four entries
     return H
 
