@@ -19,6 +19,7 @@ from graspstab import paper
 
 
 def best_of(repeat, fn):
+    """The shortest of ``repeat`` wall-clock times of fn(), s, and its last result."""
     times = []
     for _ in range(repeat):
         t = time.perf_counter()

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import argparse
 import io
-import time
 
 import matplotlib
 
@@ -19,18 +18,9 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from bench_eigenvalues import best_of  # noqa: E402  (the same timing, benchmarks/ is on the path)
 
 from graspstab import design  # noqa: E402
-
-
-def best_of(repeat, fn):
-    """The shortest of ``repeat`` wall-clock times of fn(), s, and its last result."""
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t)
-    return min(times), out
 
 
 def png(fig) -> int:

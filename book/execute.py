@@ -1,6 +1,6 @@
 """Re-execute every notebook of the book in place, top to bottom, in a fresh kernel each.
 
-    python book/execute.py              # every chapter
+    python book/execute.py              # every chapter, and the student notebooks
     python book/execute.py examples     # only book/examples.ipynb
 
 The outputs are what nbval (in the tests) compares and what the book
@@ -35,7 +35,7 @@ def merge_streams(outputs: list) -> list:
 def execute(path: Path) -> None:
     nb = nbformat.read(path, as_version=4)
     client = NotebookClient(nb, timeout=600, kernel_name="python3", record_timing=False,
-                            resources={"metadata": {"path": str(BOOK)}})
+                            resources={"metadata": {"path": str(path.parent)}})
     client.execute()
     for cell in nb.cells:
         cell.metadata.pop("execution", None)
@@ -46,7 +46,8 @@ def execute(path: Path) -> None:
 
 
 def main(argv: list[str]) -> int:
-    paths = [BOOK / f"{name.removesuffix('.ipynb')}.ipynb" for name in argv] or sorted(BOOK.glob("*.ipynb"))
+    paths = ([BOOK / f"{name.removesuffix('.ipynb')}.ipynb" for name in argv]
+             or sorted(BOOK.glob("*.ipynb")) + sorted(BOOK.glob("student/*.ipynb")))
     for path in paths:
         if not path.exists():
             sys.stderr.write(f"execute.py: error: no notebook {path}\n")

@@ -1,12 +1,14 @@
 """Write the exercises chapter and the student notebooks from graspstab.exercises (the one source).
 
-    python book/make_exercises.py && python book/execute.py exercises
+    python book/make_exercises.py && python book/execute.py
 
 book/exercises.ipynb is the book's chapter: every exercise with its solution,
 folded (sphinx-exercise); book/student/<chapter>.ipynb has, for each chapter
 with exercises, the statements and an empty cell per exercise to fill in and
-check.  Nothing here is edited by hand: change graspstab/exercises.py and run
-this again (tests/test_exercises.py fails when the two are out of step).
+check.  Both are then executed by book/execute.py (the student notebooks run
+as they are, each empty cell answering "no answer yet") and verified by
+nbval.  Nothing here is edited by hand: change graspstab/exercises.py and
+run this again (tests/test_exercises.py fails when the two are out of step).
 """
 
 from __future__ import annotations
@@ -99,7 +101,7 @@ def student_notebook(chapter: str, items):
                 "The solutions are in the book's exercises chapter, folded."), code(SETUP)]
     for e in items:
         cells.append(md(f"## {e.title}\n\n{plain(e.statement)}"))
-        cells.append(code(e.starter))
+        cells.append(code(e.starter))  # runs as it is: check() answers "no answer yet"
     return _notebook(cells, f"student-{chapter}")
 
 

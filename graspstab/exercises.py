@@ -29,7 +29,7 @@ from .errors import GraspError
 ALPHA = np.array([1e-3, -2e-3, 0.05, 1e-3, 2e-3])
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class CheckResult:
     """What a checker says of an answer."""
 
@@ -38,6 +38,8 @@ class CheckResult:
 
     def __str__(self) -> str:
         return "correct" if self.correct else f"not correct: {self.hint}"
+
+    __repr__ = __str__  # what a notebook cell shows when it ends with check(...)
 
     def __bool__(self) -> bool:
         return self.correct
@@ -396,10 +398,30 @@ EXERCISES = {e.id: e for e in [
 ]}
 
 
+#: What check() says of an empty cell of a student notebook (``...`` still in the answer).
+NO_ANSWER = "no answer yet: replace the ... with yours and run the cell again"
+
+
+def _unanswered(answer) -> bool:
+    """The answer is still the ``...`` of a student notebook's empty cell (alone or inside a set/list)."""
+    if answer is Ellipsis:
+        return True
+    return isinstance(answer, set | frozenset | list | tuple) and any(a is Ellipsis for a in answer)
+
+
 def check(exercise_id: str, answer) -> CheckResult:
-    """Whether ``answer`` solves the exercise ``exercise_id``; when not, a hint (see :data:`EXERCISES`)."""
+    """Whether ``answer`` solves the exercise ``exercise_id``; when not, a hint (see :data:`EXERCISES`).
+
+    A student notebook runs top to bottom before it is filled in: an answer
+    that is still ``...`` gets :data:`NO_ANSWER`, not an error.
+
+    >>> print(check("fingertip-distance", ...))
+    not correct: no answer yet: replace the ... with yours and run the cell again
+    """
     if exercise_id not in EXERCISES:
         raise GraspError("exercise", f"no exercise {exercise_id!r} (choose from {', '.join(EXERCISES)})")
+    if _unanswered(answer):
+        return CheckResult(False, NO_ANSWER)
     return EXERCISES[exercise_id].checker(answer)
 
 

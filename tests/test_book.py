@@ -26,6 +26,7 @@ BOOK = ROOT / "book"
 BUILD = ROOT / "_build"
 HTML = BUILD / "html"
 NOTEBOOKS = sorted(BOOK.glob("*.ipynb"))
+STUDENT = sorted(BOOK.glob("student/*.ipynb"))  # worksheets, downloadable, not chapters
 CHROMIUM = "/usr/bin/chromium"
 JUPYTER_BOOK = [sys.executable, "-c", "import sys; from jupyter_book.cli.main import main; sys.exit(main())"]
 
@@ -38,7 +39,7 @@ def _toc_files() -> list[str]:
 
 
 # -- the notebooks as stored --------------------------------------------------------------
-@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+@pytest.mark.parametrize("path", NOTEBOOKS + STUDENT, ids=[p.relative_to(BOOK).as_posix() for p in NOTEBOOKS + STUDENT])
 def test_notebook_is_one_clean_run(path):
     nb = nbformat.read(path, as_version=4)
     code = [c for c in nb.cells if c.cell_type == "code" and c.source.strip()]
@@ -85,13 +86,14 @@ def test_each_equation_is_followed_by_a_code_cell_before_the_next_heading():
 def test_reexecuting_the_notebooks_changes_no_byte(tmp_path):
     """`python book/execute.py` on copies: the result is byte-identical to what is committed."""
     copy = tmp_path / "book"
-    copy.mkdir()
-    for p in NOTEBOOKS:
-        shutil.copy(p, copy / p.name)
+    (copy / "student").mkdir(parents=True)
+    for p in NOTEBOOKS + STUDENT:
+        shutil.copy(p, copy / p.relative_to(BOOK))
     shutil.copy(BOOK / "execute.py", copy / "execute.py")
     r = subprocess.run([sys.executable, str(copy / "execute.py")], capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 0, r.stderr[-2000:]
-    changed = [p.name for p in NOTEBOOKS if (copy / p.name).read_bytes() != p.read_bytes()]
+    changed = [p.name for p in NOTEBOOKS + STUDENT
+               if (copy / p.relative_to(BOOK)).read_bytes() != p.read_bytes()]
     assert not changed, f"re-execution changed {changed}: run `python book/execute.py` and commit"
 
 

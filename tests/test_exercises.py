@@ -84,6 +84,14 @@ def test_checkers_point_the_right_way():
     assert "in mm" in check("fingertip-distance", 25.0).hint
 
 
+@pytest.mark.parametrize("exercise_id", list(EXERCISES))
+def test_an_empty_student_cell_answers_no_answer_yet(exercise_id):
+    namespace = {"check": check}
+    with contextlib.redirect_stdout(io.StringIO()):
+        exec(EXERCISES[exercise_id].starter.replace("check(", "result = check("), namespace)  # noqa: S102
+    assert str(namespace["result"]) == f"not correct: {exercises.NO_ANSWER}"
+
+
 def test_bad_answers_and_ids_are_one_line_errors():
     with pytest.raises(GraspError, match="one number"):
         check("critical-kappa-case2", "fifty")
@@ -121,7 +129,10 @@ def test_student_notebooks_hold_the_empty_cells_and_no_solution():
         nb = nbformat.read(path, as_version=4)
         code = [c.source for c in nb.cells if c.cell_type == "code"]
         text = "\n".join(c.source for c in nb.cells)
-        assert all(not c.outputs for c in nb.cells if c.cell_type == "code")
+        starters = [c for c in nb.cells if c.cell_type == "code" and "check(" in c.source]
+        # executed as they are: each empty cell says there is no answer yet, and nothing else
+        assert all(c.outputs and c.outputs[-1].get("data", {}).get("text/plain", "").strip("'\"")
+                   == f"not correct: {exercises.NO_ANSWER}" for c in starters)
         for e in EXERCISES.values():
             assert e.solution_code not in text and e.solution_text not in text
             if e.chapter == path.stem:
