@@ -15,9 +15,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import grasp_file, paper
+from . import paper
+from .core import grasp_file
+from .core.stability import analyze
 from .errors import GraspError
-from .stability import analyze
 
 PROG = "graspstab"
 
@@ -227,7 +228,7 @@ def cmd_critical(args) -> int:
 def cmd_figures(args) -> int:
     import matplotlib.pyplot as plt
 
-    from .figures import eigenvalue_figure
+    from .paper.figures import eigenvalue_figure
 
     out = Path(args.out)
     try:

@@ -113,7 +113,6 @@ def test_top_level_help_and_no_command():
 # -- map ------------------------------------------------------------------------------------------
 def test_map_writes_the_figure_and_says_where_the_boundary_is(tmp_path, capsys):
     from graspstab import design
-
     out = tmp_path / "map.png"
     code, stdout, err = run(capsys, "map", "--case", "2", "--x", "kappa_co:0:100:41", "--y", "phi:0.3:1.5:9",
                             "--out", str(out))

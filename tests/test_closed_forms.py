@@ -6,11 +6,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import graspstab as gs
-from graspstab import brute_force as bf
-from graspstab import hessians, paper
-from graspstab.frames import finger_frame
-from graspstab.model import Contact, Finger, Grasp, GraspedObject
-from graspstab.random_grasps import random_grasp, random_grasps
+from graspstab import paper
+from graspstab.core import hessians
+from graspstab.core.frames import finger_frame
+from graspstab.core.model import Contact, Finger, Grasp, GraspedObject
+from graspstab.verification import brute_force as bf
+from graspstab.verification.random_grasps import random_grasp, random_grasps
 
 RTOL = 1e-7
 N_RANDOM = 250

@@ -6,7 +6,7 @@ import pytest
 
 import graspstab as gs
 from graspstab import design, paper
-from graspstab.margin import unit_free_margin
+from graspstab.design.margin import unit_free_margin
 
 matplotlib.use("Agg")
 

@@ -1,8 +1,8 @@
-"""The drawings of graspstab.drawing (the paper's lost Figures 1-4), checked on the plotted data.
+"""The drawings of graspstab.book.drawing (the paper's lost Figures 1-4), checked on the plotted data.
 
 Every check reads the coordinates back from the matplotlib artists (found by
-their gid) and compares them with the model: the frames of graspstab.frames,
-the finite motions of graspstab.displacement and the betas of eqs (17.a), (21).
+their gid) and compares them with the model: the frames of graspstab.core.frames,
+the finite motions of graspstab.exact.displacement and the betas of eqs (17.a), (21).
 """
 
 import matplotlib
@@ -11,10 +11,12 @@ import numpy as np
 import pytest
 from matplotlib.colors import to_rgba
 
-from graspstab import displacement, drawing, energy, paper
+from graspstab import paper
+from graspstab.book import drawing
+from graspstab.core.frames import finger_frame, rot
 from graspstab.errors import GraspError
-from graspstab.frames import finger_frame, rot
-from graspstab.random_grasps import random_grasps
+from graspstab.exact import displacement, energy
+from graspstab.verification.random_grasps import random_grasps
 
 matplotlib.use("Agg")
 

@@ -1,6 +1,6 @@
 """The finite displacements (6)-(13), (21), the energy (14)-(15), and a check of the checker.
 
-The brute force of graspstab.brute_force and the energy of graspstab.energy
+The brute force of graspstab.verification.brute_force and the energy of graspstab.exact.energy
 are two independent routes to U: one places the objects in a world frame and
 differentiates symbolically; the other follows the paper's frame algebra
 (eqs 6-13) and eliminates a sliding finger's beta by minimising numerically.
@@ -11,11 +11,12 @@ import numpy as np
 import pytest
 
 import graspstab as gs
-from graspstab import brute_force as bf
-from graspstab import displacement as dp
-from graspstab import energy, paper
-from graspstab.frames import finger_frame, rot
-from graspstab.random_grasps import random_grasps
+from graspstab import paper
+from graspstab.core.frames import finger_frame, rot
+from graspstab.exact import displacement as dp
+from graspstab.exact import energy
+from graspstab.verification import brute_force as bf
+from graspstab.verification.random_grasps import random_grasps
 
 
 def fd_hessian(fun, n, steps):

@@ -6,11 +6,15 @@ import numpy as np
 import pytest
 
 import graspstab as gs
-from graspstab import boxes, brute_force, contact_form, hessians, paper
+from graspstab import paper
+from graspstab.book import drawing
+from graspstab.core import hessians
+from graspstab.core.frames import finger_frame
+from graspstab.core.model import Grasp, GraspedObject
+from graspstab.design import boxes
 from graspstab.errors import GraspError
-from graspstab.frames import finger_frame
-from graspstab.model import Grasp, GraspedObject
-from graspstab.random_grasps import random_grasps
+from graspstab.verification import brute_force, contact_form
+from graspstab.verification.random_grasps import random_grasps
 
 KAPPAS = [0.0, 1e-12, 1e-6, 1e-3, 1.0, 1e3]
 RTOL = 1e-8
@@ -130,7 +134,7 @@ def test_box_pair_loses_stability_with_a_sharper_crown_unless_friction_is_everyw
 def test_box_drawing_shows_outlines_pads_and_no_frames_at_infinity():
     import matplotlib.pyplot as plt
 
-    fig = boxes.box_drawing(2)
+    fig = drawing.box_drawing(2)
     ax = fig.axes[0]
     gids = {a.get_gid() for a in ax.get_children() if a.get_gid()}
     assert {"outline:1", "outline:2"} <= gids

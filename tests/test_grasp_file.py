@@ -10,9 +10,10 @@ import numpy as np
 import pytest
 
 import graspstab as gs
-from graspstab import cli, grasp_file, paper
+from graspstab import cli, paper
+from graspstab.core import grasp_file
 from graspstab.errors import GraspError
-from graspstab.random_grasps import random_grasps
+from graspstab.verification.random_grasps import random_grasps
 
 # The example of the issue, completed: a valid grasp file written by hand.
 GOOD = {
@@ -181,7 +182,7 @@ def test_real_process_prints_no_traceback(tmp_path):
 
 
 def test_api_grasps_are_checked_too():
-    from graspstab.model import Contact, Finger, Grasp, GraspedObject
+    from graspstab.core.model import Contact, Finger, Grasp, GraspedObject
 
     c = Contact([0.0, 0.0], [1.0, 0.0], 10.0)
     f = Finger([0.0, 0.1], [0.0, 1.0], 10.0, 100.0, [1.0, 1.0], [1.0, 0.0], False)

@@ -7,9 +7,10 @@ import pytest
 import scipy.linalg
 
 import graspstab as gs
-from graspstab import margin, paper
-from graspstab.model import Contact, Grasp, GraspedObject
-from graspstab.random_grasps import random_grasps
+from graspstab import paper
+from graspstab.core.model import Contact, Grasp, GraspedObject
+from graspstab.design import margin
+from graspstab.verification.random_grasps import random_grasps
 
 KAPPA = np.array([1.0, 20.0, 45.0, 55.0, 80.0, 99.0])
 

@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 import graspstab as gs
-from graspstab import figures, paper
+from graspstab import paper
+from graspstab.paper import figures
 
 matplotlib.use("Agg")
 
@@ -78,8 +79,8 @@ def test_friction_between_the_objects_never_lowers_the_smallest_eigenvalue(witho
 def test_rolling_objects_never_lower_a_positive_smallest_eigenvalue_on_random_grasps():
     """Why: A A^T = diag(1, 1, 1, 2) >= I, so v.(A H A^T).v = w.H.w >= lambda_min(H) |w|^2 >= lambda_min(H)
     for a unit v, w = A^T v, whenever lambda_min(H) >= 0 (an argument, checked here numerically)."""
-    from graspstab.model import Grasp
-    from graspstab.random_grasps import random_grasps
+    from graspstab.core.model import Grasp
+    from graspstab.verification.random_grasps import random_grasps
 
     seen = 0
     for g in random_grasps(300, seed=99):

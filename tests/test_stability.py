@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 import graspstab as gs
-from graspstab import brute_force as bf
 from graspstab import paper
-from graspstab.model import Grasp, GraspedObject
+from graspstab.core.model import Grasp, GraspedObject
+from graspstab.verification import brute_force as bf
 
 
 def _with_force(g: Grasp, i: int, j: int, fx: float) -> Grasp:

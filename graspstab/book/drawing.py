@@ -4,10 +4,10 @@ The paper's Figure 1 (two objects held by a multi-fingered hand, with its
 frames), Figure 2 (the five types of object motion), Figure 3 (the
 displacement of the finger position, beta) and Figure 4 (the numerical
 example) did not survive.  The drawings here are not copies of them: every
-line is computed from a :class:`~graspstab.model.Grasp` with the frames of
-:mod:`graspstab.frames` (eqs 1-2, 7, 12) and the finite motions of
-:mod:`graspstab.displacement` (eqs 6, 11, 13, 21) and
-:mod:`graspstab.energy` (eq 17.a).
+line is computed from a :class:`~graspstab.core.model.Grasp` with the frames of
+:mod:`graspstab.core.frames` (eqs 1-2, 7, 12) and the finite motions of
+:mod:`graspstab.exact.displacement` (eqs 6, 11, 13, 21) and
+:mod:`graspstab.exact.energy` (eq 17.a).
 
 * :func:`draw_grasp` - any single grasp with its frames (Figure 1);
 * :func:`example_drawing` - the example of eqs (31)-(35) to scale (Figures 1 and 4);
@@ -31,10 +31,11 @@ import numpy as np
 from matplotlib.lines import Line2D
 from matplotlib.patches import Polygon
 
-from . import displacement, energy, paper
-from .errors import GraspError
-from .frames import GAMMA, c_co_in_co, contact_rotation, curvature_centre, finger_frame, rot, tangent
-from .model import Finger, Grasp
+from .. import paper
+from ..core.frames import GAMMA, c_co_in_co, contact_rotation, curvature_centre, finger_frame, rot, tangent
+from ..core.model import Finger, Grasp
+from ..errors import GraspError
+from ..exact import displacement, energy
 
 #: Plot coordinates are millimetres.
 MM = 1e3
@@ -340,7 +341,7 @@ def draw_grasp(grasp: Grasp, ax=None, virtual_radius=None, frames=True, outlines
 def example_drawing(case: int = 2, kappa_co: float = 30.0, **overrides):
     """The example of eqs (31)-(35) to scale: the paper's Figures 1 and 4; returns the Figure.
 
-    :func:`draw_grasp` of :func:`graspstab.paper.example_grasp` (case of
+    :func:`draw_grasp` of :func:`graspstab.paper.example.example_grasp` (case of
     Table 1, ``kappa_co`` in 1/m, overrides of eq 35) with the virtual circle
     of radius r of eq (32); fingers with friction (rolling) and without
     (sliding) are told apart by the fingertip's colour.
@@ -370,7 +371,7 @@ def motions_drawing(kappa_co: float = 30.0, amounts=None):
     circle of curvature at the contact between the objects (centre Sigma_coi),
     its virtual circle of radius r, its finger contacts and a marker line from
     Sigma_oi to its first finger contact, all moved rigidly by eq (6) from
-    :func:`graspstab.displacement.object_contact_displacement`:
+    :func:`graspstab.exact.displacement.object_contact_displacement`:
     X -> (-c_coi + delta x_coi) + Rot(delta zeta_coi) (X + c_coi).
     ``amounts`` (5 numbers: m, m, rad, m, m) default to :data:`MOTION_AMOUNTS`.
     """
@@ -497,10 +498,10 @@ def finger_shift_drawing(kappa_co: float = 30.0, zeta: float = 0.5):
     object turns by ``zeta`` (rad) about Sigma_c11 (alpha of
     :func:`turn_about_finger_centre`).  The fingertip's centre moves to the
     direction beta from the initial normal, at distance kappa~^{-1} from
-    Sigma_c11 (eq 13, :func:`graspstab.displacement.finger_displacement`):
+    Sigma_c11 (eq 13, :func:`graspstab.exact.displacement.finger_displacement`):
     panel (a) a rolling fingertip (case 3), beta of eq (21); panel (b) a
     sliding fingertip (case 1), beta of eq (17.a)
-    (:func:`graspstab.energy.sliding_beta`).  The arcs between the old and the
+    (:func:`graspstab.exact.energy.sliding_beta`).  The arcs between the old and the
     new contact point are marked on the object and on the fingertip: equal
     when it rolls, beta / kappa_f = (zeta - beta) / kappa_c.
     """
@@ -520,4 +521,17 @@ def finger_shift_drawing(kappa_co: float = 30.0, zeta: float = 0.5):
                           frameon=False)
     fig.suptitle(rf"The fingertip's shift on the object: finger 11, the object turned by $\zeta$ = {zeta:g} rad "
                  rf"about $\Sigma_{{c11}}$, $\kappa_{{co}}$ = {kappa_co:g} 1/m")
+    return fig
+
+
+def box_drawing(case: int = 2, **overrides):
+    """The box grasp drawn to scale with the boxes' outlines (graspstab.book.drawing.draw_grasp)."""
+    from ..design.boxes import BOX_CASES, box_outline, box_pair
+
+    outline = box_outline(**overrides)
+    fig = draw_grasp(box_pair(case, **overrides), outlines={0: outline, 1: outline})
+    spec = BOX_CASES[case]
+    fig.axes[0].set_title(f"Two boxes, case {case}: friction between the boxes {'w/' if spec.objects else 'w/o'},"
+                          f" at the round tips {'w/' if spec.round_tips else 'w/o'},"
+                          f" at the flat tips {'w/' if spec.flat_tips else 'w/o'}", fontsize=10)
     return fig

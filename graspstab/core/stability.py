@@ -15,7 +15,7 @@ import numpy as np
 from .frames import finger_frame
 from .hessians import A, eigenvalues_of_hessian, gradient, hessian, sliding_denominator
 from .model import Grasp
-from .report import VECTOR_NOISE, clean, sign_fixed
+from .text import VECTOR_NOISE, clean
 
 #: G_k counts as zero when ``abs(G_k) <= EQUILIBRIUM_TOL * scale_k``, with the grasp's own scale of G_k
 #: (see :func:`equilibrium_scale`).
@@ -56,6 +56,21 @@ def equilibrium_scale(grasp: Grasp) -> np.ndarray:
     one = np.ones(shape)
     scale = np.stack([F * one, F * one, F * L, F * L * k1, F * L * k2], -1)
     return scale @ np.abs(A).T if grasp.object_friction else scale
+
+
+def sign_fixed(vectors: np.ndarray) -> np.ndarray:
+    """Eigenvectors (columns) with their first large component (at least half the largest) made positive.
+
+    An eigenvector is defined up to its sign, which LAPACK may choose
+    differently on another machine; fixing it makes printed vectors
+    repeatable (the first large component, not the largest, so that two
+    components of nearly equal size do not make the choice depend on rounding).
+    """
+    v = np.asarray(vectors, float)
+    a = np.abs(v)
+    idx = np.argmax(a >= 0.5 * np.max(a, axis=-2, keepdims=True), axis=-2)
+    first = np.take_along_axis(v, idx[..., None, :], axis=-2)
+    return v * np.where(first < 0, -1.0, 1.0)
 
 
 @dataclass(frozen=True, eq=False)

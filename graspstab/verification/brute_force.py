@@ -44,7 +44,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .model import Grasp
+from ..core.model import Grasp
 
 MOTION = ("a1", "a2", "a3", "s", "q")  # shift, turn about contact, spin, the fingertip's free parameter
 PARAMS = ("Ox", "Px", "Py", "nx", "ny", "kc", "kf", "kx", "ky", "fx", "fy")

@@ -1,7 +1,7 @@
 """Numbers as text at a fixed, stated precision, the same on every machine.
 
-The book prints every number it shows through these functions, so that
-nbval compares what a reader sees.  Rounding noise (an entry below 1e-10
+The verdict's reasons, the command line and the book print every number
+through these functions, so that nbval compares what a reader sees.  Rounding noise (an entry below 1e-10
 of the largest one, say 3e-16 where the exact value is 0) prints as 0, so
 that a different processor, whose last bits differ, prints the same text.
 """
@@ -56,41 +56,3 @@ def matrix(m, digits: int = 4, scale=None) -> str:
     m = np.asarray(m, float)
     scale = np.max(np.abs(m)) if scale is None else scale
     return "\n".join(vector(row, digits, scale) for row in m)
-
-
-def sign_fixed(vectors: np.ndarray) -> np.ndarray:
-    """Eigenvectors (columns) with their first large component (at least half the largest) made positive.
-
-    An eigenvector is defined up to its sign, which LAPACK may choose
-    differently on another machine; fixing it makes printed vectors
-    repeatable (the first large component, not the largest, so that two
-    components of nearly equal size do not make the choice depend on rounding).
-    """
-    v = np.asarray(vectors, float)
-    a = np.abs(v)
-    idx = np.argmax(a >= 0.5 * np.max(a, axis=-2, keepdims=True), axis=-2)
-    first = np.take_along_axis(v, idx[..., None, :], axis=-2)
-    return v * np.where(first < 0, -1.0, 1.0)
-
-
-def fingers_table(grasp):
-    """The fingers of a single grasp as a pandas DataFrame, one row a finger, SI units.
-
-    >>> from graspstab.paper import example_grasp
-    >>> fingers_table(example_grasp(2, 30.0))["friction"].tolist()
-    ['rolls', 'slides', 'slides', 'rolls']
-    """
-    import pandas as pd
-
-    rows = []
-    for i, j, f in grasp.fingers:
-        rows.append({
-            "finger": f.name or f"{i + 1}{j + 1}", "object": i + 1,
-            "friction": "rolls" if f.friction else "slides",
-            "c_x (m)": clean(f.position)[0].round(6), "c_y (m)": clean(f.position)[1].round(6),
-            "n_x": clean(f.normal)[0].round(6), "n_y": clean(f.normal)[1].round(6),
-            "kappa_c (1/m)": float(f.curvature), "kappa_f (1/m)": float(f.finger_curvature),
-            "k_x (N/m)": float(f.stiffness[0]), "k_y (N/m)": float(f.stiffness[1]),
-            "f_x (N)": float(f.force[0]), "f_y (N)": float(f.force[1]),
-        })
-    return pd.DataFrame(rows).set_index("finger")

@@ -20,9 +20,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .frames import finger_frame
-from .hessians import A, E_co, hessian
-from .model import Grasp
+from ..core.frames import finger_frame
+from ..core.hessians import A, E_co, hessian
+from ..core.model import Grasp
 
 #: Which entries of epsilon are lengths (the rest, alpha_3, is an angle).
 LENGTHS = {5: np.array([1.0, 1.0, 0.0, 1.0, 1.0]), 4: np.array([1.0, 1.0, 0.0, 1.0])}
@@ -133,7 +133,7 @@ def in_units(grasp: Grasp, metres_per_unit: float) -> Grasp:
     """
     from dataclasses import replace
 
-    from .model import Contact, GraspedObject
+    from ..core.model import Contact, GraspedObject
 
     u = float(metres_per_unit)
     objects = []

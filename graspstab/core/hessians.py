@@ -23,7 +23,7 @@ by the curvatures: a flat object face or a flat fingertip is out of its
 reach, and a nearly flat one loses digits when large terms (the distance to
 a far centre) cancel.  The assembly here therefore uses the same Hessians
 rearranged around the contact point (:func:`H_finger`; derived and checked
-with sympy in :mod:`graspstab.contact_form`), which has no such term: with
+with sympy in :mod:`graspstab.verification.contact_form`), which has no such term: with
 ``c`` the contact point, ``n`` and ``t`` its normal and tangent, all in
 Sigma_coi, ``w_x = [n; c x n]``, ``w_t = [t; c x t]``,
 ``lambda = kappa_f / (kappa_c + kappa_f)`` and ``D = k_y - kappa~ f_x``,
@@ -36,7 +36,7 @@ and the two forms agree to rounding wherever both are accurate
 (tests/test_flat_contacts.py).
 
 Reading notes, each decided by the independent check of
-:mod:`graspstab.brute_force` (tests/test_closed_forms.py):
+:mod:`graspstab.verification.brute_force` (tests/test_closed_forms.py):
 
 * "fs" is the sliding (frictionless) fingertip, although the sentence after
   eq (20) calls it "friction contact";

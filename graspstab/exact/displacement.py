@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .frames import FingerFrame, rot
+from ..core.frames import FingerFrame, rot
 
 
 def homogeneous(R: np.ndarray, p: np.ndarray) -> np.ndarray:

@@ -3,7 +3,7 @@
 Each figure has the paper's two panels: (a) every eigenvalue of the case's
 Hessian against kappa_co, (b) the same with the vertical axis magnified
 around zero, where the smallest eigenvalue decides stability.  The sweep is
-one batched call of :func:`graspstab.paper.sweep`.
+one batched call of :func:`graspstab.paper.example.sweep`.
 """
 
 from __future__ import annotations
@@ -11,9 +11,9 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from . import paper
+from . import example as paper
 
-#: The kappa_co axis of Figures 5-10, 1/m (:data:`graspstab.paper.KAPPA_CO`).
+#: The kappa_co axis of Figures 5-10, 1/m (:data:`graspstab.paper.example.KAPPA_CO`).
 KAPPA_CO = paper.KAPPA_CO
 #: The eigenvalues carry mixed units, because epsilon mixes lengths and an angle.
 EIGENVALUE_LABEL = "eigenvalue of H (SI: N/m, N, N m mixed)"
@@ -30,7 +30,7 @@ def eigenvalue_figure(case: int, kappa_co=None, **overrides):
     """Figure 5-10 for a case of Table 1: panels (a) all eigenvalues, (b) around zero.
 
     ``kappa_co`` defaults to :data:`KAPPA_CO`; overrides are those of
-    :func:`graspstab.paper.example_grasp`.  Returns the matplotlib Figure.
+    :func:`graspstab.paper.example.example_grasp`.  Returns the matplotlib Figure.
     """
     kappa = KAPPA_CO if kappa_co is None else np.asarray(kappa_co, float)
     eigs = paper.sweep(case, kappa, **overrides)

@@ -1,7 +1,7 @@
 """Potential energy of the fingers' springs: eqs (5), (14), (15), (17) and (36).
 
 The energy is evaluated exactly, at finite displacements, from the finite
-rigid-body relations of :mod:`graspstab.displacement`.  A rolling fingertip's
+rigid-body relations of :mod:`graspstab.exact.displacement`.  A rolling fingertip's
 beta follows the motion by eq (21); a sliding one settles where its spring's
 energy is least along the surface, eq (17.a), found here numerically.
 """
@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..core.frames import FingerFrame, finger_frame, rot
+from ..core.model import Grasp
 from .displacement import alpha_from_epsilon, finger_displacement, rolling_beta
-from .frames import FingerFrame, finger_frame, rot
-from .model import Grasp
 
 
 def spring_precompression(frame: FingerFrame) -> np.ndarray:

@@ -22,9 +22,9 @@ from typing import NamedTuple
 import numpy as np
 import pandas as pd
 
-from .errors import GraspError
-from .model import Contact, Finger, Grasp, GraspedObject
-from .report import number
+from ..core.model import Contact, Finger, Grasp, GraspedObject
+from ..core.text import number
+from ..errors import GraspError
 
 #: The parameter values of eq (35) (SI units).
 PARAMETERS = {"r": 0.02, "phi": np.pi / 3, "kappa_f": 200.0, "k": 500.0, "f_x": 3.0}
@@ -153,7 +153,7 @@ def sweep(case: int, kappa_co, **overrides) -> np.ndarray:
     Returns shape kappa_co.shape + (n,), ascending along the last axis
     (n = 5 for cases 1-3, 4 for cases 4-6).
     """
-    from .stability import eigenvalues
+    from ..core.stability import eigenvalues
 
     return eigenvalues(example_grasp(case, np.asarray(kappa_co, float), **overrides))
 
@@ -177,7 +177,7 @@ def critical_curvature(case: int, lo: float = 1.0, hi: float = 100.0, samples: i
     >>> round(critical_curvature(1), 3) > 40.0
     True
     """
-    from .stability import first_zero
+    from ..core.stability import first_zero
 
     if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi):
         raise GraspError("lo, hi", f"need 0 < lo < hi (got lo={lo}, hi={hi})")

@@ -25,8 +25,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .errors import GraspError
-from .model import Contact, Finger, Grasp, GraspedObject
+from ..core.model import Contact, Finger, Grasp, GraspedObject
+from ..errors import GraspError
 
 #: The boxes' values (SI): half-width a, half-height b, corner radius, the crowned faces' curvature,
 #: the round tips' curvature, the springs' stiffness and the fingers' force.
@@ -90,8 +90,8 @@ def box_table(**overrides):
     """Every friction case of the box grasp: its verdict and its eigenvalues (a pandas DataFrame)."""
     import pandas as pd
 
-    from .report import number
-    from .stability import analyze
+    from ..core.stability import analyze
+    from ..core.text import number
 
     rows = []
     for case, spec in BOX_CASES.items():
@@ -111,7 +111,7 @@ def box_table(**overrides):
 
 def critical_crown(case: int, lo: float = 1.0, hi: float = 200.0, **overrides) -> float | None:
     """The crown curvature kappa_co (1/m) in [lo, hi] at which the box grasp first loses stability."""
-    from .stability import first_zero
+    from ..core.stability import first_zero
 
     return first_zero(lambda k: box_pair(case, **{**overrides, "kappa_co": k}), lo, hi)
 
@@ -127,16 +127,3 @@ def box_outline(**overrides) -> np.ndarray:
         pieces.append(np.stack([cx + rho * np.cos(angle), cy + rho * np.sin(angle)], -1))
     outline = np.concatenate(pieces)
     return np.vstack([outline, outline[:1]])
-
-
-def box_drawing(case: int = 2, **overrides):
-    """The box grasp drawn to scale with the boxes' outlines (graspstab.drawing.draw_grasp)."""
-    from .drawing import draw_grasp
-
-    outline = box_outline(**overrides)
-    fig = draw_grasp(box_pair(case, **overrides), outlines={0: outline, 1: outline})
-    spec = BOX_CASES[case]
-    fig.axes[0].set_title(f"Two boxes, case {case}: friction between the boxes {'w/' if spec.objects else 'w/o'},"
-                          f" at the round tips {'w/' if spec.round_tips else 'w/o'},"
-                          f" at the flat tips {'w/' if spec.flat_tips else 'w/o'}", fontsize=10)
-    return fig

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .model import Contact, Finger, Grasp, GraspedObject
+from ..core.model import Contact, Finger, Grasp, GraspedObject
 
 
 def _unit(rng) -> np.ndarray:

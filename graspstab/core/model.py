@@ -44,7 +44,7 @@ from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
-from .errors import GraspError
+from ..errors import GraspError
 
 #: Tolerance on the length of a unit normal, |n| = 1 to this.
 UNIT_NORMAL_TOL = 1e-9

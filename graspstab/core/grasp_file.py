@@ -4,7 +4,7 @@ The schema (``graspstab/schema/grasp.schema.json``, also :func:`schema`)
 describes the form, so that editors and other tools can use it too; what it
 cannot express (finite numbers, unit normals, contacts that can touch at one
 point, no tangential force on a frictionless finger) is checked in code by
-:class:`graspstab.model.Grasp`.  Every problem raises
+:class:`graspstab.core.model.Grasp`.  Every problem raises
 :class:`~graspstab.errors.GraspError` with one line naming the file, the field
 path and what is wrong.
 
@@ -26,7 +26,7 @@ from pathlib import Path
 
 import jsonschema
 
-from .errors import GraspError
+from ..errors import GraspError
 from .model import Contact, Finger, Grasp, GraspedObject
 
 
@@ -97,7 +97,7 @@ def _non_finite(value, path=()):
 
 
 def grasp_from_dict(doc) -> Grasp:
-    """A :class:`~graspstab.model.Grasp` from a parsed grasp file (raises GraspError on bad input)."""
+    """A :class:`~graspstab.core.model.Grasp` from a parsed grasp file (raises GraspError on bad input)."""
     found = _non_finite(doc)
     if found:
         where, value = found
@@ -119,7 +119,7 @@ def grasp_from_dict(doc) -> Grasp:
 
 
 def load_grasp(path_or_dict) -> Grasp:
-    """Read a grasp file (a path) or a grasp-file dictionary into a :class:`~graspstab.model.Grasp`.
+    """Read a grasp file (a path) or a grasp-file dictionary into a :class:`~graspstab.core.model.Grasp`.
 
     Raises :class:`~graspstab.errors.GraspError` (a ValueError) with one line
     naming the file, the field and the problem.

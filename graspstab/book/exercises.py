@@ -1,0 +1,446 @@
+"""Exercises with checkable answers: the one source of the book's exercises and the student notebooks.
+
+Each :class:`Exercise` holds its statement, the empty cell a student starts
+from, the solution (words and code) and a checker.  ``book/make_exercises.py``
+writes from :data:`EXERCISES` both the book's exercises chapter (with the
+solutions, folded) and one student notebook per chapter (without them), so
+nothing is maintained twice.
+
+:func:`check` says whether an answer is correct and, when it is not, gives a
+hint that points at the mistake without giving the answer away:
+
+>>> print(check("critical-kappa-case2", 60.0))
+not correct: at kappa_co = 60 1/m the smallest eigenvalue is already negative: look lower
+>>> print(check("critical-kappa-case2", 53.497942387))
+correct
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import paper
+from ..errors import GraspError
+
+#: The motion used by several exercises: alpha_1 .. alpha_5 in m, m, rad, m, m.
+ALPHA = np.array([1e-3, -2e-3, 0.05, 1e-3, 2e-3])
+
+
+@dataclass(frozen=True, repr=False)
+class CheckResult:
+    """What a checker says of an answer."""
+
+    correct: bool  # the answer is right (to the exercise's tolerance)
+    hint: str = ""  # when it is not: where to look
+
+    def __str__(self) -> str:
+        return "correct" if self.correct else f"not correct: {self.hint}"
+
+    __repr__ = __str__  # what a notebook cell shows when it ends with check(...)
+
+    def __bool__(self) -> bool:
+        return self.correct
+
+
+@dataclass(frozen=True)
+class Exercise:
+    """One exercise: where it belongs, what it asks, how it is solved and checked."""
+
+    id: str  # what check() is called with
+    chapter: str  # the book chapter it follows (the notebook's file name)
+    title: str
+    statement: str  # MyST markdown
+    starter: str  # the student's empty cell
+    solution_text: str  # MyST markdown
+    solution_code: str  # ends by printing check(id, answer)
+    checker: Callable  # answer -> CheckResult
+    kind: str  # what the answer is: number, vector, set of cases, integer, grasp
+
+
+def _number(answer, name="the answer") -> float:
+    try:
+        value = float(np.asarray(answer, float).reshape(()))
+    except (TypeError, ValueError):
+        raise GraspError("answer", f"{name} must be one number (got {answer!r})") from None
+    if not np.isfinite(value):
+        raise GraspError("answer", f"{name} must be a finite number (got {value})")
+    return value
+
+
+def _close(answer, reference, rtol, wrong_hint) -> CheckResult:
+    value = _number(answer)
+    if abs(value - reference) <= rtol * abs(reference):
+        return CheckResult(True)
+    return CheckResult(False, wrong_hint(value))
+
+
+# -- the checkers ----------------------------------------------------------------------------------
+def _fingertip_distance(answer) -> CheckResult:
+    from ..core.frames import kappa_tilde
+
+    ref = 1.0 / kappa_tilde(50.0, 200.0)
+
+    def hint(v):
+        if abs(v - 1.0 / ref) < 1e-6 * (1.0 / ref):
+            return "that is kappa~ itself (1/m); the question asks for the distance (m)"
+        if abs(v * 1e-3 - ref) < 1e-9:
+            return "the number is right but in mm: give it in m"
+        return "the two centres are apart by the sum of the two radii of curvature (eq 2)"
+
+    return _close(answer, ref, 1e-9, hint)
+
+
+def _eq11a(answer) -> CheckResult:
+    from ..core.frames import finger_frame
+    from ..exact.displacement import finger_contact_displacement
+
+    g = paper.example_grasp(2, 30.0)
+    ref, _ = finger_contact_displacement(ALPHA, finger_frame(g, 0, g.objects[0].fingers[0]))
+    v = np.asarray(answer, float).reshape(-1)
+    if v.shape != (2,) or not np.all(np.isfinite(v)):
+        return CheckResult(False, "delta x_c11 is a vector of two numbers, in m, in the initial Sigma_c11")
+    if np.allclose(v, ref, rtol=0, atol=1e-12):
+        return CheckResult(True)
+    if np.allclose(np.linalg.norm(v), np.linalg.norm(ref), rtol=1e-9):
+        return CheckResult(False, "the length is right but not the direction: express it in Sigma_c11 "
+                                  "(the R^T of eq 11.a)")
+    return CheckResult(False, "multiply the three matrices of eq (10) and read the translation column")
+
+
+def _centre_distance(answer) -> CheckResult:
+    ref = 1.0 / 30.0 + 1.0 / 45.0
+    return _close(answer, ref, 1e-9,
+                  lambda v: "the distance must not depend on alpha; compute both centres with (6.a) and (7)")
+
+
+def _energy_at_alpha(answer) -> CheckResult:
+    from ..exact.energy import potential_energy
+
+    ref = float(potential_energy(paper.example_grasp(3, 30.0), np.array([2e-3, 0.0, 0.02, 0.0, 0.0])))
+    return _close(answer, ref, 1e-9, lambda v: (
+        "below the energy at rest (0.036 J)? The springs are compressed further by this motion" if v < 0.036
+        else "sum (15) over all four fingers, each with its beta from (21), in J"))
+
+
+def _hfd_eigenvalue(answer) -> CheckResult:
+    from ..core.frames import finger_frame
+    from ..core.hessians import H_fd
+
+    g = paper.example_grasp(2, 30.0)
+    lam = np.linalg.eigvalsh(H_fd(finger_frame(g, 0, g.objects[0].fingers[1])))
+    ref = float(lam[-1])
+    return _close(answer, ref, 1e-9, lambda v: (
+        "H^fd has rank one: its only non-zero eigenvalue is the weight of (25) times |E w^fd|^2"
+        if v > 0 else "eq (25) is positive semi-definite: its non-zero eigenvalue cannot be negative"))
+
+
+def _critical_case2(answer) -> CheckResult:
+    from ..core.stability import eigenvalues
+
+    value = _number(answer, "kappa_co")
+    ref = paper.critical_curvature(2)
+    if abs(value - ref) <= 1e-6:
+        return CheckResult(True)
+    if not 0 < value:
+        return CheckResult(False, "kappa_co is a positive curvature, in 1/m")
+    lam = float(eigenvalues(paper.example_grasp(2, value))[0])
+    where = "already negative: look lower" if lam < 0 else "still positive: look higher"
+    return CheckResult(False, f"at kappa_co = {value:g} 1/m the smallest eigenvalue is {where}")
+
+
+def _unstable_cases(answer) -> CheckResult:
+    try:
+        cases = {int(c) for c in answer}
+    except (TypeError, ValueError):
+        raise GraspError("answer", f"give a set of case numbers, e.g. {{1, 2}} (got {answer!r})") from None
+    ref = {c for c in paper.CASES if paper.critical_curvature(c, phi=0.8) is not None}
+    if cases == ref:
+        return CheckResult(True)
+    missing, extra = ref - cases, cases - ref
+    parts = []
+    if missing:
+        parts.append(f"{len(missing)} case(s) that do lose stability are missing")
+    if extra:
+        parts.append(f"{len(extra)} of your case(s) stay stable on [1, 100] 1/m")
+    return CheckResult(False, "; ".join(parts) + " (compute each case's critical kappa_co at phi = 0.8 rad)")
+
+
+def _largest_fx(answer) -> CheckResult:
+    from ..core.stability import eigenvalues, first_zero
+
+    value = _number(answer, "f_x")
+    ref = first_zero(lambda f: paper.example_grasp(1, 30.0, f_x=f), 0.01, 12.0)
+    if abs(value - ref) <= 1e-6:
+        return CheckResult(True)
+    if value <= 0:
+        return CheckResult(False, "f_x is a pressing force, > 0 N")
+    lam = float(eigenvalues(paper.example_grasp(1, 30.0, f_x=value))[0])
+    where = "unstable there: look lower" if lam < 0 else "still stable there: look higher"
+    return CheckResult(False, f"case 1 at f_x = {value:g} N is {where}")
+
+
+def _one_sliding_finger(answer) -> CheckResult:
+    from ..core.grasp_file import load_grasp
+    from ..core.model import Grasp
+    from ..core.stability import analyze
+
+    try:
+        grasp = answer if isinstance(answer, Grasp) else load_grasp(answer)
+    except GraspError as exc:
+        return CheckResult(False, f"not a grasp the model takes: {exc}")
+    if grasp.batch_shape != ():
+        return CheckResult(False, "give one grasp, not a batch")
+    sliding = [sum(not f.friction for f in o.fingers) for o in grasp.objects]
+    if sliding != [1, 1]:
+        return CheckResult(False, f"each object needs exactly one frictionless finger (yours have {sliding})")
+    a = analyze(grasp)
+    if not a.stable:
+        return CheckResult(False, f"the grasp is not stable: {a.reason}")
+    return CheckResult(True)
+
+
+def _case6_mode(answer) -> CheckResult:
+    from ..core.stability import analyze
+
+    ref = float(analyze(paper.example_grasp(6, 30.0)).hessian[2, 2])
+    return _close(answer, ref, 1e-9, lambda v: (
+        "sum the alpha_3 entries of the four H^fr_ij of (22): the s_a and s_b terms and the springs'"))
+
+
+def _fd_hessian(answer) -> CheckResult:
+    from ..core.hessians import hessian
+
+    ref = float(hessian(paper.example_grasp(3, 30.0))[2, 2])
+    return _close(answer, ref, 1e-4, lambda v: (
+        "too far off for rounding: check the step (about 1e-4 rad for alpha_3) and the central formula"))
+
+
+def _eigenvalue_mm(answer) -> CheckResult:
+    from ..design.margin import hessian_in_units
+
+    ref = float(np.linalg.eigvalsh(hessian_in_units(paper.example_grasp(2, 30.0), 1e-3))[0])
+    return _close(answer, ref, 1e-6, lambda v: (
+        "that is the value in SI units: scale the length rows and columns of H by 1e-3" if abs(v - 1.25236) < 1e-3
+        else "scale H as D H D with D = diag(1e-3, 1e-3, 1, 1e-3, 1e-3) before taking eigenvalues"))
+
+
+# -- the exercises ---------------------------------------------------------------------------------
+#: Every exercise, by its id, in the order of the book.
+EXERCISES = {e.id: e for e in [
+    Exercise(
+        "fingertip-distance", "formulation", "The fingertip frame",
+        "For finger 11 of the example (the object's curvature there is $1/r = 50$ 1/m, the fingertip's "
+        "$\\kappa_f = 200$ 1/m), how far is $\\Sigma_{f11}$ from $\\Sigma_{c11}$, in metres? Use {ref}`(2) <eq-2>`.",
+        "distance = ...  # m\ncheck(\"fingertip-distance\", distance)",
+        "By {ref}`(2) <eq-2>` the distance is $\\tilde\\kappa^{-1} = \\kappa_c^{-1} + \\kappa_f^{-1}$, the sum of "
+        "the two radii: the object's circle and the fingertip's touch from outside.",
+        "from graspstab.core import frames\n\ndistance = 1.0 / frames.kappa_tilde(50.0, 200.0)\n"
+        "print(f\"{distance:.4f} m\")\nprint(check(\"fingertip-distance\", distance))",
+        _fingertip_distance, "number"),
+    Exercise(
+        "eq11a", "displacement", "Eq. (11.a) from eq. (10)",
+        "Multiply out {ref}`(10) <eq-10>` by hand to obtain {ref}`(11.a) <eq-11a>` and {ref}`(11.b) <eq-11b>`. "
+        "Then check the result numerically: for finger 11 of case 2 at $\\kappa_{co} = 30$ 1/m and the motion "
+        "`exercises.ALPHA`, build the three homogeneous matrices of (10) yourself with numpy and give "
+        "$\\delta\\mathbf{x}_{c11}$ (m).",
+        "dx_c11 = ...  # two numbers, m\ncheck(\"eq11a\", dx_c11)",
+        "${}^{cij}T_{coi} = ({}^{coi}T_{cij})^{-1}$ has rotation $R^T$ and translation $-R^T\\mathbf{p}$; the "
+        "product's translation is "
+        "$R^T(\\mathrm{Rot}(\\delta\\zeta)\\mathbf{p} + \\delta\\mathbf{x}) - R^T\\mathbf{p}$, "
+        "which is (11.a), and its rotation $R^T\\mathrm{Rot}(\\delta\\zeta)R = \\mathrm{Rot}(\\delta\\zeta)$ in the "
+        "plane, which is (11.b).",
+        "import numpy as np\n\nfrom graspstab import paper\nfrom graspstab.core import frames\n"
+        "from graspstab.exact import displacement\n\n"
+        "g = paper.example_grasp(2, 30.0)\nfr = frames.finger_frame(g, 0, g.objects[0].fingers[0])\n"
+        "dx_co, dzeta = displacement.object_contact_displacement(exercises.ALPHA, fr)\n"
+        "T_co_c = np.eye(3)\nT_co_c[:2, :2], T_co_c[:2, 2] = fr.R_c, fr.p_c  # coi T_cij\n"
+        "T_move = np.eye(3)\nT_move[:2, :2], T_move[:2, 2] = frames.rot(dzeta), dx_co  # coi T_coi'\n"
+        "dx_c11 = (np.linalg.inv(T_co_c) @ T_move @ T_co_c)[:2, 2]\n"
+        "print(check(\"eq11a\", dx_c11))",
+        _eq11a, "vector"),
+    Exercise(
+        "centre-distance", "displacement", "The circles stay in contact",
+        "Show that {ref}`(6.a) <eq-6a>` keeps the two circles of curvature at the objects' contact touching "
+        "for any finite $\\boldsymbol\\alpha$. Then, for $\\kappa_{co1} = 30$ and $\\kappa_{co2} = 45$ 1/m and "
+        "the motion `exercises.ALPHA`, compute the distance between the two centres after the motion (m).",
+        "distance = ...  # m\ncheck(\"centre-distance\", distance)",
+        "Both centres undergo the same rigid motion (a turn $\\alpha_3$ about the contact point, then the shift "
+        "$[\\alpha_1, \\alpha_2]$), which keeps distances: the centres stay $1/\\kappa_{co1} + 1/\\kappa_{co2}$ apart "
+        "and the circles touch. The turns $\\kappa_{coi}\\alpha_{4,5}$ spin each object about its own centre and do "
+        "not move it.",
+        "import numpy as np\n\nfrom graspstab.core import frames\n\n\n"
+        "def centre_after(kappa, gamma):  # (6.a) and (7), in Sigma_c with the contact point at the origin\n"
+        "    c = frames.c_co_in_co(kappa, gamma)\n"
+        "    return -c + exercises.ALPHA[:2] - (frames.rot(exercises.ALPHA[2]) - np.eye(2)) @ c\n\n"
+        "distance = np.linalg.norm(centre_after(45.0, -1.0) - centre_after(30.0, 1.0))\n"
+        "print(check(\"centre-distance\", distance))",
+        _centre_distance, "number"),
+    Exercise(
+        "energy-at-alpha", "energy", "The energy after a finite motion",
+        "For case 3 (every finger rolls) at $\\kappa_{co} = 30$ 1/m, evaluate the springs' energy "
+        "{ref}`(14) <eq-14>`-{ref}`(15) <eq-15>` after the finite motion $\\boldsymbol\\alpha = "
+        "[2, 0, 0, 0, 0]\\cdot 10^{-3}$ m plus a turn $\\alpha_3 = 0.02$ rad (J). Each rolling fingertip's "
+        "$\\beta$ follows {ref}`(21) <eq-21>`.",
+        "U = ...  # J\ncheck(\"energy-at-alpha\", U)",
+        "Sum $U_{ij}$ of (15) over the four fingers, with $\\delta\\mathbf{x}_{fij}$ from (13) and $\\beta_{ij}$ "
+        "from (21); `graspstab.exact.energy` does exactly that, step by step.",
+        "import numpy as np\n\nfrom graspstab import paper\nfrom graspstab.core import frames\n"
+        "from graspstab.exact import displacement, energy\n\n"
+        "g = paper.example_grasp(3, 30.0)\nalpha = np.array([2e-3, 0.0, 0.02, 0.0, 0.0])\nU = 0.0\n"
+        "for i, _, f in g.fingers:\n    fr = frames.finger_frame(g, i, f)\n"
+        "    U += energy.finger_energy(alpha, displacement.rolling_beta(alpha, fr), fr)\n"
+        "print(f\"U = {U * 1000:.6f} mJ\")\nprint(check(\"energy-at-alpha\", U))",
+        _energy_at_alpha, "number"),
+    Exercise(
+        "hfd-eigenvalue", "frictionless_objects", "Eq. (25) is positive semi-definite",
+        "Show from {ref}`(25) <eq-25>` that $H^{fd}_{ij}$ is positive semi-definite of rank one whenever "
+        "{ref}`(20) <eq-20>` holds. For finger 12 of case 2 at $\\kappa_{co} = 30$ 1/m, give its non-zero "
+        "eigenvalue.",
+        "eigenvalue = ...\ncheck(\"hfd-eigenvalue\", eigenvalue)",
+        "(25) is $w\\,\\mathbf{u}\\mathbf{u}^T$ with $\\mathbf{u} = E\\mathbf{w}^{fd}$ and the weight "
+        "$w = k_y^2/(k_y - \\tilde\\kappa f_x) > 0$ under (20): for any $\\mathbf{v}$, "
+        "$\\mathbf{v}^T H^{fd}\\mathbf{v} = w(\\mathbf{u}\\cdot\\mathbf{v})^2 \\ge 0$, zero on the four directions "
+        "orthogonal to $\\mathbf{u}$. Its one non-zero eigenvalue is $w|\\mathbf{u}|^2$.",
+        "import numpy as np\n\nfrom graspstab import paper\nfrom graspstab.core import frames, hessians\n\n"
+        "g = paper.example_grasp(2, 30.0)\nfr = frames.finger_frame(g, 0, g.objects[0].fingers[1])\n"
+        "u = hessians.E_co(fr) @ hessians.w_fd(fr)\n"
+        "eigenvalue = fr.K[1] ** 2 / hessians.sliding_denominator(fr) * (u @ u)\n"
+        "print(f\"{eigenvalue:.4f}\")\nprint(check(\"hfd-eigenvalue\", eigenvalue))",
+        _hfd_eigenvalue, "number"),
+    Exercise(
+        "case6-mode", "friction_objects", "Why case 6 does not care about kappa_co",
+        "In case 6 the smallest eigenvalue is the same at every $\\kappa_{co}$ below 100 1/m (Figure 10). "
+        "Find its eigenvector, say which motion it is and why that motion does not feel $\\kappa_{co}$, and "
+        "give the entry $H_{33}$ of $H^{or}$ at $\\kappa_{co} = 30$ 1/m.",
+        "H33 = ...\ncheck(\"case6-mode\", H33)",
+        "The eigenvector is $[0, 0, 1, 0]$: a rigid turn $\\alpha_3$ of both objects together about their contact "
+        "point. That motion does not depend on where the centres of curvature at the contact are, and by the "
+        "symmetry of the example it does not couple to the other coordinates, so its eigenvalue is $H_{33}$, "
+        "made of the fingers' geometry and forces alone.",
+        "import numpy as np\n\nimport graspstab as gs\nfrom graspstab import paper\nfrom graspstab.core import text\n\n"
+        "a = gs.analyze(paper.example_grasp(6, 30.0))\n"
+        "print(\"eigenvector:\", text.vector(a.eigenvectors[:, 0], 3, noise=text.VECTOR_NOISE))\n"
+        "H33 = a.hessian[2, 2]\nprint(f\"H33 = {H33:.4f}, smallest eigenvalue = {a.eigenvalues[0]:.4f}\")\n"
+        "print(check(\"case6-mode\", H33))",
+        _case6_mode, "number"),
+    Exercise(
+        "critical-kappa-case2", "examples", "Case 2's critical curvature by bisection",
+        "Write your own bisection (no scipy) on $\\kappa_{co}$ for the smallest eigenvalue of case 2, and find "
+        "the curvature at which it loses stability, to $10^{-6}$ 1/m.",
+        "kappa = ...  # 1/m\ncheck(\"critical-kappa-case2\", kappa)",
+        "The smallest eigenvalue is positive at 1 1/m and negative at 100 1/m; halve the bracket until it is "
+        "narrower than the tolerance.",
+        "import graspstab as gs\nfrom graspstab import paper\n\n\n"
+        "def smallest(k):\n    return gs.eigenvalues(paper.example_grasp(2, k))[0]\n\n"
+        "lo, hi = 1.0, 100.0\nwhile hi - lo > 1e-8:\n    mid = 0.5 * (lo + hi)\n"
+        "    lo, hi = (mid, hi) if smallest(mid) > 0 else (lo, mid)\n"
+        "kappa = 0.5 * (lo + hi)\nprint(f\"{kappa:.6f} 1/m\")\nprint(check(\"critical-kappa-case2\", kappa))",
+        _critical_case2, "number"),
+    Exercise(
+        "unstable-cases-phi", "examples", "A different finger placement",
+        "Move the fingers to $\\phi = 0.8$ rad (the paper has $\\pi/3 \\approx 1.047$). First predict which cases "
+        "of Table 1 lose stability for some $\\kappa_{co}$ in $[1, 100]$ 1/m; then check with "
+        "`paper.critical_curvature(case, phi=0.8)`.",
+        "cases = {...}  # the case numbers that lose stability\ncheck(\"unstable-cases-phi\", cases)",
+        "Case 3 now loses stability and case 5 no longer does: moving the fingers towards the objects' contact "
+        "helps the grasp whose objects roll, and hurts the one whose objects slide.",
+        "from graspstab import paper\n\n"
+        "cases = {c for c in paper.CASES if paper.critical_curvature(c, phi=0.8) is not None}\n"
+        "print(sorted(cases))\nprint(check(\"unstable-cases-phi\", cases))",
+        _unstable_cases, "set of cases"),
+    Exercise(
+        "fd-hessian", "verification", "A finite-difference Hessian of your own",
+        "Write a central finite-difference second derivative of the energy `energy.potential_energy` of case 3 "
+        "at $\\kappa_{co} = 30$ 1/m with respect to $\\alpha_3$, and give $H_{33}$ to a relative $10^{-4}$.",
+        "H33 = ...\ncheck(\"fd-hessian\", H33)",
+        "$H_{33} \\approx (U(h e_3) - 2U(0) + U(-h e_3))/h^2$ with a step $h$ of about $10^{-4}$ rad: small enough "
+        "for the truncation error, large enough for rounding.",
+        "import numpy as np\n\nfrom graspstab import paper\nfrom graspstab.exact import energy\n\n"
+        "g = paper.example_grasp(3, 30.0)\nh, e3 = 1e-4, np.array([0.0, 0.0, 1.0, 0.0, 0.0])\n"
+        "U = [float(energy.potential_energy(g, s * h * e3)) for s in (1, 0, -1)]\n"
+        "H33 = (U[0] - 2 * U[1] + U[2]) / h**2\nprint(f\"{H33:.4f}\")\nprint(check(\"fd-hessian\", H33))",
+        _fd_hessian, "number"),
+    Exercise(
+        "eigenvalue-mm", "eigenvalues", "The smallest eigenvalue in millimetres",
+        "Give the smallest eigenvalue of case 2's Hessian at $\\kappa_{co} = 30$ 1/m with every length of "
+        "$\\boldsymbol\\varepsilon$ measured in millimetres. Does the verdict change?",
+        "eigenvalue = ...\ncheck(\"eigenvalue-mm\", eigenvalue)",
+        "With lengths in mm, $H$ becomes $DHD$, $D = \\mathrm{diag}(10^{-3}, 10^{-3}, 1, 10^{-3}, 10^{-3})$. The "
+        "eigenvalues change, not by one factor; their signs do not (Sylvester's law of inertia), so the verdict "
+        "stays.",
+        "import numpy as np\n\nimport graspstab as gs\nfrom graspstab import paper\n\n"
+        "D = np.diag([1e-3, 1e-3, 1.0, 1e-3, 1e-3])\n"
+        "eigenvalue = np.linalg.eigvalsh(D @ gs.hessian(paper.example_grasp(2, 30.0)) @ D)[0]\n"
+        "print(f\"{eigenvalue:.4e}\")\nprint(check(\"eigenvalue-mm\", eigenvalue))",
+        _eigenvalue_mm, "number"),
+    Exercise(
+        "largest-fx-case1", "design", "How hard may case 1 press?",
+        "At $\\kappa_{co} = 30$ 1/m, case 1 is stable for small fingertip forces. Find the largest $f_x$ (N) "
+        "that keeps it stable, to $10^{-6}$ N.",
+        "f_x = ...  # N\ncheck(\"largest-fx-case1\", f_x)",
+        "Scan $f_x$ in one batched call, bracket the first sign change of the smallest eigenvalue, and refine "
+        "it; `graspstab.core.stability.first_zero` does both.",
+        "from graspstab import paper\nfrom graspstab.core import stability\n\n"
+        "f_x = stability.first_zero(lambda f: paper.example_grasp(1, 30.0, f_x=f), 0.01, 12.0)\n"
+        "print(f\"{f_x:.6f} N\")\nprint(check(\"largest-fx-case1\", f_x))",
+        _largest_fx, "number"),
+    Exercise(
+        "one-sliding-finger", "design", "Design a grasp with one frictionless finger on each object",
+        "Design a stable grasp (any geometry, as a `Grasp` or a grasp-file dictionary) in which each object has "
+        "exactly one frictionless finger; its other fingers may roll.",
+        "grasp = ...  # a graspstab.Grasp or a grasp-file dict\ncheck(\"one-sliding-finger\", grasp)",
+        "Case 2 of the paper already is one: fingers 12 and 23 slide, 11 and 24 roll, and it is stable at "
+        "$\\kappa_{co} = 30$ 1/m. Any grasp that passes the checker will do.",
+        "from graspstab import paper\n\ngrasp = paper.example_grasp(2, 30.0)\n"
+        "print(check(\"one-sliding-finger\", grasp))",
+        _one_sliding_finger, "grasp"),
+]}
+
+
+#: What check() says of an empty cell of a student notebook (``...`` still in the answer).
+NO_ANSWER = "no answer yet: replace the ... with yours and run the cell again"
+
+
+def _unanswered(answer) -> bool:
+    """The answer is still the ``...`` of a student notebook's empty cell (alone or inside a set/list)."""
+    if answer is Ellipsis:
+        return True
+    return isinstance(answer, set | frozenset | list | tuple) and any(a is Ellipsis for a in answer)
+
+
+def check(exercise_id: str, answer) -> CheckResult:
+    """Whether ``answer`` solves the exercise ``exercise_id``; when not, a hint (see :data:`EXERCISES`).
+
+    A student notebook runs top to bottom before it is filled in: an answer
+    that is still ``...`` gets :data:`NO_ANSWER`, not an error.
+
+    >>> print(check("fingertip-distance", ...))
+    not correct: no answer yet: replace the ... with yours and run the cell again
+    """
+    if exercise_id not in EXERCISES:
+        raise GraspError("exercise", f"no exercise {exercise_id!r} (choose from {', '.join(EXERCISES)})")
+    if _unanswered(answer):
+        return CheckResult(False, NO_ANSWER)
+    return EXERCISES[exercise_id].checker(answer)
+
+
+def time_class(seconds: float) -> str:
+    """A run time as a coarse class that does not change from run to run: under 1 s, 1-10 s, over 10 s."""
+    return "under 1 s" if seconds < 1.0 else "1-10 s" if seconds < 10.0 else "over 10 s"
+
+
+def solution_time(exercise_id: str) -> float:
+    """Seconds the exercise's solution code takes to run (its printed output is swallowed)."""
+    import contextlib
+    import io
+    import time
+
+    from . import exercises
+
+    start = time.perf_counter()
+    with contextlib.redirect_stdout(io.StringIO()):
+        exec(EXERCISES[exercise_id].solution_code, {"check": check, "exercises": exercises})  # noqa: S102
+    return time.perf_counter() - start

@@ -1,0 +1,32 @@
+"""Beyond the paper: designing a stable grasp of the paper's example, and how to measure its margin.
+
+``maps`` (the smallest eigenvalue over two parameters and the stability
+boundary), ``search`` (the most stable parameters within bounds), ``plots``
+(their figures), ``margin`` (units, Sylvester's law, a unit-free margin) and
+``boxes`` (a grasp of two boxes with flat contacts, which the paper's own
+form cannot analyse).
+"""
+
+from .maps import (
+    DEFAULT_POINTS,
+    DEFAULT_RANGES,
+    MEASURE_LABELS,
+    MEASURES,
+    PARAMETERS,
+    SYMBOLS,
+    UNITS,
+    StabilityMap,
+    boundary,
+    fixed_values,
+    label,
+    map_data,
+    stability_map,
+)
+from .plots import figure_from, map_figure, overview_figure
+from .search import Design, most_stable
+
+__all__ = [
+    "DEFAULT_POINTS", "DEFAULT_RANGES", "MEASURES", "MEASURE_LABELS", "PARAMETERS", "SYMBOLS", "UNITS", "Design",
+    "StabilityMap", "boundary", "figure_from", "fixed_values", "label", "map_data", "map_figure", "most_stable",
+    "overview_figure", "stability_map",
+]

@@ -1,0 +1,28 @@
+"""The paper's numerical example, section 5: eqs (31)-(35), Table 1, Figures 5-10, its claims.
+
+``example`` builds the example grasp and Table 1; ``figures`` draws Figures
+5-10 (imported on its own: it needs matplotlib); ``claims`` checks every
+statement of section 5 on the example.
+"""
+
+from .example import (
+    CASES,
+    FIGURE_SAMPLES,
+    FINGERS,
+    KAPPA_CO,
+    OVERRIDES,
+    PARAMETERS,
+    Case,
+    critical_curvature,
+    example_grasp,
+    figure_numbers,
+    hessian_expression,
+    smallest_eigenvalue,
+    sweep,
+    table1,
+)
+
+__all__ = [
+    "CASES", "FIGURE_SAMPLES", "FINGERS", "KAPPA_CO", "OVERRIDES", "PARAMETERS", "Case", "critical_curvature",
+    "example_grasp", "figure_numbers", "hessian_expression", "smallest_eigenvalue", "sweep", "table1",
+]

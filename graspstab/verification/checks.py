@@ -1,0 +1,114 @@
+"""Checks of the closed forms: against the brute force, the exact energy, and other readings.
+
+Each function returns what it found, so that the book prints it and the
+tests assert on it:
+
+* :func:`finite_difference_hessian`: a third route to H, second differences
+  of the exact energy of :mod:`graspstab.exact.energy`;
+* :func:`taylor_remainders`: eq (37) as a statement about the exact energy;
+* :func:`brute_force_differences`: the closed forms against
+  :mod:`graspstab.verification.brute_force`;
+* :func:`reading_alternatives`: what the brute force says of the other
+  ways to read the printed equations (the reading notes of
+  :mod:`graspstab.core.hessians`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..core import hessians
+from ..core.frames import finger_frame
+from ..core.model import Grasp
+from ..exact.energy import potential_energy
+from . import brute_force
+
+
+def taylor_remainders(grasp: Grasp, direction, steps=(1.0, 0.5, 0.25, 0.125)) -> np.ndarray:
+    """``abs(U(t d) - U(0) - t d.G - t^2/2 d.H.d)`` for each t: eq (37) says it shrinks like t^3."""
+    d = np.asarray(direction, float)
+    G, H = hessians.gradient(grasp), hessians.hessian(grasp)
+    U0 = float(potential_energy(grasp, np.zeros_like(d)))
+    out = []
+    for t in steps:
+        U = float(potential_energy(grasp, t * d))
+        out.append(abs(U - U0 - t * d @ G - 0.5 * t**2 * d @ H @ d))
+    return np.array(out)
+
+
+def brute_force_differences(grasps) -> np.ndarray:
+    """``max(abs(H_closed - H_brute)) / max(abs(H_brute))`` for each grasp."""
+    return np.array([float(np.max(brute_force.relative_difference(hessians.hessian(g),
+                                                                  brute_force.brute_force(g).hessian)))
+                     for g in grasps])
+
+
+# -- other readings of the printed equations ----------------------------------------------
+def _finger_hessian_variant(frame, friction: bool, variant: str) -> np.ndarray:
+    """H^fs or H^fr of one finger, written out from eqs (18)-(23) with one reading changed."""
+    E, v_b = hessians.E_co(frame), hessians.V_B
+    v_a = E[..., :, 2]
+    if variant == "fs is friction":  # swap the two forms
+        friction = not friction
+    if friction:
+        W, k = hessians.W_fr(frame), frame.K
+        s_a, s_b = hessians.s_fr(frame)
+        if variant == "R u1 . f unrotated":  # {R u1}{f} with f left in Sigma_fij
+            Ru1 = frame.R_c[..., :, 0]
+            dot = np.sum(Ru1 * frame.f, -1)
+            s_a = hessians.s_fs(frame)[0] - frame.kappa_t / frame.kappa_c**2 * dot
+    else:
+        W, k = hessians.W_fs(frame), hessians.K_fs(frame)
+        s_a, s_b = hessians.s_fs(frame)
+    if variant == "no force terms":  # drop s_a and s_b: a stiffness without the initial forces
+        s_a, s_b = 0.0 * s_a, 0.0 * s_b
+    EW = E @ W
+    H = np.einsum("...ik,...k,...jk->...ij", EW, k, EW) + s_a[..., None, None] * v_a[..., :, None] * v_a[..., None, :]
+    vb = v_a if (variant == "v_bi is v_ai" and friction) else v_b
+    return H + s_b[..., None, None] * vb[..., :, None] * vb[..., None, :]
+
+
+#: The readings compared by :func:`reading_alternatives`, with what each changes.
+ALTERNATIVES = {
+    "as read here": "the reading notes of graspstab.core.hessians",
+    "fs is friction": 'eq (18) for rolling and eq (22) for sliding fingers (the words after eq (20))',
+    "v_bi is v_ai": "v_bi of eq (22) read as v_ai, the vector of the s_a term",
+    "R u1 . f unrotated": "{R u1}{f} of eq (23) with f_ij left in the finger frame",
+    "no force terms": "s_a and s_b dropped: the springs' stiffness alone, without the initial forces",
+}
+
+
+def reading_alternatives(grasp: Grasp) -> dict[str, float]:
+    """For each reading in :data:`ALTERNATIVES`, its relative difference from the brute force."""
+    ref = brute_force.brute_force(grasp).hessian
+    out = {}
+    for variant in ALTERNATIVES:
+        H = sum(_finger_hessian_variant(finger_frame(grasp, i, f), f.friction, variant)
+                for i, _, f in grasp.fingers)
+        if grasp.object_friction:
+            H = hessians.A @ H @ hessians.A.T
+        out[variant] = float(np.max(brute_force.relative_difference(H, ref)))
+    return out
+
+
+
+def finite_difference_hessian(grasp: Grasp, steps=None) -> np.ndarray:
+    """Central second differences of the exact energy U(epsilon) of :mod:`graspstab.exact.energy`.
+
+    A third route to H, through the paper's frame algebra (eqs 6-13) with
+    the sliding fingers' beta found numerically (eq 17.a): it checks the
+    brute force's own steps.  Default steps: 2 um for lengths, 20 urad for alpha_3.
+    All stencil points are evaluated in one batched call.
+    """
+    n = grasp.n_coordinates
+    h = np.full(n, 2e-6) if steps is None else np.asarray(steps, float)
+    if steps is None:
+        h[2] = 2e-5
+    signs = np.array([[1, 1], [1, -1], [-1, 1], [-1, -1]], float)
+    points = np.zeros((n, n, 4, n))
+    for a in range(n):
+        for b in range(n):
+            points[a, b, :, a] += signs[:, 0] * h[a]
+            points[a, b, :, b] += signs[:, 1] * h[b]
+    U = potential_energy(grasp, points)
+    return np.einsum("abk,k->ab", U, signs[:, 0] * signs[:, 1]) / (4 * np.outer(h, h))
