@@ -27,7 +27,7 @@ from pathlib import Path
 import jsonschema
 
 from ..errors import GraspError
-from .model import Contact, Finger, Grasp, GraspedObject
+from .model import Contact, Finger, Grasp, GraspedObject, Inertia
 
 
 @lru_cache(maxsize=1)
@@ -67,8 +67,8 @@ def _describe(error: jsonschema.ValidationError) -> tuple[str, str]:
         if path == ["objects"]:
             return "objects", f"must hold exactly two objects (got {len(value)})"
         return _path(path), f"must be a vector of 2 numbers (got {len(value)})"
-    if v == "exclusiveMinimum":
-        return _path(path[:-1]), f"must be > 0 (got {_short(value)})"
+    if v == "exclusiveMinimum":  # a stiffness component is named by its vector, a mass by itself
+        return _path(path[:-1] if path and isinstance(path[-1], int) else path), f"must be > 0 (got {_short(value)})"
     if v == "minimum":
         return _path(path[:-1]), (f"force[0] = {_short(value)} < 0 would pull the object; "
                                   "a fingertip can only press (force[0] >= 0)")
@@ -114,7 +114,9 @@ def grasp_from_dict(doc) -> Grasp:
                    finger_curvature=f["finger_curvature"], stiffness=f["stiffness"],
                    force=f["force"], friction=f["friction"], name=f.get("name", ""))
             for f in o["fingers"])
-        objects.append(GraspedObject(Contact(c["position"], c["normal"], c["curvature"]), fingers))
+        m = o.get("inertia")
+        inertia = None if m is None else Inertia(m["mass"], m["moment_of_inertia"], m["centre_of_mass"])
+        objects.append(GraspedObject(Contact(c["position"], c["normal"], c["curvature"]), fingers, inertia))
     return Grasp(tuple(objects), object_friction=doc["object_contact"]["friction"])
 
 

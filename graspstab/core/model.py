@@ -96,11 +96,25 @@ class Finger:
 
 
 @dataclass(frozen=True, eq=False)
+class Inertia:
+    """The mass properties of one object, for its motion (:mod:`graspstab.dynamics`); the paper needs none."""
+
+    mass: np.ndarray  # m_i, (...), kg (> 0)
+    moment: np.ndarray  # I_i about the centre of mass, (...), kg m^2 (> 0)
+    centre: np.ndarray  # the centre of mass in Sigma_oi, (..., 2), m
+
+    def __post_init__(self):
+        for f in fields(self):
+            object.__setattr__(self, f.name, _as_float_array(getattr(self, f.name), f.name))
+
+
+@dataclass(frozen=True, eq=False)
 class GraspedObject:
-    """One grasped object: its contact with the other object and its fingers."""
+    """One grasped object: its contact with the other object, its fingers, and (optionally) its inertia."""
 
     contact: Contact  # the contact with the other object
     fingers: tuple[Finger, ...] = field(default_factory=tuple)  # the fingers holding it
+    inertia: Inertia | None = None  # mass, moment of inertia, centre of mass; None: not given (statics only)
 
     def __post_init__(self):
         object.__setattr__(self, "fingers", tuple(self.fingers))
@@ -163,7 +177,8 @@ class Grasp:
             return replace(rec, **changes)
 
         objects = tuple(
-            GraspedObject(pick_record(o.contact), tuple(pick_record(f) for f in o.fingers))
+            GraspedObject(pick_record(o.contact), tuple(pick_record(f) for f in o.fingers),
+                          None if o.inertia is None else pick_record(o.inertia))
             for o in self.objects
         )
         return Grasp(objects, self.object_friction)
@@ -211,7 +226,8 @@ class Grasp:
                 object.__setattr__(copy, f.name, value)
             return copy
 
-        objects = tuple(GraspedObject(restrict(o.contact), tuple(restrict(f) for f in o.fingers))
+        objects = tuple(GraspedObject(restrict(o.contact), tuple(restrict(f) for f in o.fingers),
+                                      None if o.inertia is None else restrict(o.inertia))
                         for o in self.objects)
         part = object.__new__(Grasp)
         object.__setattr__(part, "objects", objects)
@@ -242,18 +258,20 @@ class Grasp:
                      force=vec(f.force), friction=f.friction)
             return d
 
-        return {
-            "object_contact": {"friction": self.object_friction},
-            "objects": [
-                {"contact": {"position": vec(o.contact.position), "normal": vec(o.contact.normal),
+        def object_dict(o: GraspedObject) -> dict:
+            d = {"contact": {"position": vec(o.contact.position), "normal": vec(o.contact.normal),
                              "curvature": float(o.contact.curvature)},
                  "fingers": [finger_dict(f) for f in o.fingers]}
-                for o in self.objects
-            ],
-        }
+            if o.inertia is not None:
+                d["inertia"] = {"mass": float(o.inertia.mass), "moment_of_inertia": float(o.inertia.moment),
+                                "centre_of_mass": vec(o.inertia.centre)}
+            return d
+
+        return {"object_contact": {"friction": self.object_friction},
+                "objects": [object_dict(o) for o in self.objects]}
 
 
-_VECTOR_FIELDS = {"position", "normal", "stiffness", "force"}
+_VECTOR_FIELDS = {"position", "normal", "stiffness", "force", "centre"}
 
 
 def _first_bad(mask: np.ndarray, values: np.ndarray) -> str:
@@ -313,6 +331,16 @@ def _validate(g: Grasp) -> tuple[int, ...]:
         check_vector(c.normal, f"{base}.normal")
         check_normal(c.normal, f"{base}.normal")
         check_curvature(c.curvature, f"{base}.curvature", flat_allowed=False)
+        if obj.inertia is not None:
+            m, base = obj.inertia, f"objects[{i}].inertia"
+            for name, label in (("mass", "mass"), ("moment", "moment_of_inertia"), ("centre", "centre_of_mass")):
+                check_finite(getattr(m, name), f"{base}.{label}")
+            check_vector(m.centre, f"{base}.centre_of_mass")
+            for name, label, unit in (("mass", "mass", "kg"), ("moment", "moment_of_inertia", "kg m^2")):
+                value = getattr(m, name)
+                if np.any(value <= 0):
+                    raise GraspError(f"{base}.{label}", f"must be > 0 {unit} (got {_first_bad(value <= 0, value)})")
+                shapes.append(value.shape)
         for j, f in enumerate(obj.fingers):
             base = f"objects[{i}].fingers[{j}]"
             for name in ("position", "normal", "curvature", "finger_curvature", "stiffness", "force"):
