@@ -80,15 +80,15 @@ def test_each_fingertip_touches_the_object_arc_at_the_contact(grasp, figures):
         assert np.hypot(*(contact - tip_centre)) == pytest.approx(MM / abs(kf), rel=1e-9)
         # and where the paper's frames put it: Sigma_cij at coi p_cij - coi c_coi, contact 1/kc along n
         frame = finger_frame(grasp, i, finger)
-        sigma_c = (frame.p_c - frame.c_co) * MM
+        sigma_c = (frame.co_p_c - frame.obj.co_c_co) * MM
         assert np.allclose(arc_centre, sigma_c, atol=1e-9 * MM)
-        assert np.allclose(contact, sigma_c + frame.R_c[:, 0] * MM / kc, atol=1e-9 * MM)
+        assert np.allclose(contact, sigma_c + frame.co_R_c[:, 0] * MM / kc, atol=1e-9 * MM)
         assert np.allclose(drawn[f"frame:c{name}:x"][0], sigma_c, atol=1e-9)
-        assert np.allclose(drawn[f"frame:f{name}:x"][0], sigma_c + frame.R_c @ frame.p_f * MM, atol=1e-9)
+        assert np.allclose(drawn[f"frame:f{name}:x"][0], sigma_c + frame.co_R_c @ frame.c_p_f * MM, atol=1e-9)
         # the spring starts at the fingertip (its centre when convex) and runs out along the normal
         spring = drawn[f"spring:{name}"]
         out = spring[np.isfinite(spring[:, 0])] - contact
-        assert np.all(out @ frame.R_c[:, 0] >= -1e-9)
+        assert np.all(out @ frame.co_R_c[:, 0] >= -1e-9)
 
 
 @pytest.mark.parametrize("grasp", GRASPS)

@@ -116,8 +116,8 @@ def test_eq_6_keeps_the_two_circles_in_contact_for_finite_alpha():
     rng = np.random.default_rng(2)
     alpha = rng.normal(size=(100, 5)) * [0.01, 0.01, 1.0, 0.02, 0.02]
     # centres in Sigma_c: object 1's at -1/kappa u1, object 2's at +1/kappa u1, both Sigma_coi parallel
-    c1 = -f1.c_co + dp.object_contact_displacement(alpha, f1)[0]
-    c2 = -f2.c_co + dp.object_contact_displacement(alpha, f2)[0]
+    c1 = -f1.obj.co_c_co + dp.object_contact_displacement(alpha, f1.obj)[0]
+    c2 = -f2.obj.co_c_co + dp.object_contact_displacement(alpha, f2.obj)[0]
     assert np.allclose(np.linalg.norm(c2 - c1, axis=-1), 2 / 37.0, rtol=0, atol=1e-15)
 
 
@@ -126,7 +126,7 @@ def test_rolling_beta_rolls_without_slipping(frames):
     rng = np.random.default_rng(3)
     for fr in frames:
         alpha = rng.normal(size=5) * 0.3
-        _, zeta = dp.object_contact_displacement(alpha, fr)
+        _, zeta = dp.object_contact_displacement(alpha, fr.obj)
         beta = dp.rolling_beta(alpha, fr)
         arc_object = (beta - zeta) / fr.kappa_c  # contact point moved on the object, relative to it
         arc_finger = -beta / fr.kappa_f  # ... and on the fingertip, which does not turn
@@ -139,7 +139,7 @@ def test_finger_stays_on_its_circle_for_finite_motion(frames):
     for fr in frames:
         alpha, beta = rng.normal(size=5) * 0.02, rng.normal() * 0.5
         centre, _ = dp.finger_contact_displacement(alpha, fr)
-        tip = fr.p_f + dp.finger_displacement(alpha, beta, fr)
+        tip = fr.c_p_f + dp.finger_displacement(alpha, beta, fr)
         assert np.linalg.norm(tip - centre) == pytest.approx(abs(1 / fr.kappa_t), rel=1e-12)
 
 

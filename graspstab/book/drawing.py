@@ -32,7 +32,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Polygon
 
 from .. import paper
-from ..core.frames import GAMMA, c_co_in_co, contact_rotation, curvature_centre, finger_frame, rot, tangent
+from ..core.frames import ObjectFrame, curvature_centre, finger_frame, object_frame, rot, tangent
 from ..core.model import Finger, Grasp
 from ..errors import GraspError
 from ..exact import displacement, energy
@@ -49,41 +49,22 @@ LEGEND_ORDER = ("object 1", "object 2", "fingertip, rolling", "fingertip, slidin
                 "frame x", "frame y", "")
 
 
-class ObjectPose(NamedTuple):
-    """Where object i sits in Sigma_c; also the ``frame`` that eq (6) needs (gamma, kappa_co, c_co)."""
+def moved(obj: ObjectFrame, alpha, x) -> np.ndarray:
+    """Points x (..., 2) of object ``obj``, given in Sigma_c (m), after the finite motion alpha of eq (6).
 
-    gamma: float  # gamma_i of eq (2)
-    kappa_co: float  # kappa_coi, 1/m
-    c_co: np.ndarray  # coi c_coi of eq (7), m
-    R_co: np.ndarray  # oi R_coi of eq (2)
-    p_co: np.ndarray  # oi p_coi of eq (2), m
-
-    def point(self, x) -> np.ndarray:
-        """World position (m) of points x (..., 2) given in Sigma_oi: R_coi^T (x - p_coi) - c_coi."""
-        return np.einsum("ji,...j->...i", self.R_co, np.asarray(x, float) - self.p_co) - self.c_co
-
-    def direction(self, d) -> np.ndarray:
-        """World direction of directions d (..., 2) given in Sigma_oi: R_coi^T d."""
-        return np.einsum("ji,...j->...i", self.R_co, np.asarray(d, float))
-
-    def moved(self, alpha, x) -> np.ndarray:
-        """World points x (..., 2) after the finite motion alpha of eq (6).
-
-        The centre -c_coi of the contact circle moves by delta x_coi and the
-        object turns by delta zeta_coi about it:
-        X -> (-c_coi + delta x_coi) + Rot(delta zeta_coi) (X + c_coi).
-        """
-        dx, dzeta = displacement.object_contact_displacement(alpha, self)
-        return -self.c_co + dx + np.einsum("ij,...j->...i", rot(dzeta), np.asarray(x, float) + self.c_co)
+    The centre -c_coi of the contact circle moves by delta x_coi and the
+    object turns by delta zeta_coi about it:
+    X -> (-c_coi + delta x_coi) + Rot(delta zeta_coi) (X + c_coi).
+    """
+    dx, dzeta = displacement.object_contact_displacement(alpha, obj)
+    return -obj.co_c_co + dx + np.einsum("ij,...j->...i", rot(dzeta), np.asarray(x, float) + obj.co_c_co)
 
 
-def object_pose(grasp: Grasp, i: int) -> ObjectPose:
-    """The pose of object i (0 or 1) in Sigma_c, from its contact with the other object (eqs 2, 7)."""
-    c = grasp.objects[i].contact
-    gamma = GAMMA[i]
-    return ObjectPose(gamma=gamma, kappa_co=float(c.curvature), c_co=c_co_in_co(c.curvature, gamma),
-                      R_co=contact_rotation(c.normal, gamma),
-                      p_co=curvature_centre(c.position, c.normal, c.curvature))
+def object_pose(grasp: Grasp, i: int) -> ObjectFrame:
+    """Where object i (0 or 1) of a single grasp sits in Sigma_c: its frame (eqs 2, 7)."""
+    if grasp.batch_shape != ():
+        raise GraspError("", f"a drawing shows one grasp; this one is a batch of shape {grasp.batch_shape}")
+    return object_frame(grasp, i)
 
 
 class FingerGeometry(NamedTuple):
@@ -98,13 +79,13 @@ class FingerGeometry(NamedTuple):
     kappa_f: float  # the fingertip's curvature, 1/m
 
 
-def finger_geometry(pose: ObjectPose, finger: Finger) -> FingerGeometry:
+def finger_geometry(pose: ObjectFrame, finger: Finger) -> FingerGeometry:
     """Where a finger and its frames are, in Sigma_c."""
-    n = pose.direction(finger.normal)
+    n = pose.direction_in_c(finger.normal)
     kc, kf = float(finger.curvature), float(finger.finger_curvature)
-    contact = pose.point(finger.position)
+    contact = pose.point_in_c(finger.position)
     far = np.full(2, np.inf)  # a flat surface has its centre of curvature at infinity
-    centre = pose.point(curvature_centre(finger.position, finger.normal, kc)) if kc != 0 else far
+    centre = pose.point_in_c(curvature_centre(finger.position, finger.normal, kc)) if kc != 0 else far
     return FingerGeometry(contact=contact, normal=n, axes=np.stack([n, tangent(n)], -1), centre=centre,
                           tip_centre=contact + n / kf if kf != 0 else far, kappa_c=kc, kappa_f=kf)
 
@@ -220,7 +201,7 @@ def _extent(grasp: Grasp) -> float:
     points = [np.zeros(2)]
     for i, obj in enumerate(grasp.objects):
         pose = object_pose(grasp, i)
-        points.append(pose.point(np.zeros(2)))
+        points.append(pose.point_in_c(np.zeros(2)))
         points += [finger_geometry(pose, f).tip_centre for f in obj.fingers if f.finger_curvature != 0]
         points += [finger_geometry(pose, f).contact for f in obj.fingers]
     extent = float(np.max(np.abs(np.array(points))))
@@ -274,14 +255,14 @@ def draw_grasp(grasp: Grasp, ax=None, virtual_radius=None, frames=True, outlines
         colour = OBJECT_COLOURS[i]
         label = f"object {i + 1}: its circles of curvature"
         reach = _extent(grasp)
-        radius = abs(1.0 / pose.kappa_co)
-        arc = _contact_arc(-pose.c_co, np.zeros(2), half_width=min(ARC_HALF_WIDTH, 0.8 * reach / radius))
+        radius = abs(1.0 / float(pose.kappa_co))
+        arc = _contact_arc(-pose.co_c_co, np.zeros(2), half_width=min(ARC_HALF_WIDTH, 0.8 * reach / radius))
         if outlines is not None and i in outlines:
-            ax.plot(*_mm(pose.point(np.asarray(outlines[i], float))), color=colour, lw=1.0, alpha=0.7,
+            ax.plot(*_mm(pose.point_in_c(np.asarray(outlines[i], float))), color=colour, lw=1.0, alpha=0.7,
                     label=once(f"object {i + 1}: outline"), gid=f"outline:{i + 1}")
         ax.plot(*_mm(arc), color=colour, lw=2.6, solid_capstyle="round", label=once(label), gid=f"object_arc:{i + 1}")
         if virtual_radius is not None:
-            ax.plot(*_mm(_circle(pose.point(np.zeros(2)), virtual_radius)), color="0.6", lw=0.9, ls="--", zorder=1,
+            ax.plot(*_mm(_circle(pose.point_in_c(np.zeros(2)), virtual_radius)), color="0.6", lw=0.9, ls="--", zorder=1,
                     label=once(rf"virtual circle, radius $r$ = {virtual_radius * MM:g} mm (eq 32)"),
                     gid=f"virtual_circle:{i + 1}")
         for j, finger in enumerate(obj.fingers):
@@ -320,8 +301,8 @@ def draw_grasp(grasp: Grasp, ax=None, virtual_radius=None, frames=True, outlines
                 frame_list.append(_Frame(g.tip_centre, g.axes, f"f{name}", away=-g.axes[:, 1],
                                          distance=abs(1 / g.kappa_f) + 0.9 * size))  # beside the fingertip
         if radius <= 3 * reach:
-            frame_list.append(_Frame(-pose.c_co, np.eye(2), f"co{i + 1}", away=(-pose.gamma, 1.0)))
-        frame_list.append(_Frame(pose.point(np.zeros(2)), pose.R_co.T, f"o{i + 1}"))
+            frame_list.append(_Frame(-pose.co_c_co, np.eye(2), f"co{i + 1}", away=(-pose.gamma, 1.0)))
+        frame_list.append(_Frame(pose.point_in_c(np.zeros(2)), pose.o_R_co.T, f"o{i + 1}"))
     ax.plot(0.0, 0.0, "o", color="black", ms=3.5, zorder=4, label=once("contact point"), gid="contact:objects")
     if frames:
         _draw_frames(ax, [_Frame(np.zeros(2), np.eye(2), "c", away=(0.3, -1.0)), *frame_list], size, points)
@@ -385,10 +366,10 @@ def motions_drawing(kappa_co: float = 30.0, amounts=None):
     parts = []  # per object: name -> (points in Sigma_c, plot style)
     for i, obj in enumerate(grasp.objects):
         pose = object_pose(grasp, i)
-        centre, origin = -pose.c_co, pose.point(np.zeros(2))
-        contacts = np.array([pose.point(f.position) for f in obj.fingers])
+        centre, origin = -pose.co_c_co, pose.point_in_c(np.zeros(2))
+        contacts = np.array([pose.point_in_c(f.position) for f in obj.fingers])
         parts.append((pose, {
-            "contact_circle": (_circle(centre, 1 / pose.kappa_co), {"lw": 1.6}),
+            "contact_circle": (_circle(centre, 1 / float(pose.kappa_co)), {"lw": 1.6}),
             "virtual_circle": (_circle(origin, r), {"lw": 0.9, "ls": "--"}),
             "marker": (np.array([origin, contacts[0]]), {"lw": 2.0}),
             "finger_contacts": (contacts, {"ls": "none", "marker": "o", "ms": 4}),
@@ -400,7 +381,7 @@ def motions_drawing(kappa_co: float = 30.0, amounts=None):
         for i, (pose, shapes) in enumerate(parts):
             for name, (points, style) in shapes.items():
                 ax.plot(*_mm(points), color=BEFORE, gid=f"before:{i + 1}:{name}", **style)
-                ax.plot(*_mm(pose.moved(alpha, points)), color=OBJECT_COLOURS[i], gid=f"after:{i + 1}:{name}",
+                ax.plot(*_mm(moved(pose, alpha, points)), color=OBJECT_COLOURS[i], gid=f"after:{i + 1}:{name}",
                         **style)
         ax.plot(0.0, 0.0, "x", color="black", ms=6, gid="sigma_c")
         unit = "rad" if k == 2 else "mm"
@@ -432,7 +413,7 @@ def turn_about_finger_centre(zeta: float, frame) -> np.ndarray:
     alpha = [(Rot(zeta) - I)(c_coi - p_cij), zeta, 0, 0]: then delta zeta_coi
     = zeta (6.b) and delta x_cij = 0 (11.a).
     """
-    shift = (rot(zeta) - np.eye(2)) @ (frame.c_co - frame.p_c)
+    shift = (rot(zeta) - np.eye(2)) @ (frame.obj.co_c_co - frame.co_p_c)
     return np.array([shift[0], shift[1], zeta, 0.0, 0.0])
 
 
@@ -454,9 +435,9 @@ def _finger_shift_panel(ax, case: int, kappa_co: float, zeta: float) -> np.ndarr
     mark = np.array([g.centre, g.contact])
     ax.plot(*_mm(_circle(g.centre, rc)), color=BEFORE, lw=1.4, gid="before:object_circle")
     ax.plot(*_mm(mark), color=BEFORE, lw=1.6, gid="before:mark")
-    ax.plot(*_mm(pose.moved(alpha, _circle(g.centre, rc))), color=OBJECT_COLOURS[0], lw=1.8,
+    ax.plot(*_mm(moved(pose, alpha, _circle(g.centre, rc))), color=OBJECT_COLOURS[0], lw=1.8,
             label="object 1: its circle of curvature at finger 11", gid="after:object_circle")
-    ax.plot(*_mm(pose.moved(alpha, mark)), color=OBJECT_COLOURS[0], lw=1.6, ls=":",
+    ax.plot(*_mm(moved(pose, alpha, mark)), color=OBJECT_COLOURS[0], lw=1.6, ls=":",
             label=r"mark on the object (turns by $\zeta$)", gid="after:mark")
     # the fingertip before and after, and its direction from Sigma_c11
     ax.add_patch(Polygon(np.column_stack(_mm(_circle(g.tip_centre, rf))), closed=True, fc="0.93", ec=BEFORE,
@@ -487,7 +468,7 @@ def _finger_shift_panel(ax, case: int, kappa_co: float, zeta: float) -> np.ndarr
            else rf"sliding (case {case}): $\beta$ of eq (17.a)")
     _style(ax, f"{how} = {round(beta, 3) + 0.0:.3f} rad")
     return np.vstack([centre + 0.2 * rc, centre - 0.2 * rc, _circle(g.tip_centre, 1.4 * rf), _circle(tip, 1.4 * rf),
-                      pose.moved(alpha, g.contact)]) * MM
+                      moved(pose, alpha, g.contact)]) * MM
 
 
 def finger_shift_drawing(kappa_co: float = 30.0, zeta: float = 0.5):

@@ -255,8 +255,8 @@ EXERCISES = {e.id: e for e in [
         "import numpy as np\n\nfrom graspstab import paper\nfrom graspstab.core import frames\n"
         "from graspstab.exact import displacement\n\n"
         "g = paper.example_grasp(2, 30.0)\nfr = frames.finger_frame(g, 0, g.objects[0].fingers[0])\n"
-        "dx_co, dzeta = displacement.object_contact_displacement(exercises.ALPHA, fr)\n"
-        "T_co_c = np.eye(3)\nT_co_c[:2, :2], T_co_c[:2, 2] = fr.R_c, fr.p_c  # coi T_cij\n"
+        "dx_co, dzeta = displacement.object_contact_displacement(exercises.ALPHA, fr.obj)\n"
+        "T_co_c = np.eye(3)\nT_co_c[:2, :2], T_co_c[:2, 2] = fr.co_R_c, fr.co_p_c  # coi T_cij\n"
         "T_move = np.eye(3)\nT_move[:2, :2], T_move[:2, 2] = frames.rot(dzeta), dx_co  # coi T_coi'\n"
         "dx_c11 = (np.linalg.inv(T_co_c) @ T_move @ T_co_c)[:2, 2]\n"
         "print(check(\"eq11a\", dx_c11))",
@@ -306,7 +306,7 @@ EXERCISES = {e.id: e for e in [
         "orthogonal to $\\mathbf{u}$. Its one non-zero eigenvalue is $w|\\mathbf{u}|^2$.",
         "import numpy as np\n\nfrom graspstab import paper\nfrom graspstab.core import frames, hessians\n\n"
         "g = paper.example_grasp(2, 30.0)\nfr = frames.finger_frame(g, 0, g.objects[0].fingers[1])\n"
-        "u = hessians.E_co(fr) @ hessians.w_fd(fr)\n"
+        "u = hessians.E_co(fr.obj) @ hessians.w_fd(fr)\n"
         "eigenvalue = fr.K[1] ** 2 / hessians.sliding_denominator(fr) * (u @ u)\n"
         "print(f\"{eigenvalue:.4f}\")\nprint(check(\"hfd-eigenvalue\", eigenvalue))",
         _hfd_eigenvalue, "number"),

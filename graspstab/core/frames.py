@@ -15,10 +15,12 @@ last two.
 
 from __future__ import annotations
 
+import weakref
 from typing import NamedTuple
 
 import numpy as np
 
+from ..errors import UsageError
 from .model import Finger, Grasp
 
 #: gamma_i of eq (2), for object 1 and object 2.
@@ -46,15 +48,6 @@ def tangent(n: np.ndarray) -> np.ndarray:
     array([-0.,  1.])
     """
     return np.stack([-n[..., 1], n[..., 0]], -1)
-
-
-def cross_row(p: np.ndarray) -> np.ndarray:
-    """The row [p x] = [-p_y, p_x] of eq (19), so that [p x] q = p_x q_y - p_y q_x.
-
-    >>> cross_row(np.array([2.0, 3.0]))
-    array([-3.,  2.])
-    """
-    return np.stack([-p[..., 1], p[..., 0]], -1)
 
 
 def contact_rotation(n: np.ndarray, gamma: float = 1.0) -> np.ndarray:
@@ -94,58 +87,144 @@ def _matvec(R: np.ndarray, v: np.ndarray) -> np.ndarray:
                      R[..., 1, 0] * v[..., 0] + R[..., 1, 1] * v[..., 1]], -1)
 
 
-class FingerFrame(NamedTuple):
-    """Everything eqs (6)-(30) need of finger j on object i, in Sigma_coi."""
+class ObjectFrame(NamedTuple):
+    """What eqs (6)-(30) need of object i itself: its frame Sigma_coi at the contact between the objects.
 
+    Names follow the paper: a left superscript becomes a prefix naming the frame a
+    quantity is written in (``o_R_co`` is oi R_coi, ``co_c_co`` is coi c_coi).
+    """
+
+    index: int  # i - 1: 0 for object 1, 1 for object 2
     gamma: float  # gamma_i of eq (2)
-    R_co: np.ndarray  # oi R_coi of eq (2), (..., 2, 2)
-    p_co: np.ndarray  # oi p_coi of eq (2): centre of object i's circle at the object contact, (..., 2), m
-    R_c_o: np.ndarray  # oi R_cij of eq (2), (..., 2, 2)
-    p_c_o: np.ndarray  # oi p_cij of eq (2): centre of the object's circle at finger j, (..., 2), m
+    o_R_co: np.ndarray  # oi R_coi of eq (2), (..., 2, 2)
+    o_p_co: np.ndarray  # oi p_coi of eq (2): centre of object i's circle at the object contact, (..., 2), m
     kappa_co: np.ndarray  # kappa_coi, (...), 1/m
-    c_co: np.ndarray  # coi c_coi of eq (7), (..., 2), m
-    c_c: np.ndarray  # coi c_cij: finger j's contact point in Sigma_coi, (..., 2), m
-    R_c: np.ndarray  # coi R_cij = (oi R_coi)^T oi R_cij, (..., 2, 2)
-    p_c: np.ndarray  # coi p_cij of eq (12), (..., 2), m (infinite where the object is flat there)
+    co_c_co: np.ndarray  # coi c_coi of eq (7): the contact point between the objects, (..., 2), m
+
+    def point_in_c(self, x) -> np.ndarray:
+        """Points x (..., 2) given in Sigma_oi, in Sigma_c (m): R_coi^T (x - p_coi) - c_coi (eqs 2, 7).
+
+        Sigma_coi is parallel to Sigma_c, and its origin is at -coi c_coi from the contact point.
+        """
+        return _matvec(np.swapaxes(self.o_R_co, -1, -2), np.asarray(x, float) - self.o_p_co) - self.co_c_co
+
+    def direction_in_c(self, d) -> np.ndarray:
+        """Directions d (..., 2) given in Sigma_oi, in Sigma_c: R_coi^T d."""
+        return _matvec(np.swapaxes(self.o_R_co, -1, -2), np.asarray(d, float))
+
+
+class FingerFrame(NamedTuple):
+    """Everything eqs (6)-(30) need of finger j on object i; ``obj`` is the frame of its object.
+
+    The prefix names the frame a vector is written in, as the paper's left superscript:
+    ``o_`` Sigma_oi, ``co_`` Sigma_coi, ``c_`` Sigma_cij; ``f`` and ``K`` are in Sigma_fij.
+    """
+
+    obj: ObjectFrame  # the object it holds
+    j: int  # its index among the object's fingers
+    o_R_c: np.ndarray  # oi R_cij of eq (2), (..., 2, 2)
+    o_p_c: np.ndarray  # oi p_cij of eq (2): centre of the object's circle at finger j, (..., 2), m
+    co_c_c: np.ndarray  # coi c_cij: finger j's contact point, (..., 2), m
+    co_R_c: np.ndarray  # coi R_cij = (oi R_coi)^T oi R_cij, (..., 2, 2)
+    co_p_c: np.ndarray  # coi p_cij of eq (12), (..., 2), m (infinite where the object is flat there)
     kappa_c: np.ndarray  # kappa_cij, (...), 1/m
     kappa_f: np.ndarray  # kappa_fij, (...), 1/m
     kappa_t: np.ndarray  # kappa~_ij of eq (2), (...), 1/m (0 where one surface is flat)
     kappa_sum: np.ndarray  # kappa_cij + kappa_fij, (...), 1/m (> 0 for a feasible contact)
-    p_f: np.ndarray  # cij p_fij = kappa~^{-1} u_1 of eq (2), (..., 2), m (infinite where a surface is flat)
+    c_p_f: np.ndarray  # cij p_fij = kappa~^{-1} u_1 of eq (2), (..., 2), m (infinite where a surface is flat)
     K: np.ndarray  # [k_xij, k_yij], (..., 2), N/m
     f: np.ndarray  # f_ij in Sigma_fij, (..., 2), N
-    f_co: np.ndarray  # coi f_ij = coi R_cij f_ij of eq (19), (..., 2), N
+    co_f: np.ndarray  # coi f_ij = coi R_cij f_ij of eq (19), (..., 2), N
 
 
-def finger_frame(grasp: Grasp, i: int, finger: Finger) -> FingerFrame:
-    """The frames of eqs (1), (2), (7) and (12) for a finger on object i (0 or 1)."""
-    contact = grasp.objects[i].contact
-    gamma = GAMMA[i]
-    R_co = contact_rotation(contact.normal, gamma)
-    p_co = curvature_centre(contact.position, contact.normal, contact.curvature)
+class GraspFrames(NamedTuple):
+    """Every frame of a grasp, computed once: the two objects' and each finger's, in grasp.fingers order."""
+
+    objects: tuple[ObjectFrame, ObjectFrame]
+    fingers: tuple[FingerFrame, ...]
+
+
+def _to_batch(value: np.ndarray, batch: tuple, trailing: int) -> np.ndarray:
+    """A view of value with the grasp's whole batch shape (plus its own trailing axes)."""
+    value = np.asarray(value)
+    return np.broadcast_to(value, batch + value.shape[value.ndim - trailing:])
+
+
+def _object_frame(grasp: Grasp, i: int) -> ObjectFrame:
+    contact, gamma, batch = grasp.objects[i].contact, GAMMA[i], grasp.batch_shape
+    return ObjectFrame(
+        index=i, gamma=gamma,
+        o_R_co=_to_batch(contact_rotation(contact.normal, gamma), batch, 2),
+        o_p_co=_to_batch(curvature_centre(contact.position, contact.normal, contact.curvature), batch, 1),
+        kappa_co=_to_batch(contact.curvature, batch, 0),
+        co_c_co=_to_batch(c_co_in_co(contact.curvature, gamma), batch, 1))
+
+
+def _finger_frame(grasp: Grasp, obj: ObjectFrame, j: int) -> FingerFrame:
+    finger, batch = grasp.objects[obj.index].fingers[j], grasp.batch_shape
     R_c_o = contact_rotation(finger.normal)
     with np.errstate(divide="ignore", invalid="ignore"):  # a flat face has its centre at infinity
         p_c_o = curvature_centre(finger.position, finger.normal, finger.curvature)
-    R_co_T = np.swapaxes(R_co, -1, -2)
+    R_co_T = np.swapaxes(obj.o_R_co, -1, -2)
     R_c = _matvec(R_co_T[..., None, :, :], np.swapaxes(R_c_o, -1, -2)).swapaxes(-1, -2)  # R_co^T R_c_o
     with np.errstate(invalid="ignore"):
-        p_c = _matvec(R_co_T, p_c_o - p_co)  # eq (12)
-    c_c = _matvec(R_co_T, finger.position - p_co)
+        p_c = _matvec(R_co_T, p_c_o - obj.o_p_co)  # eq (12)
     kt = kappa_tilde(finger.curvature, finger.finger_curvature)
-    f_co = _matvec(R_c, finger.force)
     with np.errstate(divide="ignore", invalid="ignore"):  # a flat surface: the tip's centre is at infinity
         p_f = (1.0 / kt)[..., None] * U1
-    frame = FingerFrame(
-        gamma=gamma, R_co=R_co, p_co=p_co, R_c_o=R_c_o, p_c_o=p_c_o, kappa_co=contact.curvature,
-        c_co=c_co_in_co(contact.curvature, gamma), c_c=c_c, R_c=R_c, p_c=p_c, kappa_c=finger.curvature,
-        kappa_f=finger.finger_curvature,
-        kappa_t=kt, kappa_sum=finger.curvature + finger.finger_curvature, p_f=p_f, K=finger.stiffness,
-        f=finger.force, f_co=f_co)
-    # Every array to the grasp's whole batch shape (plus its own trailing axes): the Hessians hold
-    # their small matrices with the batch last, where arrays of fewer batch axes would misalign.
-    batch = grasp.batch_shape
-    trailing = {"R_co": 2, "p_co": 1, "R_c_o": 2, "p_c_o": 1, "c_co": 1, "c_c": 1, "R_c": 2, "p_c": 1,
-                "p_f": 1, "K": 1, "f": 1, "f_co": 1}
-    return frame._replace(**{
-        name: np.broadcast_to(value, batch + np.shape(value)[np.ndim(value) - trailing.get(name, 0):])
-        for name, value in frame._asdict().items() if name != "gamma"})
+    # Every array to the grasp's whole batch shape: the Hessians hold their small matrices with the
+    # batch last, where arrays of fewer batch axes would misalign.
+    return FingerFrame(
+        obj=obj, j=j, o_R_c=_to_batch(R_c_o, batch, 2), o_p_c=_to_batch(p_c_o, batch, 1),
+        co_c_c=_to_batch(_matvec(R_co_T, finger.position - obj.o_p_co), batch, 1),
+        co_R_c=_to_batch(R_c, batch, 2), co_p_c=_to_batch(p_c, batch, 1),
+        kappa_c=_to_batch(finger.curvature, batch, 0), kappa_f=_to_batch(finger.finger_curvature, batch, 0),
+        kappa_t=_to_batch(kt, batch, 0), kappa_sum=_to_batch(finger.curvature + finger.finger_curvature, batch, 0),
+        c_p_f=_to_batch(p_f, batch, 1), K=_to_batch(finger.stiffness, batch, 1), f=_to_batch(finger.force, batch, 1),
+        co_f=_to_batch(_matvec(R_c, finger.force), batch, 1))
+
+
+_FRAMES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def grasp_frames(grasp: Grasp) -> GraspFrames:
+    """The frames of eqs (1), (2), (7) and (12) for every object and finger of a grasp, computed once.
+
+    The result is kept with the grasp (a Grasp never changes), so every
+    stage of the analysis of one grasp shares the same frames.
+
+    Finger 23 of the example touches object 2 at r [cos phi, sin phi] =
+    [0.01, 0.01732] m in Sigma_o2; Sigma_co2 is parallel to it, 1/kappa_co - r
+    = 0.01333 m to its right, so there the contact point is at [-0.00333, 0.01732] m:
+
+    >>> from graspstab.paper import example_grasp
+    >>> frames = grasp_frames(example_grasp(2, 30.0))
+    >>> len(frames.fingers), frames.fingers[2].obj.index, frames.fingers[2].co_c_c.round(5).tolist()
+    (4, 1, [-0.00333, 0.01732])
+    """
+    frames = _FRAMES.get(grasp)
+    if frames is None:
+        objects = (_object_frame(grasp, 0), _object_frame(grasp, 1))
+        fingers = tuple(_finger_frame(grasp, objects[i], j) for i, j, _ in grasp.fingers)
+        frames = _FRAMES[grasp] = GraspFrames(objects, fingers)
+    return frames
+
+
+def object_frame(grasp: Grasp, i: int) -> ObjectFrame:
+    """The frame of object i (0 or 1): Sigma_coi of eqs (2) and (7)."""
+    if i not in (0, 1):
+        raise UsageError("i", f"an object index is 0 or 1 (got {i!r})")
+    return grasp_frames(grasp).objects[i]
+
+
+def finger_frame(grasp: Grasp, i: int, finger: Finger) -> FingerFrame:
+    """The frames of eqs (1), (2), (7) and (12) for ``finger``, one of the fingers of object i (0 or 1)."""
+    if i not in (0, 1):
+        raise UsageError("i", f"an object index is 0 or 1 (got {i!r})")
+    for k, (oi, _, f) in enumerate(grasp.fingers):
+        if f is finger:
+            if oi != i:
+                raise UsageError("finger", f"{grasp.finger_label(oi, grasp.fingers[k][1])} holds objects[{oi}], "
+                                 f"not objects[{i}]")
+            return grasp_frames(grasp).fingers[k]
+    raise UsageError("finger", f"not one of the fingers of this grasp's objects[{i}]")

@@ -52,7 +52,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .frames import FingerFrame, finger_frame
+from .frames import FingerFrame, ObjectFrame, grasp_frames
 from .model import Grasp
 
 #: v_b = [0, 0, 1, 0, 0]^T of eq (19).
@@ -112,9 +112,9 @@ def _sandwich(E: np.ndarray, M: np.ndarray) -> np.ndarray:
     return H
 
 
-def _E_cf(frame: FingerFrame, rolling_objects: bool = False) -> np.ndarray:
+def _E_cf(obj: ObjectFrame, rolling_objects: bool = False) -> np.ndarray:
     """E_coi of eq (19) (or A E_coi when the objects roll, eq 29), rows and columns first."""
-    c, kappa, g = frame.c_co, np.asarray(frame.kappa_co, float), frame.gamma
+    c, kappa, g = obj.co_c_co, np.asarray(obj.kappa_co, float), obj.gamma
     rows = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [c[..., 1], -c[..., 0], 1.0]]  # [I_2 0; -[c x] 1]
     if rolling_objects:  # A E_coi: the last row is row 4 minus row 5 of E_coi
         rows.append([0.0, 0.0, g * kappa])
@@ -125,7 +125,7 @@ def _E_cf(frame: FingerFrame, rolling_objects: bool = False) -> np.ndarray:
 
 def _W_cf(frame: FingerFrame, friction: bool) -> np.ndarray:
     """W^fs_ij = [I_2; [coi p_cij x]] coi R_cij of eq (19), or W^fr_ij of eq (23)."""
-    R, p = frame.R_c, frame.p_c
+    R, p = frame.co_R_c, frame.co_p_c
     r00, r01, r10, r11 = R[..., 0, 0], R[..., 0, 1], R[..., 1, 0], R[..., 1, 1]
     px, py = p[..., 0], p[..., 1]
     last = [px * r10 - py * r00, px * r11 - py * r01]  # [p x] R
@@ -145,7 +145,7 @@ def _W_contact_cf(frame: FingerFrame) -> np.ndarray:
     w_t = [t; c x t] is the second column of W^fr, and W^fs's second column is
     w_t - kappa_cij^{-1} e_3.  c, n, t: the contact point, normal and tangent in Sigma_coi.
     """
-    c, n, t = frame.c_c, frame.R_c[..., :, 0], frame.R_c[..., :, 1]
+    c, n, t = frame.co_c_c, frame.co_R_c[..., :, 0], frame.co_R_c[..., :, 1]
     return _cf([[n[..., 0], t[..., 0]], [n[..., 1], t[..., 1]], [_cross(c, n), _cross(c, t)]])
 
 
@@ -158,7 +158,7 @@ def _M_contact_cf(frame: FingerFrame, friction: bool):
     W = _W_contact_cf(frame)
     wx, wt = W[:, 0], W[:, 1]
     fx, kx, ky = frame.f[..., 0], frame.K[..., 0], frame.K[..., 1]
-    c, cco, f = frame.c_c, frame.c_co, frame.f_co
+    c, cco, f = frame.co_c_c, frame.obj.co_c_co, frame.co_f
     c_dot_f = c[..., 0] * f[..., 0] + c[..., 1] * f[..., 1]
     s_b = cco[..., 0] * f[..., 0] + cco[..., 1] * f[..., 1]
     with np.errstate(divide="ignore", invalid="ignore"):  # D = 0: the edge of condition (20) gives inf/nan
@@ -189,9 +189,10 @@ def _M_cf(frame: FingerFrame, friction: bool):
 
 
 # -- the paper's symbols, one finger ------------------------------------------------------
-def E_co(frame: FingerFrame) -> np.ndarray:
-    """E_coi of eq (19), shape (..., 5, 3): E_coi^T alpha = [delta x_coi; delta zeta_coi] (eq 6, linear)."""
-    return _leading(_E_cf(frame))
+def E_co(obj: ObjectFrame) -> np.ndarray:
+    """E_coi of eq (19) for object ``obj``, shape (..., 5, 3): E_coi^T alpha = [delta x_coi; delta zeta_coi] (eq 6,
+    linear)."""
+    return _leading(_E_cf(obj))
 
 
 def W_fs(frame: FingerFrame) -> np.ndarray:
@@ -206,7 +207,7 @@ def W_fr(frame: FingerFrame) -> np.ndarray:
 
 def s_fs(frame: FingerFrame):
     """s^fs_aij = -(coi p_cij)^T coi f_ij and s^fs_bij = (coi c_coi)^T coi f_ij of eq (19)."""
-    p, c, f = frame.p_c, frame.c_co, frame.f_co
+    p, c, f = frame.co_p_c, frame.obj.co_c_co, frame.co_f
     s_a = -(p[..., 0] * f[..., 0] + p[..., 1] * f[..., 1])
     s_b = c[..., 0] * f[..., 0] + c[..., 1] * f[..., 1]
     return s_a, s_b
@@ -234,7 +235,7 @@ def K_fs(frame: FingerFrame) -> np.ndarray:
 def _finger_hessian(frame: FingerFrame, friction: bool) -> np.ndarray:
     M, s_b = _M_cf(frame, friction)
     with np.errstate(invalid="ignore"):
-        H = _sandwich(_E_cf(frame), M)
+        H = _sandwich(_E_cf(frame.obj), M)
     H[2, 2] = H[2, 2] + s_b  # s_b v_b v_b^T
     return _leading(H)
 
@@ -247,7 +248,7 @@ def H_finger(frame: FingerFrame, friction: bool) -> np.ndarray:
     """
     M, s_b = _M_contact_cf(frame, friction)
     with np.errstate(invalid="ignore"):
-        H = _sandwich(_E_cf(frame), M)
+        H = _sandwich(_E_cf(frame.obj), M)
     H[2, 2] = H[2, 2] + s_b
     return _leading(H)
 
@@ -275,7 +276,7 @@ def H_fd(frame: FingerFrame) -> np.ndarray:
     It is (k_y^2 / (k_y - kappa~ f_x)) (E w^fd)(E w^fd)^T, positive
     semi-definite whenever condition (20) holds.
     """
-    v = np.einsum("...ij,...j->...i", E_co(frame), w_fd(frame))
+    v = np.einsum("...ij,...j->...i", E_co(frame.obj), w_fd(frame))
     weight = frame.K[..., 1] ** 2 / sliding_denominator(frame)
     return weight[..., None, None] * v[..., :, None] * v[..., None, :]
 
@@ -288,7 +289,7 @@ def finger_gradient(frame: FingerFrame, friction: bool) -> np.ndarray:
     """
     W = _leading(_W_contact_cf(frame))
     f = frame.f if friction else frame.f * np.array([1.0, 0.0])
-    return np.einsum("...ij,...jk,...k->...i", E_co(frame), W, f)
+    return np.einsum("...ij,...jk,...k->...i", E_co(frame.obj), W, f)
 
 
 # -- the whole grasp ------------------------------------------------------------------------
@@ -297,16 +298,16 @@ def _grasp_hessian_cf(grasp: Grasp) -> np.ndarray:
     n = grasp.n_coordinates
     H = np.zeros((n, n) + grasp.batch_shape)
     s_b = 0.0
+    frames = grasp_frames(grasp)
     with np.errstate(invalid="ignore"):  # nan where condition (20) is at its edge
-        for i, obj in enumerate(grasp.objects):
-            M, E = 0.0, None
-            for finger in obj.fingers:
-                frame = finger_frame(grasp, i, finger)
-                M_ij, s_bij = _M_contact_cf(frame, finger.friction)
-                M, s_b = M + M_ij, s_b + s_bij
-                E = _E_cf(frame, grasp.object_friction) if E is None else E
-            if E is not None:
-                H += _sandwich(E, M)
+        for obj in frames.objects:
+            M = 0.0
+            for frame, (_, _, finger) in zip(frames.fingers, grasp.fingers, strict=True):
+                if frame.obj is obj:
+                    M_ij, s_bij = _M_contact_cf(frame, finger.friction)
+                    M, s_b = M + M_ij, s_b + s_bij
+            if not np.isscalar(M):  # an object with no finger adds nothing
+                H += _sandwich(_E_cf(obj, grasp.object_friction), M)
     H[2, 2] += s_b  # (sum s_b) v_b v_b^T; A v_b = v_b's first four entries
     return H
 
@@ -364,6 +365,6 @@ def gradient(grasp: Grasp) -> np.ndarray:
     True
     """
     G = np.zeros(grasp.batch_shape + (5,))
-    for i, _, f in grasp.fingers:
-        G = G + finger_gradient(finger_frame(grasp, i, f), f.friction)
+    for frame, (_, _, f) in zip(grasp_frames(grasp).fingers, grasp.fingers, strict=True):
+        G = G + finger_gradient(frame, f.friction)
     return G @ A.T if grasp.object_friction else G

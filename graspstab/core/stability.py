@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .frames import finger_frame
+from .frames import grasp_frames
 from .hessians import A, eigenvalues_of_hessian, gradient, hessian, sliding_denominator
 from .model import Grasp
 from .text import VECTOR_NOISE, clean
@@ -48,10 +48,9 @@ def equilibrium_scale(grasp: Grasp) -> np.ndarray:
     """
     shape = grasp.batch_shape
     F, L = np.zeros(shape), np.zeros(shape)
-    for i, _, f in grasp.fingers:
-        fr = finger_frame(grasp, i, f)
+    for fr, (_, _, f) in zip(grasp_frames(grasp).fingers, grasp.fingers, strict=True):
         F = F + np.hypot(f.force[..., 0], f.force[..., 1])
-        L = np.maximum(L, np.linalg.norm(fr.c_c, axis=-1) + np.linalg.norm(fr.c_co, axis=-1))
+        L = np.maximum(L, np.linalg.norm(fr.co_c_c, axis=-1) + np.linalg.norm(fr.obj.co_c_co, axis=-1))
     k1, k2 = (np.abs(o.contact.curvature) for o in grasp.objects)
     one = np.ones(shape)
     scale = np.stack([F * one, F * one, F * L, F * L * k1, F * L * k2], -1)
@@ -145,8 +144,8 @@ def analyze(grasp: Grasp) -> Analysis:
     G = np.broadcast_to(gradient(grasp), shape + (grasp.n_coordinates,))
     scale = np.broadcast_to(equilibrium_scale(grasp), G.shape)
     in_eq = np.all(np.abs(G) <= EQUILIBRIUM_TOL * scale, -1)
-    margin = {(i, j): np.broadcast_to(sliding_denominator(finger_frame(grasp, i, f)), shape)
-              for i, j, f in grasp.fingers if not f.friction}
+    margin = {(i, j): np.broadcast_to(sliding_denominator(fr), shape)
+              for fr, (i, j, f) in zip(grasp_frames(grasp).fingers, grasp.fingers, strict=True) if not f.friction}
     sliding_ok = np.ones(shape, bool)
     for d in margin.values():
         sliding_ok = sliding_ok & (d > 0)

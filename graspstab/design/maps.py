@@ -50,7 +50,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import paper
-from ..core.frames import finger_frame
+from ..core.frames import grasp_frames
 from ..core.hessians import sliding_denominator
 from ..core.stability import eigenvalues
 from ..errors import GraspError
@@ -201,9 +201,9 @@ def _evaluate(case: int, params: dict, measure: str = "eigenvalue") -> _Evaluati
     rest = {name: v for name, v in params.items() if name != "kappa_co"}
     grasp = _grasp(case, kappa_co, rest)
     sliding = np.zeros(shape, bool)
-    for i, _, f in grasp.fingers:
+    for fr, (_, _, f) in zip(grasp_frames(grasp).fingers, grasp.fingers, strict=True):
         if not f.friction:
-            sliding = sliding | ~(sliding_denominator(finger_frame(grasp, i, f)) > 0)
+            sliding = sliding | ~(sliding_denominator(fr) > 0)
     if np.any(sliding):  # f_x = 0 satisfies condition (20): k_y > 0
         f_x = np.asarray(rest.get("f_x", paper.PARAMETERS["f_x"]), float)
         grasp = _grasp(case, kappa_co, {**rest, "f_x": np.where(sliding, 0.0, f_x)})

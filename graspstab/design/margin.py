@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core.frames import finger_frame
+from ..core.frames import grasp_frames
 from ..core.hessians import A, E_co, hessian
 from ..core.model import Grasp
 
@@ -55,12 +55,12 @@ def inertia(H: np.ndarray, tol: float = 1e-12) -> np.ndarray:
 
 def reference_points(grasp: Grasp):
     """Per object, in Sigma_coi: the centroid q_i of its contact points and their radius of gyration L_i."""
-    out = []
-    for i, obj in enumerate(grasp.objects):
+    out, frames = [], grasp_frames(grasp)
+    for obj in frames.objects:
         pts = [np.zeros(grasp.batch_shape + (2,))]  # the object contact point itself
-        for f in obj.fingers:
-            fr = finger_frame(grasp, i, f)
-            pts.append(np.broadcast_to(fr.c_c - fr.c_co, grasp.batch_shape + (2,)))
+        for fr in frames.fingers:
+            if fr.obj is obj:
+                pts.append(fr.co_c_c - obj.co_c_co)
         pts = np.stack(pts, -2)  # positions relative to the object contact point, Sigma_c axes
         q = pts.mean(-2)
         L = np.sqrt(np.mean(np.sum((pts - q[..., None, :]) ** 2, -1), -1))
@@ -76,13 +76,9 @@ def motion_metric(grasp: Grasp) -> np.ndarray:
     """
     n = grasp.n_coordinates
     M = np.zeros(grasp.batch_shape + (5, 5))
-    for i, (obj, (q, L)) in enumerate(zip(grasp.objects, reference_points(grasp), strict=True)):
-        if obj.fingers:
-            E = E_co(finger_frame(grasp, i, obj.fingers[0]))
-        else:
-            raise ValueError(f"objects[{i}] has no finger: the metric needs one of its frames")
-        c = finger_frame(grasp, i, obj.fingers[0]).c_co
-        arm = q + c  # q relative to the centre of the circle at the object contact
+    for obj, (q, L) in zip(grasp_frames(grasp).objects, reference_points(grasp), strict=True):
+        E = E_co(obj)
+        arm = q + obj.co_c_co  # q relative to the centre of the circle at the object contact
         # displacement of q: dx_co + dzeta J arm; the turn scaled by L
         B = np.zeros(grasp.batch_shape + (3, 3))
         B[..., 0, 0] = B[..., 1, 1] = 1.0

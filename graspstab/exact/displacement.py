@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core.frames import FingerFrame, rot
+from ..core.frames import FingerFrame, ObjectFrame, rot
 
 
 def homogeneous(R: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -55,8 +55,8 @@ def alpha_from_epsilon(eps: np.ndarray, object_friction: bool) -> np.ndarray:
     return eps
 
 
-def object_contact_displacement(alpha: np.ndarray, frame: FingerFrame):
-    """delta x_coi (6.a) and delta zeta_coi (6.b): Sigma_coi after the motion alpha.
+def object_contact_displacement(alpha: np.ndarray, obj: ObjectFrame):
+    """delta x_coi (6.a) and delta zeta_coi (6.b): Sigma_coi of object ``obj`` after the motion alpha.
 
     Returns (dx, dzeta): dx of shape (..., 2) in the initial Sigma_coi, dzeta (...).
     The centre of object i's circle moves with the rigid motion (alpha_1,
@@ -66,22 +66,21 @@ def object_contact_displacement(alpha: np.ndarray, frame: FingerFrame):
     """
     alpha = np.asarray(alpha, float)
     a3 = alpha[..., 2]
-    dx = alpha[..., :2] - np.einsum("...ij,...j->...i", rot(a3) - np.eye(2), frame.c_co)  # (6.a)
-    g = frame.gamma
+    dx = alpha[..., :2] - np.einsum("...ij,...j->...i", rot(a3) - np.eye(2), obj.co_c_co)  # (6.a)
+    g = obj.gamma
     arc = (1 + g) / 2 * alpha[..., 3] + (1 - g) / 2 * alpha[..., 4]
-    dzeta = a3 + frame.kappa_co * arc  # (6.b)
+    dzeta = a3 + obj.kappa_co * arc  # (6.b)
     return dx, dzeta
 
 
-def object_transform(alpha: np.ndarray, frame: FingerFrame) -> np.ndarray:
-    """oi T_oi'(delta X_oi) of eq (8): the motion of object i in its own frame, 3 x 3.
+def object_transform(alpha: np.ndarray, obj: ObjectFrame) -> np.ndarray:
+    """oi T_oi'(delta X_oi) of eq (8): the motion of object ``obj`` in its own frame, 3 x 3.
 
     From eq (8) with oi'T_coi' = oi T_coi (assumption 1):
     oi T_oi' = {oi T_coi} {coi T_coi'(delta X_coi)} {oi T_coi}^{-1}.
-    ``frame`` must carry the object's ``R_co`` and ``p_co`` (a FingerFrame does).
     """
-    dx_co, dzeta = object_contact_displacement(alpha, frame)
-    T_o_co = homogeneous(frame.R_co, frame.p_co)
+    dx_co, dzeta = object_contact_displacement(alpha, obj)
+    T_o_co = homogeneous(obj.o_R_co, obj.o_p_co)
     return T_o_co @ homogeneous(rot(dzeta), dx_co) @ np.linalg.inv(T_o_co)
 
 
@@ -91,9 +90,9 @@ def finger_contact_displacement(alpha: np.ndarray, frame: FingerFrame):
     dx is in the initial Sigma_cij.  Eq (11) is eq (10) multiplied out; see
     :func:`finger_contact_transform` for the product itself.
     """
-    dx_co, dzeta = object_contact_displacement(alpha, frame)
-    moved = dx_co + np.einsum("...ij,...j->...i", rot(dzeta) - np.eye(2), frame.p_c)
-    dx = np.einsum("...ji,...j->...i", frame.R_c, moved)  # (11.a): R^T [...]
+    dx_co, dzeta = object_contact_displacement(alpha, frame.obj)
+    moved = dx_co + np.einsum("...ij,...j->...i", rot(dzeta) - np.eye(2), frame.co_p_c)
+    dx = np.einsum("...ji,...j->...i", frame.co_R_c, moved)  # (11.a): R^T [...]
     return dx, dzeta  # (11.b)
 
 
@@ -103,8 +102,8 @@ def finger_contact_transform(alpha: np.ndarray, frame: FingerFrame) -> np.ndarra
     Sigma_cij and Sigma_coi are fixed on the same rigid object (assumption 1),
     so cij'T_coi' = cijT_coi.
     """
-    dx_co, dzeta = object_contact_displacement(alpha, frame)
-    T_co_c = homogeneous(frame.R_c, frame.p_c)  # coi T_cij
+    dx_co, dzeta = object_contact_displacement(alpha, frame.obj)
+    T_co_c = homogeneous(frame.co_R_c, frame.co_p_c)  # coi T_cij
     T_c_co = np.linalg.inv(T_co_c)  # cij T_coi
     T_move = homogeneous(rot(dzeta), dx_co)  # coi T_coi'(delta X_coi), eq (3)
     return T_c_co @ T_move @ T_co_c  # eq (10): {cij T_coi}{coi T_coi'}{cij' T_coi'}^{-1}
@@ -117,7 +116,7 @@ def rolling_beta(alpha: np.ndarray, frame: FingerFrame) -> np.ndarray:
     it rolls on the object and on itself are equal; the relation is exact for
     finite turns.
     """
-    _, dzeta = object_contact_displacement(alpha, frame)
+    _, dzeta = object_contact_displacement(alpha, frame.obj)
     return frame.kappa_t / frame.kappa_c * dzeta
 
 
@@ -129,4 +128,4 @@ def finger_displacement(alpha: np.ndarray, beta, frame: FingerFrame) -> np.ndarr
     normal), and the fingertip does not turn (assumption 6).
     """
     dx_c, _ = finger_contact_displacement(alpha, frame)
-    return dx_c + np.einsum("...ij,...j->...i", rot(beta) - np.eye(2), frame.p_f)
+    return dx_c + np.einsum("...ij,...j->...i", rot(beta) - np.eye(2), frame.c_p_f)

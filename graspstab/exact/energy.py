@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core.frames import FingerFrame, finger_frame, rot
+from ..core.frames import FingerFrame, grasp_frames, rot
 from ..core.model import Grasp
 from .displacement import alpha_from_epsilon, finger_displacement, rolling_beta
 
@@ -32,8 +32,8 @@ def beta_derivatives(alpha: np.ndarray, beta, frame: FingerFrame):
     Exact derivatives of eqs (13) and (15) in beta, for finite alpha and beta.
     """
     x = spring_precompression(frame) + finger_displacement(alpha, beta, frame)
-    d1 = np.einsum("...ij,...j->...i", rot(beta + np.pi / 2), frame.p_f)  # d(13)/dbeta
-    d2 = -np.einsum("...ij,...j->...i", rot(beta), frame.p_f)  # d^2(13)/dbeta^2
+    d1 = np.einsum("...ij,...j->...i", rot(beta + np.pi / 2), frame.c_p_f)  # d(13)/dbeta
+    d2 = -np.einsum("...ij,...j->...i", rot(beta), frame.c_p_f)  # d^2(13)/dbeta^2
     return np.sum(frame.K * x * d1, -1), np.sum(frame.K * (d1 * d1 + x * d2), -1)
 
 
@@ -69,8 +69,7 @@ def potential_energy(grasp: Grasp, eps, betas=None) -> np.ndarray:
     """
     alpha = alpha_from_epsilon(eps, grasp.object_friction)
     total = 0.0
-    for i, j, finger in grasp.fingers:
-        frame = finger_frame(grasp, i, finger)
+    for frame, (i, j, finger) in zip(grasp_frames(grasp).fingers, grasp.fingers, strict=True):
         if finger.friction:
             beta = rolling_beta(alpha, frame)
         elif betas is not None and (i, j) in betas:

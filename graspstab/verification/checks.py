@@ -46,7 +46,7 @@ def brute_force_differences(grasps) -> np.ndarray:
 # -- other readings of the printed equations ----------------------------------------------
 def _finger_hessian_variant(frame, friction: bool, variant: str) -> np.ndarray:
     """H^fs or H^fr of one finger, written out from eqs (18)-(23) with one reading changed."""
-    E, v_b = hessians.E_co(frame), hessians.V_B
+    E, v_b = hessians.E_co(frame.obj), hessians.V_B
     v_a = E[..., :, 2]
     if variant == "fs is friction":  # swap the two forms
         friction = not friction
@@ -54,7 +54,7 @@ def _finger_hessian_variant(frame, friction: bool, variant: str) -> np.ndarray:
         W, k = hessians.W_fr(frame), frame.K
         s_a, s_b = hessians.s_fr(frame)
         if variant == "R u1 . f unrotated":  # {R u1}{f} with f left in Sigma_fij
-            Ru1 = frame.R_c[..., :, 0]
+            Ru1 = frame.co_R_c[..., :, 0]
             dot = np.sum(Ru1 * frame.f, -1)
             s_a = hessians.s_fs(frame)[0] - frame.kappa_t / frame.kappa_c**2 * dot
     else:
