@@ -2,8 +2,9 @@
 
 Commands: ``analyze`` a grasp file, print the paper's ``example`` as a grasp
 file, ``table1``, the ``critical`` kappa_co of each case, write the
-``figures`` 5-10, and draw a stability ``map`` over two parameters.  Bad
-input ends with exit status 2 and one line on stderr, never a traceback.
+``figures`` 5-10, draw a stability ``map`` over two parameters, and ``grade``
+a folder of course-assignment submissions.  Bad input ends with exit status 2
+and one line on stderr, never a traceback.
 """
 
 from __future__ import annotations
@@ -171,6 +172,13 @@ def build_parser() -> argparse.ArgumentParser:
                    help="the smallest eigenvalue of H (mixed SI units, default) or the unit-free margin")
     p.add_argument("--param", type=_map_param, action="append", default=[], metavar="NAME=VALUE",
                    help="fix a parameter that is not an axis (SI units; repeatable), e.g. --param kappa_co=30")
+
+    p = sub.add_parser("grade", help="grade a folder of course-assignment submissions (Otter-Grader)",
+                       description="Grade every notebook (.ipynb) in SUBMISSIONS_DIR, all of one assignment "
+                       "(book/assignments/), with its Otter autograder, locally (otter run, no Docker), and write "
+                       "a CSV: one row per submission file, one column per question (points earned) and the total.")
+    p.add_argument("submissions", metavar="SUBMISSIONS_DIR", help="the folder of submitted notebooks")
+    p.add_argument("--out", required=True, metavar="FILE", help="the CSV file to write, e.g. scores.csv")
     return parser
 
 
@@ -284,16 +292,31 @@ def cmd_map(args) -> int:
         parts = []
         if np.any(data.flat):
             parts.append(f"{np.count_nonzero(data.flat)} with kappa_co = 0 (a flat contact is outside the model)")
-        if np.any(data.sliding):
-            parts.append(f"{np.count_nonzero(data.sliding)} where a sliding finger violates condition (20) "
+        if np.any(data.violates_20):
+            parts.append(f"{np.count_nonzero(data.violates_20)} where a sliding finger violates condition (20) "
                          "(k - kappa~ f_x <= 0: no energy minimum)")
         sys.stderr.write(f"{PROG} map: note: {data.blank} of {data.values.size} grid points left blank: "
                          + ", ".join(parts) + "\n")
     return 0
 
 
+def cmd_grade(args) -> int:
+    from .book import grading
+    from .errors import GraspstabError
+
+    try:
+        table = grading.grade_folder(args.submissions, args.out, progress=lambda line: print(line, flush=True),
+                                     note=lambda line: sys.stderr.write(f"{PROG} grade: note: {line}\n"))
+    except GraspstabError as exc:
+        sys.stderr.write(f"{PROG} grade: error: {exc}\n")
+        return 2
+    print(f"wrote {args.out} ({len(table)} submissions, {len(table.columns) - 1} questions)")
+    return 0
+
+
 COMMANDS = {"analyze": cmd_analyze, "example": cmd_example, "table1": cmd_table1,
-            "critical": cmd_critical, "figures": cmd_figures, "map": cmd_map}
+            "critical": cmd_critical, "figures": cmd_figures, "map": cmd_map,
+            "grade": cmd_grade}
 
 
 def main(argv=None) -> int:

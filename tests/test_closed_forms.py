@@ -44,7 +44,7 @@ def test_random_set_covers_what_the_issue_asks(random_set):
     not_in_equilibrium = [not gs.analyze(g).in_equilibrium for g in random_set]
     assert sum(not_in_equilibrium) > 0.9 * len(random_set)
     # some random sliding fingers violate (20): the closed forms must hold there too
-    assert any(not f.friction and hessians.sliding_denominator(finger_frame(g, i, f)) < 0
+    assert any(not f.friction and hessians.sliding_margin(finger_frame(g, i, f)) < 0
                for g in random_set for i, _, f in g.fingers)
 
 
@@ -67,7 +67,7 @@ def test_condition_17b_is_condition_20(random_set):
         curv = bf.brute_force(g).beta_curvature
         for i, j, f in g.fingers:
             if not f.friction:
-                d = hessians.sliding_denominator(finger_frame(g, i, f))
+                d = hessians.sliding_margin(finger_frame(g, i, f))
                 assert (curv[(i, j)] > 0) == (d > 0)
 
 
@@ -110,7 +110,7 @@ def test_H_fd_is_positive_semidefinite_when_condition_20_holds(random_set):
     for _g, _i, _f, fr in _one_finger_frames(random_set):
         H = hessians.H_fd(fr)
         lam = np.linalg.eigvalsh(H)
-        d = hessians.sliding_denominator(fr)
+        d = hessians.sliding_margin(fr)
         if d > 0:
             assert lam[0] >= -1e-10 * np.max(np.abs(lam))
             assert np.linalg.matrix_rank(H, tol=1e-9 * np.max(np.abs(lam))) == 1
@@ -127,7 +127,7 @@ def test_brute_force_difference_of_rolling_and_sliding_is_positive_semidefinite(
     for g in random_set[:60]:
         objs = list(g.objects)
         f = objs[0].fingers[0]
-        if hessians.sliding_denominator(finger_frame(g, 0, f)) <= 0:
+        if hessians.sliding_margin(finger_frame(g, 0, f)) <= 0:
             continue
         f = replace(f, force=np.array([f.force[0], 0.0]))
         pair = []

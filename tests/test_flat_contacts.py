@@ -59,7 +59,7 @@ def test_flat_and_nearly_flat_random_grasps_match_the_brute_force(kappa, field):
             flat = _flatten(g, field, kappa)
         except GraspError:  # e.g. a concave fingertip on a now flat face
             continue
-        if any(not f.friction and hessians.sliding_denominator(finger_frame(flat, i, f)) <= 0.05 * f.stiffness[1]
+        if any(not f.friction and hessians.sliding_margin(finger_frame(flat, i, f)) <= 0.05 * f.stiffness[1]
                for i, _, f in flat.fingers):
             continue
         assert _rel(flat) < RTOL

@@ -58,6 +58,7 @@ class Exercise:
     solution_code: str  # ends by printing check(id, answer)
     checker: Callable  # answer -> CheckResult
     kind: str  # what the answer is: number, vector, set of cases, integer, grasp
+    points: int = 1  # what it is worth in a graded assignment (graspstab.book.grading)
 
 
 def _number(answer, name="the answer") -> float:
@@ -260,7 +261,7 @@ EXERCISES = {e.id: e for e in [
         "T_move = np.eye(3)\nT_move[:2, :2], T_move[:2, 2] = frames.rot(dzeta), dx_co  # coi T_coi'\n"
         "dx_c11 = (np.linalg.inv(T_co_c) @ T_move @ T_co_c)[:2, 2]\n"
         "print(check(\"eq11a\", dx_c11))",
-        _eq11a, "vector"),
+        _eq11a, "vector", points=2),
     Exercise(
         "centre-distance", "displacement", "The circles stay in contact",
         "Show that {ref}`(6.a) <eq-6a>` keeps the two circles of curvature at the objects' contact touching "
@@ -307,7 +308,7 @@ EXERCISES = {e.id: e for e in [
         "import numpy as np\n\nfrom graspstab import paper\nfrom graspstab.core import frames, hessians\n\n"
         "g = paper.example_grasp(2, 30.0)\nfr = frames.finger_frame(g, 0, g.objects[0].fingers[1])\n"
         "u = hessians.E_co(fr.obj) @ hessians.w_fd(fr)\n"
-        "eigenvalue = fr.K[1] ** 2 / hessians.sliding_denominator(fr) * (u @ u)\n"
+        "eigenvalue = fr.K[1] ** 2 / hessians.sliding_margin(fr) * (u @ u)\n"
         "print(f\"{eigenvalue:.4f}\")\nprint(check(\"hfd-eigenvalue\", eigenvalue))",
         _hfd_eigenvalue, "number"),
     Exercise(
@@ -338,7 +339,7 @@ EXERCISES = {e.id: e for e in [
         "lo, hi = 1.0, 100.0\nwhile hi - lo > 1e-8:\n    mid = 0.5 * (lo + hi)\n"
         "    lo, hi = (mid, hi) if smallest(mid) > 0 else (lo, mid)\n"
         "kappa = 0.5 * (lo + hi)\nprint(f\"{kappa:.6f} 1/m\")\nprint(check(\"critical-kappa-case2\", kappa))",
-        _critical_case2, "number"),
+        _critical_case2, "number", points=2),
     Exercise(
         "unstable-cases-phi", "examples", "A different finger placement",
         "Move the fingers to $\\phi = 0.8$ rad (the paper has $\\pi/3 \\approx 1.047$). First predict which cases "
@@ -362,7 +363,7 @@ EXERCISES = {e.id: e for e in [
         "g = paper.example_grasp(3, 30.0)\nh, e3 = 1e-4, np.array([0.0, 0.0, 1.0, 0.0, 0.0])\n"
         "U = [float(energy.potential_energy(g, s * h * e3)) for s in (1, 0, -1)]\n"
         "H33 = (U[0] - 2 * U[1] + U[2]) / h**2\nprint(f\"{H33:.4f}\")\nprint(check(\"fd-hessian\", H33))",
-        _fd_hessian, "number"),
+        _fd_hessian, "number", points=2),
     Exercise(
         "eigenvalue-mm", "eigenvalues", "The smallest eigenvalue in millimetres",
         "Give the smallest eigenvalue of case 2's Hessian at $\\kappa_{co} = 30$ 1/m with every length of "
@@ -396,7 +397,7 @@ EXERCISES = {e.id: e for e in [
         "$\\kappa_{co} = 30$ 1/m. Any grasp that passes the checker will do.",
         "from graspstab import paper\n\ngrasp = paper.example_grasp(2, 30.0)\n"
         "print(check(\"one-sliding-finger\", grasp))",
-        _one_sliding_finger, "grasp"),
+        _one_sliding_finger, "grasp", points=2),
 ]}
 
 

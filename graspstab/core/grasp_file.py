@@ -1,12 +1,20 @@
 """The grasp file: JSON, checked against the JSON Schema shipped with the package.
 
 The schema (``graspstab/schema/grasp.schema.json``, also :func:`schema`)
-describes the form, so that editors and other tools can use it too; what it
-cannot express (finite numbers, unit normals, contacts that can touch at one
-point, no tangential force on a frictionless finger) is checked in code by
-:class:`graspstab.core.model.Grasp`.  Every problem raises
+describes the form and states the accepted ranges, so that editors and other
+tools can use it too; what it cannot express (finite numbers, unit normals,
+contacts that can touch at one point, no tangential force on a frictionless
+finger) is checked in code by :class:`graspstab.core.model.Grasp`, which
+checks the ranges too (and words their messages).  Every problem raises
 :class:`~graspstab.errors.GraspError` with one line naming the file, the field
 path and what is wrong.
+
+Before the schema, the document itself is checked, so that no input can
+upset the JSON reader or the schema validator: at most :data:`MAX_FILE_BYTES`
+bytes of UTF-8 text, nested at most :data:`MAX_DEPTH` deep, at most
+:data:`MAX_VALUES` values, each key given once and a string, every number
+finite and within the float range (an integer of 5,000 digits is reported,
+not parsed).
 
 For example:
 
@@ -20,14 +28,25 @@ from __future__ import annotations
 
 import json
 import math
+import os
+import sys
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
 import jsonschema
 
-from ..errors import GraspError
+from ..errors import GraspError, UsageError, describe
 from .model import Contact, Finger, Grasp, GraspedObject, Inertia
+
+#: The largest grasp file read, bytes (a grasp of 200 fingers, written by ``dumps``, takes about 110 kB).
+MAX_FILE_BYTES = 1_000_000
+#: The deepest nesting of lists and objects in a grasp file (a grasp file needs 6: objects[0].fingers[0].position).
+MAX_DEPTH = 16
+#: The most values (numbers, strings, lists, objects ...) in one grasp document.
+MAX_VALUES = 100_000
+#: Schema keywords that state a range: checked (and worded) by the model, see :func:`grasp_from_dict`.
+_RANGE_KEYWORDS = {"minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum", "not"}
 
 
 @lru_cache(maxsize=1)
@@ -37,6 +56,11 @@ def schema() -> dict:
     return json.loads(text)
 
 
+@lru_cache(maxsize=1)
+def _validator() -> jsonschema.Draft202012Validator:
+    return jsonschema.Draft202012Validator(schema())
+
+
 def _path(parts) -> str:
     out = ""
     for p in parts:
@@ -44,9 +68,90 @@ def _path(parts) -> str:
     return out
 
 
-def _short(value) -> str:
-    text = json.dumps(value)
-    return text if len(text) <= 40 else text[:37] + "..."
+class _TooLarge(float):
+    """A number in a grasp file's text beyond the float range: infinite, and it remembers its text."""
+
+    text: str
+
+    def __new__(cls, text: str):
+        number = super().__new__(cls, "-inf" if text.lstrip().startswith("-") else "inf")
+        number.text = text
+        return number
+
+
+class _Keys(dict):
+    """A JSON object as read, with the keys that appeared more than once in it."""
+
+    duplicates: tuple = ()
+
+
+def _parse_float(text: str) -> float:
+    value = float(text)
+    return value if math.isfinite(value) else _TooLarge(text)
+
+
+def _parse_int(text: str):
+    if len(text) > 320:  # beyond the float range (and, past 4,300 digits, beyond what int() reads)
+        return _TooLarge(text)
+    value = int(text)
+    return value if abs(value) <= sys.float_info.max else _TooLarge(text)
+
+
+def _pairs(pairs) -> dict:
+    out = _Keys(pairs)
+    if len(out) < len(pairs):
+        seen, twice = set(), []
+        for key, _ in pairs:
+            if key in seen and key not in twice:
+                twice.append(key)
+            seen.add(key)
+        out.duplicates = tuple(twice)
+    return out
+
+
+def _check_document(doc) -> None:
+    """What the JSON reader and the schema validator need of a document: raise GraspError at the first problem.
+
+    Iterative (any depth, even a dict that contains itself, is reported and
+    not recursed into): at most MAX_DEPTH deep and MAX_VALUES values, string
+    keys given once, JSON values only, finite numbers within the float range.
+    """
+    stack, count = [(doc, (), 0)], 0
+    while stack:
+        value, path, depth = stack.pop()
+        count += 1
+        if count > MAX_VALUES:
+            raise GraspError("", f"holds more than {MAX_VALUES} values (a grasp of 200 fingers holds about 3500)")
+        if isinstance(value, dict | list):
+            if depth >= MAX_DEPTH:
+                raise GraspError(_path(path), f"nested more than {MAX_DEPTH} levels deep (a grasp file needs 6)")
+            if isinstance(value, list):
+                stack.extend((v, (*path, i), depth + 1) for i, v in reversed(list(enumerate(value))))
+                continue
+            for key in value:
+                if not isinstance(key, str):
+                    raise GraspError(_path(path), f"the keys of an object must be strings (got {describe(key)})")
+            twice = getattr(value, "duplicates", ())
+            if twice:
+                raise GraspError(_path((*path, twice[0])), "given twice in one object (JSON would keep only the last)")
+            stack.extend((v, (*path, k), depth + 1) for k, v in reversed(list(value.items())))
+        elif isinstance(value, _TooLarge):
+            text = value.text if len(value.text) <= 30 else f"a number of {len(value.text)} characters"
+            raise GraspError(_path(path), f"must be a number within the float range, abs() < 1.8e308 (got {text})")
+        elif isinstance(value, float):
+            if not math.isfinite(value):
+                raise GraspError(_path(path), f"must be a finite number (got {value})")
+        elif isinstance(value, bool) or value is None or isinstance(value, str):
+            continue
+        elif isinstance(value, int):
+            if abs(value) > sys.float_info.max:
+                raise GraspError(_path(path), f"must be a number within the float range, abs() < 1.8e308 "
+                                 f"(got {describe(value)})")
+        else:
+            kind = type(value).__qualname__ if type(value).__module__ == "builtins" else \
+                f"{type(value).__module__}.{type(value).__qualname__}"
+            raise GraspError(_path(path), "must be a JSON value (an object, a list, a string, a number, true, "
+                             f"false or null), not a {kind}" + (" (use .tolist())" if hasattr(value, "tolist") else ""))
 
 
 def _describe(error: jsonschema.ValidationError) -> tuple[str, str]:
@@ -62,50 +167,32 @@ def _describe(error: jsonschema.ValidationError) -> tuple[str, str]:
         extra = sorted(set(value) - set(error.schema.get("properties", {})))
         return _path(path + [extra[0]]), "unknown field"
     if v == "type":
-        return _path(path), f"must be {kinds.get(error.validator_value, error.validator_value)} (got {_short(value)})"
+        return _path(path), f"must be {kinds.get(error.validator_value, error.validator_value)} (got {describe(value)})"
     if v in ("minItems", "maxItems"):
         if path == ["objects"]:
             return "objects", f"must hold exactly two objects (got {len(value)})"
+        if path and path[-1] == "fingers":
+            return _path(path), (f"at most {error.validator_value} fingers per object (got {len(value)}): "
+                                 "a hand has at most a few dozen contacts")
         return _path(path), f"must be a vector of 2 numbers (got {len(value)})"
-    if v == "exclusiveMinimum":  # a stiffness component is named by its vector, a mass by itself
-        return _path(path[:-1] if path and isinstance(path[-1], int) else path), f"must be > 0 (got {_short(value)})"
-    if v == "minimum":
-        return _path(path[:-1]), (f"force[0] = {_short(value)} < 0 would pull the object; "
-                                  "a fingertip can only press (force[0] >= 0)")
-    if v == "not":
-        return _path(path), ("curvature 0 (a flat surface) at the contact between the objects is outside "
-                             "the model: eq (6) moves each object about the centre of its circle of "
-                             "curvature there, which a flat surface does not have")
-    return _path(path), error.message
-
-
-def _non_finite(value, path=()):
-    """The path of the first NaN or infinity in a parsed document, or None."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return list(path), value
-    if isinstance(value, dict):
-        items = value.items()
-    elif isinstance(value, list):
-        items = enumerate(value)
-    else:
-        return None
-    for k, v in items:
-        found = _non_finite(v, (*path, k))
-        if found:
-            return found
-    return None
+    if v == "maxLength":
+        return _path(path), f"at most {error.validator_value} characters (got {len(value)})"
+    return _path(path), describe(error.message, 200)
 
 
 def grasp_from_dict(doc) -> Grasp:
-    """A :class:`~graspstab.core.model.Grasp` from a parsed grasp file (raises GraspError on bad input)."""
-    found = _non_finite(doc)
-    if found:
-        where, value = found
-        raise GraspError(_path(where), f"must be a finite number (got {value})")
-    validator = jsonschema.Draft202012Validator(schema())
-    error = jsonschema.exceptions.best_match(validator.iter_errors(doc))
-    if error is not None:
-        raise GraspError(*_describe(error))
+    """A :class:`~graspstab.core.model.Grasp` from a parsed grasp file (raises GraspError on bad input).
+
+    The schema's errors of form (types, fields, sizes) are reported as the
+    schema finds them; its ranges are left to the model, which checks the same
+    ranges and says what is accepted and why (any range error the model would
+    not see is still reported).
+    """
+    _check_document(doc)
+    errors = list(_validator().iter_errors(doc))
+    form = [e for e in errors if e.validator not in _RANGE_KEYWORDS]
+    if form:
+        raise GraspError(*_describe(jsonschema.exceptions.best_match(form)))
     objects = []
     for o in doc["objects"]:
         c = o["contact"]
@@ -117,34 +204,57 @@ def grasp_from_dict(doc) -> Grasp:
         m = o.get("inertia")
         inertia = None if m is None else Inertia(m["mass"], m["moment_of_inertia"], m["centre_of_mass"])
         objects.append(GraspedObject(Contact(c["position"], c["normal"], c["curvature"]), fingers, inertia))
-    return Grasp(tuple(objects), object_friction=doc["object_contact"]["friction"])
+    grasp = Grasp(tuple(objects), object_friction=doc["object_contact"]["friction"])
+    if errors:  # a range the model let through: the schema and the model disagree
+        raise GraspError(*_describe(jsonschema.exceptions.best_match(errors)))
+    return grasp
+
+
+def _read(path: Path) -> str:
+    source = str(path)
+    try:
+        with open(path, "rb") as fh:
+            data = fh.read(MAX_FILE_BYTES + 1)
+    except FileNotFoundError:
+        raise GraspError("", "no such file", source) from None
+    except IsADirectoryError:
+        raise GraspError("", "is a directory, not a grasp file", source) from None
+    except (OSError, ValueError) as exc:  # ValueError: a NUL in the path
+        raise GraspError("", f"cannot be read ({exc.__class__.__name__}: {exc})", source) from None
+    if len(data) > MAX_FILE_BYTES:
+        raise GraspError("", f"is larger than {MAX_FILE_BYTES} bytes, the largest grasp file read "
+                         "(a grasp of 200 fingers takes about 110 kB)", source)
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise GraspError("", f"is not UTF-8 text (byte {data[exc.start]:#04x} at offset {exc.start})",
+                         source) from None
 
 
 def load_grasp(path_or_dict) -> Grasp:
     """Read a grasp file (a path) or a grasp-file dictionary into a :class:`~graspstab.core.model.Grasp`.
 
     Raises :class:`~graspstab.errors.GraspError` (a ValueError) with one line
-    naming the file, the field and the problem.
+    naming the file, the field and the problem; :class:`~graspstab.errors.UsageError`
+    when ``path_or_dict`` is neither a path (str or os.PathLike) nor a dict.
     """
     if isinstance(path_or_dict, dict):
         return grasp_from_dict(path_or_dict)
+    if not isinstance(path_or_dict, str | os.PathLike):
+        raise UsageError("path_or_dict", "must be the path of a grasp file (a str or os.PathLike) or a grasp-file "
+                         f"dict (got {describe(path_or_dict)})")
     path = Path(path_or_dict)
     source = str(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise GraspError("", "no such file", source) from None
-    except IsADirectoryError:
-        raise GraspError("", "is a directory, not a grasp file", source) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise GraspError("", f"cannot be read ({exc.__class__.__name__}: {exc})", source) from None
+    text = _read(path)
     if not text.strip():
         raise GraspError("", "is empty (a grasp file is a JSON object)", source)
     try:
-        doc = json.loads(text)
+        doc = json.loads(text, parse_float=_parse_float, parse_int=_parse_int, object_pairs_hook=_pairs)
     except json.JSONDecodeError as exc:
         raise GraspError("", f"not valid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})",
                          source) from None
+    except RecursionError:
+        raise GraspError("", f"nested more than {MAX_DEPTH} levels deep (a grasp file needs 6)", source) from None
     try:
         return grasp_from_dict(doc)
     except GraspError as exc:

@@ -12,11 +12,17 @@ object, not to the finger, so the whole grasp is
     H^os = sum_i E_coi (sum_j M^*_ij) E_coi^T + (sum_ij s_bij) v_b v_b^T   (24)
 
 and H^or of eq (29) is the same with A E_coi in place of E_coi.  The
-functions named after the paper's symbols return those matrices (batch on
-the leading axes).  Internally the small matrices are held with their rows
-and columns *first* and the batch last (``_cf`` below), so that every
-operation runs over contiguous arrays; :func:`hessian` assembles a large
-batch in chunks that fit in the processor's cache.
+functions named after the paper's symbols return those matrices for one
+finger (batch on the leading axes), in the paper's form.
+
+The whole grasp is assembled by :func:`assemble` in one fused pass over the
+grasp records: the frame quantities each finger needs (its normal and
+contact point in Sigma_coi, eqs 2, 7, 12) are computed where they are used,
+each finger adds the six entries of its symmetric M_ij and its part of the
+gradient, and each object then adds E M E^T written out for the form of E.
+The small matrices are held with their rows and columns *first* and the
+batch last, so that every operation runs over contiguous arrays, and a
+large batch is assembled in chunks that fit in the processor's cache.
 
 The paper's form puts every frame at a centre of curvature, so it divides
 by the curvatures: a flat object face or a flat fingertip is out of its
@@ -50,9 +56,11 @@ Reading notes, each decided by the independent check of
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
-from .frames import FingerFrame, ObjectFrame, grasp_frames
+from .frames import GAMMA, FingerFrame, ObjectFrame
 from .model import Grasp
 
 #: v_b = [0, 0, 1, 0, 0]^T of eq (19).
@@ -64,8 +72,8 @@ A = np.array([
     [0.0, 0.0, 1.0, 0.0, 0.0],
     [0.0, 0.0, 0.0, 1.0, -1.0],
 ])
-#: Grasps assembled at a time by hessian() and eigenvalues().
-CHUNK = 16384
+#: Grasps assembled at a time (a part of a batch that stays in the processor's cache).
+CHUNK = 8192
 
 
 # -- small matrices with the batch last ("component first") ----------------------------
@@ -84,43 +92,211 @@ def _leading(m: np.ndarray) -> np.ndarray:
     return np.moveaxis(m, (0, 1), (-2, -1))
 
 
-def _sandwich(E: np.ndarray, M: np.ndarray) -> np.ndarray:
-    """E M E^T for an E of the form of eq (19), (n, 3, *b), and a symmetric (3, 3, *b) M.
+# -- the contact-point form: one finger, one object (the one implementation of eqs 18-24) ----------------
+class _Terms(NamedTuple):
+    """One finger's M_ij (its six entries m00 m01 m02 m11 m12 m22), W_ij f_ij (w0 w1 w2) and s_bij."""
 
-    E_coi (and A E_coi) has rows [1 0 0], [0 1 0], [e_0 e_1 1] and then only
-    multiples t_k of [0 0 1]; the product is written out for that form, from
-    the upper triangle of M, which keeps a batch of grasps cheap and makes the
-    result symmetric to the last bit.
+    m: tuple  # M_ij, upper triangle row by row
+    w: tuple  # W^*_ij f_ij, eq (37)
+    s_b: np.ndarray  # s_bij of eq (19)
+
+
+def _finger_terms(nx, ny, cx, cy, kx, ky, fx, fy, kc, kf, gamma, kappa_co, friction: bool) -> _Terms:
+    """M_ij of eq (18) or (22) rearranged about the contact point, W_ij f_ij and s_bij.
+
+    (nx, ny) is the object's outward normal at the finger and (cx, cy) the
+    contact point, both in Sigma_coi; t = (-ny, nx).  With w_x = [n; c x n],
+    w_t = [t; c x t] (c x t = c . n), lambda = kf / (kc + kf) and
+    D = k_y - kappa~ f_x (see the module docstring):
+    M = k_x w_x w_x^T + K w_t w_t^T + ct (w_t e3^T + e3 w_t^T) + extra e3 e3^T, with
+    K = k_y, ct = 0, extra = f_x / (kc + kf) - c.f when the fingertip rolls, and
+    K = -kappa~ f_x k_y / D, ct = lambda f_x k_y / D,
+    extra = f_x (k_y / (kc + kf) - lambda f_x) / D - c.f when it slides.
     """
-    n, e0, e1, tail = E.shape[0], E[2, 0], E[2, 1], E[3:, 2]
-    m00, m01, m02, m11, m12, m22 = M[0, 0], M[0, 1], M[0, 2], M[1, 1], M[1, 2], M[2, 2]
-    h02 = e0 * m00 + e1 * m01 + m02  # row 0 of M against row 2 of E
-    h12 = e0 * m01 + e1 * m11 + m12
-    q = e0 * m02 + e1 * m12 + m22  # row 2 of E M, last column
-    H = np.empty((n, n) + np.broadcast_shapes(M.shape[2:], E.shape[2:]))
-    H[0, 0], H[0, 1], H[1, 0], H[1, 1] = m00, m01, m01, m11
-    H[0, 2] = H[2, 0] = h02
-    H[1, 2] = H[2, 1] = h12
-    H[2, 2] = e0 * h02 + e1 * h12 + q
-    for k in range(n - 3):
-        t = tail[k]
-        H[0, 3 + k] = H[3 + k, 0] = m02 * t
-        H[1, 3 + k] = H[3 + k, 1] = m12 * t
-        H[2, 3 + k] = H[3 + k, 2] = q * t
-        for j in range(k, n - 3):
-            H[3 + k, 3 + j] = H[3 + j, 3 + k] = m22 * t * tail[j]
-    return H
-
-
-def _E_cf(obj: ObjectFrame, rolling_objects: bool = False) -> np.ndarray:
-    """E_coi of eq (19) (or A E_coi when the objects roll, eq 29), rows and columns first."""
-    c, kappa, g = obj.co_c_co, np.asarray(obj.kappa_co, float), obj.gamma
-    rows = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [c[..., 1], -c[..., 0], 1.0]]  # [I_2 0; -[c x] 1]
-    if rolling_objects:  # A E_coi: the last row is row 4 minus row 5 of E_coi
-        rows.append([0.0, 0.0, g * kappa])
+    a = cx * ny - cy * nx  # c x n
+    b = cx * nx + cy * ny  # c x t = c . n
+    ksum = kc + kf
+    c_dot_f = fx * b - fy * a  # c . (coi f_ij), with coi f_ij = f_x n + f_y t
+    s_b = (gamma / kappa_co) * (fx * nx - fy * ny)  # (coi c_coi) . (coi f_ij), coi c_coi = gamma / kappa_co u_1
+    if friction:
+        K, ct, extra = ky, None, fx / ksum - c_dot_f
+        w = (fx * nx - fy * ny, fx * ny + fy * nx, fx * a + fy * b)  # f_x w_x + f_y w_t
     else:
-        rows += [[0.0, 0.0, (1 + g) * kappa / 2], [0.0, 0.0, (1 - g) * kappa / 2]]
-    return _cf(rows)
+        D = ky - kc * kf / ksum * fx  # k_y - kappa~ f_x: condition (20)
+        K = -(kc * kf / ksum) * fx * ky / D
+        ct = (kf / ksum) * fx * ky / D  # = -K / kappa_c, finite as kappa_c -> 0
+        extra = fx * (ky / ksum - (kf / ksum) * fx) / D - c_dot_f
+        w = (fx * nx, fx * ny, fx * a)  # f_x w_x: a frictionless finger carries no tangential force
+    kxnx, kxny, Knx, Kny = kx * nx, kx * ny, K * nx, K * ny
+    m00 = kxnx * nx + Kny * ny
+    m01 = kxnx * ny - Kny * nx
+    m11 = kxny * ny + Knx * nx
+    m02 = kxnx * a - Kny * b
+    m12 = kxny * a + Knx * b
+    m22 = kx * a * a + K * b * b + extra
+    if ct is not None:
+        m02, m12, m22 = m02 - ct * ny, m12 + ct * nx, m22 + 2.0 * ct * b
+    return _Terms((m00, m01, m02, m11, m12, m22), w, s_b)
+
+
+def _add_object(H, G, m, w, gamma, kappa_co, index: int, rolling_objects: bool) -> None:
+    """Add E_coi M E_coi^T to H (n, n, *b) and E_coi w to G (n, *b), E_coi of eq (19) written out.
+
+    E_coi has rows [1 0 0], [0 1 0], [0, e1, 1] with e1 = -gamma / kappa_co
+    (-[coi c_coi x], eq 7), then kappa_co on the row of object i's own arc
+    (alpha_4 for object 1, alpha_5 for object 2); when the objects roll, A E_coi has the
+    single row gamma kappa_co (eq 29).  Only the upper triangle of H is written.
+    """
+    m00, m01, m02, m11, m12, m22 = m
+    e1 = -gamma / kappa_co
+    h02 = e1 * m01 + m02
+    h12 = e1 * m11 + m12
+    q = e1 * m12 + m22
+    H[0, 0] += m00
+    H[0, 1] += m01
+    H[1, 1] += m11
+    H[0, 2] += h02
+    H[1, 2] += h12
+    H[2, 2] += e1 * h12 + q
+    row, t = (3, gamma * kappa_co) if rolling_objects else (3 + index, kappa_co)
+    H[0, row] += m02 * t
+    H[1, row] += m12 * t
+    H[2, row] += q * t
+    H[row, row] += m22 * t * t
+    if G is not None:
+        w0, w1, w2 = w
+        G[0] += w0
+        G[1] += w1
+        G[2] += e1 * w1 + w2
+        G[row] += t * w2
+
+
+def _symmetrize(H) -> None:
+    """Copy the upper triangle of H (n, n, *b) into the lower one."""
+    for a in range(H.shape[0]):
+        for b in range(a + 1, H.shape[0]):
+            H[b, a] = H[a, b]
+
+
+# -- the whole grasp, fused ---------------------------------------------------------------------
+class Assembly(NamedTuple):
+    """Eqs (24)/(29) and (37) for a (small) batch, rows first: what the verdict needs, in one pass."""
+
+    H: np.ndarray  # the Hessian, (n, n, *b)
+    G: np.ndarray | None  # the gradient G of eq (37), (n, *b)
+    G_scale: np.ndarray | None  # the grasp's own scale of each G_k, (n, *b): see graspstab.core.stability
+    sliding_margin: tuple  # k_y - kappa~ f_x of each sliding finger, in grasp.fingers order, each (*b)
+
+
+def assemble(grasp: Grasp, gradient: bool = True) -> Assembly:
+    """H, G, the scale of G and condition (20) of every sliding finger, in one pass (a small batch).
+
+    The frames of eqs (2), (7) and (12) are written out where they are used:
+    with object i's contact normal n_co and gamma_i, a vector v of Sigma_oi is
+    gamma_i [n_co . v, t_co . v] in Sigma_coi (oi R_coi = gamma_i [n_co, t_co]), and
+    Sigma_coi sits at oi p_coi = oi c_coi - n_co / kappa_coi.
+    """
+    n = grasp.n_coordinates
+    shape = grasp.batch_shape
+    H = np.zeros((n, n) + shape)
+    G = np.zeros((n,) + shape) if gradient else None
+    F, L, s_b, margins = 0.0, 0.0, 0.0, []
+    with np.errstate(divide="ignore", invalid="ignore"):  # D = 0 (the edge of condition 20) gives inf/nan
+        for i, obj in enumerate(grasp.objects):
+            if not obj.fingers:
+                continue
+            gamma, c = GAMMA[i], obj.contact
+            kappa_co = c.curvature
+            ncx, ncy = c.normal[..., 0], c.normal[..., 1]
+            ox = c.position[..., 0] - ncx / kappa_co  # oi p_coi, eq (2)
+            oy = c.position[..., 1] - ncy / kappa_co
+            m, w = [0.0] * 6, [0.0] * 3
+            for f in obj.fingers:
+                nfx, nfy = f.normal[..., 0], f.normal[..., 1]
+                dx, dy = f.position[..., 0] - ox, f.position[..., 1] - oy
+                terms = _finger_terms(
+                    gamma * (ncx * nfx + ncy * nfy), gamma * (ncx * nfy - ncy * nfx),  # n in Sigma_coi
+                    gamma * (ncx * dx + ncy * dy), gamma * (ncx * dy - ncy * dx),  # c in Sigma_coi
+                    f.stiffness[..., 0], f.stiffness[..., 1], f.force[..., 0], f.force[..., 1],
+                    f.curvature, f.finger_curvature, gamma, kappa_co, f.friction)
+                m = [a + b for a, b in zip(m, terms.m, strict=True)]
+                if gradient:
+                    w = [a + b for a, b in zip(w, terms.w, strict=True)]
+                    F = F + np.hypot(f.force[..., 0], f.force[..., 1])
+                    L = np.maximum(L, np.hypot(dx, dy) + 1.0 / np.abs(kappa_co))
+                s_b = s_b + terms.s_b
+                if not f.friction:
+                    margins.append(np.broadcast_to(f.stiffness[..., 1] - f.curvature * f.finger_curvature
+                                                   / (f.curvature + f.finger_curvature) * f.force[..., 0], shape))
+            _add_object(H, G, m, w, gamma, kappa_co, i, grasp.object_friction)
+    H[2, 2] += s_b  # (sum s_b) v_b v_b^T; A v_b = v_b's first four entries
+    _symmetrize(H)
+    scale = None
+    if gradient:
+        k1, k2 = (np.abs(o.contact.curvature) for o in grasp.objects)
+        one = np.ones(shape)
+        FL = F * L * one
+        scale = np.stack([F * one, F * one, FL, FL * (k1 + k2) if grasp.object_friction else FL * k1]
+                         + ([] if grasp.object_friction else [FL * k2]))
+    return Assembly(H, G, scale, tuple(margins))
+
+
+def chunked(grasp: Grasp, block, tail: tuple, dtype=float) -> np.ndarray:
+    """Apply ``block`` (a small grasp -> array of shape (*b, *tail)) chunk by chunk into one output array."""
+    out = np.empty(grasp.batch_shape + tail, dtype=dtype)
+    for index, part in grasp.chunks(CHUNK):
+        out[index] = block(part)
+    return out
+
+
+def hessian(grasp: Grasp) -> np.ndarray:
+    """The Hessian H of eq (37) in epsilon: H^os (eq 24) or H^or (eq 29).
+
+    Shape (..., 5, 5) when the objects slide on each other, (..., 4, 4) when
+    they roll, in the order alpha_1 .. alpha_5 of eq (16) / (28); alpha_1,
+    alpha_2, alpha_4, alpha_5 are lengths (m), alpha_3 an angle (rad).  It is
+    returned whether or not the grasp is in equilibrium.  Where a sliding
+    finger has k_y - kappa~ f_x = 0 exactly (the edge of condition 20) the
+    Hessian is undefined and holds inf or nan.
+
+    >>> from graspstab.paper import example_grasp
+    >>> hessian(example_grasp(4, kappa_co=30.0)).shape
+    (4, 4)
+    """
+    n = grasp.n_coordinates
+    return chunked(grasp, lambda g: _leading(assemble(g, gradient=False).H), (n, n))
+
+
+def gradient(grasp: Grasp) -> np.ndarray:
+    """G of eq (37): the gradient of U(epsilon) at epsilon = 0, same order as :func:`hessian`.
+
+    Units: N for alpha_1, alpha_2, alpha_4, alpha_5; N m for alpha_3.  G = 0
+    is the equilibrium of the Appendix (condition 1).  Written about the
+    contact point: W^fr f = f_x w_x + f_y w_t, and a sliding finger has
+    f_y = 0, so W^fs f = f_x w_x; finite for flat contacts.
+
+    >>> from graspstab.paper import example_grasp
+    >>> bool(np.allclose(gradient(example_grasp(1, kappa_co=30.0)), 0.0))
+    True
+    """
+    n = grasp.n_coordinates
+    return chunked(grasp, lambda g: np.moveaxis(assemble(g).G, 0, -1), (n,))
+
+
+# -- the paper's symbols, one finger, in the paper's form -------------------------------------
+def _E_cf(obj: ObjectFrame) -> np.ndarray:
+    """E_coi of eq (19), rows and columns first."""
+    c, kappa, g = obj.co_c_co, np.asarray(obj.kappa_co, float), obj.gamma
+    return _cf([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [c[..., 1], -c[..., 0], 1.0],  # [I_2 0; -[c x] 1]
+                [0.0, 0.0, (1 + g) * kappa / 2], [0.0, 0.0, (1 - g) * kappa / 2]])
+
+
+def E_co(obj: ObjectFrame) -> np.ndarray:
+    """E_coi of eq (19) for object ``obj``, shape (..., 5, 3).
+
+    E_coi^T alpha = [delta x_coi; delta zeta_coi], eq (6) to first order.
+    """
+    return _leading(_E_cf(obj))
 
 
 def _W_cf(frame: FingerFrame, friction: bool) -> np.ndarray:
@@ -132,67 +308,6 @@ def _W_cf(frame: FingerFrame, friction: bool) -> np.ndarray:
     if friction:
         last[1] = last[1] + 1.0 / frame.kappa_c  # + [(kappa_cij^{-1} u_1) x] = [0, 1/kappa_cij]
     return _cf([[r00, r01], [r10, r11], last])
-
-
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-
-
-def _W_contact_cf(frame: FingerFrame) -> np.ndarray:
-    """[w_x, w_t]: W^fs_ij written about the contact point, rows and columns first, (3, 2, *b).
-
-    w_x = [n; c x n] is the first column of W^fs (eq 19) and of W^fr (eq 23);
-    w_t = [t; c x t] is the second column of W^fr, and W^fs's second column is
-    w_t - kappa_cij^{-1} e_3.  c, n, t: the contact point, normal and tangent in Sigma_coi.
-    """
-    c, n, t = frame.co_c_c, frame.co_R_c[..., :, 0], frame.co_R_c[..., :, 1]
-    return _cf([[n[..., 0], t[..., 0]], [n[..., 1], t[..., 1]], [_cross(c, n), _cross(c, t)]])
-
-
-def _M_contact_cf(frame: FingerFrame, friction: bool):
-    """M^*_ij of eq (18) or (22) rearranged about the contact point (3, 3, *b), and s_bij.
-
-    Finite for a flat object face (kappa_cij = 0) or a flat fingertip
-    (kappa_fij = 0), and free of cancellation when either is nearly flat.
-    """
-    W = _W_contact_cf(frame)
-    wx, wt = W[:, 0], W[:, 1]
-    fx, kx, ky = frame.f[..., 0], frame.K[..., 0], frame.K[..., 1]
-    c, cco, f = frame.co_c_c, frame.obj.co_c_co, frame.co_f
-    c_dot_f = c[..., 0] * f[..., 0] + c[..., 1] * f[..., 1]
-    s_b = cco[..., 0] * f[..., 0] + cco[..., 1] * f[..., 1]
-    with np.errstate(divide="ignore", invalid="ignore"):  # D = 0: the edge of condition (20) gives inf/nan
-        if friction:
-            M = (kx * wx)[:, None] * wx[None, :] + (ky * wt)[:, None] * wt[None, :]
-            M[2, 2] = M[2, 2] + fx / frame.kappa_sum - c_dot_f
-        else:
-            lam = frame.kappa_f / frame.kappa_sum
-            D = ky - frame.kappa_t * fx
-            K = -frame.kappa_t * fx * ky / D
-            M = (kx * wx)[:, None] * wx[None, :] + (K * wt)[:, None] * wt[None, :]
-            cross_term = lam * fx * ky / D  # = -K / kappa_c, finite as kappa_c -> 0
-            M[2, :] = M[2, :] + cross_term * wt
-            M[:, 2] = M[:, 2] + cross_term * wt
-            M[2, 2] = M[2, 2] + fx * (ky / frame.kappa_sum - lam * fx) / D - c_dot_f
-    return M, s_b
-
-
-def _M_cf(frame: FingerFrame, friction: bool):
-    """M^*_ij = W K W^T + s_a e_3 e_3^T (3, 3, *b) in the paper's form (eqs 19, 23), and s_bij."""
-    W = _W_cf(frame, friction)
-    s_a, s_b = s_fr(frame) if friction else s_fs(frame)
-    k = frame.K if friction else K_fs(frame)
-    with np.errstate(invalid="ignore"):  # an infinite K^fs (edge of condition 20) gives nan
-        M = (W[:, 0] * k[..., 0])[:, None] * W[None, :, 0] + (W[:, 1] * k[..., 1])[:, None] * W[None, :, 1]
-    M[2, 2] = M[2, 2] + s_a
-    return M, s_b
-
-
-# -- the paper's symbols, one finger ------------------------------------------------------
-def E_co(obj: ObjectFrame) -> np.ndarray:
-    """E_coi of eq (19) for object ``obj``, shape (..., 5, 3): E_coi^T alpha = [delta x_coi; delta zeta_coi] (eq 6,
-    linear)."""
-    return _leading(_E_cf(obj))
 
 
 def W_fs(frame: FingerFrame) -> np.ndarray:
@@ -219,8 +334,8 @@ def s_fr(frame: FingerFrame):
     return s_a - frame.kappa_t / frame.kappa_c**2 * frame.f[..., 0], s_b
 
 
-def sliding_denominator(frame: FingerFrame) -> np.ndarray:
-    """k_yij - kappa~_ij f_xij: condition (20) asks that it be positive."""
+def sliding_margin(frame: FingerFrame) -> np.ndarray:
+    """k_yij - kappa~_ij f_xij: condition (20) asks that it be positive (N/m)."""
     return frame.K[..., 1] - frame.kappa_t * frame.f[..., 0]
 
 
@@ -228,45 +343,63 @@ def K_fs(frame: FingerFrame) -> np.ndarray:
     """The diagonal of K^fs_ij of eq (19): [k_x, -kappa~ f_x k_y / (k_y - kappa~ f_x)], (..., 2)."""
     ky = frame.K[..., 1]
     with np.errstate(divide="ignore", invalid="ignore"):
-        kfs = -frame.kappa_t * frame.f[..., 0] * ky / sliding_denominator(frame)
+        kfs = -frame.kappa_t * frame.f[..., 0] * ky / sliding_margin(frame)
     return np.stack([np.broadcast_to(frame.K[..., 0], kfs.shape), kfs], -1)
 
 
-def _finger_hessian(frame: FingerFrame, friction: bool) -> np.ndarray:
-    M, s_b = _M_cf(frame, friction)
-    with np.errstate(invalid="ignore"):
-        H = _sandwich(_E_cf(frame.obj), M)
-    H[2, 2] = H[2, 2] + s_b  # s_b v_b v_b^T
+def _one_finger(frame: FingerFrame, m, s_b) -> np.ndarray:
+    """E_coi M E_coi^T + s_b v_b v_b^T of one finger, (..., 5, 5)."""
+    obj = frame.obj
+    H = np.zeros((5, 5) + np.broadcast_shapes(*(np.shape(x) for x in m), np.shape(obj.kappa_co)))
+    _add_object(H, None, m, None, obj.gamma, obj.kappa_co, obj.index, rolling_objects=False)
+    H[2, 2] += s_b
+    _symmetrize(H)
     return _leading(H)
+
+
+def _paper_H(frame: FingerFrame, friction: bool) -> np.ndarray:
+    """H^fs_ij (eq 18) or H^fr_ij (eq 22) built as printed: M = W K W^T + s_a e3 e3^T."""
+    W = _W_cf(frame, friction)
+    s_a, s_b = s_fr(frame) if friction else s_fs(frame)
+    k = frame.K if friction else K_fs(frame)
+    with np.errstate(invalid="ignore"):  # an infinite K^fs (edge of condition 20) gives nan
+        M = (W[:, 0] * k[..., 0])[:, None] * W[None, :, 0] + (W[:, 1] * k[..., 1])[:, None] * W[None, :, 1]
+        M[2, 2] = M[2, 2] + s_a
+        return _one_finger(frame, (M[0, 0], M[0, 1], M[0, 2], M[1, 1], M[1, 2], M[2, 2]), s_b)
+
+
+def H_fs(frame: FingerFrame) -> np.ndarray:
+    """H^fs_ij of eq (18), (..., 5, 5): a fingertip that slides on the object, in the paper's form."""
+    return _paper_H(frame, friction=False)
+
+
+def H_fr(frame: FingerFrame) -> np.ndarray:
+    """H^fr_ij of eq (22), (..., 5, 5): a fingertip that rolls on the object, in the paper's form."""
+    return _paper_H(frame, friction=True)
+
+
+def _terms_of(frame: FingerFrame, friction: bool) -> _Terms:
+    R, c = frame.co_R_c, frame.co_c_c
+    return _finger_terms(R[..., 0, 0], R[..., 1, 0], c[..., 0], c[..., 1], frame.K[..., 0], frame.K[..., 1],
+                         frame.f[..., 0], frame.f[..., 1], frame.kappa_c, frame.kappa_f, frame.obj.gamma,
+                         frame.obj.kappa_co, friction)
 
 
 def H_finger(frame: FingerFrame, friction: bool) -> np.ndarray:
     """H^fr_ij (friction) or H^fs_ij (no friction), (..., 5, 5), in the contact-point form.
 
     Equal to :func:`H_fr` / :func:`H_fs` (eqs 18, 22), and finite for a flat
-    object face or a flat fingertip; this is what :func:`hessian` sums.
+    object face or a flat fingertip; :func:`assemble` sums the same terms.
     """
-    M, s_b = _M_contact_cf(frame, friction)
-    with np.errstate(invalid="ignore"):
-        H = _sandwich(_E_cf(frame.obj), M)
-    H[2, 2] = H[2, 2] + s_b
-    return _leading(H)
-
-
-def H_fs(frame: FingerFrame) -> np.ndarray:
-    """H^fs_ij of eq (18), (..., 5, 5): a fingertip that slides on the object."""
-    return _finger_hessian(frame, friction=False)
-
-
-def H_fr(frame: FingerFrame) -> np.ndarray:
-    """H^fr_ij of eq (22), (..., 5, 5): a fingertip that rolls on the object."""
-    return _finger_hessian(frame, friction=True)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = _terms_of(frame, friction)
+        return _one_finger(frame, t.m, t.s_b)
 
 
 def w_fd(frame: FingerFrame) -> np.ndarray:
     """w^fd_ij of eq (26), shape (..., 3)."""
     w = W_fs(frame)[..., :, 1].copy()
-    w[..., 2] += (1.0 / frame.kappa_c) * sliding_denominator(frame) / frame.K[..., 1]
+    w[..., 2] += (1.0 / frame.kappa_c) * sliding_margin(frame) / frame.K[..., 1]
     return w
 
 
@@ -277,94 +410,14 @@ def H_fd(frame: FingerFrame) -> np.ndarray:
     semi-definite whenever condition (20) holds.
     """
     v = np.einsum("...ij,...j->...i", E_co(frame.obj), w_fd(frame))
-    weight = frame.K[..., 1] ** 2 / sliding_denominator(frame)
+    weight = frame.K[..., 1] ** 2 / sliding_margin(frame)
     return weight[..., None, None] * v[..., :, None] * v[..., None, :]
 
 
 def finger_gradient(frame: FingerFrame, friction: bool) -> np.ndarray:
-    """Finger ij's part of G in eq (37): E_coi W^*_ij f_ij, shape (..., 5).
-
-    Written about the contact point: W^fr f = f_x w_x + f_y w_t, and a sliding
-    finger has f_y = 0, so W^fs f = f_x w_x; finite for flat contacts.
-    """
-    W = _leading(_W_contact_cf(frame))
-    f = frame.f if friction else frame.f * np.array([1.0, 0.0])
-    return np.einsum("...ij,...jk,...k->...i", E_co(frame.obj), W, f)
-
-
-# -- the whole grasp ------------------------------------------------------------------------
-def _grasp_hessian_cf(grasp: Grasp) -> np.ndarray:
-    """Eq (24) or (29) for a (small) batch, rows and columns first: (n, n, *batch)."""
-    n = grasp.n_coordinates
-    H = np.zeros((n, n) + grasp.batch_shape)
-    s_b = 0.0
-    frames = grasp_frames(grasp)
-    with np.errstate(invalid="ignore"):  # nan where condition (20) is at its edge
-        for obj in frames.objects:
-            M = 0.0
-            for frame, (_, _, finger) in zip(frames.fingers, grasp.fingers, strict=True):
-                if frame.obj is obj:
-                    M_ij, s_bij = _M_contact_cf(frame, finger.friction)
-                    M, s_b = M + M_ij, s_b + s_bij
-            if not np.isscalar(M):  # an object with no finger adds nothing
-                H += _sandwich(_E_cf(obj, grasp.object_friction), M)
-    H[2, 2] += s_b  # (sum s_b) v_b v_b^T; A v_b = v_b's first four entries
-    return H
-
-
-def _assemble(grasp: Grasp, block, tail) -> np.ndarray:
-    """Apply ``block`` (sub-grasp -> (*b, *tail)) chunk by chunk into one output array."""
-    out = np.empty(grasp.batch_shape + tail)
-    for index, part in grasp.chunks(CHUNK):
-        out[index] = block(part)
-    return out
-
-
-def hessian(grasp: Grasp) -> np.ndarray:
-    """The Hessian H of eq (37) in epsilon: H^os (eq 24) or H^or (eq 29).
-
-    Shape (..., 5, 5) when the objects slide on each other, (..., 4, 4) when
-    they roll, in the order alpha_1 .. alpha_5 of eq (16) / (28); alpha_1,
-    alpha_2, alpha_4, alpha_5 are lengths (m), alpha_3 an angle (rad).  It is
-    returned whether or not the grasp is in equilibrium.  Where a sliding
-    finger has k_y - kappa~ f_x = 0 exactly (the edge of condition 20) the
-    Hessian is undefined and holds inf or nan.
-
-    >>> from graspstab.paper import example_grasp
-    >>> hessian(example_grasp(4, kappa_co=30.0)).shape
-    (4, 4)
-    """
-    n = grasp.n_coordinates
-    return _assemble(grasp, lambda g: _leading(_grasp_hessian_cf(g)), (n, n))
-
-
-def H_os(grasp: Grasp) -> np.ndarray:
-    """H^os = sum_ij H^*_ij of eq (24), (..., 5, 5): the objects slide on each other."""
-    return hessian(Grasp(grasp.objects, object_friction=False))
-
-
-def H_or(grasp: Grasp) -> np.ndarray:
-    """H^or = A (sum_ij H^*_ij) A^T of eq (29), (..., 4, 4): the objects roll on each other."""
-    return hessian(Grasp(grasp.objects, object_friction=True))
-
-
-def eigenvalues_of_hessian(grasp: Grasp) -> np.ndarray:
-    """Eigenvalues of :func:`hessian`, ascending, assembled and solved chunk by chunk."""
-    n = grasp.n_coordinates
-    return _assemble(grasp, lambda g: np.linalg.eigvalsh(_leading(_grasp_hessian_cf(g))), (n,))
-
-
-def gradient(grasp: Grasp) -> np.ndarray:
-    """G of eq (37): the gradient of U(epsilon) at epsilon = 0, same order as :func:`hessian`.
-
-    Units: N for alpha_1, alpha_2, alpha_4, alpha_5; N m for alpha_3.  G = 0
-    is the equilibrium of the Appendix (condition 1).
-
-    >>> from graspstab.paper import example_grasp
-    >>> bool(np.allclose(gradient(example_grasp(1, kappa_co=30.0)), 0.0))
-    True
-    """
-    G = np.zeros(grasp.batch_shape + (5,))
-    for frame, (_, _, f) in zip(grasp_frames(grasp).fingers, grasp.fingers, strict=True):
-        G = G + finger_gradient(frame, f.friction)
-    return G @ A.T if grasp.object_friction else G
+    """Finger ij's part of G in eq (37): E_coi W^*_ij f_ij, shape (..., 5)."""
+    obj, w = frame.obj, _terms_of(frame, friction).w
+    shape = np.broadcast_shapes(*(np.shape(x) for x in w), np.shape(obj.kappa_co))
+    G, H = np.zeros((5,) + shape), np.zeros((5, 5) + shape)
+    _add_object(H, G, (0.0,) * 6, w, obj.gamma, obj.kappa_co, obj.index, rolling_objects=False)
+    return np.moveaxis(G, 0, -1)

@@ -40,25 +40,70 @@ For example:
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
-from ..errors import GraspError
+from ..errors import GraspError, describe, one_line
 
 #: Tolerance on the length of a unit normal, |n| = 1 to this.
 UNIT_NORMAL_TOL = 1e-9
 #: A frictionless finger's tangential force counts as zero below this fraction of the force.
 TANGENTIAL_FORCE_TOL = 1e-12
 
+# -- the ranges a grasp must lie in (SI units) ---------------------------------------------------------
+# A real grasp never leaves them; far outside them a number is no size of a grasp, and the products the
+# Hessian is made of (stiffness x length^2, force x length, curvature x length) lose their meaning long
+# before they overflow float64 (a finger at 1e200 m gives inf and nan).  Checked for grasp files and for
+# grasps made in Python alike; the JSON schema states them too (tests/test_grasp_file.py compares).
+#: Largest coordinate of a contact point or a centre of mass, m: a grasp up to 1 km across.
+MAX_LENGTH = 1e3
+#: Largest abs(curvature), 1/m: a radius of curvature of at least 1 nm.
+MAX_CURVATURE = 1e9
+#: Smallest abs(curvature) at the contact between the objects, 1/m: a radius of at most 1000 km
+#: (eq 6 turns each object about its centre of curvature there, 1/kappa_coi away).
+MIN_CONTACT_CURVATURE = 1e-6
+#: Smallest curvature + finger_curvature at a finger contact, 1/m: flatter together is a line contact.
+MIN_CURVATURE_SUM = 1e-6
+#: The stiffness of a spring, N/m: from a hair spring to far stiffer than any real contact.
+STIFFNESS_RANGE = (1e-6, 1e18)
+#: Largest abs() of a component of a fingertip force, N (a million times what a hand presses).
+MAX_FORCE = 1e9
+#: The mass of an object, kg, and its moment of inertia, kg m^2.
+MASS_RANGE = (1e-12, 1e9)
+MOMENT_RANGE = (1e-30, 1e15)
+#: The most fingers one object may have (a hand has at most a few dozen contacts).
+MAX_FINGERS = 100
+#: The longest name of a finger, characters.
+MAX_NAME = 100
 
-def _as_float_array(value, name: str) -> np.ndarray:
+
+def as_float_array(value, name: str) -> np.ndarray:
+    """A read-only float array of real numbers (no text, bool, complex or None), or GraspError naming it."""
+    problem = f"must be a number or an array of numbers (got {describe(value)})"
     try:
-        arr = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise GraspError(name, f"must be a number or an array of numbers (got {value!r})") from None
+        raw = np.asarray(value)
+    except Exception:  # noqa: BLE001 - ragged nesting, or an object numpy cannot take
+        raise GraspError(name, problem) from None
+    if raw.dtype.kind == "O" and not all(isinstance(x, numbers.Real) and not isinstance(x, bool | np.bool_)
+                                         for x in raw.flat):
+        raise GraspError(name, problem)
+    if raw.dtype.kind not in "iufO":  # bool, text, complex, dates ...
+        raise GraspError(name, problem)
+    try:
+        arr = np.array(raw, dtype=float)
+    except OverflowError:  # a Python int beyond the float range
+        raise GraspError(name, f"must be a number within the float range, |x| < 1.8e308 (got "
+                         f"{describe(next(x for x in raw.flat if abs(x) > 1.7e308))})") from None
     arr.flags.writeable = False
     return arr
+
+
+def _as_bool(value, name: str) -> bool:
+    if not isinstance(value, bool | np.bool_):
+        raise GraspError(name, f"must be True or False (got {describe(value)})")
+    return bool(value)
 
 
 @dataclass(frozen=True, eq=False)
@@ -71,7 +116,7 @@ class Contact:
 
     def __post_init__(self):
         for f in fields(self):
-            object.__setattr__(self, f.name, _as_float_array(getattr(self, f.name), f.name))
+            object.__setattr__(self, f.name, as_float_array(getattr(self, f.name), f.name))
 
 
 @dataclass(frozen=True, eq=False)
@@ -90,9 +135,10 @@ class Finger:
     def __post_init__(self):
         for f in fields(self):
             if f.name not in ("friction", "name"):
-                object.__setattr__(self, f.name, _as_float_array(getattr(self, f.name), f.name))
-        object.__setattr__(self, "friction", bool(self.friction))
-        object.__setattr__(self, "name", str(self.name))
+                object.__setattr__(self, f.name, as_float_array(getattr(self, f.name), f.name))
+        object.__setattr__(self, "friction", _as_bool(self.friction, "friction"))
+        if not isinstance(self.name, str):
+            raise GraspError("name", f"must be a string (got {describe(self.name)})")
 
 
 @dataclass(frozen=True, eq=False)
@@ -105,7 +151,7 @@ class Inertia:
 
     def __post_init__(self):
         for f in fields(self):
-            object.__setattr__(self, f.name, _as_float_array(getattr(self, f.name), f.name))
+            object.__setattr__(self, f.name, as_float_array(getattr(self, f.name), f.name))
 
 
 @dataclass(frozen=True, eq=False)
@@ -117,7 +163,10 @@ class GraspedObject:
     inertia: Inertia | None = None  # mass, moment of inertia, centre of mass; None: not given (statics only)
 
     def __post_init__(self):
-        object.__setattr__(self, "fingers", tuple(self.fingers))
+        try:
+            object.__setattr__(self, "fingers", tuple(self.fingers))
+        except TypeError:
+            raise GraspError("fingers", f"must be a sequence of Finger records (got {describe(self.fingers)})") from None
 
 
 @dataclass(frozen=True, eq=False)
@@ -134,8 +183,11 @@ class Grasp:
     object_friction: bool  # friction at the contact between the objects
 
     def __post_init__(self):
-        object.__setattr__(self, "objects", tuple(self.objects))
-        object.__setattr__(self, "object_friction", bool(self.object_friction))
+        try:
+            object.__setattr__(self, "objects", tuple(self.objects))
+        except TypeError:
+            raise GraspError("objects", f"must be two GraspedObject records (got {describe(self.objects)})") from None
+        object.__setattr__(self, "object_friction", _as_bool(self.object_friction, "object_friction"))
         object.__setattr__(self, "_batch_shape", _validate(self))
 
     # -- shape of the description ---------------------------------------
@@ -156,7 +208,7 @@ class Grasp:
 
     def finger_label(self, i: int, j: int) -> str:
         """How messages name finger j of object i: its field path and its name."""
-        name = self.objects[i].fingers[j].name
+        name = one_line(self.objects[i].fingers[j].name)  # one line: a newline in a name is shown as \n
         return f"objects[{i}].fingers[{j}]" + (f" ('{name}')" if name else "")
 
     # -- batches ----------------------------------------------------------
@@ -280,6 +332,15 @@ def _first_bad(mask: np.ndarray, values: np.ndarray) -> str:
     return f"{float(np.broadcast_to(values, mask.shape)[mask].flat[0]):.10g}"
 
 
+def _g(x: float) -> str:
+    return f"{x:g}"
+
+
+#: Why each range (the end of each range message).
+_LENGTH_WHY = f"graspstab takes grasps up to {_g(MAX_LENGTH / 1e3)} km across"
+_CURVATURE_WHY = f"a radius of curvature of at least {_g(1e9 / MAX_CURVATURE)} nm, sharper than no real surface"
+
+
 def _validate(g: Grasp) -> tuple[int, ...]:
     """Check what the model needs of a grasp; return its batch shape.
 
@@ -290,7 +351,11 @@ def _validate(g: Grasp) -> tuple[int, ...]:
     objects (eq 6 turns each object about its centre of curvature there),
     finger contacts that touch at one point (a flat object face or a flat
     fingertip, but not both: that is a line contact), and no tangential force
-    on a frictionless finger (it would slide away: no equilibrium).
+    on a frictionless finger (it would slide away: no equilibrium).  Every
+    number must besides lie in the range of a real grasp (:data:`MAX_LENGTH`,
+    :data:`MAX_CURVATURE`, :data:`MIN_CONTACT_CURVATURE`, :data:`MIN_CURVATURE_SUM`,
+    :data:`STIFFNESS_RANGE`, :data:`MAX_FORCE`, :data:`MASS_RANGE`, :data:`MOMENT_RANGE`), and an
+    object holds at most :data:`MAX_FINGERS` fingers, each named in at most :data:`MAX_NAME` characters.
     """
     if len(g.objects) != 2:
         raise GraspError("objects", f"must hold exactly two objects (got {len(g.objects)})")
@@ -318,11 +383,36 @@ def _validate(g: Grasp) -> tuple[int, ...]:
                 path, "curvature 0 (a flat surface) at the contact between the objects is outside the "
                 "model: eq (6) moves each object about the centre of its circle of curvature there, which "
                 "a flat surface does not have, and two flats in contact cannot roll on each other")
+        check_at_most(arr, path, MAX_CURVATURE, "1/m", _CURVATURE_WHY)
+        if not flat_allowed:
+            bad = np.abs(arr) < MIN_CONTACT_CURVATURE
+            if np.any(bad):
+                raise GraspError(
+                    path, f"abs(curvature) must be at least {_g(MIN_CONTACT_CURVATURE)} 1/m, a radius of at most "
+                    f"{_g(1e-3 / MIN_CONTACT_CURVATURE)} km (got {_first_bad(bad, arr)} 1/m): eq (6) turns each "
+                    "object about its centre of curvature, 1/curvature away, which must stay a finite length "
+                    "(a flat contact between the objects is outside the model)")
         shapes.append(arr.shape)
+
+    def check_at_most(arr, path, limit, unit, why):
+        bad = np.abs(arr) > limit
+        if np.any(bad):
+            raise GraspError(path, f"must lie within +-{_g(limit)} {unit} (got {_first_bad(bad, arr)} {unit}): {why}")
+
+    def check_between(arr, path, lohi, unit, why):
+        bad = (arr < lohi[0]) | (arr > lohi[1])
+        if np.any(bad):
+            raise GraspError(path, f"must be between {_g(lohi[0])} and {_g(lohi[1])} {unit} "
+                             f"(got {_first_bad(bad, arr)} {unit}): {why}")
 
     for i, obj in enumerate(g.objects):
         if not isinstance(obj, GraspedObject):
-            raise GraspError(f"objects[{i}]", "must be a GraspedObject")
+            raise GraspError(f"objects[{i}]", f"must be a GraspedObject (got {describe(obj)})")
+        if not isinstance(obj.contact, Contact):
+            raise GraspError(f"objects[{i}].contact", f"must be a Contact (got {describe(obj.contact)})")
+        if len(obj.fingers) > MAX_FINGERS:
+            raise GraspError(f"objects[{i}].fingers", f"at most {MAX_FINGERS} fingers per object (got "
+                             f"{len(obj.fingers)}): a hand has at most a few dozen contacts")
         c = obj.contact
         base = f"objects[{i}].contact"
         for name in ("position", "normal", "curvature"):
@@ -330,34 +420,48 @@ def _validate(g: Grasp) -> tuple[int, ...]:
         check_vector(c.position, f"{base}.position")
         check_vector(c.normal, f"{base}.normal")
         check_normal(c.normal, f"{base}.normal")
+        check_at_most(c.position, f"{base}.position", MAX_LENGTH, "m", _LENGTH_WHY)
         check_curvature(c.curvature, f"{base}.curvature", flat_allowed=False)
         if obj.inertia is not None:
             m, base = obj.inertia, f"objects[{i}].inertia"
+            if not isinstance(m, Inertia):
+                raise GraspError(base, f"must be an Inertia or None (got {describe(m)})")
             for name, label in (("mass", "mass"), ("moment", "moment_of_inertia"), ("centre", "centre_of_mass")):
                 check_finite(getattr(m, name), f"{base}.{label}")
             check_vector(m.centre, f"{base}.centre_of_mass")
-            for name, label, unit in (("mass", "mass", "kg"), ("moment", "moment_of_inertia", "kg m^2")):
+            check_at_most(m.centre, f"{base}.centre_of_mass", MAX_LENGTH, "m", _LENGTH_WHY)
+            for name, label, unit, lohi in (("mass", "mass", "kg", MASS_RANGE),
+                                            ("moment", "moment_of_inertia", "kg m^2", MOMENT_RANGE)):
                 value = getattr(m, name)
                 if np.any(value <= 0):
                     raise GraspError(f"{base}.{label}", f"must be > 0 {unit} (got {_first_bad(value <= 0, value)})")
+                check_between(value, f"{base}.{label}", lohi, unit, "far beyond any grasped object")
                 shapes.append(value.shape)
         for j, f in enumerate(obj.fingers):
             base = f"objects[{i}].fingers[{j}]"
+            if not isinstance(f, Finger):
+                raise GraspError(base, f"must be a Finger (got {describe(f)})")
+            if len(f.name) > MAX_NAME:
+                raise GraspError(f"{base}.name", f"at most {MAX_NAME} characters (got {len(f.name)})")
             for name in ("position", "normal", "curvature", "finger_curvature", "stiffness", "force"):
                 check_finite(getattr(f, name), f"{base}.{name}")
             for name in ("position", "normal", "stiffness", "force"):
                 check_vector(getattr(f, name), f"{base}.{name}")
             check_normal(f.normal, f"{base}.normal")
+            check_at_most(f.position, f"{base}.position", MAX_LENGTH, "m", _LENGTH_WHY)
             check_curvature(f.curvature, f"{base}.curvature", flat_allowed=True)
             check_curvature(f.finger_curvature, f"{base}.finger_curvature", flat_allowed=True)
             if np.any(f.stiffness <= 0):
                 raise GraspError(f"{base}.stiffness",
                                  f"must be > 0 (got {_first_bad(f.stiffness <= 0, f.stiffness)})")
+            check_between(f.stiffness, f"{base}.stiffness", STIFFNESS_RANGE, "N/m",
+                          "from a hair spring to far stiffer than any real contact (steel on steel: about 1e9 N/m)")
             if np.any(f.force[..., 0] < 0):
                 fx = f.force[..., 0]
                 raise GraspError(f"{base}.force",
                                  f"force[0] = {_first_bad(fx < 0, fx)} < 0 would pull the object; "
                                  "a fingertip can only press (force[0] >= 0)")
+            check_at_most(f.force, f"{base}.force", MAX_FORCE, "N", "far beyond what any grasp presses with")
             both_flat = (f.curvature == 0) & (f.finger_curvature == 0)
             if np.any(both_flat):
                 raise GraspError(
@@ -369,6 +473,12 @@ def _validate(g: Grasp) -> tuple[int, ...]:
                 raise GraspError(
                     base, f"curvature + finger_curvature = {_first_bad(total <= 0, total)} <= 0: "
                     "the fingertip cannot touch the object at a single point")
+            if np.any(total < MIN_CURVATURE_SUM):
+                raise GraspError(
+                    base, f"curvature + finger_curvature = {_first_bad(total < MIN_CURVATURE_SUM, total)} 1/m is "
+                    f"below {_g(MIN_CURVATURE_SUM)} 1/m: the two surfaces are flat together to within a radius of "
+                    f"{_g(1e-3 / MIN_CURVATURE_SUM)} km, a line contact in all but name (the Hessian grows as "
+                    "1/(curvature + finger_curvature))")
             if not f.friction:
                 ft, fn = np.abs(f.force[..., 1]), np.hypot(f.force[..., 0], f.force[..., 1])
                 bad = ft > TANGENTIAL_FORCE_TOL * fn

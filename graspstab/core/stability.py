@@ -1,39 +1,189 @@
-"""The verdict: the stability conditions of the Appendix.
+"""The verdict: the stability conditions of the Appendix, decided in floating point with care.
 
 A grasp is stable when (1) G = 0, the equilibrium, and (2) the Hessian H is
 positive definite (eq 37).  A sliding fingertip must besides sit at a
 minimum of its own spring's energy, eq (17.b), which is condition (20).
 :func:`analyze` says which of these fails and why.
+
+**Positive definite, in float64.**  H mixes lengths and an angle, and a stiff
+spring makes some of its eigenvalues a billion times others, so a tolerance
+relative to H's largest eigenvalue misfires.  The verdict is taken on the
+scaled Hessian S = D^-1/2 H D^-1/2, D = diag(|H_kk|): a congruence, so S has
+the signs of H's eigenvalues (Sylvester's law of inertia), it does not change
+with the units of epsilon, and its entries are at most 1 in size.  With
+tau = ROUNDING n eps ||S||_inf (about the rounding error of S's eigenvalues):
+
+* lambda_min(S) > tau: positive definite;
+* lambda_min(S) < -tau: not positive definite;
+* otherwise *undecided*: float64 cannot tell the sign, and the reason says so.
+
+Two routes decide it, with the same semantics: the eigenvalues of S
+(:func:`decide_by_eigenvalues`), and a sign-only route (:func:`decide`) that
+factors S - 2 tau I and S + 2 tau I as L D L^T (all pivots positive exactly
+when the matrix is positive definite), batched, and asks the eigenvalues only
+for the grasps it cannot decide.  :func:`is_stable` and :func:`analyze` work
+chunk by chunk, so that a batch of any size needs memory for its verdicts only.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from functools import cached_property
+from typing import NamedTuple
 
 import numpy as np
 
-from .frames import grasp_frames
-from .hessians import A, eigenvalues_of_hessian, gradient, hessian, sliding_denominator
+from ..errors import UsageError
+from .hessians import assemble, chunked
 from .model import Grasp
 from .text import VECTOR_NOISE, clean
 
 #: G_k counts as zero when ``abs(G_k) <= EQUILIBRIUM_TOL * scale_k``, with the grasp's own scale of G_k
 #: (see :func:`equilibrium_scale`).
 EQUILIBRIUM_TOL = 1e-9
-#: An eigenvalue counts as positive when above POSITIVE_TOL times the largest ``abs(eigenvalue)``.
-POSITIVE_TOL = 1e-12
+#: The rounding tolerance of the verdict, in units of n eps ||S||_inf (see the module docstring).
+ROUNDING = 4.0
 #: Names of the coordinates of epsilon, eq (16).
 COORDINATES = ("alpha_1", "alpha_2", "alpha_3", "alpha_4", "alpha_5")
+#: The verdict on H's definiteness: positive definite, not, or undecided in float64.
+POSITIVE, NOT_POSITIVE, UNDECIDED = 1, -1, 0
+_EPS = np.finfo(float).eps
 
 
+# -- the scaled Hessian and its two decisions (rows and columns first: (n, n, *b)) ----------------
+def scaled_hessian(H: np.ndarray):
+    """S = D^-1/2 H D^-1/2 with D = diag(|H_kk|), and tau, for H of shape (n, n, *b) (rows first).
+
+    A zero diagonal entry is scaled by the largest one instead (S then has a
+    zero on its diagonal, and cannot be positive definite).
+    """
+    n = H.shape[0]
+    diag = np.abs(np.stack([H[k, k] for k in range(n)]))
+    big = np.max(diag, axis=0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        d = 1.0 / np.sqrt(np.where(diag > 0, diag, np.where(big > 0, big, 1.0)))
+        S = H * d[:, None] * d[None, :]
+    tau = ROUNDING * n * _EPS * np.max(np.sum(np.abs(S), axis=0), axis=0)
+    return S, tau
+
+
+def _positive_by_ldl(S: np.ndarray, shift) -> np.ndarray:
+    """Whether S - shift I is positive definite, from the pivots of its L D L^T factorisation, batched.
+
+    Without pivoting: in exact arithmetic every pivot is positive exactly when
+    the matrix is positive definite (its leading minors are the pivots' products).
+    """
+    n = S.shape[0]
+    M = S.copy()
+    for k in range(n):
+        M[k, k] -= shift
+    ok = np.ones(S.shape[2:], bool)
+    for k in range(n):
+        d = M[k, k]
+        ok &= d > 0
+        d = np.where(d > 0, d, 1.0)  # past a bad pivot the verdict is made; keep the arithmetic finite
+        for i in range(k + 1, n):
+            lik = M[i, k] / d
+            for j in range(k + 1, i + 1):
+                M[i, j] -= lik * M[j, k]
+    return ok
+
+
+def decide_by_eigenvalues(H: np.ndarray) -> np.ndarray:
+    """The verdict on H (n, n, *b) from the eigenvalues of S: POSITIVE, NOT_POSITIVE or UNDECIDED (int8, (*b))."""
+    S, tau = scaled_hessian(H)
+    finite = np.all(np.isfinite(S), axis=(0, 1))
+    lam = _eigvalsh(np.moveaxis(np.where(finite, S, 0.0), (0, 1), (-2, -1)))[..., 0]
+    out = np.where(lam > tau, POSITIVE, np.where(lam < -tau, NOT_POSITIVE, UNDECIDED)).astype(np.int8)
+    return np.where(finite, out, UNDECIDED).astype(np.int8)
+
+
+def decide(H: np.ndarray) -> np.ndarray:
+    """The same verdict as :func:`decide_by_eigenvalues`, by the sign-only route (int8, (*b)).
+
+    S - 2 tau I positive definite: POSITIVE; S + 2 tau I not: NOT_POSITIVE;
+    in between (within 2 tau of the boundary) the eigenvalues decide.
+    """
+    S, tau = scaled_hessian(H)
+    finite = np.all(np.isfinite(S), axis=(0, 1))
+    S = np.where(finite, S, 0.0)
+    out = np.full(S.shape[2:], UNDECIDED, np.int8)
+    pos = finite & _positive_by_ldl(S, 2.0 * tau)
+    out[pos] = POSITIVE
+    rest = finite & ~pos
+    if np.any(rest):
+        neg = rest & ~_positive_by_ldl(S, -2.0 * tau)
+        out[neg] = NOT_POSITIVE
+        near = rest & ~neg
+        if np.any(near):
+            out[near] = decide_by_eigenvalues(H[:, :, near])
+    return out
+
+
+def eigvalsh_finite(H: np.ndarray) -> np.ndarray:
+    """np.linalg.eigvalsh of a batch (..., n, n), NaN for a matrix that is not finite or that LAPACK fails on.
+
+    One bad matrix never spoils the rest of the batch, and nothing is raised.
+    """
+    finite = np.all(np.isfinite(H), axis=(-1, -2))
+    return np.where(finite[..., None], _eigvalsh(np.where(finite[..., None, None], H, 0.0)), np.nan)
+
+
+def _eigvalsh(H: np.ndarray) -> np.ndarray:
+    """np.linalg.eigvalsh, batched, with NaN for any matrix LAPACK fails on (never raises)."""
+    try:
+        return np.linalg.eigvalsh(H)
+    except np.linalg.LinAlgError:
+        out = np.full(H.shape[:-1], np.nan)
+        for idx in np.ndindex(H.shape[:-2]):
+            try:
+                out[idx] = np.linalg.eigvalsh(H[idx])
+            except np.linalg.LinAlgError:
+                pass
+        return out
+
+
+def _eigh(H: np.ndarray):
+    """np.linalg.eigh, batched, NaN where LAPACK fails (never raises)."""
+    try:
+        return np.linalg.eigh(H)
+    except np.linalg.LinAlgError:
+        lam, vec = np.full(H.shape[:-1], np.nan), np.full(H.shape, np.nan)
+        for idx in np.ndindex(H.shape[:-2]):
+            try:
+                lam[idx], vec[idx] = np.linalg.eigh(H[idx])
+            except np.linalg.LinAlgError:
+                pass
+        return lam, vec
+
+
+# -- what users call ---------------------------------------------------------------------------------
 def eigenvalues(grasp: Grasp) -> np.ndarray:
-    """Eigenvalues of the Hessian, ascending, shape (..., n).
+    """Eigenvalues of the Hessian, ascending, shape (..., n); NaN for a grasp whose Hessian is not finite.
 
     >>> from graspstab.paper import example_grasp
     >>> eigenvalues(example_grasp(3, kappa_co=30.0)).shape
     (5,)
     """
-    return eigenvalues_of_hessian(grasp)
+    def block(g):
+        return eigvalsh_finite(np.moveaxis(assemble(g, gradient=False).H, (0, 1), (-2, -1)))
+
+    return chunked(grasp, block, (grasp.n_coordinates,))
+
+
+def smallest_scaled_eigenvalue(grasp: Grasp):
+    """lambda_min of the scaled Hessian S and its rounding tolerance tau, each of the batch shape.
+
+    It has the sign of H's smallest eigenvalue (a congruence) and is what the
+    verdict and the root finders work on; NaN where H is not finite.
+    """
+    def block(g):
+        S, tau = scaled_hessian(assemble(g, gradient=False).H)
+        finite = np.all(np.isfinite(S), axis=(0, 1))
+        lam = _eigvalsh(np.moveaxis(np.where(finite, S, 0.0), (0, 1), (-2, -1)))[..., 0]
+        return np.stack([np.where(finite, lam, np.nan), tau], -1)
+
+    out = chunked(grasp, block, (2,))
+    return out[..., 0], out[..., 1]
 
 
 def equilibrium_scale(grasp: Grasp) -> np.ndarray:
@@ -43,18 +193,48 @@ def equilibrium_scale(grasp: Grasp) -> np.ndarray:
     largest of ``norm(coi c_cij) + norm(coi c_coi)`` over the fingers (m; the
     contact points seen from the centres of the objects' circles): ``F`` for
     alpha_1 and alpha_2, ``F L`` for alpha_3 (a moment), ``F L abs(kappa_coi)``
-    for alpha_4 and alpha_5 (a moment per unit arc), combined by ``abs(A)``
-    when the objects roll (eq 29).
+    for alpha_4 and alpha_5 (a moment per unit arc), added as ``abs(A)``
+    combines them when the objects roll (eq 29).
     """
-    shape = grasp.batch_shape
-    F, L = np.zeros(shape), np.zeros(shape)
-    for fr, (_, _, f) in zip(grasp_frames(grasp).fingers, grasp.fingers, strict=True):
-        F = F + np.hypot(f.force[..., 0], f.force[..., 1])
-        L = np.maximum(L, np.linalg.norm(fr.co_c_c, axis=-1) + np.linalg.norm(fr.obj.co_c_co, axis=-1))
-    k1, k2 = (np.abs(o.contact.curvature) for o in grasp.objects)
-    one = np.ones(shape)
-    scale = np.stack([F * one, F * one, F * L, F * L * k1, F * L * k2], -1)
-    return scale @ np.abs(A).T if grasp.object_friction else scale
+    return chunked(grasp, lambda g: np.moveaxis(assemble(g).G_scale, 0, -1), (grasp.n_coordinates,))
+
+
+class _Verdict(NamedTuple):
+    in_equilibrium: np.ndarray
+    sliding_ok: np.ndarray
+    decision: np.ndarray
+
+
+def _verdict(g: Grasp, eigen: bool = False) -> np.ndarray:
+    """(in equilibrium, condition 20 at every sliding finger, decision) of a small batch, stacked (3, *b)."""
+    a = assemble(g)
+    in_eq = np.all(np.abs(a.G) <= EQUILIBRIUM_TOL * a.G_scale, axis=0)
+    sliding_ok = np.ones(g.batch_shape, bool)
+    for d in a.sliding_margin:
+        sliding_ok &= d > 0
+    decision = (decide_by_eigenvalues if eigen else decide)(a.H)
+    return np.stack([in_eq, sliding_ok, decision]).astype(np.int8)
+
+
+def _verdicts(grasp: Grasp, eigen: bool = False) -> _Verdict:
+    out = chunked(grasp, lambda g: np.moveaxis(_verdict(g, eigen), 0, -1), (3,), dtype=np.int8)
+    return _Verdict(out[..., 0].astype(bool), out[..., 1].astype(bool), out[..., 2])
+
+
+def is_stable(grasp: Grasp):
+    """True when G = 0, condition (20) holds at every sliding finger and H is positive definite.
+
+    A bool for a single grasp, an array of bool for a batch; False where the
+    verdict is undecided in float64 (see :func:`analyze` for the reason).
+    Sign-only and chunk by chunk: no eigenvalues but near the boundary.
+
+    >>> from graspstab.paper import example_grasp
+    >>> is_stable(example_grasp(1, kappa_co=30.0)), is_stable(example_grasp(1, kappa_co=80.0))
+    (True, False)
+    """
+    v = _verdicts(grasp)
+    stable = v.in_equilibrium & v.sliding_ok & (v.decision == POSITIVE)
+    return bool(stable) if stable.shape == () else stable
 
 
 def sign_fixed(vectors: np.ndarray) -> np.ndarray:
@@ -72,25 +252,72 @@ def sign_fixed(vectors: np.ndarray) -> np.ndarray:
     return v * np.where(first < 0, -1.0, 1.0)
 
 
-@dataclass(frozen=True, eq=False)
 class Analysis:
     """Everything the verdict rests on, for one grasp or a batch.
 
+    The verdict (``in_equilibrium``, ``sliding_ok``, ``positive_definite``,
+    ``undecided``, ``stable``) is computed chunk by chunk when the analysis is
+    made; the numbers behind it (``hessian``, ``eigenvalues``, ``eigenvectors``,
+    ``gradient``, ``gradient_scale``, ``sliding_margin``) when first asked for.
     Every array has the batch on its leading axes.  ``reason`` says in words
     why the grasp is, or is not, stable (an array of str for a batch).
     """
 
-    grasp: Grasp  # the grasp analysed
-    hessian: np.ndarray  # H of eq (24) or (29), (..., n, n)
-    eigenvalues: np.ndarray  # ascending, (..., n); nan where H is undefined
-    eigenvectors: np.ndarray  # unit columns matching the eigenvalues, largest entry > 0, (..., n, n)
-    gradient: np.ndarray  # G of eq (37), (..., n)
-    gradient_scale: np.ndarray  # the grasp's own scale of G, see equilibrium_scale, (..., n)
-    sliding_margin: dict  # (i, j) -> k_y - kappa~ f_x of each sliding finger, condition (20)
-    in_equilibrium: np.ndarray  # condition 1 of the Appendix, (...)
-    sliding_ok: np.ndarray  # condition (20) at every sliding finger, (...)
-    positive_definite: np.ndarray  # condition 2 of the Appendix, (...)
-    stable: np.ndarray  # all three, (...)
+    def __init__(self, grasp: Grasp):
+        self.grasp = grasp  # the grasp analysed
+        v = _verdicts(grasp)
+        self.in_equilibrium = v.in_equilibrium  # condition 1 of the Appendix, (...)
+        self.sliding_ok = v.sliding_ok  # condition (20) at every sliding finger, (...)
+        self.positive_definite = v.decision == POSITIVE  # condition 2 of the Appendix, decided, (...)
+        self.undecided = v.decision == UNDECIDED  # float64 cannot tell H's definiteness, (...)
+        self.stable = self.in_equilibrium & self.sliding_ok & self.positive_definite  # all three, (...)
+
+    @cached_property
+    def hessian(self) -> np.ndarray:
+        """H of eq (24) or (29), (..., n, n)."""
+        from .hessians import hessian
+
+        return hessian(self.grasp)
+
+    @cached_property
+    def _eig(self):
+        H = self.hessian
+        finite = np.all(np.isfinite(H), axis=(-1, -2))
+        lam, vec = _eigh(np.where(finite[..., None, None], H, 0.0))
+        return np.where(finite[..., None], lam, np.nan), np.where(finite[..., None, None], sign_fixed(vec), np.nan)
+
+    @property
+    def eigenvalues(self) -> np.ndarray:
+        """Ascending, (..., n); NaN where H is not finite."""
+        return self._eig[0]
+
+    @property
+    def eigenvectors(self) -> np.ndarray:
+        """Unit columns matching the eigenvalues, first large entry > 0, (..., n, n)."""
+        return self._eig[1]
+
+    @cached_property
+    def gradient(self) -> np.ndarray:
+        """G of eq (37), (..., n)."""
+        from .hessians import gradient
+
+        return gradient(self.grasp)
+
+    @cached_property
+    def gradient_scale(self) -> np.ndarray:
+        """The grasp's own scale of G, see :func:`equilibrium_scale`, (..., n)."""
+        return equilibrium_scale(self.grasp)
+
+    @cached_property
+    def sliding_margin(self) -> dict:
+        """(i, j) -> k_y - kappa~ f_x of each sliding finger (N/m), condition (20), each (...)."""
+        from .frames import grasp_frames
+        from .hessians import sliding_margin
+
+        shape = self.grasp.batch_shape
+        return {(i, j): np.broadcast_to(sliding_margin(fr), shape)
+                for fr, (i, j, f) in zip(grasp_frames(self.grasp).fingers, self.grasp.fingers, strict=True)
+                if not f.friction}
 
     @property
     def reason(self):
@@ -105,27 +332,54 @@ class Analysis:
 
     def reason_at(self, index) -> str:
         """The reason for one grasp of the batch (index () for a single grasp)."""
-        G, scale = self.gradient[index], self.gradient_scale[index]
-        lam, vec = self.eigenvalues[index], self.eigenvectors[index]
-        n = lam.shape[-1]
-        off = ~(np.abs(G) <= EQUILIBRIUM_TOL * scale)  # the same test as in_equilibrium
-        if np.any(off):
-            k = int(np.argmax(np.where(off, np.abs(G) / scale, -1.0)))
+        one = self.grasp if index == () else self.grasp.item(index)
+        G, scale = _one(self.gradient, index), _one(self.gradient_scale, index)
+        n = G.shape[-1]
+        if not self.in_equilibrium[index]:
+            if not np.all(np.isfinite(G)):
+                return "cannot be analysed: the gradient G is not finite"
+            k = int(np.argmax(np.where(np.abs(G) > EQUILIBRIUM_TOL * scale, np.abs(G) / scale, -1.0)))
             unit = "N m" if k == 2 else "N"
             return (f"not in equilibrium: G[{COORDINATES[k]}] = {G[k]:.6g} {unit} "
                     f"(tolerance {EQUILIBRIUM_TOL * scale[k]:.3g} {unit})")
-        for (i, j), d in self.sliding_margin.items():
-            if not d[index] > 0:
-                return (f"sliding finger {self.grasp.finger_label(i, j)} violates condition (20): "
-                        f"k_y - kappa~ f_x = {d[index]:.6g} N/m <= 0 (its spring's energy is not "
-                        "a minimum along the surface, eq 17.b)")
+        if not self.sliding_ok[index]:
+            for (i, j), d in self.sliding_margin.items():
+                if not d[index] > 0:
+                    return (f"sliding finger {one.finger_label(i, j)} violates condition (20): "
+                            f"k_y - kappa~ f_x = {d[index]:.6g} N/m <= 0 (its spring's energy is not "
+                            "a minimum along the surface, eq 17.b)")
+        H = hessian_of(one)
+        if not np.all(np.isfinite(H)):
+            return "cannot be analysed: the Hessian is not finite (an input far outside the model's range?)"
+        lam, vec = np.linalg.eigh(H)
+        S, tau = scaled_hessian(H)  # (n, n): a batch of one
+        lam_s = float(np.linalg.eigvalsh(S)[0])
+        if self.undecided[index]:
+            cond = np.abs(lam[-1]) / max(np.abs(lam[0]), np.finfo(float).tiny)
+            return (f"undecided: the smallest eigenvalue of the scaled Hessian D^-1/2 H D^-1/2 is {lam_s:.3g}, "
+                    f"within float64's rounding (+-{float(tau):.2g}); condition number of H about {cond:.2g}")
         if not self.positive_definite[index]:
-            v = np.array2string(clean(vec[:, 0], 1.0, VECTOR_NOISE), precision=4, suppress_small=True,
-                                separator=", ")
-            return (f"Hessian not positive definite: eigenvalue 1 of {n} is {lam[0]:.6g} <= 0, "
-                    f"eigenvector {v}")
-        return (f"stable: G = 0 and all {n} eigenvalues of the Hessian are positive "
-                f"(smallest {lam[0]:.6g})")
+            if lam[0] <= 0:
+                v = np.array2string(clean(sign_fixed(vec)[:, 0], 1.0, VECTOR_NOISE), precision=4,
+                                    suppress_small=True, separator=", ")
+                return (f"Hessian not positive definite: eigenvalue 1 of {n} is {lam[0]:.6g} <= 0, "
+                        f"eigenvector {v}")
+            return (f"Hessian not positive definite: the scaled Hessian D^-1/2 H D^-1/2 has the eigenvalue "
+                    f"{lam_s:.3g} < 0 (H's smallest, {lam[0]:.6g}, is below its own rounding)")
+        if lam[0] > 0:
+            return (f"stable: G = 0 and all {n} eigenvalues of the Hessian are positive "
+                    f"(smallest {lam[0]:.6g})")
+        return (f"stable: G = 0 and the Hessian is positive definite (the scaled Hessian's smallest eigenvalue "
+                f"is {lam_s:.3g} > 0; H's smallest, {lam[0]:.3g}, is below its own rounding)")
+
+
+def _one(array: np.ndarray, index) -> np.ndarray:
+    return array if index == () else array[index]
+
+
+def hessian_of(grasp: Grasp) -> np.ndarray:
+    """The Hessian of a single grasp, (n, n)."""
+    return np.moveaxis(assemble(grasp, gradient=False).H, (0, 1), (-2, -1))
 
 
 def analyze(grasp: Grasp) -> Analysis:
@@ -135,65 +389,108 @@ def analyze(grasp: Grasp) -> Analysis:
     >>> analyze(example_grasp(3, kappa_co=30.0)).reason[:9]
     'stable: G'
     """
-    shape = grasp.batch_shape
-    H = hessian(grasp)
-    finite = np.all(np.isfinite(H), (-1, -2))
-    lam, vec = np.linalg.eigh(np.where(finite[..., None, None], H, 0.0))
-    lam = np.where(finite[..., None], lam, np.nan)
-    vec = sign_fixed(vec)
-    G = np.broadcast_to(gradient(grasp), shape + (grasp.n_coordinates,))
-    scale = np.broadcast_to(equilibrium_scale(grasp), G.shape)
-    in_eq = np.all(np.abs(G) <= EQUILIBRIUM_TOL * scale, -1)
-    margin = {(i, j): np.broadcast_to(sliding_denominator(fr), shape)
-              for fr, (i, j, f) in zip(grasp_frames(grasp).fingers, grasp.fingers, strict=True) if not f.friction}
-    sliding_ok = np.ones(shape, bool)
-    for d in margin.values():
-        sliding_ok = sliding_ok & (d > 0)
+    return Analysis(grasp)
+
+
+# -- where the verdict changes: one root finder ---------------------------------------------------
+class Crossings(NamedTuple):
+    """Per row of a grid: where the scaled smallest eigenvalue first reaches zero."""
+
+    value: np.ndarray  # the first x (per row) where the grasp is not stable, refined; NaN: none
+    crossed: np.ndarray  # a change of sign after a decided-stable point (refined), not a start or a gap
+    undecided: np.ndarray  # grid points where float64 cannot tell the sign, (rows, nx)
+
+
+#: Absolute tolerance of the root finders on a zero, in the unit of the parameter (results hold to 1e-9).
+ROOT_XTOL = 1e-10
+
+
+def decision_of(Z: np.ndarray, T: np.ndarray) -> np.ndarray:
+    """The verdict (1, -1, 0; NaN where Z is NaN) from the scaled smallest eigenvalue Z and its tolerance T."""
     with np.errstate(invalid="ignore"):
-        pos = finite & (lam[..., 0] > POSITIVE_TOL * np.max(np.abs(lam), -1))
-    return Analysis(grasp=grasp, hessian=H, eigenvalues=lam, eigenvectors=vec, gradient=G,
-                    gradient_scale=scale, sliding_margin=margin, in_equilibrium=in_eq,
-                    sliding_ok=sliding_ok, positive_definite=pos, stable=in_eq & sliding_ok & pos)
+        return np.where(np.isnan(Z), np.nan, np.where(Z > T, 1.0, np.where(Z < -T, -1.0, 0.0)))
 
 
-def is_stable(grasp: Grasp):
-    """True when G = 0, condition (20) holds at every sliding finger and H is positive definite.
+def first_crossings(xs: np.ndarray, D: np.ndarray, f) -> Crossings:
+    """For each row of the verdict grid D (on the x grid xs), the first x where the grasp is not stable.
 
-    A bool for a single grasp, an array of bool for a batch.
-
-    >>> from graspstab.paper import example_grasp
-    >>> is_stable(example_grasp(1, kappa_co=30.0)), is_stable(example_grasp(1, kappa_co=80.0))
-    (True, False)
+    D is 1 where H is positive definite (decided stable), -1 where it is not,
+    0 where float64 cannot tell, NaN where the model does not apply
+    (:func:`decide`, or :func:`decision_of`).  In each row, j is the
+    first decided-unstable point.  When a decided-stable point i precedes it
+    with no NaN between, the zero is bracketed on [xs[i], xs[j]] and refined by
+    Chandrupatla's method (``scipy.optimize.elementwise.find_root``, every row
+    at once) to :data:`ROOT_XTOL` on ``f(x, rows)`` (Z at x for those rows);
+    otherwise (unstable from the first valid point, or after an undecided
+    stretch or a NaN gap) xs[j] is returned as it is.  NaN when no point is
+    decided unstable.  ``f`` is the scaled smallest eigenvalue, continuous
+    with the sign of the verdict.
     """
-    stable = analyze(grasp).stable
-    return bool(stable) if stable.shape == () else stable
+    from scipy.optimize.elementwise import find_root
+
+    D = np.atleast_2d(np.asarray(D, float))
+    rows = D.shape[0]
+    valid = np.isfinite(D)
+    with np.errstate(invalid="ignore"):
+        unstable, stable, undecided = valid & (D < 0), valid & (D > 0), valid & (D == 0)
+    value, crossed = np.full(rows, np.nan), np.zeros(rows, bool)
+    left, right = np.zeros(rows, int), np.zeros(rows, int)
+    for r in np.flatnonzero(unstable.any(1)):
+        j = int(np.argmax(unstable[r]))
+        before = np.flatnonzero(stable[r, :j])
+        value[r] = xs[j]
+        if before.size and np.all(valid[r, before[-1]:j]):
+            crossed[r], left[r], right[r] = True, before[-1], j
+    todo = np.flatnonzero(crossed)
+    if todo.size:
+        res = find_root(f, (xs[left[todo]], xs[right[todo]]), args=(todo,),
+                        tolerances={"xatol": ROOT_XTOL, "xrtol": 0.0, "fatol": 0.0, "frtol": 0.0})
+        value[todo] = np.where(res.success, res.x, value[todo])
+    return Crossings(value, crossed, undecided)
 
 
 def first_zero(grasps_at, lo: float, hi: float, samples: int = 2001) -> float | None:
-    """The first value in [lo, hi] of a parameter at which the smallest eigenvalue reaches zero.
+    """The first value in [lo, hi] of a parameter at which the grasp stops being stable (H not positive definite).
 
     ``grasps_at(values)`` builds the batch of grasps at an array of values of
-    the parameter.  The smallest eigenvalue is sampled at ``samples`` points
-    (one batched call); the first sign change is refined by Brent's method
-    (scipy.optimize.brentq) to 1e-9 absolute.  Returns ``lo`` when it is
-    already <= 0 there and None when it stays positive on [lo, hi].
+    the parameter.  The scaled smallest eigenvalue (the sign of H's) is
+    sampled at ``samples`` points (one batched call) and the first change
+    from decided stable to decided unstable refined (:func:`first_crossings`)
+    to 1e-9.  Returns ``lo`` when the grasp is already unstable there, the
+    first unstable sample after an undecided stretch, and None when no sample
+    is decided unstable.
     """
-    from scipy.optimize import brentq
-
     if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
-        raise ValueError(f"need finite lo < hi (got lo={lo}, hi={hi})")
+        raise UsageError("lo, hi", f"need finite lo < hi (got lo={lo}, hi={hi})")
+    return crossing(grasps_at, lo, hi, samples).value
+
+
+class Crossing(NamedTuple):
+    """:func:`crossing` of one parameter."""
+
+    value: float | None  # see first_zero
+    undecided: tuple  # (from, to) ranges of the parameter where float64 cannot tell the verdict
+
+
+def crossing(grasps_at, lo: float, hi: float, samples: int = 2001) -> Crossing:
+    """:func:`first_zero` with the ranges of the parameter where the verdict is undecided in float64."""
+    if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
+        raise UsageError("lo, hi", f"need finite lo < hi (got lo={lo}, hi={hi})")
     grid = np.linspace(lo, hi, samples)
-    lam = eigenvalues(grasps_at(grid))[..., 0]
-    if lam[0] <= 0:
-        return float(lo)
-    below = np.nonzero(lam <= 0)[0]
-    if below.size == 0:
-        return None
-    k = below[0]
-    if lam[k] == 0:
-        return float(grid[k])
+    Z, T = smallest_scaled_eigenvalue(grasps_at(grid))
 
-    def f(value):
-        return float(eigenvalues(grasps_at(np.array(value)))[..., 0])
+    def f(x, rows):
+        return smallest_scaled_eigenvalue(grasps_at(np.asarray(x, float)))[0]
 
-    return float(brentq(f, grid[k - 1], grid[k], xtol=1e-9, rtol=4 * np.finfo(float).eps))
+    c = first_crossings(grid, decision_of(Z, T), f)
+    value = float(c.value[0]) if np.isfinite(c.value[0]) else None
+    ranges, row = [], c.undecided[0]
+    k = 0
+    while k < row.size:
+        if row[k]:
+            start = k
+            while k + 1 < row.size and row[k + 1]:
+                k += 1
+            ranges.append((float(grid[start]), float(grid[k])))
+        k += 1
+    return Crossing(value, tuple(ranges))

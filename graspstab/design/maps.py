@@ -27,7 +27,7 @@ Where the model does not apply the map holds NaN, not an error:
   model (eq 6 turns each object about the centre of its circle of curvature
   there, which a flat surface does not have);
 * a sliding (frictionless) finger violating condition (20),
-  ``k_y - kappa~ f_x <= 0`` (:func:`graspstab.core.hessians.sliding_denominator`):
+  ``k_y - kappa~ f_x <= 0`` (:func:`graspstab.core.hessians.sliding_margin`):
   the fingertip then sits at a maximum of its spring's energy along the
   surface (eq 17.b), so the grasp cannot be stable and the smallest
   eigenvalue of H says nothing about it.
@@ -51,8 +51,8 @@ import numpy as np
 
 from .. import paper
 from ..core.frames import grasp_frames
-from ..core.hessians import sliding_denominator
-from ..core.stability import eigenvalues
+from ..core.hessians import assemble, chunked, sliding_margin
+from ..core.stability import decide, eigenvalues, first_crossings, smallest_scaled_eigenvalue
 from ..errors import GraspError
 
 #: The parameters a map, a boundary or a design may vary (eq 35, kappa_co and the objects' curvature kappa_c).
@@ -68,7 +68,7 @@ DEFAULT_RANGES = {"kappa_co": (0.0, 100.0), "phi": (0.3, 1.5), "f_x": (0.5, 10.0
 #: The number of points of an axis given by its name alone.
 DEFAULT_POINTS = 201
 #: The measures a map can show.
-MEASURES = ("eigenvalue", "unit-free")
+MEASURES = ("eigenvalue", "unit-free", "verdict")
 #: Absolute tolerance of :func:`boundary` on the zero, in the x axis' unit.
 BOUNDARY_XTOL = 1e-9
 #: Points per axis of the grid that starts :func:`~graspstab.design.search.most_stable` (one, two parameters).
@@ -77,6 +77,7 @@ DESIGN_GRID = {1: 1001, 2: 81}
 MEASURE_LABELS = {
     "eigenvalue": "smallest eigenvalue of H (mixed SI units: N/m, N, N m)",
     "unit-free": "unit-free margin: smallest eigenvalue of H v = \u03bb M v / mean k",
+    "verdict": "H positive definite (1), not (-1), undecided in float64 (0)",
 }
 
 
@@ -165,8 +166,9 @@ def fixed_values(overrides: dict, varied: tuple[str, ...] = ()) -> dict:
 # -- evaluating the example on a batch ---------------------------------------------------------
 class _Evaluation(NamedTuple):
     values: np.ndarray  # the measure, NaN where the model does not apply, batch shape
+    decision: np.ndarray  # the verdict on H: 1 positive definite, -1 not, 0 undecided, NaN outside the model
     flat: np.ndarray  # kappa_co == 0 (bool, batch shape)
-    sliding: np.ndarray  # a sliding finger violates condition (20) (bool, batch shape)
+    violates_20: np.ndarray  # a sliding finger violates condition (20) (bool, batch shape)
 
 
 def _grasp(case: int, kappa_co, rest: dict):
@@ -178,43 +180,58 @@ def _grasp(case: int, kappa_co, rest: dict):
                          f"these values give no grasp the model can analyse ({exc})") from None
 
 
-def _evaluate(case: int, params: dict, measure: str = "eigenvalue") -> _Evaluation:
-    """The measure at every point of a batch of parameters (arrays that broadcast together).
-
-    ``params`` holds kappa_co and any override of :func:`graspstab.paper.example.example_grasp`, checked.
-    Points outside the model are computed at a substitute (kappa_co = 1, f_x = 0), then set to NaN.
-    """
+def _example(case: int, params: dict):
+    """The example grasp at a batch of parameters, kappa_co = 0 replaced by 1 (and reported)."""
     r = params.get("r", paper.PARAMETERS["r"])
-    kappa_c = params.get("kappa_c", 1.0 / np.asarray(r))
-    kappa_f = params.get("kappa_f", paper.PARAMETERS["kappa_f"])
-    total = np.asarray(kappa_c + kappa_f)
+    total = np.asarray(params.get("kappa_c", 1.0 / np.asarray(r)) + params.get("kappa_f", paper.PARAMETERS["kappa_f"]))
     if np.any(total <= 0):
         raise GraspError("kappa_c + kappa_f", f"must be > 0 (got {total[total <= 0].flat[0]:g}): "
                          "the fingertip cannot touch the object at a single point")
     shape = np.broadcast_shapes(*(np.shape(v) for v in params.values()))
-    # kappa_co takes the whole batch shape: graspstab.core.hessians assembles M_ij in the shape of the
-    # finger's geometry and cannot add a force term of a larger shape (f_x on an axis of its own)
     kappa_co = np.broadcast_to(np.asarray(params["kappa_co"], float), shape)
     flat = kappa_co == 0
-    if np.any(flat):
+    if np.any(flat):  # a flat contact between the objects is outside the model: blank, computed at 1
         kappa_co = np.where(flat, 1.0, kappa_co)
-    rest = {name: v for name, v in params.items() if name != "kappa_co"}
-    grasp = _grasp(case, kappa_co, rest)
-    sliding = np.zeros(shape, bool)
+    grasp = _grasp(case, kappa_co, {name: v for name, v in params.items() if name != "kappa_co"})
+    return grasp, flat, shape
+
+
+def _violates_20(grasp, shape) -> np.ndarray:
+    """Where a sliding finger violates condition (20), k_y - kappa~ f_x <= 0."""
+    bad = np.zeros(shape, bool)
     for fr, (_, _, f) in zip(grasp_frames(grasp).fingers, grasp.fingers, strict=True):
         if not f.friction:
-            sliding = sliding | ~(sliding_denominator(fr) > 0)
-    if np.any(sliding):  # f_x = 0 satisfies condition (20): k_y > 0
-        f_x = np.asarray(rest.get("f_x", paper.PARAMETERS["f_x"]), float)
-        grasp = _grasp(case, kappa_co, {**rest, "f_x": np.where(sliding, 0.0, f_x)})
+            bad |= ~(sliding_margin(fr) > 0)
+    return bad
+
+
+def _evaluate(case: int, params: dict, measure: str = "eigenvalue") -> _Evaluation:
+    """The measure and the verdict at every point of a batch of parameters (arrays that broadcast together).
+
+    ``params`` holds kappa_co and any override of :func:`graspstab.paper.example.example_grasp`, checked.
+    Where the model does not apply (kappa_co = 0, condition (20) violated) both are NaN.
+    """
+    grasp, flat, shape = _example(case, params)
+    blank = flat | _violates_20(grasp, shape)
+    decision = chunked(grasp, lambda g: decide(assemble(g, gradient=False).H), (), dtype=np.int8)
+    decision = np.where(blank, np.nan, np.broadcast_to(decision, shape))
     if measure == "eigenvalue":
         values = eigenvalues(grasp)[..., 0]
-    else:
+    elif measure == "unit-free":
         from .margin import unit_free_margin
 
         values = unit_free_margin(grasp)
-    values = np.where(flat | sliding, np.nan, np.broadcast_to(values, shape))
-    return _Evaluation(values, flat, sliding)
+    else:  # "verdict": the sign-only route alone
+        values = decision
+    values = np.where(blank, np.nan, np.broadcast_to(values, shape))
+    return _Evaluation(values, decision, flat, blank & ~flat)
+
+
+def _scaled_smallest(case: int, params: dict) -> np.ndarray:
+    """The smallest eigenvalue of the scaled Hessian (the sign of H's), NaN outside the model: for the roots."""
+    grasp, flat, shape = _example(case, params)
+    lam = np.broadcast_to(smallest_scaled_eigenvalue(grasp)[0], shape)
+    return np.where(flat | _violates_20(grasp, shape), np.nan, lam)
 
 
 def _grid_params(xname, xs, yname, ys, fixed) -> dict:
@@ -243,62 +260,20 @@ def stability_map(case: int, x="kappa_co", y="phi",
     return map_data(case, x, y, measure, with_boundary=False, **overrides).values
 
 
-def _first_zero_rows(xs: np.ndarray, Z: np.ndarray, root):
-    """For each row of Z (on the x grid xs), the first x where Z reaches zero; see :func:`boundary`.
-
-    ``root(lo, hi, rows)`` refines brackets [lo, hi] of the given rows at once.  Returns the
-    boundary (ny,) and whether each row's is a change of sign after a stable start (ny,).
-    """
-    n = Z.shape[0]
-    valid = np.isfinite(Z)
-    with np.errstate(invalid="ignore"):
-        nonpos = valid & (Z <= 0)
-    out, crossed = np.full(n, np.nan), np.zeros(n, bool)
-    rows = np.flatnonzero(nonpos.any(1))
-    if rows.size == 0:
-        return out, crossed
-    j = np.argmax(nonpos[rows], 1)
-    first = np.argmax(valid[rows], 1)
-    after_stable = (j > first) & valid[rows, np.maximum(j - 1, 0)]  # else at the start or after a NaN gap
-    crossed[rows] = after_stable
-    exact = ~after_stable | (Z[rows, j] == 0)
-    out[rows[exact]] = xs[j[exact]]
-    refine = ~exact
-    if np.any(refine):
-        out[rows[refine]] = root(xs[j[refine] - 1], xs[j[refine]], rows[refine])
-    return out, crossed
-
-
-def _refine(case: int, xname: str, yname: str, ys: np.ndarray, fixed: dict):
-    """The root finder of :func:`boundary`: Chandrupatla's method on every bracket at once."""
-    from scipy.optimize.elementwise import find_root
-
-    def f(x, y):
-        return _evaluate(case, {**fixed, xname: x, yname: y}).values
-
-    def root(lo, hi, rows):
-        res = find_root(f, (lo, hi), args=(ys[rows],),
-                        tolerances={"xatol": BOUNDARY_XTOL, "xrtol": 0.0, "fatol": 0.0, "frtol": 0.0})
-        return np.where(res.success, res.x, np.nan)
-
-    return root
-
-
 def boundary(case: int, x="kappa_co", y="phi", **overrides) -> np.ndarray:
-    """The stability boundary: for each y, the first x where the smallest eigenvalue reaches zero, shape (len(ys),).
+    """The stability boundary: for each y, the first x where H stops being positive definite, shape (len(ys),).
 
-    The smallest eigenvalue is evaluated on the x grid (one batched call
-    with :func:`stability_map`); in each row the first sign change is
-    refined by Chandrupatla's bracketing method
-    (``scipy.optimize.elementwise.find_root``, every row at once) to
-    :data:`BOUNDARY_XTOL` absolute, in the unit of x.  As
-    :func:`graspstab.paper.example.critical_curvature`: the first x where the model
-    applies when the smallest eigenvalue is already <= 0 there (xs[0] unless
-    it is NaN), NaN when it stays positive (a zero touched between two grid
-    points without a change of sign is not seen).  NaN points (outside the
-    model) are skipped: a zero is only bracketed between two neighbouring
-    points where the model applies; after a NaN gap the first point <= 0 is
-    returned as it is.
+    The verdict is taken on the x grid (one batched call, the sign-only
+    route of :func:`graspstab.core.stability.decide`); in each row the first
+    change from stable to unstable is refined on the scaled smallest
+    eigenvalue by :func:`graspstab.core.stability.first_crossings` (the one
+    root finder of graspstab, also behind
+    :func:`graspstab.paper.example.critical_curvature`) to :data:`BOUNDARY_XTOL`
+    absolute, in the unit of x.  xs[j] itself when the row is unstable from
+    its first point where the model applies, or after an undecided stretch or
+    a NaN gap (points outside the model); NaN when no point is decided
+    unstable (a zero touched between two grid points without a change of
+    sign is not seen).
     """
     return map_data(case, x, y, **overrides).boundary
 
@@ -314,7 +289,7 @@ class StabilityMap(NamedTuple):
     measure: str  # "eigenvalue" (mixed SI units) or "unit-free" (a pure number)
     values: np.ndarray  # the measure, (ny, nx), NaN where the model does not apply
     flat: np.ndarray  # kappa_co == 0 there (bool, (ny, nx))
-    sliding: np.ndarray  # a sliding finger violates condition (20) there (bool, (ny, nx))
+    violates_20: np.ndarray  # a sliding finger violates condition (20) there (bool, (ny, nx))
     boundary: np.ndarray | None  # first x of each row where the smallest eigenvalue reaches zero, (ny,), or None
     crossed: np.ndarray | None  # the row's boundary is a change of sign after a stable start (bool, (ny,))
     fixed: dict  # every other parameter and its value, SI units
@@ -322,16 +297,15 @@ class StabilityMap(NamedTuple):
     @property
     def blank(self) -> int:
         """The number of grid points left blank (NaN) because the model does not apply."""
-        return int(np.count_nonzero(self.flat | self.sliding))
+        return int(np.count_nonzero(self.flat | self.violates_20))
 
 
 def map_data(case: int, x="kappa_co", y="phi", measure: str = "eigenvalue", with_boundary: bool = True,
              **overrides) -> StabilityMap:
     """The map of :func:`stability_map` with its :func:`boundary` and the reasons for blank points, in one go.
 
-    The boundary is bracketed on the smallest eigenvalue of the same grid
-    (computed once; for ``measure="unit-free"`` the eigenvalues are
-    computed besides the margin).
+    The boundary is bracketed on the verdict of the same grid (computed
+    once, with the measure) and refined on the scaled smallest eigenvalue.
     """
     case, measure = _check_case(case), _measure(measure)
     xname, xs, yname, ys = _two_axes(x, y)
@@ -339,8 +313,10 @@ def map_data(case: int, x="kappa_co", y="phi", measure: str = "eigenvalue", with
     ev = _evaluate(case, _grid_params(xname, xs, yname, ys, fixed), measure)
     bnd = None, None
     if with_boundary:
-        lam = ev.values if measure == "eigenvalue" else _evaluate(
-            case, _grid_params(xname, xs, yname, ys, fixed)).values
-        bnd = _first_zero_rows(xs, lam, _refine(case, xname, yname, ys, fixed))
-    return StabilityMap(case, xname, xs, yname, ys, measure, ev.values, ev.flat, ev.sliding, *bnd,
+        def f(x, rows):
+            return _scaled_smallest(case, {**fixed, xname: x, yname: ys[rows]})
+
+        c = first_crossings(xs, ev.decision, f)
+        bnd = c.value, c.crossed
+    return StabilityMap(case, xname, xs, yname, ys, measure, ev.values, ev.flat, ev.violates_20, *bnd,
                         fixed_values(fixed, (xname, yname)))

@@ -11,7 +11,8 @@ eigenvalue problem H v = lambda M v against a metric M of the objects'
 motion: for each object, the squared displacement of a reference point plus
 L^2 times its squared turn.  The reference point of object i is the centroid
 of its contact points (the object contact and its fingers), and L its radius
-of gyration: the root mean square distance of those points from it.  Then
+of gyration: the root mean square distance of those points from it (for an
+object with no finger, the radius of its circle at the object contact).  Then
 lambda has the units of a stiffness (N/m); divided by the mean spring
 stiffness it is a pure number, :func:`unit_free_eigenvalues`.
 """
@@ -22,6 +23,7 @@ import numpy as np
 
 from ..core.frames import grasp_frames
 from ..core.hessians import A, E_co, hessian
+from ..core.stability import eigvalsh_finite
 from ..core.model import Grasp
 
 #: Which entries of epsilon are lengths (the rest, alpha_3, is an angle).
@@ -64,6 +66,8 @@ def reference_points(grasp: Grasp):
         pts = np.stack(pts, -2)  # positions relative to the object contact point, Sigma_c axes
         q = pts.mean(-2)
         L = np.sqrt(np.mean(np.sum((pts - q[..., None, :]) ** 2, -1), -1))
+        if pts.shape[-2] == 1:  # no finger: the radius of its circle at the object contact is its length
+            L = np.broadcast_to(1.0 / np.abs(obj.kappa_co), L.shape)
         out.append((q, L))
     return out
 
@@ -103,11 +107,14 @@ def unit_free_eigenvalues(grasp: Grasp) -> np.ndarray:
     have the same signs as the eigenvalues of H.
     """
     H, M = hessian(grasp), motion_metric(grasp)
-    Lc = np.linalg.cholesky(M)
+    finite = np.all(np.isfinite(H), axis=(-1, -2))  # H is not finite at the edge of condition (20)
+    H = np.where(finite[..., None, None], H, 0.0)
+    Lc = np.linalg.cholesky(M)  # M is positive definite: every object has a reference point and a length
     X = np.linalg.solve(Lc, H)  # L^-1 H
     S = np.linalg.solve(Lc, np.swapaxes(X, -1, -2))  # L^-1 H L^-T (H symmetric)
     S = 0.5 * (S + np.swapaxes(S, -1, -2))
-    return np.linalg.eigvalsh(S) / stiffness_scale(grasp)[..., None]
+    lam = eigvalsh_finite(S) / stiffness_scale(grasp)[..., None]
+    return np.where(finite[..., None], lam, np.nan)
 
 
 def unit_free_margin(grasp: Grasp) -> np.ndarray:

@@ -56,7 +56,7 @@ def figure_from(data: StabilityMap, optimum: Design | None = None):
     xs, ys, Z = data.xs, data.ys, data.values
     handles = []
     flat_hatch, sliding_hatch = "\\\\\\", "///"
-    if np.any(data.sliding):
+    if np.any(data.violates_20):
         handles.append(Patch(facecolor="0.9", edgecolor="0.55", hatch=sliding_hatch,
                              label="blank: a sliding finger violates condition (20), $k - \\tilde\\kappa f_x \\leq 0$"))
     if np.any(data.flat):
@@ -65,7 +65,7 @@ def figure_from(data: StabilityMap, optimum: Design | None = None):
     if handles:  # the map is drawn over a hatched grey ground: it shows wherever the map is blank
         ax.add_patch(Rectangle((0, 0), 1, 1, transform=ax.transAxes, facecolor="0.9", edgecolor="0.55",
                                hatch=handles[0].get_hatch(), lw=0, zorder=0))
-    if np.any(data.flat) and np.any(data.sliding) and "kappa_co" in (data.x, data.y):
+    if np.any(data.flat) and np.any(data.violates_20) and "kappa_co" in (data.x, data.y):
         span = ax.axvspan if data.x == "kappa_co" else ax.axhspan
         grid = xs if data.x == "kappa_co" else ys
         span(grid[0], grid[1], facecolor="0.9", edgecolor="0.55", hatch=flat_hatch, lw=0, zorder=0.5)
