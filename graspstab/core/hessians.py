@@ -61,7 +61,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .frames import GAMMA, FingerFrame, ObjectFrame
-from .model import Grasp
+from .model import Grasp, restrict_array
 
 #: v_b = [0, 0, 1, 0, 0]^T of eq (19).
 V_B = np.array([0.0, 0.0, 1.0, 0.0, 0.0])
@@ -139,16 +139,20 @@ def _finger_terms(nx, ny, cx, cy, kx, ky, fx, fy, kc, kf, gamma, kappa_co, frict
     return _Terms((m00, m01, m02, m11, m12, m22), w, s_b)
 
 
-def _add_object(H, G, m, w, gamma, kappa_co, index: int, rolling_objects: bool) -> None:
-    """Add E_coi M E_coi^T to H (n, n, *b) and E_coi w to G (n, *b), E_coi of eq (19) written out.
+def _add_object(H, G, m, w, gamma, kappa_co, index: int, rolling_objects: bool, absolute: bool = False) -> None:
+    """Add E_coi M E_coi^T to H ``(n, n, *b)`` and E_coi w to G ``(n, *b)``, E_coi of eq (19) written out.
 
     E_coi has rows [1 0 0], [0 1 0], [0, e1, 1] with e1 = -gamma / kappa_co
     (-[coi c_coi x], eq 7), then kappa_co on the row of object i's own arc
     (alpha_4 for object 1, alpha_5 for object 2); when the objects roll, A E_coi has the
     single row gamma kappa_co (eq 29).  Only the upper triangle of H is written.
+    ``absolute``: E's entries taken by their absolute values (for the rounding bound).
     """
     m00, m01, m02, m11, m12, m22 = m
     e1 = -gamma / kappa_co
+    row, t = (3, gamma * kappa_co) if rolling_objects else (3 + index, kappa_co)
+    if absolute:
+        e1, t = np.abs(e1), np.abs(t)
     h02 = e1 * m01 + m02
     h12 = e1 * m11 + m12
     q = e1 * m12 + m22
@@ -158,7 +162,6 @@ def _add_object(H, G, m, w, gamma, kappa_co, index: int, rolling_objects: bool) 
     H[0, 2] += h02
     H[1, 2] += h12
     H[2, 2] += e1 * h12 + q
-    row, t = (3, gamma * kappa_co) if rolling_objects else (3 + index, kappa_co)
     H[0, row] += m02 * t
     H[1, row] += m12 * t
     H[2, row] += q * t
@@ -172,7 +175,7 @@ def _add_object(H, G, m, w, gamma, kappa_co, index: int, rolling_objects: bool) 
 
 
 def _symmetrize(H) -> None:
-    """Copy the upper triangle of H (n, n, *b) into the lower one."""
+    """Copy the upper triangle of H ``(n, n, *b)`` into the lower one."""
     for a in range(H.shape[0]):
         for b in range(a + 1, H.shape[0]):
             H[b, a] = H[a, b]
@@ -183,54 +186,129 @@ class Assembly(NamedTuple):
     """Eqs (24)/(29) and (37) for a (small) batch, rows first: what the verdict needs, in one pass."""
 
     H: np.ndarray  # the Hessian, (n, n, *b)
+    H_bound: np.ndarray | None  # |E| |M| |E|^T + sum |s_b|, (n, n, *b): H's rounding is about eps H_bound
     G: np.ndarray | None  # the gradient G of eq (37), (n, *b)
     G_scale: np.ndarray | None  # the grasp's own scale of each G_k, (n, *b): see graspstab.core.stability
     sliding_margin: tuple  # k_y - kappa~ f_x of each sliding finger, in grasp.fingers order, each (*b)
 
 
-def assemble(grasp: Grasp, gradient: bool = True) -> Assembly:
-    """H, G, the scale of G and condition (20) of every sliding finger, in one pass (a small batch).
+def _affine(c0, cu, cv, u, v, skip_v: bool):
+    """c0 + u cu + v cv (the v term left out when v is 0 throughout)."""
+    return c0 + u * cu if skip_v else c0 + u * cu + v * cv
 
-    The frames of eqs (2), (7) and (12) are written out where they are used:
-    with object i's contact normal n_co and gamma_i, a vector v of Sigma_oi is
-    gamma_i [n_co . v, t_co . v] in Sigma_coi (oi R_coi = gamma_i [n_co, t_co]), and
-    Sigma_coi sits at oi p_coi = oi c_coi - n_co / kappa_coi.
-    """
+
+class _Sums(NamedTuple):
+    """One object's fingers, summed: what :func:`_combine` needs of them (arrays of the fingers' own shapes)."""
+
+    S: dict  # m00 m01 m11, the coefficients of m02, m12, m22 and W f in o, and sum (f_x n_x - f_y n_y)
+    A: dict | None  # the same sums of absolute values (for H_bound)
+    arm: np.ndarray  # the longest |q| of its fingers, m
+    F: np.ndarray  # sum of |f_ij| of its fingers, N
+    margins: list  # k_y - kappa~ f_x of each sliding finger
+
+
+_KEYS = ("m00", "m01", "m11", "P0", "Pu", "Pv", "Q0", "Qu", "Qv", "T0", "Tu", "Tv", "Tuu", "Tuv", "Tvv",
+         "w0", "w1", "W0", "Wu", "Wv", "sb")
+
+
+def _object_sums(grasp: Grasp, i: int, bound: bool) -> _Sums | None:
+    """The sums over object i's fingers of the coefficients of their M_ij and W_ij f_ij (None: no finger)."""
+    obj = grasp.objects[i]
+    if not obj.fingers:
+        return None
+    gamma, c = GAMMA[i], obj.contact
+    ncx, ncy = c.normal[..., 0], c.normal[..., 1]
+    S = dict.fromkeys(_KEYS, 0.0)
+    A = dict.fromkeys(_KEYS, 0.0) if bound else None
+    arm, F, margins = 0.0, 0.0, []
+    for f in obj.fingers:
+        nfx, nfy = f.normal[..., 0], f.normal[..., 1]
+        qx, qy = f.position[..., 0] - c.position[..., 0], f.position[..., 1] - c.position[..., 1]
+        nx, ny = gamma * (ncx * nfx + ncy * nfy), gamma * (ncx * nfy - ncy * nfx)  # n in Sigma_coi
+        a0, b0 = qx * nfy - qy * nfx, qx * nfx + qy * nfy  # c x n and c . n at o = 0
+        au, av, bu, bv = -nfy, nfx, -nfx, -nfy  # their derivatives in o
+        kx, ky, fx, fy = f.stiffness[..., 0], f.stiffness[..., 1], f.force[..., 0], f.force[..., 1]
+        kc, kf = f.curvature, f.finger_curvature
+        ksum = kc + kf
+        if f.friction:
+            K, ct, X0 = ky, 0.0, fx / ksum
+            w = (fx * nx - fy * ny, fx * ny + fy * nx)
+            wa, wb = fx, fy
+        else:
+            D = ky - kc * kf / ksum * fx  # k_y - kappa~ f_x: condition (20)
+            K = -(kc * kf / ksum) * fx * ky / D
+            ct = (kf / ksum) * fx * ky / D  # = -K / kappa_c, finite as kappa_c -> 0
+            X0 = fx * (ky / ksum - (kf / ksum) * fx) / D
+            w = (fx * nx, fx * ny)  # f_x w_x: a frictionless finger carries no tangential force
+            wa, wb = fx, 0.0
+            margins.append(D)
+        # m22 = kx a^2 + K b^2 + la a + lb b + X0, from 2 ct w_t e3 and extra = X0 - (fx b - fy a)
+        la, lb = fy, 2.0 * ct - fx
+        terms = {
+            "m00": kx * nx * nx + K * ny * ny, "m01": (kx - K) * nx * ny, "m11": kx * ny * ny + K * nx * nx,
+            # m02 = kx nx a - K ny b - ct ny ; m12 = kx ny a + K nx b + ct nx
+            "P0": kx * nx * a0 - K * ny * b0 - ct * ny, "Pu": kx * nx * au - K * ny * bu,
+            "Pv": kx * nx * av - K * ny * bv,
+            "Q0": kx * ny * a0 + K * nx * b0 + ct * nx, "Qu": kx * ny * au + K * nx * bu,
+            "Qv": kx * ny * av + K * nx * bv,
+            "T0": kx * a0 * a0 + K * b0 * b0 + la * a0 + lb * b0 + X0,
+            "Tu": 2.0 * (kx * a0 * au + K * b0 * bu) + la * au + lb * bu,
+            "Tv": 2.0 * (kx * a0 * av + K * b0 * bv) + la * av + lb * bv,
+            "Tuu": kx * au * au + K * bu * bu, "Tuv": 2.0 * (kx * au * av + K * bu * bv),
+            "Tvv": kx * av * av + K * bv * bv,
+            "w0": w[0], "w1": w[1], "W0": wa * a0 + wb * b0, "Wu": wa * au + wb * bu, "Wv": wa * av + wb * bv,
+            "sb": fx * nx - fy * ny,  # s_bij = (coi c_coi) . (coi f_ij) = (gamma / kappa_co) (this)
+        }
+        for key, value in terms.items():
+            S[key] = S[key] + value
+            if bound:
+                A[key] = A[key] + np.abs(value)
+        F = F + np.hypot(fx, fy)
+        arm = np.maximum(arm, np.hypot(qx, qy))
+    return _Sums(S, A, arm, F, margins)
+
+
+def _combine(grasp: Grasp, sums: list, gradient: bool, bound: bool) -> Assembly:
+    """H (and G, H_bound) of a small batch from its objects' finger sums, which broadcast to its shape."""
     n = grasp.n_coordinates
     shape = grasp.batch_shape
     H = np.zeros((n, n) + shape)
+    Hb = np.zeros((n, n) + shape) if bound else None
     G = np.zeros((n,) + shape) if gradient else None
-    F, L, s_b, margins = 0.0, 0.0, 0.0, []
+    F, L, s_b, s_b_abs, margins = 0.0, 0.0, 0.0, 0.0, []
     with np.errstate(divide="ignore", invalid="ignore"):  # D = 0 (the edge of condition 20) gives inf/nan
-        for i, obj in enumerate(grasp.objects):
-            if not obj.fingers:
+        for i, (obj, sm) in enumerate(zip(grasp.objects, sums, strict=True)):
+            if sm is None:
                 continue
-            gamma, c = GAMMA[i], obj.contact
+            gamma, c, S = GAMMA[i], obj.contact, sm.S
             kappa_co = c.curvature
-            ncx, ncy = c.normal[..., 0], c.normal[..., 1]
-            ox = c.position[..., 0] - ncx / kappa_co  # oi p_coi, eq (2)
-            oy = c.position[..., 1] - ncy / kappa_co
-            m, w = [0.0] * 6, [0.0] * 3
-            for f in obj.fingers:
-                nfx, nfy = f.normal[..., 0], f.normal[..., 1]
-                dx, dy = f.position[..., 0] - ox, f.position[..., 1] - oy
-                terms = _finger_terms(
-                    gamma * (ncx * nfx + ncy * nfy), gamma * (ncx * nfy - ncy * nfx),  # n in Sigma_coi
-                    gamma * (ncx * dx + ncy * dy), gamma * (ncx * dy - ncy * dx),  # c in Sigma_coi
-                    f.stiffness[..., 0], f.stiffness[..., 1], f.force[..., 0], f.force[..., 1],
-                    f.curvature, f.finger_curvature, gamma, kappa_co, f.friction)
-                m = [a + b for a, b in zip(m, terms.m, strict=True)]
-                if gradient:
-                    w = [a + b for a, b in zip(w, terms.w, strict=True)]
-                    F = F + np.hypot(f.force[..., 0], f.force[..., 1])
-                    L = np.maximum(L, np.hypot(dx, dy) + 1.0 / np.abs(kappa_co))
-                s_b = s_b + terms.s_b
-                if not f.friction:
-                    margins.append(np.broadcast_to(f.stiffness[..., 1] - f.curvature * f.finger_curvature
-                                                   / (f.curvature + f.finger_curvature) * f.force[..., 0], shape))
+            ncy = c.normal[..., 1]
+            u, v = -c.normal[..., 0] / kappa_co, -ncy / kappa_co  # o: Sigma_coi seen from the contact point
+            skip_v = not np.any(ncy)
+            m = (S["m00"], S["m01"], _affine(S["P0"], S["Pu"], S["Pv"], u, v, skip_v), S["m11"],
+                 _affine(S["Q0"], S["Qu"], S["Qv"], u, v, skip_v),
+                 _affine(S["T0"], S["Tu"], S["Tv"], u, v, skip_v) + u * u * S["Tuu"]
+                 + (0.0 if skip_v else u * v * S["Tuv"] + v * v * S["Tvv"]))
+            w = (S["w0"], S["w1"], _affine(S["W0"], S["Wu"], S["Wv"], u, v, skip_v)) if gradient else None
             _add_object(H, G, m, w, gamma, kappa_co, i, grasp.object_friction)
+            s_b = s_b + (gamma / kappa_co) * S["sb"]
+            if bound:
+                A, au_, av_ = sm.A, np.abs(u), np.abs(v)
+                m_abs = (A["m00"], A["m01"], _affine(A["P0"], A["Pu"], A["Pv"], au_, av_, skip_v), A["m11"],
+                         _affine(A["Q0"], A["Qu"], A["Qv"], au_, av_, skip_v),
+                         _affine(A["T0"], A["Tu"], A["Tv"], au_, av_, skip_v) + au_ * au_ * A["Tuu"]
+                         + (0.0 if skip_v else au_ * av_ * A["Tuv"] + av_ * av_ * A["Tvv"]))
+                _add_object(Hb, None, m_abs, None, gamma, kappa_co, i, grasp.object_friction, absolute=True)
+                s_b_abs = s_b_abs + np.abs(1.0 / kappa_co) * A["sb"]
+            if gradient:  # the longest arm |c_cij| + |c_coi| <= |q| + 2 / |kappa_coi|
+                F = F + sm.F
+                L = np.maximum(L, sm.arm + 2.0 / np.abs(kappa_co))
+            margins += [np.broadcast_to(d, shape) for d in sm.margins]
     H[2, 2] += s_b  # (sum s_b) v_b v_b^T; A v_b = v_b's first four entries
     _symmetrize(H)
+    if bound:
+        Hb[2, 2] += s_b_abs
+        _symmetrize(Hb)
     scale = None
     if gradient:
         k1, k2 = (np.abs(o.contact.curvature) for o in grasp.objects)
@@ -238,14 +316,76 @@ def assemble(grasp: Grasp, gradient: bool = True) -> Assembly:
         FL = F * L * one
         scale = np.stack([F * one, F * one, FL, FL * (k1 + k2) if grasp.object_friction else FL * k1]
                          + ([] if grasp.object_friction else [FL * k2]))
-    return Assembly(H, G, scale, tuple(margins))
+    return Assembly(H, Hb, G, scale, tuple(margins))
 
 
-def chunked(grasp: Grasp, block, tail: tuple, dtype=float) -> np.ndarray:
-    """Apply ``block`` (a small grasp -> array of shape (*b, *tail)) chunk by chunk into one output array."""
-    out = np.empty(grasp.batch_shape + tail, dtype=dtype)
+def assemble(grasp: Grasp, gradient: bool = True, bound: bool = False) -> Assembly:
+    """H, G, the scale of G and condition (20) of every sliding finger, in one pass (a small batch).
+
+    The frames of eqs (2), (7) and (12) are written out where they are used:
+    with object i's contact normal n_co and gamma_i, a vector v of Sigma_oi is
+    gamma_i [n_co . v, t_co . v] in Sigma_coi (oi R_coi = gamma_i [n_co, t_co]),
+    and Sigma_coi sits at o = -n_co / kappa_coi from the object contact point.
+    The moment arms of :func:`_finger_terms` are invariant under that rotation:
+    with q the finger's contact point relative to the object contact point,
+    c x n = (q - o) x n_f and c . n = (q - o) . n_f, affine in o.  So each
+    finger's M_ij and W_ij f_ij are polynomials in o whose coefficients depend
+    on the finger alone; the coefficients are summed over the object's fingers
+    first, and only the sums meet the object's own numbers.  In a batch where
+    the fingers and the objects vary along different axes (a sweep of kappa_co
+    against phi), every finger's work is done on the small arrays.
+
+    ``bound=True`` adds H_bound, the same sums with the absolute values of
+    every term, sandwiched with the absolute values of E's entries: where
+    terms cancel (the lever 1/kappa_co of E, the polynomial in o), H's rounding
+    error is about eps H_bound, not eps |H| (the verdict's tolerance,
+    :mod:`graspstab.core.stability`).
+    """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        sums = [_object_sums(grasp, i, bound) for i in (0, 1)]
+    return _combine(grasp, sums, gradient, bound)
+
+
+def _finger_shape(grasp: Grasp) -> tuple:
+    """The batch shape of what the finger sums depend on (every finger's numbers, the objects' contacts but
+    their curvature)."""
+    shapes = [np.shape(o.contact.normal)[:-1] for o in grasp.objects]
+    shapes += [np.shape(o.contact.position)[:-1] for o in grasp.objects]
+    for _, _, f in grasp.fingers:
+        shapes += [f.position.shape[:-1], f.normal.shape[:-1], f.stiffness.shape[:-1], f.force.shape[:-1],
+                   f.curvature.shape, f.finger_curvature.shape]
+    return np.broadcast_shapes(*shapes)
+
+
+def assembled(grasp: Grasp, gradient: bool = True, bound: bool = False):
+    """:func:`assemble` chunk by chunk: yields (index, Assembly of grasp[index]).
+
+    When the fingers vary over a small part of the batch only (a sweep of the
+    objects' curvature, say), their sums are computed once for the whole
+    batch and each chunk takes its slice of them.
+    """
+    ndim = len(grasp.batch_shape)
+    once = None
+    if int(np.prod(_finger_shape(grasp))) <= 4 * CHUNK:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            once = [_object_sums(grasp, i, bound) for i in (0, 1)]
     for index, part in grasp.chunks(CHUNK):
-        out[index] = block(part)
+        if once is None:
+            yield index, assemble(part, gradient, bound)
+            continue
+        sums = [None if sm is None else _Sums(
+            {k: restrict_array(x, ndim, index) for k, x in sm.S.items()},
+            None if sm.A is None else {k: restrict_array(x, ndim, index) for k, x in sm.A.items()},
+            restrict_array(sm.arm, ndim, index), restrict_array(sm.F, ndim, index),
+            [restrict_array(d, ndim, index) for d in sm.margins]) for sm in once]
+        yield index, _combine(part, sums, gradient, bound)
+
+
+def chunked(grasp: Grasp, block, tail: tuple, dtype=float, gradient: bool = True, bound: bool = False) -> np.ndarray:
+    """``block`` (an :class:`Assembly` of shape b -> array of shape (*b, *tail)) chunk by chunk, into one array."""
+    out = np.empty(grasp.batch_shape + tail, dtype=dtype)
+    for index, a in assembled(grasp, gradient, bound):
+        out[index] = block(a)
     return out
 
 
@@ -264,7 +404,7 @@ def hessian(grasp: Grasp) -> np.ndarray:
     (4, 4)
     """
     n = grasp.n_coordinates
-    return chunked(grasp, lambda g: _leading(assemble(g, gradient=False).H), (n, n))
+    return chunked(grasp, lambda a: _leading(a.H), (n, n), gradient=False)
 
 
 def gradient(grasp: Grasp) -> np.ndarray:
@@ -280,7 +420,7 @@ def gradient(grasp: Grasp) -> np.ndarray:
     True
     """
     n = grasp.n_coordinates
-    return chunked(grasp, lambda g: np.moveaxis(assemble(g).G, 0, -1), (n,))
+    return chunked(grasp, lambda a: np.moveaxis(a.G, 0, -1), (n,))
 
 
 # -- the paper's symbols, one finger, in the paper's form -------------------------------------

@@ -166,7 +166,8 @@ class GraspedObject:
         try:
             object.__setattr__(self, "fingers", tuple(self.fingers))
         except TypeError:
-            raise GraspError("fingers", f"must be a sequence of Finger records (got {describe(self.fingers)})") from None
+            raise GraspError("fingers",
+                             f"must be a sequence of Finger records (got {describe(self.fingers)})") from None
 
 
 @dataclass(frozen=True, eq=False)
@@ -260,14 +261,7 @@ class Grasp:
         n = len(self.batch_shape)
 
         def take(arr: np.ndarray, vector: bool) -> np.ndarray:
-            own = arr.ndim - (1 if vector else 0)  # the array's batch axes are the last `own` of n
-            picks = []
-            for axis, pick in enumerate(index):
-                if axis < n - own:
-                    continue
-                size = arr.shape[axis - (n - own)]
-                picks.append(pick if size > 1 else (0 if isinstance(pick, int) else slice(None)))
-            return arr[tuple(picks)]
+            return restrict_array(arr, n, index, 1 if vector else 0)
 
         def restrict(rec):
             copy = object.__new__(type(rec))  # already checked: skip __post_init__
@@ -321,6 +315,27 @@ class Grasp:
 
         return {"object_contact": {"friction": self.object_friction},
                 "objects": [object_dict(o) for o in self.objects]}
+
+
+def restrict_array(arr, batch_ndim: int, index: tuple, trailing: int = 0):
+    """The part of ``arr`` at batch[index], for an array that broadcasts to a batch of ``batch_ndim`` axes.
+
+    ``index`` holds ints and one slice over the leading batch axes (as
+    :meth:`Grasp.chunks` yields them); ``arr`` carries its batch axes last
+    (before its own ``trailing`` axes), possibly fewer of them and of size 1,
+    and the result broadcasts to the part's shape.  A view, never a copy.
+    """
+    arr = np.asarray(arr)
+    if index == (Ellipsis,):  # the whole batch
+        return arr
+    own = arr.ndim - trailing  # the array's batch axes are the last `own` of batch_ndim
+    picks = []
+    for axis, pick in enumerate(index):
+        if axis < batch_ndim - own:
+            continue
+        size = arr.shape[axis - (batch_ndim - own)]
+        picks.append(pick if size > 1 else (0 if isinstance(pick, int) else slice(None)))
+    return arr[tuple(picks)]
 
 
 _VECTOR_FIELDS = {"position", "normal", "stiffness", "force", "centre"}

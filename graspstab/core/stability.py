@@ -50,19 +50,25 @@ _EPS = np.finfo(float).eps
 
 
 # -- the scaled Hessian and its two decisions (rows and columns first: (n, n, *b)) ----------------
-def scaled_hessian(H: np.ndarray):
-    """S = D^-1/2 H D^-1/2 with D = diag(|H_kk|), and tau, for H of shape (n, n, *b) (rows first).
+def scaled_hessian(H: np.ndarray, H_bound: np.ndarray | None = None):
+    """S = D^-1/2 H D^-1/2 with D = diag(|H_kk|), and tau, for H of shape ``(n, n, *b)`` (rows first).
 
-    A zero diagonal entry is scaled by the largest one instead (S then has a
-    zero on its diagonal, and cannot be positive definite).
+    tau = ROUNDING n eps ||D^-1/2 H_bound D^-1/2||_inf, with H_bound the
+    assembly's bound on |H| (:func:`graspstab.core.hessians.assemble`, default
+    |H|): where terms cancel in H, its entries carry more rounding than their
+    size tells, and tau grows with it.  A zero diagonal entry is scaled by the
+    largest one instead (S then has a zero on its diagonal, and cannot be
+    positive definite).
     """
     n = H.shape[0]
     diag = np.abs(np.stack([H[k, k] for k in range(n)]))
     big = np.max(diag, axis=0)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         d = 1.0 / np.sqrt(np.where(diag > 0, diag, np.where(big > 0, big, 1.0)))
-        S = H * d[:, None] * d[None, :]
-    tau = ROUNDING * n * _EPS * np.max(np.sum(np.abs(S), axis=0), axis=0)
+        dd = d[:, None] * d[None, :]
+        S = H * dd
+        bound = np.abs(S) if H_bound is None else H_bound * dd
+        tau = ROUNDING * n * _EPS * np.max(np.sum(bound, axis=0), axis=0)
     return S, tau
 
 
@@ -88,22 +94,22 @@ def _positive_by_ldl(S: np.ndarray, shift) -> np.ndarray:
     return ok
 
 
-def decide_by_eigenvalues(H: np.ndarray) -> np.ndarray:
-    """The verdict on H (n, n, *b) from the eigenvalues of S: POSITIVE, NOT_POSITIVE or UNDECIDED (int8, (*b))."""
-    S, tau = scaled_hessian(H)
+def decide_by_eigenvalues(H: np.ndarray, H_bound: np.ndarray | None = None) -> np.ndarray:
+    """The verdict on H ``(n, n, *b)`` from the eigenvalues of S: POSITIVE, NOT_POSITIVE or UNDECIDED (int8, ``b``)."""
+    S, tau = scaled_hessian(H, H_bound)
     finite = np.all(np.isfinite(S), axis=(0, 1))
     lam = _eigvalsh(np.moveaxis(np.where(finite, S, 0.0), (0, 1), (-2, -1)))[..., 0]
     out = np.where(lam > tau, POSITIVE, np.where(lam < -tau, NOT_POSITIVE, UNDECIDED)).astype(np.int8)
     return np.where(finite, out, UNDECIDED).astype(np.int8)
 
 
-def decide(H: np.ndarray) -> np.ndarray:
-    """The same verdict as :func:`decide_by_eigenvalues`, by the sign-only route (int8, (*b)).
+def decide(H: np.ndarray, H_bound: np.ndarray | None = None) -> np.ndarray:
+    """The same verdict as :func:`decide_by_eigenvalues`, by the sign-only route (int8, of shape ``b``).
 
     S - 2 tau I positive definite: POSITIVE; S + 2 tau I not: NOT_POSITIVE;
     in between (within 2 tau of the boundary) the eigenvalues decide.
     """
-    S, tau = scaled_hessian(H)
+    S, tau = scaled_hessian(H, H_bound)
     finite = np.all(np.isfinite(S), axis=(0, 1))
     S = np.where(finite, S, 0.0)
     out = np.full(S.shape[2:], UNDECIDED, np.int8)
@@ -115,7 +121,7 @@ def decide(H: np.ndarray) -> np.ndarray:
         out[neg] = NOT_POSITIVE
         near = rest & ~neg
         if np.any(near):
-            out[near] = decide_by_eigenvalues(H[:, :, near])
+            out[near] = decide_by_eigenvalues(H[:, :, near], None if H_bound is None else H_bound[:, :, near])
     return out
 
 
@@ -164,10 +170,10 @@ def eigenvalues(grasp: Grasp) -> np.ndarray:
     >>> eigenvalues(example_grasp(3, kappa_co=30.0)).shape
     (5,)
     """
-    def block(g):
-        return eigvalsh_finite(np.moveaxis(assemble(g, gradient=False).H, (0, 1), (-2, -1)))
+    def block(a):
+        return eigvalsh_finite(np.moveaxis(a.H, (0, 1), (-2, -1)))
 
-    return chunked(grasp, block, (grasp.n_coordinates,))
+    return chunked(grasp, block, (grasp.n_coordinates,), gradient=False)
 
 
 def smallest_scaled_eigenvalue(grasp: Grasp):
@@ -176,13 +182,13 @@ def smallest_scaled_eigenvalue(grasp: Grasp):
     It has the sign of H's smallest eigenvalue (a congruence) and is what the
     verdict and the root finders work on; NaN where H is not finite.
     """
-    def block(g):
-        S, tau = scaled_hessian(assemble(g, gradient=False).H)
+    def block(a):
+        S, tau = scaled_hessian(a.H, a.H_bound)
         finite = np.all(np.isfinite(S), axis=(0, 1))
         lam = _eigvalsh(np.moveaxis(np.where(finite, S, 0.0), (0, 1), (-2, -1)))[..., 0]
         return np.stack([np.where(finite, lam, np.nan), tau], -1)
 
-    out = chunked(grasp, block, (2,))
+    out = chunked(grasp, block, (2,), gradient=False, bound=True)
     return out[..., 0], out[..., 1]
 
 
@@ -196,7 +202,7 @@ def equilibrium_scale(grasp: Grasp) -> np.ndarray:
     for alpha_4 and alpha_5 (a moment per unit arc), added as ``abs(A)``
     combines them when the objects roll (eq 29).
     """
-    return chunked(grasp, lambda g: np.moveaxis(assemble(g).G_scale, 0, -1), (grasp.n_coordinates,))
+    return chunked(grasp, lambda a: np.moveaxis(a.G_scale, 0, -1), (grasp.n_coordinates,))
 
 
 class _Verdict(NamedTuple):
@@ -205,19 +211,18 @@ class _Verdict(NamedTuple):
     decision: np.ndarray
 
 
-def _verdict(g: Grasp, eigen: bool = False) -> np.ndarray:
-    """(in equilibrium, condition 20 at every sliding finger, decision) of a small batch, stacked (3, *b)."""
-    a = assemble(g)
+def _verdict(a, eigen: bool = False) -> np.ndarray:
+    """(in equilibrium, condition 20 at every sliding finger, decision) of an Assembly, stacked (3, *b)."""
     in_eq = np.all(np.abs(a.G) <= EQUILIBRIUM_TOL * a.G_scale, axis=0)
-    sliding_ok = np.ones(g.batch_shape, bool)
+    sliding_ok = np.ones(a.H.shape[2:], bool)
     for d in a.sliding_margin:
         sliding_ok &= d > 0
-    decision = (decide_by_eigenvalues if eigen else decide)(a.H)
+    decision = (decide_by_eigenvalues if eigen else decide)(a.H, a.H_bound)
     return np.stack([in_eq, sliding_ok, decision]).astype(np.int8)
 
 
 def _verdicts(grasp: Grasp, eigen: bool = False) -> _Verdict:
-    out = chunked(grasp, lambda g: np.moveaxis(_verdict(g, eigen), 0, -1), (3,), dtype=np.int8)
+    out = chunked(grasp, lambda a: np.moveaxis(_verdict(a, eigen), 0, -1), (3,), dtype=np.int8, bound=True)
     return _Verdict(out[..., 0].astype(bool), out[..., 1].astype(bool), out[..., 2])
 
 
@@ -348,11 +353,12 @@ class Analysis:
                     return (f"sliding finger {one.finger_label(i, j)} violates condition (20): "
                             f"k_y - kappa~ f_x = {d[index]:.6g} N/m <= 0 (its spring's energy is not "
                             "a minimum along the surface, eq 17.b)")
-        H = hessian_of(one)
+        a = assemble(one, gradient=False, bound=True)
+        H = a.H
         if not np.all(np.isfinite(H)):
             return "cannot be analysed: the Hessian is not finite (an input far outside the model's range?)"
         lam, vec = np.linalg.eigh(H)
-        S, tau = scaled_hessian(H)  # (n, n): a batch of one
+        S, tau = scaled_hessian(H, a.H_bound)  # (n, n): a batch of one
         lam_s = float(np.linalg.eigvalsh(S)[0])
         if self.undecided[index]:
             cond = np.abs(lam[-1]) / max(np.abs(lam[0]), np.finfo(float).tiny)
@@ -375,11 +381,6 @@ class Analysis:
 
 def _one(array: np.ndarray, index) -> np.ndarray:
     return array if index == () else array[index]
-
-
-def hessian_of(grasp: Grasp) -> np.ndarray:
-    """The Hessian of a single grasp, (n, n)."""
-    return np.moveaxis(assemble(grasp, gradient=False).H, (0, 1), (-2, -1))
 
 
 def analyze(grasp: Grasp) -> Analysis:

@@ -51,9 +51,10 @@ import numpy as np
 
 from .. import paper
 from ..core.frames import grasp_frames
-from ..core.hessians import assemble, chunked, sliding_margin
+from ..core.hessians import chunked, sliding_margin
 from ..core.stability import decide, eigenvalues, first_crossings, smallest_scaled_eigenvalue
-from ..errors import GraspError
+from ..errors import GraspError, describe
+from ..paper.example import check_parameter
 
 #: The parameters a map, a boundary or a design may vary (eq 35, kappa_co and the objects' curvature kappa_c).
 PARAMETERS = ("kappa_co", "phi", "f_x", "kappa_f", "k", "r", "kappa_c")
@@ -88,24 +89,28 @@ def label(name: str) -> str:
 
 # -- checking the input -------------------------------------------------------------------
 def _check_case(case) -> int:
-    if isinstance(case, bool) or case not in paper.CASES:
-        raise GraspError("case", f"must be one of 1-6 of Table 1 (got {case!r})")
+    if isinstance(case, bool) or not isinstance(case, int | np.integer) or case not in paper.CASES:
+        raise GraspError("case", f"must be one of 1-6 of Table 1 (got {describe(case)})")
     return int(case)
 
 
 def _check_name(name, what: str) -> str:
     if not isinstance(name, str) or name not in PARAMETERS:
-        raise GraspError(what, f"unknown parameter {name!r} (choose from {', '.join(PARAMETERS)})")
+        raise GraspError(what, f"unknown parameter {describe(name)} (choose from {', '.join(PARAMETERS)})")
     return name
 
 
 def _check_values(name: str, values, what: str | None = None) -> np.ndarray:
-    """The values of a parameter as a float array, or GraspError naming it (``what``, default the name)."""
+    """The values of a parameter as a float array, or GraspError naming it (``what``, default the name).
+
+    Besides the rules below, each value must lie in the example's range of the parameter
+    (:data:`graspstab.paper.example.RANGES`; kappa_co may also be 0, a blank point).
+    """
     what = what or name
     try:
         arr = np.asarray(values, dtype=float)
-    except (TypeError, ValueError):
-        raise GraspError(what, f"must be numbers (got {values!r})") from None
+    except (TypeError, ValueError, OverflowError):
+        raise GraspError(what, f"must be numbers (got {describe(values)})") from None
     if not np.all(np.isfinite(arr)):
         raise GraspError(what, f"must be finite (got {arr[~np.isfinite(arr)].flat[0]})")
     rules = {"k": (arr <= 0, "must be > 0 N/m"), "r": (arr <= 0, "must be > 0 m"),
@@ -115,7 +120,7 @@ def _check_values(name: str, values, what: str | None = None) -> np.ndarray:
         bad, rule = rules[name]
         if np.any(bad):
             raise GraspError(what, f"{rule} (got {arr[bad].flat[0]:g})")
-    return arr
+    return check_parameter(name, arr, what, flat_ok=name == "kappa_co")
 
 
 def _axis(axis, what: str) -> tuple[str, np.ndarray]:
@@ -126,7 +131,7 @@ def _axis(axis, what: str) -> tuple[str, np.ndarray]:
     try:
         name, values = axis
     except (TypeError, ValueError):
-        raise GraspError(what, f"must be a parameter name or (name, values) (got {axis!r})") from None
+        raise GraspError(what, f"must be a parameter name or (name, values) (got {describe(axis)})") from None
     name = _check_name(name, what)
     values = _check_values(name, values, f"{what} ({name})")
     if values.ndim != 1 or values.size < 1 or np.any(np.diff(values) <= 0):
@@ -140,8 +145,12 @@ def _fixed(overrides: dict, varied: tuple[str, ...]) -> dict:
         _check_name(name, name)
         if name in varied:
             raise GraspError(name, "is varied (an axis or a bound): it cannot also be fixed")
-        if np.ndim(value) != 0:
-            raise GraspError(name, f"a fixed parameter must be one number (got shape {np.shape(value)})")
+        try:
+            shape = np.shape(value)
+        except ValueError:  # ragged nesting
+            shape = None
+        if shape != ():
+            raise GraspError(name, f"a fixed parameter must be one number (got {describe(value)})")
     if "kappa_co" not in varied and "kappa_co" not in overrides:
         raise GraspError("kappa_co", "not given: vary it or fix it, e.g. kappa_co=30")
     return {name: float(_check_values(name, value)) for name, value in overrides.items()}
@@ -213,7 +222,7 @@ def _evaluate(case: int, params: dict, measure: str = "eigenvalue") -> _Evaluati
     """
     grasp, flat, shape = _example(case, params)
     blank = flat | _violates_20(grasp, shape)
-    decision = chunked(grasp, lambda g: decide(assemble(g, gradient=False).H), (), dtype=np.int8)
+    decision = chunked(grasp, lambda a: decide(a.H, a.H_bound), (), dtype=np.int8, gradient=False, bound=True)
     decision = np.where(blank, np.nan, np.broadcast_to(decision, shape))
     if measure == "eigenvalue":
         values = eigenvalues(grasp)[..., 0]
@@ -240,7 +249,7 @@ def _grid_params(xname, xs, yname, ys, fixed) -> dict:
 
 def _measure(measure) -> str:
     if measure not in MEASURES:
-        raise GraspError("measure", f"must be one of {', '.join(MEASURES)} (got {measure!r})")
+        raise GraspError("measure", f"must be one of {', '.join(MEASURES)} (got {describe(measure)})")
     return measure
 
 

@@ -23,8 +23,8 @@ import numpy as np
 
 from ..core.frames import grasp_frames
 from ..core.hessians import A, E_co, hessian
-from ..core.stability import eigvalsh_finite
 from ..core.model import Grasp
+from ..core.stability import eigvalsh_finite
 
 #: Which entries of epsilon are lengths (the rest, alpha_3, is an angle).
 LENGTHS = {5: np.array([1.0, 1.0, 0.0, 1.0, 1.0]), 4: np.array([1.0, 1.0, 0.0, 1.0])}
