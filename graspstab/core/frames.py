@@ -21,7 +21,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import UsageError
-from .model import Finger, Grasp
+from .model import Contact, Finger, Grasp
 
 #: gamma_i of eq (2), for object 1 and object 2.
 GAMMA = (1.0, -1.0)
@@ -100,6 +100,7 @@ class ObjectFrame(NamedTuple):
     o_p_co: np.ndarray  # oi p_coi of eq (2): centre of object i's circle at the object contact, (..., 2), m
     kappa_co: np.ndarray  # kappa_coi, (...), 1/m
     co_c_co: np.ndarray  # coi c_coi of eq (7): the contact point between the objects, (..., 2), m
+    contact: Contact  # the record it was computed from
 
     def point_in_c(self, x) -> np.ndarray:
         """Points x (..., 2) given in Sigma_oi, in Sigma_c (m): R_coi^T (x - p_coi) - c_coi (eqs 2, 7).
@@ -135,6 +136,7 @@ class FingerFrame(NamedTuple):
     K: np.ndarray  # [k_xij, k_yij], (..., 2), N/m
     f: np.ndarray  # f_ij in Sigma_fij, (..., 2), N
     co_f: np.ndarray  # coi f_ij = coi R_cij f_ij of eq (19), (..., 2), N
+    finger: Finger  # the record it was computed from
 
 
 class GraspFrames(NamedTuple):
@@ -157,7 +159,7 @@ def _object_frame(grasp: Grasp, i: int) -> ObjectFrame:
         o_R_co=_to_batch(contact_rotation(contact.normal, gamma), batch, 2),
         o_p_co=_to_batch(curvature_centre(contact.position, contact.normal, contact.curvature), batch, 1),
         kappa_co=_to_batch(contact.curvature, batch, 0),
-        co_c_co=_to_batch(c_co_in_co(contact.curvature, gamma), batch, 1))
+        co_c_co=_to_batch(c_co_in_co(contact.curvature, gamma), batch, 1), contact=contact)
 
 
 def _finger_frame(grasp: Grasp, obj: ObjectFrame, j: int) -> FingerFrame:
@@ -181,7 +183,7 @@ def _finger_frame(grasp: Grasp, obj: ObjectFrame, j: int) -> FingerFrame:
         kappa_c=_to_batch(finger.curvature, batch, 0), kappa_f=_to_batch(finger.finger_curvature, batch, 0),
         kappa_t=_to_batch(kt, batch, 0), kappa_sum=_to_batch(finger.curvature + finger.finger_curvature, batch, 0),
         c_p_f=_to_batch(p_f, batch, 1), K=_to_batch(finger.stiffness, batch, 1), f=_to_batch(finger.force, batch, 1),
-        co_f=_to_batch(_matvec(R_c, finger.force), batch, 1))
+        co_f=_to_batch(_matvec(R_c, finger.force), batch, 1), finger=finger)
 
 
 _FRAMES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()

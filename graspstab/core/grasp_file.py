@@ -62,9 +62,15 @@ def _validator() -> jsonschema.Draft202012Validator:
 
 
 def _path(parts) -> str:
+    """A field path, e.g. objects[1].fingers[0].stiffness; a key that is not a name is quoted: x["a b"]."""
     out = ""
     for p in parts:
-        out += f"[{p}]" if isinstance(p, int) else (f".{p}" if out else str(p))
+        if isinstance(p, int):
+            out += f"[{p}]"
+        elif p.isidentifier():
+            out += f".{p}" if out else p
+        else:
+            out += f"[{describe(p)}]"
     return out
 
 

@@ -56,12 +56,13 @@ Reading notes, each decided by the independent check of
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import NamedTuple
 
 import numpy as np
 
 from .frames import GAMMA, FingerFrame, ObjectFrame
-from .model import Grasp, restrict_array
+from .model import Contact, Grasp, GraspedObject, restrict_array
 
 #: v_b = [0, 0, 1, 0, 0]^T of eq (19).
 V_B = np.array([0.0, 0.0, 1.0, 0.0, 0.0])
@@ -92,53 +93,7 @@ def _leading(m: np.ndarray) -> np.ndarray:
     return np.moveaxis(m, (0, 1), (-2, -1))
 
 
-# -- the contact-point form: one finger, one object (the one implementation of eqs 18-24) ----------------
-class _Terms(NamedTuple):
-    """One finger's M_ij (its six entries m00 m01 m02 m11 m12 m22), W_ij f_ij (w0 w1 w2) and s_bij."""
-
-    m: tuple  # M_ij, upper triangle row by row
-    w: tuple  # W^*_ij f_ij, eq (37)
-    s_b: np.ndarray  # s_bij of eq (19)
-
-
-def _finger_terms(nx, ny, cx, cy, kx, ky, fx, fy, kc, kf, gamma, kappa_co, friction: bool) -> _Terms:
-    """M_ij of eq (18) or (22) rearranged about the contact point, W_ij f_ij and s_bij.
-
-    (nx, ny) is the object's outward normal at the finger and (cx, cy) the
-    contact point, both in Sigma_coi; t = (-ny, nx).  With w_x = [n; c x n],
-    w_t = [t; c x t] (c x t = c . n), lambda = kf / (kc + kf) and
-    D = k_y - kappa~ f_x (see the module docstring):
-    M = k_x w_x w_x^T + K w_t w_t^T + ct (w_t e3^T + e3 w_t^T) + extra e3 e3^T, with
-    K = k_y, ct = 0, extra = f_x / (kc + kf) - c.f when the fingertip rolls, and
-    K = -kappa~ f_x k_y / D, ct = lambda f_x k_y / D,
-    extra = f_x (k_y / (kc + kf) - lambda f_x) / D - c.f when it slides.
-    """
-    a = cx * ny - cy * nx  # c x n
-    b = cx * nx + cy * ny  # c x t = c . n
-    ksum = kc + kf
-    c_dot_f = fx * b - fy * a  # c . (coi f_ij), with coi f_ij = f_x n + f_y t
-    s_b = (gamma / kappa_co) * (fx * nx - fy * ny)  # (coi c_coi) . (coi f_ij), coi c_coi = gamma / kappa_co u_1
-    if friction:
-        K, ct, extra = ky, None, fx / ksum - c_dot_f
-        w = (fx * nx - fy * ny, fx * ny + fy * nx, fx * a + fy * b)  # f_x w_x + f_y w_t
-    else:
-        D = ky - kc * kf / ksum * fx  # k_y - kappa~ f_x: condition (20)
-        K = -(kc * kf / ksum) * fx * ky / D
-        ct = (kf / ksum) * fx * ky / D  # = -K / kappa_c, finite as kappa_c -> 0
-        extra = fx * (ky / ksum - (kf / ksum) * fx) / D - c_dot_f
-        w = (fx * nx, fx * ny, fx * a)  # f_x w_x: a frictionless finger carries no tangential force
-    kxnx, kxny, Knx, Kny = kx * nx, kx * ny, K * nx, K * ny
-    m00 = kxnx * nx + Kny * ny
-    m01 = kxnx * ny - Kny * nx
-    m11 = kxny * ny + Knx * nx
-    m02 = kxnx * a - Kny * b
-    m12 = kxny * a + Knx * b
-    m22 = kx * a * a + K * b * b + extra
-    if ct is not None:
-        m02, m12, m22 = m02 - ct * ny, m12 + ct * nx, m22 + 2.0 * ct * b
-    return _Terms((m00, m01, m02, m11, m12, m22), w, s_b)
-
-
+# -- the contact-point form, assembled (the one implementation of eqs 18-24, 29, 37) -----------------------
 def _add_object(H, G, m, w, gamma, kappa_co, index: int, rolling_objects: bool, absolute: bool = False) -> None:
     """Add E_coi M E_coi^T to H ``(n, n, *b)`` and E_coi w to G ``(n, *b)``, E_coi of eq (19) written out.
 
@@ -326,7 +281,7 @@ def assemble(grasp: Grasp, gradient: bool = True, bound: bool = False) -> Assemb
     with object i's contact normal n_co and gamma_i, a vector v of Sigma_oi is
     gamma_i [n_co . v, t_co . v] in Sigma_coi (oi R_coi = gamma_i [n_co, t_co]),
     and Sigma_coi sits at o = -n_co / kappa_coi from the object contact point.
-    The moment arms of :func:`_finger_terms` are invariant under that rotation:
+    The moment arms of the contact-point form (module docstring) are invariant under that rotation:
     with q the finger's contact point relative to the object contact point,
     c x n = (q - o) x n_f and c . n = (q - o) . n_f, affine in o.  So each
     finger's M_ij and W_ij f_ij are polynomials in o whose coefficients depend
@@ -487,7 +442,7 @@ def K_fs(frame: FingerFrame) -> np.ndarray:
     return np.stack([np.broadcast_to(frame.K[..., 0], kfs.shape), kfs], -1)
 
 
-def _one_finger(frame: FingerFrame, m, s_b) -> np.ndarray:
+def _sandwiched(frame: FingerFrame, m, s_b) -> np.ndarray:
     """E_coi M E_coi^T + s_b v_b v_b^T of one finger, (..., 5, 5)."""
     obj = frame.obj
     H = np.zeros((5, 5) + np.broadcast_shapes(*(np.shape(x) for x in m), np.shape(obj.kappa_co)))
@@ -505,7 +460,7 @@ def _paper_H(frame: FingerFrame, friction: bool) -> np.ndarray:
     with np.errstate(invalid="ignore"):  # an infinite K^fs (edge of condition 20) gives nan
         M = (W[:, 0] * k[..., 0])[:, None] * W[None, :, 0] + (W[:, 1] * k[..., 1])[:, None] * W[None, :, 1]
         M[2, 2] = M[2, 2] + s_a
-        return _one_finger(frame, (M[0, 0], M[0, 1], M[0, 2], M[1, 1], M[1, 2], M[2, 2]), s_b)
+        return _sandwiched(frame, (M[0, 0], M[0, 1], M[0, 2], M[1, 1], M[1, 2], M[2, 2]), s_b)
 
 
 def H_fs(frame: FingerFrame) -> np.ndarray:
@@ -518,22 +473,25 @@ def H_fr(frame: FingerFrame) -> np.ndarray:
     return _paper_H(frame, friction=True)
 
 
-def _terms_of(frame: FingerFrame, friction: bool) -> _Terms:
-    R, c = frame.co_R_c, frame.co_c_c
-    return _finger_terms(R[..., 0, 0], R[..., 1, 0], c[..., 0], c[..., 1], frame.K[..., 0], frame.K[..., 1],
-                         frame.f[..., 0], frame.f[..., 1], frame.kappa_c, frame.kappa_f, frame.obj.gamma,
-                         frame.obj.kappa_co, friction)
+def _alone(frame: FingerFrame, friction: bool) -> Assembly:
+    """The assembly of a grasp of this finger alone (with the given friction) on its object."""
+    obj, c = frame.obj, frame.obj.contact
+    other = Contact(c.position, c.normal, 2.0 * np.abs(c.curvature) + 1.0)  # any the objects can touch with
+    objects = [GraspedObject(other, ()), GraspedObject(other, ())]
+    objects[obj.index] = GraspedObject(c, (replace(frame.finger, friction=friction),))
+    one = Grasp(tuple(objects), object_friction=False)
+    return assemble(one)
 
 
 def H_finger(frame: FingerFrame, friction: bool) -> np.ndarray:
     """H^fr_ij (friction) or H^fs_ij (no friction), (..., 5, 5), in the contact-point form.
 
     Equal to :func:`H_fr` / :func:`H_fs` (eqs 18, 22), and finite for a flat
-    object face or a flat fingertip; :func:`assemble` sums the same terms.
+    object face or a flat fingertip: the assembly of :func:`hessian` for a
+    grasp of this finger alone.
     """
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = _terms_of(frame, friction)
-        return _one_finger(frame, t.m, t.s_b)
+    H = _leading(_alone(frame, friction).H)
+    return np.broadcast_to(H, frame.kappa_c.shape + (5, 5))
 
 
 def w_fd(frame: FingerFrame) -> np.ndarray:
@@ -556,8 +514,5 @@ def H_fd(frame: FingerFrame) -> np.ndarray:
 
 def finger_gradient(frame: FingerFrame, friction: bool) -> np.ndarray:
     """Finger ij's part of G in eq (37): E_coi W^*_ij f_ij, shape (..., 5)."""
-    obj, w = frame.obj, _terms_of(frame, friction).w
-    shape = np.broadcast_shapes(*(np.shape(x) for x in w), np.shape(obj.kappa_co))
-    G, H = np.zeros((5,) + shape), np.zeros((5, 5) + shape)
-    _add_object(H, G, (0.0,) * 6, w, obj.gamma, obj.kappa_co, obj.index, rolling_objects=False)
-    return np.moveaxis(G, 0, -1)
+    G = np.moveaxis(_alone(frame, friction).G, 0, -1)
+    return np.broadcast_to(G, frame.kappa_c.shape + (5,))

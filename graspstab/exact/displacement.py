@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.frames import FingerFrame, ObjectFrame, rot
+from ..errors import UsageError
 
 
 def homogeneous(R: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -48,10 +49,10 @@ def alpha_from_epsilon(eps: np.ndarray, object_friction: bool) -> np.ndarray:
     eps = np.asarray(eps, float)
     if object_friction:
         if eps.shape[-1] != 4:
-            raise ValueError(f"epsilon of eq (28) has 4 components (got {eps.shape[-1]})")
+            raise UsageError("eps", f"epsilon of eq (28) has 4 components (got {eps.shape[-1]})")
         return np.concatenate([eps, -eps[..., 3:4]], -1)  # eq (27)
     if eps.shape[-1] != 5:
-        raise ValueError(f"epsilon of eq (16) has 5 components (got {eps.shape[-1]})")
+        raise UsageError("eps", f"epsilon of eq (16) has 5 components (got {eps.shape[-1]})")
     return eps
 
 

@@ -45,6 +45,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..core.model import Grasp
+from ..errors import UsageError
 
 MOTION = ("a1", "a2", "a3", "s", "q")  # shift, turn about contact, spin, the fingertip's free parameter
 PARAMS = ("Ox", "Px", "Py", "nx", "ny", "kc", "kf", "kx", "ky", "fx", "fy")
@@ -100,7 +101,7 @@ def _symbolic(model: str):
         centre_shift = P_moved - P - (rot(theta) - sp.eye(2)) * n / kc
         d = n.dot(centre_shift) * n + (t.dot(centre_shift) + q) * t
     else:
-        raise ValueError(f"unknown contact model {model!r} (choose from {', '.join(MODELS)})")
+        raise UsageError("model", f"unknown contact model {model!r} (choose from {', '.join(MODELS)})")
     # Step 3: the spring, compressed by K^{-1} f at the start.
     x = sp.Matrix([fx / kx + n.dot(d), fy / ky + t.dot(d)])
     U = (kx * x[0] ** 2 + ky * x[1] ** 2) / 2
@@ -120,7 +121,7 @@ def contact_model(finger) -> str:
         if np.all(where):
             return name
         if np.any(where):
-            raise ValueError("a batch whose finger needs several contact models: check it grasp by grasp")
+            raise UsageError("finger", "a batch whose finger needs several contact models: check it grasp by grasp")
     raise AssertionError("unreachable")
 
 
@@ -232,6 +233,25 @@ def brute_force(grasp: Grasp) -> BruteForce:
         B = ROLLING_OBJECTS
         H, G = B.T @ H @ B, G @ B
     return BruteForce(hessian=H, gradient=G, beta_curvature=curv)
+
+
+#: The floor of :func:`scaled_difference`, a fraction of the largest entry of the reference.
+SCALE_FLOOR = 1e-4
+
+
+def scaled_difference(H: np.ndarray, ref: np.ndarray, floor: float = SCALE_FLOOR) -> np.ndarray:
+    """``max |H_ij - ref_ij| / (sqrt(|ref_ii ref_jj|) + floor max |ref|)`` over the last two axes.
+
+    Each entry is measured against the size of its own row and column (the
+    scaling D^-1/2 H D^-1/2 that makes entries in m and in rad comparable),
+    so a small entry is not hidden by a large one; the floor keeps an
+    entry whose row is exactly zero (a motion that costs no energy) from
+    dividing rounding by zero.
+    """
+    D = np.abs(np.diagonal(ref, axis1=-2, axis2=-1))
+    norm = np.max(np.abs(ref), axis=(-1, -2))
+    scale = np.sqrt(D[..., :, None] * D[..., None, :]) + floor * norm[..., None, None]
+    return np.max(np.abs(H - ref) / scale, axis=(-1, -2))
 
 
 def relative_difference(a: np.ndarray, b: np.ndarray) -> np.ndarray:

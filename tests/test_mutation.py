@@ -1,0 +1,199 @@
+"""The tests can see a wrong coefficient: each coefficient of the closed forms, perturbed by 1e-9, is caught.
+
+Every product, quotient and added term that the fused assembly of graspstab.core.hessians
+(:func:`_object_sums`, :func:`_combine`, :func:`_add_object`, :func:`_affine`) builds H and G
+from is listed below.  For each, the module's source is rewritten with that one term
+multiplied by (1 + 1e-9), executed as a module of its own, and compared with the brute force
+(graspstab.verification.brute_force) on the paper's example and on random grasps, at the
+tolerances of tests/test_closed_forms.py.  The unchanged source must pass, and every
+mutant must fail.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import inspect
+import io
+import tokenize
+
+import numpy as np
+import pytest
+from test_closed_forms import GRADIENT_TOL, SCALED_TOL
+
+from graspstab import paper
+from graspstab.core import hessians
+from graspstab.verification import brute_force as bf
+from graspstab.verification.random_grasps import random_grasps
+
+PERTURB = "(1 + 1e-9)"
+
+#: (name, term as written in the source, which occurrence of it); a term "A | B" means the term A
+#: where it stands inside the first occurrence of B.
+TERMS = [
+    # one finger's numbers in Sigma_coi (eqs 2, 7, 12) and its arms
+    ("n_x in Sigma_coi", "gamma * (ncx * nfx + ncy * nfy)", 1),
+    ("n_y in Sigma_coi", "gamma * (ncx * nfy - ncy * nfx)", 1),
+    ("c x n at o = 0", "qx * nfy - qy * nfx", 1),
+    ("c . n at o = 0", "qx * nfx + qy * nfy", 1),
+    # rolling and sliding stiffness, eqs (19), (23)
+    ("f_x / (kappa_c + kappa_f), rolling", "fx / ksum", 1),
+    ("kappa~ f_x in D, condition (20)", "kc * kf / ksum * fx", 1),
+    ("K^fs_y of eq (19)", "-(kc * kf / ksum) * fx * ky / D", 1),
+    ("the cross term lambda f_x k_y / D", "(kf / ksum) * fx * ky / D", 1),
+    ("the e3 e3 term of a sliding finger", "fx * (ky / ksum - (kf / ksum) * fx) / D", 1),
+    ("W f, rolling, x", "fx * nx - fy * ny", 1),
+    ("W f, rolling, y", "fx * ny + fy * nx", 1),
+    ("W f, sliding, x", "fx * nx | (fx * nx, fx * ny)", 1),
+    ("W f, sliding, y", "fx * ny | (fx * nx, fx * ny)", 1),
+    ("2 ct - f_x", "2.0 * ct - fx", 1),
+    # M_ij's entries and their coefficients in o
+    ("m00", "kx * nx * nx + K * ny * ny", 1),
+    ("m01", "(kx - K) * nx * ny", 1),
+    ("m11", "kx * ny * ny + K * nx * nx", 1),
+    ("m02 at o = 0", "kx * nx * a0 - K * ny * b0 - ct * ny", 1),
+    ("m02 along o_x", "kx * nx * au - K * ny * bu", 1),
+    ("m02 along o_y", "kx * nx * av - K * ny * bv", 1),
+    ("m12 at o = 0", "kx * ny * a0 + K * nx * b0 + ct * nx", 1),
+    ("m12 along o_x", "kx * ny * au + K * nx * bu", 1),
+    ("m12 along o_y", "kx * ny * av + K * nx * bv", 1),
+    ("m22 at o = 0", "kx * a0 * a0 + K * b0 * b0 + la * a0 + lb * b0 + X0", 1),
+    ("m22 along o_x", "2.0 * (kx * a0 * au + K * b0 * bu) + la * au + lb * bu", 1),
+    ("m22 along o_y", "2.0 * (kx * a0 * av + K * b0 * bv) + la * av + lb * bv", 1),
+    ("m22 along o_x o_x", "kx * au * au + K * bu * bu", 1),
+    ("m22 along o_x o_y", "2.0 * (kx * au * av + K * bu * bv)", 1),
+    ("m22 along o_y o_y", "kx * av * av + K * bv * bv", 1),
+    ("W f along e3 at o = 0", "wa * a0 + wb * b0", 1),
+    ("W f along e3, o_x", "wa * au + wb * bu", 1),
+    ("W f along e3, o_y", "wa * av + wb * bv", 1),
+    ("s_b of eq (19)", "fx * nx - fy * ny", 2),
+    # the object's numbers, eqs (2), (7)
+    ("o_x = -n_x / kappa_co", "-c.normal[..., 0] / kappa_co", 1),
+    ("o_y = -n_y / kappa_co", "-ncy / kappa_co", 1),
+    ("u u Tuu", 'u * u * S["Tuu"]', 1),
+    ("u v Tuv", 'u * v * S["Tuv"]', 1),
+    ("v v Tvv", 'v * v * S["Tvv"]', 1),
+    ("gamma / kappa_co of s_b", '(gamma / kappa_co) * S["sb"]', 1),
+    ("affine, o_x term (no o_y)", "u * cu", 1),
+    ("affine, o_x term", "u * cu", 2),
+    ("affine, o_y term", "v * cv", 1),
+    # E_coi M E_coi^T and E_coi W f, eqs (19), (24), (29), (37)
+    ("e1 = -gamma / kappa_co of E_coi", "-gamma / kappa_co", 1),
+    ("gamma kappa_co of A E_coi (eq 29)", "gamma * kappa_co", 1),
+    ("H00", "+= m00", 1),
+    ("H01", "+= m01", 1),
+    ("H11", "+= m11", 1),
+    ("H02", "e1 * m01 + m02", 1),
+    ("H12", "e1 * m11 + m12", 1),
+    ("row 2 of E M", "e1 * m12 + m22", 1),
+    ("H22", "e1 * h12 + q", 1),
+    ("H0r", "m02 * t", 1),
+    ("H1r", "m12 * t", 1),
+    ("H2r", "q * t", 1),
+    ("Hrr", "m22 * t * t", 1),
+    ("G0", "+= w0", 1),
+    ("G1", "+= w1", 1),
+    ("G2", "e1 * w1 + w2", 1),
+    ("Gr", "t * w2", 1),
+    ("sum of s_b on H22", "+= s_b ", 1),
+]
+
+SOURCE = inspect.getsource(hessians)
+
+
+def _prose_spans(source: str) -> list[tuple[int, int]]:
+    """(start, end) offsets of the strings and comments of a source: a term found there is not code."""
+    lines = source.splitlines(keepends=True)
+    offsets = np.cumsum([0] + [len(line) for line in lines])
+    spans = []
+    for tok in tokenize.generate_tokens(io.StringIO(source).readline):
+        if tok.type in (tokenize.STRING, tokenize.COMMENT):
+            spans.append((offsets[tok.start[0] - 1] + tok.start[1], offsets[tok.end[0] - 1] + tok.end[1]))
+    return spans
+
+
+PROSE = _prose_spans(SOURCE)
+
+
+def _in_code(start: int) -> bool:
+    return not any(a <= start < b for a, b in PROSE)
+
+
+def _occurrences(text: str) -> list[int]:
+    """Where text stands in the code of the source (not in its docstrings and comments)."""
+    out, start = [], SOURCE.find(text)
+    while start >= 0:
+        if _in_code(start):
+            out.append(start)
+        start = SOURCE.find(text, start + 1)
+    return out
+
+
+def _where(term: str, occurrence: int) -> tuple[int, str]:
+    """Where the term stands in the code, and the term itself."""
+    term, _, context = term.partition(" | ")
+    if context:
+        return _occurrences(context)[0] + context.index(term), term
+    return _occurrences(term)[occurrence - 1], term
+
+
+def _mutated(term: str, occurrence: int) -> str:
+    """The source with the given occurrence of term multiplied by PERTURB."""
+    start, term = _where(term, occurrence)
+    if term.startswith("+= "):  # an added term: `+= x` -> `+= (x) * PERTURB`
+        new = f"+= ({term[3:].strip()}) * {PERTURB} "
+    else:
+        new = f"(({term}) * {PERTURB})"
+    return SOURCE[:start] + new + SOURCE[start + len(term):]
+
+
+def _module(source: str, name: str):
+    spec = importlib.util.spec_from_loader(f"graspstab.core._mutant_{name}", loader=None)
+    module = importlib.util.module_from_spec(spec)
+    module.__package__ = "graspstab.core"
+    exec(compile(source, f"<hessians, {name}>", "exec"), module.__dict__)  # noqa: S102
+    return module
+
+
+@pytest.fixture(scope="module")
+def references():
+    """Grasps that exercise every term, with their brute-force Hessians and gradients."""
+    grasps = [paper.example_grasp(c, k) for c in paper.CASES for k in (20.0, 53.5, 75.0)]
+    grasps += random_grasps(40, seed=7)
+    return [(g, bf.brute_force(g)) for g in grasps]
+
+
+def _force_scale(g) -> float:
+    """A size for G made of the grasp's inputs: the sum of the fingertip forces (N) times the larger of 1 and
+    the largest distance of a finger contact from its object's contact point (m).  G vanishes in equilibrium,
+    so it cannot be its own scale."""
+    F = sum(float(np.hypot(*f.force)) for _, _, f in g.fingers)
+    L = max(float(np.hypot(*(f.position - g.objects[i].contact.position))) for i, _, f in g.fingers)
+    return F * max(1.0, L)
+
+
+def _caught(module, references) -> bool:
+    for g, ref in references:
+        if bf.scaled_difference(module.hessian(g), ref.hessian) >= SCALED_TOL:
+            return True
+        scale = max(float(np.max(np.abs(ref.gradient))), _force_scale(g))
+        if np.max(np.abs(module.gradient(g) - ref.gradient)) > GRADIENT_TOL * scale:
+            return True
+    return False
+
+
+def test_every_listed_term_is_in_the_source_as_often_as_listed():
+    for name, term, occurrence in TERMS:
+        bare, _, context = term.partition(" | ")
+        assert len(_occurrences(context or bare)) >= occurrence, f"{name}: {term!r} is not (or no longer) in the code"
+    assert len(TERMS) >= 50
+
+
+def test_the_unchanged_source_passes(references):
+    assert not _caught(_module(SOURCE, "control"), references)
+
+
+@pytest.mark.parametrize("name, term, occurrence", TERMS, ids=[t[0] for t in TERMS])
+def test_a_term_perturbed_by_1e9_is_caught(references, name, term, occurrence):
+    source = _mutated(term, occurrence)
+    assert source != SOURCE
+    assert _caught(_module(source, name.replace(" ", "_")), references), f"{name} perturbed by 1e-9 goes unseen"
