@@ -6,7 +6,7 @@ logo: ""
 description: >-
   An executable edition of "Grasp Stability Analysis of Two Objects with both Friction and
   Frictionless Contacts in Two Dimensions": every equation walked through and evaluated.
-exclude_patterns: [_build, "**.ipynb_checkpoints", README.md, "tests/**", "benchmarks/**", "graspstab/**", "book/student/**"]
+exclude_patterns: [_build, "**.ipynb_checkpoints", README.md, "tests/**", "benchmarks/**", "graspstab/**", "book/student/**", "book/assignments/**"]
 only_build_toc_files: true
 
 execute:
@@ -21,33 +21,45 @@ parse:
 bibtex_bibfiles:
   - references.bib
 
+# The repository's address is set here, and only here, by `python .ci/set_repository.py URL`
+# (https://github.com/OWNER/REPO): it writes the address, turns on the repository, Binder and
+# Colab buttons below, and updates the files that repeat it (README.md, pyproject.toml,
+# CITATION.cff, the student notebooks' first cell); tests/test_publish.py checks that they agree.
+# Unset ("") the book points at no repository: no repository or launch buttons.
 repository:
-  url: https://github.com/graspstab/graspstab
+  url: ""
   branch: main
-  path_to_book: ""
+  path_to_book: ""  # the book is at the top of the repository: a chapter is book/NAME.ipynb there
 
 launch_buttons:
   notebook_interface: classic
-  binderhub_url: "https://mybinder.org"
-  colab_url: "https://colab.research.google.com"
+  binderhub_url: ""  # "https://mybinder.org" once the address is set
+  colab_url: ""  # "https://colab.research.google.com" once the address is set
 
 html:
-  use_repository_button: true
+  use_repository_button: false  # true once the address is set
   use_issues_button: false
   use_edit_page_button: false
   use_download_button: true
   home_page_in_navbar: true
 
 latex:
+  # The PDF edition: `jupyter-book build . --builder pdflatex` -> _build/latex/graspstab.pdf.
+  # Sphinx's own LaTeX (jupyter-book's class needs bbm.sty, only in Debian's texlive-fonts-extra),
+  # run by xelatex (sphinx.config.latex_engine below) so that Unicode in the outputs typesets.
+  use_jupyterbook_latex: false
   latex_documents:
     targetname: graspstab.tex
 
 sphinx:
+  local_extensions:
+    latex_tags: book/_ext  # the PDF edition: the paper's equation numbers, one chapter per chapter, the parts
   extra_extensions:
     - sphinx.ext.autodoc
     - sphinx.ext.viewcode
     - sphinx_exercise
   config:
+    latex_engine: xelatex  # the PDF edition (see latex: above); its index needs Debian's xindy
     hide_solutions: false  # book/student_edition.py builds the edition without solutions
     html_context:
       default_mode: light

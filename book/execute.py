@@ -21,15 +21,16 @@ BOOK = Path(__file__).resolve().parent
 
 
 def merge_streams(outputs: list) -> list:
-    """Join consecutive stdout (or stderr) outputs: how the kernel splits them depends on timing."""
-    merged = []
-    for out in outputs:
-        if (out.output_type == "stream" and merged and merged[-1].output_type == "stream"
-                and merged[-1].name == out.name):
-            merged[-1].text += out.text
-        else:
-            merged.append(out)
-    return merged
+    """Every stdout (and every stderr) output of a cell as one, as nbval merges them.
+
+    How the kernel splits a cell's printed text into messages depends on
+    timing; nbval (``coalesce_streams``) merges all outputs of one stream
+    into the first, so the stored outputs take the same form and the tests can
+    rebuild this file from nbval's own run (conftest.py).
+    """
+    from nbval.plugin import coalesce_streams
+
+    return coalesce_streams(outputs)
 
 
 def execute(path: Path) -> None:

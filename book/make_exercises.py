@@ -30,6 +30,33 @@ KERNEL = {"kernelspec": {"display_name": "Python 3", "language": "python", "name
           "language_info": {"name": "python"}}
 
 
+def repository_url() -> str:
+    """The repository's address, set in one place: ``repository.url`` in _config.yml ("" while unset)."""
+    import yaml
+
+    config = yaml.safe_load((BOOK.parent / "_config.yml").read_text())
+    return (config.get("repository") or {}).get("url") or ""
+
+
+def student_setup(url: str, requirement: str | None = None) -> str:
+    """The first cell of a student notebook: graspstab, installed first where it is missing.
+
+    On Colab or a bare Jupyter the package is not there: the cell installs it with pip from the
+    repository at ``url`` (``requirement`` replaces that, for a test), then imports the checker.
+    Where graspstab is installed it only imports. While no repository address is set there is
+    nothing to install from, and the cell says so in one line.
+    """
+    requirement = requirement or (f"graspstab @ git+{url}" if url else None)
+    if requirement:
+        missing = f'    %pip install --quiet "{requirement}"\n'
+    else:
+        missing = ('    raise ModuleNotFoundError("graspstab is not installed, and this copy of the book names no '
+                   'repository to install it from (see its README)") from None\n')
+    return ("try:\n    import graspstab\n"
+            "except ModuleNotFoundError:  # a notebook without the package (Colab, a lab machine): install it\n"
+            + missing + SETUP)
+
+
 def chapter_title(chapter: str) -> str:
     """The first heading of a chapter's notebook."""
     nb = nbformat.read(BOOK / f"{chapter}.ipynb", as_version=4)
@@ -98,7 +125,7 @@ def student_notebook(chapter: str, items):
     md, code = nbformat.v4.new_markdown_cell, nbformat.v4.new_code_cell
     cells = [md(f"# Exercises: {chapter_title(chapter)}\n\n"
                 "Fill in each empty cell and run it: `check` says `correct`, or gives a hint.\n"
-                "The solutions are in the book's exercises chapter, folded."), code(SETUP)]
+                "The solutions are in the book's exercises chapter, folded."), code(student_setup(repository_url()))]
     for e in items:
         cells.append(md(f"## {e.title}\n\n{plain(e.statement)}"))
         cells.append(code(e.starter))  # runs as it is: check() answers "no answer yet"

@@ -11,7 +11,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -19,7 +21,7 @@ import numpy as np
 from . import paper
 from .core import grasp_file
 from .core.stability import analyze
-from .errors import GraspError
+from .errors import GraspError, GraspstabError, UsageError, one_line
 
 PROG = "graspstab"
 
@@ -28,7 +30,7 @@ class _Parser(argparse.ArgumentParser):
     """An ArgumentParser whose usage errors are one line, exit status 2."""
 
     def error(self, message):
-        sys.stderr.write(f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+        sys.stderr.write(f"{self.prog}: error: {one_line(message)} (see {self.prog} --help)\n")
         sys.exit(2)
 
 
@@ -38,6 +40,25 @@ def _param(text: str):
         raise argparse.ArgumentTypeError(
             f"expected NAME=VALUE with NAME one of {', '.join(paper.OVERRIDES)} (got {text!r})")
     return name, _number(name, value)
+
+
+def _example_param(text: str):
+    """NAME=VALUE for ``example``: a value of eq (35), or the objects' ``mass`` or ``moment_of_inertia``."""
+    names = paper.OVERRIDES + paper.example.INERTIA_OVERRIDES
+    name, sep, value = text.partition("=")
+    if not sep or name not in names:
+        raise argparse.ArgumentTypeError(f"expected NAME=VALUE with NAME one of {', '.join(names)} (got {text!r})")
+    return name, _number(name, value)
+
+
+def _finite(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not np.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number (got {text})")
+    return value
 
 
 def _positive(text: str) -> float:
@@ -132,7 +153,13 @@ def build_parser() -> argparse.ArgumentParser:
                    help="case 1-6 of Table 1")
     p.add_argument("--kappa-co", type=_positive, required=True, metavar="K",
                    help="curvature of the objects at their contact, 1/m")
-    _add_params(p)
+    p.add_argument("--param", type=_example_param, action="append", default=[], metavar="NAME=VALUE",
+                   help="override a value of eq (35): " + ", ".join(paper.OVERRIDES) + "; or the objects' "
+                   + " or ".join(paper.example.INERTIA_OVERRIDES) + " (SI units; repeatable; either of these "
+                   "two gives the objects inertia), e.g. --param phi=1.2")
+    p.add_argument("--inertia", action="store_true",
+                   help=f"give the objects the inertia `simulate` needs: uniform disks of radius r and "
+                   f"{paper.example.MASS:g} kg")
 
     p = sub.add_parser("table1", help="print Table 1", description="Print Table 1 of the paper, "
                        "built from the case definitions.")
@@ -179,6 +206,23 @@ def build_parser() -> argparse.ArgumentParser:
                        "a CSV: one row per submission file, one column per question (points earned) and the total.")
     p.add_argument("submissions", metavar="SUBMISSIONS_DIR", help="the folder of submitted notebooks")
     p.add_argument("--out", required=True, metavar="FILE", help="the CSV file to write, e.g. scores.csv")
+
+    p = sub.add_parser("simulate", help="simulate a nudge of a grasp file: the motion, its energy, the contact forces",
+                       description="Nudge a grasp file's grasp and let it move (graspstab.dynamics): Lagrange's "
+                       "equations in the paper's epsilon with the exact spring energy U(epsilon) of eqs (6)-(15) and "
+                       "the objects' inertia from the file (`graspstab example ... --inertia` writes one); no "
+                       "gravity, no damping. Prints the linear verdict (omega^2), how well T + U is conserved, the "
+                       "contact forces the motion needs, and where an assumption of the model first fails "
+                       "(the run stops there).")
+    p.add_argument("grasp", metavar="GRASP.json", help="the grasp file, with each object's inertia")
+    p.add_argument("--nudge", type=_finite, nargs="+", required=True, metavar="X",
+                   help="epsilon at t = 0, released at rest: alpha_1 .. alpha_5 of eq (16) (m, m, rad, m, m), or "
+                   "alpha_1 .. alpha_4 of eq (28) when the objects roll on each other, e.g. --nudge 1e-4 0 0 0 0")
+    p.add_argument("--time", type=_positive, required=True, metavar="T",
+                   help="how long to simulate, s (at most 100)")
+    p.add_argument("--out", metavar="FILE.gif", help="also write an animation of the motion (a GIF, through Pillow)")
+    p.add_argument("--json", action="store_true",
+                   help="print one JSON object: t, q, energy, the contact forces, friction_ratio, violation, ...")
     return parser
 
 
@@ -189,6 +233,8 @@ def _finite_or_none(a):
 def cmd_analyze(args) -> int:
     grasp = grasp_file.load_grasp(args.grasp)
     a = analyze(grasp)
+    if not all(np.all(np.isfinite(x)) for x in (a.hessian, a.eigenvalues, a.gradient)):  # never printed as a result
+        raise GraspError("", f"cannot be analysed: its Hessian or gradient is not finite ({a.reason})", args.grasp)
     if args.json:
         print(json.dumps({"hessian": _finite_or_none(a.hessian),
                           "eigenvalues": _finite_or_none(a.eigenvalues),
@@ -211,7 +257,7 @@ def cmd_analyze(args) -> int:
 
 
 def cmd_example(args) -> int:
-    print(grasp_file.dumps(paper.example_grasp(args.case, args.kappa_co, **dict(args.param))))
+    print(grasp_file.dumps(paper.example_grasp(args.case, args.kappa_co, inertia=args.inertia, **dict(args.param))))
     return 0
 
 
@@ -224,11 +270,21 @@ def cmd_table1(args) -> int:
 
 def cmd_critical(args) -> int:
     if not args.lo < args.hi:
-        raise GraspError("--lo, --hi", f"need lo < hi (got {args.lo}, {args.hi})")
+        raise UsageError("--lo, --hi", f"need lo < hi (got {args.lo}, {args.hi})")
+    lo, hi, _, why = paper.example.RANGES["kappa_co"]
+    if not lo <= args.lo < args.hi <= hi:
+        raise UsageError("--lo, --hi", f"need {lo:g} <= lo < hi <= {hi:g} 1/m (got {args.lo:g}, {args.hi:g}): "
+                         f"kappa_co is {why}")
+    params = dict(args.param)
     for case in paper.CASES:
-        k = paper.critical_curvature(case, args.lo, args.hi, **dict(args.param))
-        where = (f"loses stability at kappa_co = {k:.9f} 1/m" if k is not None else
-                 f"stays stable for kappa_co in [{args.lo:g}, {args.hi:g}] 1/m")
+        k = paper.critical_curvature(case, args.lo, args.hi, **params)
+        if k is None:
+            where = f"stays stable for kappa_co in [{args.lo:g}, {args.hi:g}] 1/m"
+        elif k == args.lo:  # not a loss of stability: unstable from the start (why, in one phrase)
+            a = analyze(paper.example_grasp(case, args.lo, **params))
+            where = f"not stable at kappa_co = {args.lo:g} 1/m already" + ("" if a.stable else f" ({a.reason})")
+        else:
+            where = f"loses stability at kappa_co = {k:.9f} 1/m"
         print(f"case {case}: {where}")
     return 0
 
@@ -242,12 +298,23 @@ def cmd_figures(args) -> int:
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise GraspError("--out", f"cannot make folder {out} ({exc.strerror})") from None
+        raise UsageError("--out", f"cannot make folder {out} ({exc.strerror})") from None
+    _writable_folder(out)
+    params = dict(args.param)
+    for case in paper.CASES:  # condition (20) does not depend on kappa_co: one grasp per case tells
+        a = analyze(paper.example_grasp(case, float(paper.KAPPA_CO[0]), **params))
+        if not a.sliding_ok:
+            raise GraspError("--param", f"case {case}: {a.reason}; the eigenvalues of a figure would say nothing "
+                             "of stability")
     for case, spec in paper.CASES.items():
-        fig = eigenvalue_figure(case, **dict(args.param))
+        fig = eigenvalue_figure(case, **params)
         path = out / f"figure{spec.figure:02d}_case{case}.{args.format}"
-        fig.savefig(path, dpi=150, facecolor="white")
-        plt.close(fig)
+        try:
+            fig.savefig(path, dpi=150, facecolor="white")
+        except OSError as exc:
+            raise UsageError("--out", f"cannot write {path} ({exc.strerror or exc})") from None
+        finally:
+            plt.close(fig)
         print(f"wrote {path} (Figure {spec.figure}, case {case})", flush=True)
     return 0
 
@@ -266,6 +333,17 @@ def _boundary_summary(data) -> str:
     return f"boundary: {where} ({np.count_nonzero(start)} unstable from the start, {none} without a zero)"
 
 
+def _writable_folder(folder: Path) -> None:
+    """UsageError unless a file can be made in ``folder``: tried, since permission bits do not bind root."""
+    import tempfile
+
+    try:
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".graspstab-probe-"):
+            pass
+    except OSError as exc:
+        raise UsageError("--out", f"cannot write into folder {folder} ({exc.strerror or exc})") from None
+
+
 def cmd_map(args) -> int:
     import matplotlib
 
@@ -276,13 +354,14 @@ def cmd_map(args) -> int:
 
     out = Path(args.out)
     if out.suffix.lower() not in (".png", ".svg", ".pdf"):
-        raise GraspError("--out", f"must end in .png, .svg or .pdf (got {str(out)!r})")
+        raise UsageError("--out", f"must end in .png, .svg or .pdf (got {str(out)!r})")
+    _writable_folder(out.parent)
     data = design.map_data(args.case, args.x, args.y, args.measure, **dict(args.param))
     fig = design.figure_from(data)
     try:
         fig.savefig(out, dpi=150, facecolor="white")
     except OSError as exc:
-        raise GraspError("--out", f"cannot write {out} ({exc.strerror or exc})") from None
+        raise UsageError("--out", f"cannot write {out} ({exc.strerror or exc})") from None
     finally:
         plt.close(fig)
     what = "smallest eigenvalue" if data.measure == "eigenvalue" else "unit-free margin"
@@ -310,21 +389,71 @@ def cmd_grade(args) -> int:
     except GraspstabError as exc:
         sys.stderr.write(f"{PROG} grade: error: {exc}\n")
         return 2
-    print(f"wrote {args.out} ({len(table)} submissions, {len(table.columns) - 1} questions)")
+    n = len(table)
+    print(f"wrote {args.out} ({n} submission{'' if n == 1 else 's'}, {len(table.columns) - 1} questions)")
+    return 0
+
+
+def cmd_simulate(args) -> int:
+    from . import dynamics
+
+    out = Path(args.out) if args.out else None
+    if out is not None:
+        if out.suffix.lower() != ".gif":
+            raise UsageError("--out", f"must end in .gif (got {str(out)!r})")
+        _writable_folder(out.parent)
+    grasp = grasp_file.load_grasp(args.grasp)
+    try:
+        motion = dynamics.simulate(grasp, args.nudge, args.time)
+    except GraspstabError as exc:
+        raise type(exc)(exc.field if exc.field != "nudge" else "--nudge", exc.problem, args.grasp) from None
+    if out is not None:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        from .book import animation
+
+        size = float(np.max(motion.size))
+        magnify = max(1.0, float(np.round(2e-3 / size))) if size > 0 else 1.0
+        animation.save_gif(animation.nudge_animation([motion], [Path(args.grasp).name], magnify=magnify), out)
+    if args.json:
+        print(json.dumps(motion.to_dict()))
+    else:
+        print(f"grasp: {args.grasp}")
+        print(motion.summary())
+    if out is not None:
+        print(f"wrote {out}", file=sys.stderr if args.json else sys.stdout)
     return 0
 
 
 COMMANDS = {"analyze": cmd_analyze, "example": cmd_example, "table1": cmd_table1,
             "critical": cmd_critical, "figures": cmd_figures, "map": cmd_map,
-            "grade": cmd_grade}
+            "grade": cmd_grade, "simulate": cmd_simulate}
 
 
 def main(argv=None) -> int:
+    """Run one command: exit status 0, or 2 with one line on stderr for bad input (1 for a bug, also one line).
+
+    numpy's floating-point warnings never reach stderr: every result printed is
+    checked to be finite instead.  ``GRASPSTAB_TRACEBACK=1`` shows a bug's traceback.
+    """
     args = build_parser().parse_args(argv)
     try:
-        return COMMANDS[args.command](args)
-    except GraspError as exc:
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return COMMANDS[args.command](args)
+    except GraspstabError as exc:
         sys.stderr.write(f"{PROG} {args.command}: error: {exc}\n")
         return 2
     except BrokenPipeError:  # e.g. piped into `head`
         return 0
+    except Exception as exc:  # a bug in graspstab, not bad input: one line all the same
+        if os.environ.get("GRASPSTAB_TRACEBACK"):
+            raise
+        try:
+            text = one_line(exc)[:300]
+        except Exception:  # noqa: BLE001 - an exception whose text cannot be made
+            text = ""
+        sys.stderr.write(f"{PROG} {args.command}: internal error (a bug in graspstab, please report it; "
+                         f"GRASPSTAB_TRACEBACK=1 shows where): {type(exc).__name__}: {text}\n")
+        return 1

@@ -49,6 +49,34 @@ class UsageError(GraspstabError):
     """
 
 
+def describe(value, limit: int = 40) -> str:
+    """A short text of any value for a message: never fails, never long, one line.
+
+    An integer too long to print (Python refuses more than 4,300 digits) is
+    described by its number of digits; a long text is cut with "...".
+
+    >>> describe(10 ** 5000)
+    'an integer of 5001 digits'
+    >>> describe("x" * 100)
+    "'xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx..."
+    """
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 1000:
+        return f"an integer of {_digits(value)} digits"
+    try:
+        text = repr(value)
+    except Exception:  # noqa: BLE001 - a value whose repr fails is still described
+        text = f"a {type(value).__name__}"
+    text = one_line(text)
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
+def _digits(value: int) -> int:
+    """The number of decimal digits of an integer, without printing it."""
+    n = abs(value)
+    digits = int((n.bit_length() - 1) * 0.30102999566398120) + 1 if n else 1  # exact or one short
+    return digits + 1 if n >= 10 ** digits else digits
+
+
 def one_line(text) -> str:
     """``text`` as one line: control characters (a newline in a finger's name, say) escaped.
 

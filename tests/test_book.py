@@ -2,8 +2,10 @@
 
 nbval re-executes every notebook (pytest's ``--nbval`` in pyproject.toml); these tests add what
 nbval does not see: the stored outputs are one top-to-bottom run, re-executing changes no byte,
-``jupyter-book build . -W -n --keep-going`` passes, and headless Chromium renders every page
-(MathJax typeset every equation, every image loads, no console error).
+``jupyter-book build . -W -n --keep-going`` passes, and headless Chromium at 1280 px renders every page
+of the toc: MathJax (served from a local copy) reports no error for any formula and typesets each of
+the paper's 40 equation labels, every image loads, no console error, no raw TeX, no code or output
+wider than the page, and a full-page screenshot of each page lands in _build/screenshots/.
 """
 
 from __future__ import annotations
@@ -73,6 +75,45 @@ def test_every_equation_of_the_paper_is_shown_with_its_number_and_a_target():
     assert targets == {f"eq-{n.replace('.', '')}" for n in expected}
 
 
+def _markdown_sources():
+    """(where, text) of every markdown cell of every notebook (chapters and worksheets) and every .md page."""
+    for path in NOTEBOOKS + STUDENT:
+        for k, cell in enumerate(nbformat.read(path, as_version=4).cells):
+            if cell.cell_type == "markdown":
+                yield f"{path.relative_to(BOOK)} cell {k}", cell.source
+    for path in sorted(BOOK.glob("*.md")):
+        yield str(path.relative_to(BOOK)), path.read_text()
+
+
+def test_no_display_math_in_dollars_breaks_lines():
+    """Sphinx wraps a `$$ ... $$` whose body holds `\\\\` in `split`, where `\\tag` is a MathJax error.
+
+    Multi-line display math is written as a top-level amsmath environment instead
+    (`\\begin{equation*} ... \\tag{N} \\end{equation*}`), so a `$$` block never holds a line break.
+    """
+    found = [f"{where}: {body.strip()[:60]!r}" for where, text in _markdown_sources()
+             for body in re.findall(r"\$\$(.*?)\$\$", text, re.S) if "\\\\" in body]
+    assert not found, "\n".join(found)
+
+
+def test_a_tagged_multi_line_equation_in_dollars_would_be_found():
+    """The check above on a cell written the old way (the form that rendered as an error box)."""
+    old = "(eq-2)=\n$$\n\\begin{aligned}\na &= b \\\\\nc &= d\n\\end{aligned}\n\\tag{2}\n$$\n"
+    assert [b for b in re.findall(r"\$\$(.*?)\$\$", old, re.S) if "\\\\" in b]
+
+
+def test_each_notebook_has_exactly_one_top_level_heading_and_no_raw_html():
+    """One `#` title a chapter (a second one would be a chapter of its own in the PDF), no HTML tags in prose."""
+    for path in NOTEBOOKS:
+        cells = [c for c in nbformat.read(path, as_version=4).cells if c.cell_type == "markdown"]
+        prose = [re.sub(r"```.*?```", "", c.source, flags=re.S) for c in cells]
+        titles = [line for text in prose for line in text.splitlines() if re.match(r"#\s", line)]
+        assert len(titles) == 1, f"{path.name}: {titles}"
+        html = [m for text in prose for m in re.findall(r"</?[a-zA-Z][a-zA-Z0-9]*(?:\s[^<>]*)?>", text)
+                if not m.startswith("<http")]
+        assert not html, f"{path.name}: raw HTML {html}"
+
+
 def test_each_equation_is_followed_by_a_code_cell_before_the_next_heading():
     """Every display equation is evaluated: a code cell comes after it within its section."""
     for path in NOTEBOOKS:
@@ -122,8 +163,12 @@ def test_built_pages_keep_the_papers_equation_numbers(built_book):
 
 
 # -- the browser ---------------------------------------------------------------------------
-def _mathjax_es5(cache: Path) -> Path:
-    """npm's mathjax@3, installed at test time (its es5/ folder is what the CDN serves)."""
+def _mathjax_es5() -> Path:
+    """npm's mathjax@3, installed at test time (its es5/ folder is what the CDN serves).
+
+    Kept outside _build (which the build fixture removes) so that it is fetched once per machine.
+    """
+    cache = Path.home() / ".cache" / "graspstab-test" / "mathjax"
     es5 = cache / "node_modules" / "mathjax" / "es5"
     if not (es5 / "tex-mml-chtml.js").exists():
         npm = shutil.which("npm")
@@ -166,14 +211,61 @@ VISIBLE_TEXT_JS = """() => {
   return copy.innerText;
 }"""
 
+# Every formula MathJax found on the page, asked of MathJax itself: its TeX source, whether its
+# typeset output holds an error node (and the error's text), and the equation labels (\tag) that
+# MathJax typeset for it, read from its internal MathML (<mtd id="mjx-eqn:6.a">).
+MATH_ITEMS_JS = """() => MathJax.startup.document.getMathItemsWithin(document.body).map(item => {
+  const root = item.typesetRoot;
+  const bad = root ? root.querySelector('mjx-merror, [data-mjx-error]') : null;
+  const mml = MathJax.startup.toMML(item.root);
+  return {tex: item.math, typeset: !!root,
+          error: bad ? (bad.getAttribute('data-mjx-error') || bad.textContent || 'error') : null,
+          labels: [...mml.matchAll(/id="mjx-eqn:([^"]+)"/g)].map(m => m[1])};
+})"""
 
-def test_every_page_renders_in_chromium(site, tmp_path_factory):
+# Every <pre> in the page's main column (code cells, their outputs, code blocks, docstring
+# examples) after opening every folded block (solutions, dropdowns), wider than its box.
+WIDE_PRE_JS = """() => [...document.querySelectorAll('main pre')]
+  .filter(e => e.scrollWidth > e.clientWidth + 1)
+  .map(e => ({scroll: e.scrollWidth, client: e.clientWidth,
+              line: e.innerText.split('\\n').reduce((a, l) => l.length > a.length ? l : a, '')}))"""
+
+# Display formulas that stick out of the text column (MathJax centres a formula wider than the
+# column and lets it run off both edges, clipped at the left): their TeX and how far they stick out.
+WIDE_MATH_JS = """() => {
+  const column = (document.querySelector('main article') || document.querySelector('main')).getBoundingClientRect();
+  return MathJax.startup.document.getMathItemsWithin(document.body).filter(item => item.display && item.typesetRoot)
+    .map(item => ({tex: item.math, box: item.typesetRoot.querySelector('mjx-math').getBoundingClientRect()}))
+    .filter(m => m.box.left < column.left - 1 || m.box.right > column.right + 1)
+    .map(m => ({tex: m.tex.slice(0, 80),
+                out: Math.round(Math.max(column.left - m.box.left, m.box.right - column.right))}));
+}"""
+
+# The paper's 40 equation labels: (1)-(37) with 6.a/b, 11.a/b and 17.a/b in place of 6, 11, 17.
+PAPER_LABELS = sorted([str(n) for n in range(1, 38) if n not in (6, 11, 17)]
+                      + ["6.a", "6.b", "11.a", "11.b", "17.a", "17.b"])
+
+
+def _page_name(f: str) -> str:
+    return Path(f).name  # book/intro -> intro
+
+
+@pytest.fixture(scope="session")
+def rendered(site):
+    """Every page of the toc loaded in headless Chromium at 1280 x 900: what it shows, what failed.
+
+    Returns {page: {"math": [...], "wide": [...], "problems": [...]}} and, as "served", the MathJax
+    files answered from the local copy. Writes a full-page screenshot of each page to
+    _build/screenshots/<page>.png for a person to look at.
+    """
     from playwright.sync_api import sync_playwright
 
     assert Path(CHROMIUM).exists(), "Debian's chromium (apt-get install -y chromium, see .ci/run)"
-    es5 = _mathjax_es5(BUILD / ".mathjax")
+    es5 = _mathjax_es5()
     host = urlparse(site).netloc
-    problems, served, typeset = [], [], 0
+    shots = BUILD / "screenshots"
+    shots.mkdir(parents=True, exist_ok=True)
+    served, pages, current = [], {}, {"problems": []}
 
     def route(r):
         url = urlparse(r.request.url)
@@ -183,7 +275,7 @@ def test_every_page_renders_in_chromium(site, tmp_path_factory):
         if m and (es5 / m.group(1)).is_file():
             served.append(m.group(1))
             return r.fulfill(path=str(es5 / m.group(1)))
-        problems.append(f"request to the network: {r.request.url}")
+        current["problems"].append(f"request to the network: {r.request.url}")
         return r.abort()
 
     with sync_playwright() as p:
@@ -193,33 +285,88 @@ def test_every_page_renders_in_chromium(site, tmp_path_factory):
         page = browser.new_page(viewport={"width": 1280, "height": 900})
         page.route("**/*", route)
         page.on("console", lambda m: m.type == "error" and m.text not in BENIGN
-                and problems.append(f"{page.url}: console error: {m.text}"))
-        page.on("pageerror", lambda e: str(e) not in BENIGN and problems.append(f"{page.url}: page error: {e}"))
+                and current["problems"].append(f"console error: {m.text}"))
+        page.on("pageerror", lambda e: str(e) not in BENIGN and current["problems"].append(f"page error: {e}"))
         for f in _toc_files():
+            current = {"problems": [], "math": [], "wide": [], "wide_math": []}
+            pages[_page_name(f)] = current
             page.goto(f"{site}/{f}.html", wait_until="load")
             if page.evaluate("() => !!document.querySelector('script[src*=mathjax]')"):  # pages with math
                 page.wait_for_function("() => window.MathJax && MathJax.startup && MathJax.startup.promise")
                 page.evaluate("() => MathJax.startup.promise")
-                typeset += page.evaluate("() => document.querySelectorAll('mjx-container').length")
+                current["math"] = page.evaluate(MATH_ITEMS_JS)
+                current["wide_math"] = page.evaluate(WIDE_MATH_JS)
             raw = page.evaluate("() => [...document.querySelectorAll('div.math, span.math')]"
                                 ".filter(e => !e.querySelector('mjx-container')).length")
             if raw:
-                problems.append(f"{f}: {raw} equations not typeset by MathJax")
+                current["problems"].append(f"{raw} equations not typeset by MathJax")
             text = page.evaluate(VISIBLE_TEXT_JS)
             for token in ("$$", "\\begin", "\\tag"):
                 if token in text:
-                    problems.append(f"{f}: raw {token!r} in the visible text")
+                    current["problems"].append(f"raw {token!r} in the visible text")
             broken = page.evaluate("() => [...document.images].filter(i => !(i.complete && i.naturalWidth > 0))"
                                    ".map(i => i.src)")
-            problems += [f"{f}: image does not load: {src}" for src in broken]
-            if f == "book/examples":
-                shots = BUILD / "screenshots"
-                shots.mkdir(parents=True, exist_ok=True)
-                page.screenshot(path=str(shots / "examples.png"), full_page=True)
-                images = page.evaluate("() => document.images.length")
-                assert images >= 7, "Figures 5-10 and the drawing"
+            current["problems"] += [f"image does not load: {src}" for src in broken]
+            current["images"] = page.evaluate("() => document.images.length")
+            page.screenshot(path=str(shots / f"{_page_name(f)}.png"), full_page=True)
+            # what a reader unfolds: every solution and dropdown open, then nothing may be wider than its box
+            page.evaluate("() => { document.querySelectorAll('button.toggle-button').forEach(b => b.click());"
+                          " document.querySelectorAll('details').forEach(d => d.open = true); }")
+            page.wait_for_timeout(100)
+            assert not page.evaluate("() => document.querySelectorAll('main .toggle-hidden').length")
+            current["wide"] = page.evaluate(WIDE_PRE_JS)
         browser.close()
-    assert served, "MathJax was asked for and answered from the local copy"
-    assert typeset >= 43, f"only {typeset} formulas typeset: the paper has 43 numbered equations alone"
+    pages["served"] = served
+    return pages
+
+
+def _pages(rendered) -> dict:
+    return {name: r for name, r in rendered.items() if name != "served"}
+
+
+def test_every_page_renders_in_chromium(rendered):
+    """No network request but MathJax (answered locally), no console error, no raw TeX, every image loads."""
+    assert rendered["served"], "MathJax was asked for and answered from the local copy"
+    pages = _pages(rendered)
+    assert sorted(pages) == sorted(_page_name(f) for f in _toc_files())
+    problems = [f"{name}: {p}" for name, r in pages.items() for p in r["problems"]]
     assert not problems, "\n".join(problems)
-    assert (BUILD / "screenshots" / "examples.png").stat().st_size > 50_000
+    assert pages["examples"]["images"] >= 7, "Figures 5-10 and the drawing"
+
+
+def test_mathjax_typesets_every_formula_of_every_page_without_an_error(rendered):
+    pages = _pages(rendered)
+    errors = [f"{name}: {m['error']}: {m['tex'][:120]!r}" for name, r in pages.items() for m in r["math"]
+              if m["error"] or not m["typeset"]]
+    assert not errors, "\n".join(errors)
+    assert sum(len(r["math"]) for r in pages.values()) >= 300  # every formula of the book, inline ones too
+
+
+def test_every_equation_label_of_the_paper_is_typeset_without_an_error(rendered):
+    """Each of the paper's 40 labels, (1)-(37) with 6.a/b, 11.a/b, 17.a/b, is a tag MathJax typeset once."""
+    assert len(PAPER_LABELS) == 40
+    labels = [label for name, r in _pages(rendered).items() for m in r["math"] if not m["error"]
+              for label in m["labels"]]
+    assert sorted(labels) == PAPER_LABELS
+
+
+def test_every_display_formula_fits_the_text_column_at_1280_px(rendered):
+    wide = [f"{name}: {m['out']} px out: {m['tex']!r}" for name, r in _pages(rendered).items() for m in r["wide_math"]]
+    assert not wide, "\n".join(wide)
+
+
+@pytest.mark.parametrize("page", [_page_name(f) for f in _toc_files()])
+def test_code_and_outputs_fit_the_page_width_at_1280_px(rendered, page):
+    """No horizontal scroll bar: every <pre> of the page (folded solutions open) fits its box."""
+    wide = [f"{w['scroll']} px in {w['client']} px: {w['line']!r}" for w in rendered[page]["wide"]]
+    assert not wide, "\n".join(wide)
+
+
+def test_every_page_has_a_full_page_screenshot(rendered):
+    for name in _pages(rendered):
+        shot = BUILD / "screenshots" / f"{name}.png"
+        assert shot.stat().st_size > 20_000, shot
+        with shot.open("rb") as f:
+            header = f.read(24)
+        width, height = int.from_bytes(header[16:20], "big"), int.from_bytes(header[20:24], "big")
+        assert header[:8] == b"\x89PNG\r\n\x1a\n" and width == 1280 and height >= 900, (name, width, height)

@@ -4,6 +4,7 @@ import io
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -181,3 +182,109 @@ def test_map_help():
     assert r.returncode == 0 and r.stdout.startswith("usage: graspstab map")
     for word in ("NAME:LO:HI:N", "--measure", "--param", "condition (20)"):
         assert word in r.stdout
+
+
+# -- issue 10: one line, never a traceback, never a non-finite number ----------------------------------------
+def _one_error_line(code, out, err, command, *words):
+    assert code == 2 and out == "" and err.count("\n") == 1 and "Traceback" not in err and "Warning" not in err
+    assert err.startswith(f"graspstab {command}: error: ")
+    for word in words:
+        assert word in err, (word, err)
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["critical", "--lo", "1", "--hi", "1e300"], ["--lo, --hi", "1e-06 <= lo < hi <= 1e+09 1/m"]),
+    (["critical", "--param", "f_x=1e300"], ["f_x: must be between 0 and 1e+09 N"]),
+    (["critical", "--param", "r=0"], ["r: must be between 1e-09 and 1000 m (got 0)"]),
+    (["example", "--case", "1", "--kappa-co", "30", "--param", "r=0"], ["r: must be between"]),
+    (["example", "--case", "1", "--kappa-co", "1e300"], ["kappa_co: must be between 1e-06 and 1e+09 1/m"]),
+    (["example", "--case", "1", "--kappa-co", "30", "--param", "kappa_f=-50"], ["kappa_c + kappa_f"]),
+    (["map", "--case", "2", "--x", "k:1:1e300:10", "--param", "kappa_co=30", "--out", "m.png"],
+     ["x (k): must be between 1e-06 and 1e+18 N/m"]),
+    (["map", "--case", "2", "--x", "kappa_co:1:1e300:10", "--out", "m.png"], ["x (kappa_co)", "1e+09 1/m"]),
+    (["figures", "--out", "figs", "--param", "f_x=20"], ["--param: case 1: sliding finger", "condition (20)"]),
+])
+def test_extreme_parameters_are_rejected_in_one_line_naming_them(tmp_path, capsys, argv, words):
+    argv = [str(tmp_path / a) if a in ("m.png", "figs") else a for a in argv]
+    code, out, err = run(capsys, *argv)
+    _one_error_line(code, out, err, argv[0], *words)
+
+
+def test_r_0_in_a_real_process_is_exactly_one_line_naming_r():
+    r = subprocess.run([sys.executable, "-m", "graspstab", "critical", "--param", "r=0"], capture_output=True,
+                       text=True)
+    assert r.returncode == 2 and r.stdout == ""
+    assert r.stderr == ("graspstab critical: error: r: must be between 1e-09 and 1000 m (got 0): objects from 1 nm "
+                        "to 1 km in size\n")
+
+
+def test_critical_says_when_a_sliding_finger_rules_out_every_kappa_co(capsys):
+    """f_x = 12.5 N puts the sliding fingers exactly on the edge of condition (20): k - kappa~ f_x = 0."""
+    code, out, err = run(capsys, "critical", "--param", "f_x=12.5")
+    lines = out.splitlines()
+    assert code == 0 and err == "" and len(lines) == 6
+    for case in (1, 2, 4, 5):  # a sliding finger each
+        assert lines[case - 1].startswith(f"case {case}: not stable at kappa_co = 1 1/m already (sliding finger")
+        assert "k_y - kappa~ f_x = 0 N/m <= 0" in lines[case - 1]
+    assert lines[2].startswith("case 3: loses stability at kappa_co = ")
+
+
+@pytest.mark.parametrize("param", ["k=1e15", "k=1e-6", "f_x=0", "kappa_f=1e9", "r=1000", "phi=6.28"])
+def test_critical_at_the_edges_of_the_ranges_prints_finite_numbers(capsys, param):
+    code, out, err = run(capsys, "critical", "--param", param)
+    assert code == 0 and err == "" and len(out.splitlines()) == 6
+    assert "nan" not in out and "inf" not in out
+
+
+def test_analyze_refuses_to_print_an_infinite_hessian(tmp_path, capsys):
+    """At the edge of condition (20), k_y = kappa~ f_x exactly, the Hessian is infinite: exit 2, one line, why."""
+    d = paper.example_grasp(2, 30.0).to_dict()
+    d["objects"][0]["fingers"][1]["stiffness"] = [500.0, 120.0]  # kappa~ f_x = 40 x 3 N
+    p = tmp_path / "edge.json"
+    p.write_text(json.dumps(d))
+    for extra in ([], ["--json"]):
+        code, out, err = run(capsys, "analyze", str(p), *extra)
+        _one_error_line(code, out, err, "analyze", f"{p}: cannot be analysed: its Hessian or gradient is not finite",
+                        "violates condition (20): k_y - kappa~ f_x = 0 N/m")
+
+
+def _unwritable_folder(tmp_path):
+    """An existing folder this process cannot write into, found by trying (root ignores permission bits)."""
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    locked.chmod(0o500)
+    for folder in (locked, Path("/sys"), Path("/proc")):
+        try:
+            (folder / "probe.tmp").write_bytes(b"")
+            (folder / "probe.tmp").unlink()
+        except OSError:
+            return folder
+    pytest.skip("no folder here that this process cannot write into")
+
+
+def test_figures_into_an_existing_unwritable_folder_is_one_line(tmp_path, capsys):
+    folder = _unwritable_folder(tmp_path)
+    code, out, err = run(capsys, "figures", "--out", str(folder))
+    _one_error_line(code, out, err, "figures", f"--out: cannot write into folder {folder}")
+
+
+def test_map_into_an_existing_unwritable_folder_is_one_line_before_computing(tmp_path, capsys):
+    folder = _unwritable_folder(tmp_path)
+    code, out, err = run(capsys, "map", "--case", "1", "--out", str(folder / "m.png"))
+    _one_error_line(code, out, err, "map", f"--out: cannot write into folder {folder}")
+
+
+def test_a_newline_in_an_argument_keeps_the_usage_error_one_line(capsys):
+    code, out, err = run(capsys, "table1", "extra\nargument")
+    assert code == 2 and err.count("\n") == 1 and "extra\\nargument" in err
+
+
+def test_a_bug_is_one_line_with_exit_1_not_a_traceback(capsys, monkeypatch):
+    def broken(args):
+        raise ZeroDivisionError("division by zero")
+
+    monkeypatch.setitem(cli.COMMANDS, "table1", broken)
+    monkeypatch.delenv("GRASPSTAB_TRACEBACK", raising=False)
+    code, out, err = run(capsys, "table1")
+    assert code == 1 and out == "" and err.count("\n") == 1 and "Traceback" not in err
+    assert err.startswith("graspstab table1: internal error (a bug in graspstab") and "ZeroDivisionError" in err

@@ -203,3 +203,28 @@ def test_one_finger_grasp_matches_brute_force():
     g = Grasp((GraspedObject(Contact([0.01, 0.0], [1.0, 0.0], 40.0), (f,)),
                GraspedObject(Contact([0.0, 0.0], [0.0, -1.0], 25.0), ())), object_friction=False)
     assert bf.scaled_difference(gs.hessian(g), bf.brute_force(g).hessian) < SCALED_TOL
+
+
+# -- the critical curvatures, from the brute force alone ------------------------------------------
+def _brute_force_critical(case: int, lo: float, hi: float) -> float:
+    """Bisection on the smallest eigenvalue of the brute-force Hessian (no closed form, no root finder of ours)."""
+    def lam(k):
+        return np.linalg.eigvalsh(bf.brute_force(paper.example_grasp(case, k)).hessian)[0]
+
+    assert lam(lo) > 0 > lam(hi)
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if lam(mid) > 0 else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+@pytest.mark.parametrize("case, lo, hi, quoted", [
+    (1, 40.0, 60.0, 50.0),  # = 1/r: the objects spin under radial frictionless fingers at no cost
+    (2, 50.0, 60.0, 53.497942387),  # quoted by the exercise "critical-kappa-case2" and the README
+    (3, 100.0, 101.0, 100.5747),  # quoted in the book: just past the plotted range
+    (5, 50.0, 60.0, 53.497942387),
+])
+def test_critical_curvatures_agree_with_the_brute_force_and_the_numbers_quoted(case, lo, hi, quoted):
+    crossing = _brute_force_critical(case, lo, hi)
+    assert abs(paper.critical_curvature(case, 1.0, 200.0) - crossing) < 1e-8
+    assert abs(crossing - quoted) < 0.6 * 10.0 ** -(len(str(quoted).split(".")[1]))  # to the digits quoted

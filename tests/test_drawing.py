@@ -304,3 +304,46 @@ def test_frame_labels_of_the_example_do_not_overlap(kappa_co, figures):
     boxes = [t.get_window_extent() for t in fig.axes[0].texts if (t.get_gid() or "").startswith("label:")]
     assert len(boxes) == 13
     assert not [(a, b) for a in range(13) for b in range(a + 1, 13) if boxes[a].overlaps(boxes[b])]
+
+
+# -- hand_drawing: Figure 1 ------------------------------------------------------------
+@pytest.mark.parametrize("case, kappa_co", [(2, 30.0), (1, 45.0), (6, 80.0)])
+def test_the_hands_fingers_hold_the_springs_and_stay_clear_of_the_objects(case, kappa_co, figures):
+    fig = drawing.hand_drawing(case, kappa_co)
+    figures.append(fig)
+    ax = fig.axes[0]
+    drawn = by_gid(ax)
+    palm = drawn["palm"]
+    top = palm[:, 1].max()
+    grasp = paper.example_grasp(case, kappa_co)
+    centres = [drawn["frame:o1:x"][0], drawn["frame:o2:x"][0]]
+    for i, j, _ in grasp.fingers:
+        name = drawing.finger_name(grasp, i, j)
+        chain = drawn[f"finger_links:{name}"]  # palm -> knuckle -> the spring's far end
+        spring = drawn[f"spring:{name}"]
+        coil_end = spring[np.nonzero(np.isnan(spring[:, 0]))[0][0] - 1]
+        assert np.allclose(chain[-1], coil_end, atol=1e-9)
+        assert chain[0][1] == pytest.approx(top) and palm[:, 0].min() < chain[0][0] < palm[:, 0].max()
+        first, second = np.hypot(*(chain[1] - chain[0])), np.hypot(*(chain[2] - chain[1]))
+        assert first == pytest.approx(second, rel=1e-9) and chain[1][1] > top  # equal links, knuckle above the palm
+        along = np.vstack([np.linspace(a, b, 50) for a, b in zip(chain[:-1], chain[1:], strict=True)])
+        for c in centres:  # the links never enter an object (each lies within its virtual circle, r = 20 mm)
+            assert np.min(np.hypot(*(along - c).T)) > 20.0
+    labels = {t.get_text() for t in ax.texts}
+    assert r"$\Sigma_{b}$" in labels and "Figure 1" in ax.get_title()
+
+
+@pytest.mark.parametrize("make", [lambda: drawing.hand_drawing(2, 30.0), lambda: drawing.hand_drawing(5, 60.0),
+                                  lambda: drawing.example_drawing(3, 45.0),
+                                  lambda: drawing.draw_grasp(random_grasps(1, seed=2)[0])],
+                         ids=["hand case 2", "hand case 5", "example case 3", "random grasp"])
+def test_frame_labels_do_not_overlap_each_other_as_plotted(make, figures):
+    fig = make()
+    figures.append(fig)
+    fig.canvas.draw()
+    texts = [t for t in fig.axes[0].texts if (t.get_gid() or "").startswith("label:")]
+    boxes = [t.get_window_extent() for t in texts]
+    assert len(boxes) >= 5
+    clash = [(texts[a].get_text(), texts[b].get_text()) for a in range(len(boxes)) for b in range(a + 1, len(boxes))
+             if boxes[a].overlaps(boxes[b])]
+    assert not clash

@@ -2,6 +2,7 @@
 
 import copy
 import json
+import re
 import subprocess
 import sys
 
@@ -12,7 +13,8 @@ import pytest
 import graspstab as gs
 from graspstab import cli, paper
 from graspstab.core import grasp_file
-from graspstab.errors import GraspError
+from graspstab.core.model import Grasp, GraspedObject
+from graspstab.errors import GraspError, UsageError
 from graspstab.verification.random_grasps import random_grasps
 
 # The example of the issue, completed: a valid grasp file written by hand.
@@ -123,12 +125,55 @@ BAD = [
     ("one object", _set(GOOD, ("objects",), GOOD["objects"][:1]), "objects", "exactly two objects"),
     ("three objects", _set(GOOD, ("objects",), GOOD["objects"] * 2 + GOOD["objects"][:1]),
      "objects", "exactly two objects"),
+    # issue 10: what the JSON reader cannot take, and sizes no grasp has
+    ("integer too large for a float", json.dumps(GOOD).replace('"stiffness": [500.0, 500.0]',
+                                                               '"stiffness": [1' + "0" * 400 + ", 500]", 1),
+     "objects[0].fingers[0].stiffness[0]", "within the float range"),
+    ("integer of 5000 digits in an unknown field",
+     json.dumps(GOOD).replace('"friction": false}', '"friction": false, "x": 1' + "0" * 5000 + "}", 1),
+     "object_contact.x", "within the float range"),
+    ("1e999", json.dumps(GOOD).replace('"curvature": 30.0', '"curvature": 1e999', 1),
+     "objects[0].contact.curvature", "float range, abs() < 1.8e308 (got 1e999)"),
+    ("nested 1000 deep", "[" * 1000 + "]" * 1000, "", "nested more than 16 levels deep"),
+    ("nested 100000 deep", "[" * 100_000 + "]" * 100_000, "", "nested more than 16 levels deep"),
+    ("a name nested 1000 deep", json.dumps(GOOD).replace('"name": "1"', '"name": ' + "[" * 1000 + "]" * 1000),
+     "", "nested more than 16 levels deep"),
+    ("a name nested 20 deep", json.dumps(GOOD).replace('"name": "1"', '"name": ' + "[" * 20 + "]" * 20),
+     "objects[0].fingers[0].name" + "[0]" * 11, "nested more than 16 levels deep"),
+    ("key given twice", json.dumps(GOOD).replace('"name": "1"', '"name": "1", "name": "2"'),
+     "objects[0].fingers[0].name", "given twice"),
+    ("not UTF-8", b'{"object_contact": {"friction": false}, "objects": ["\xe9"]}', "", "not UTF-8"),
+    ("larger than 1 MB", " " * 1_000_001, "", "larger than 1000000 bytes"),
+    ("a finger at 1e200 m", _set(GOOD, F + ("position",), [1e200, 0.0]), "objects[1].fingers[0].position",
+     "within +-1000 m"),
+    ("both contact curvatures 1e-200", _set(_set(GOOD, ("objects", 0, "contact", "curvature"), 1e-200),
+                                            ("objects", 1, "contact", "curvature"), 1e-200),
+     "objects[0].contact.curvature", "at least 1e-06 1/m"),
+    ("stiffness near the float limit", _set(GOOD, F + ("stiffness",), [500.0, 1.7e308]),
+     "objects[1].fingers[0].stiffness", "between 1e-06 and 1e+18 N/m"),
+    ("force near the float limit", _set(GOOD, F + ("force",), [1e308, 0.0]), "objects[1].fingers[0].force",
+     "within +-1e+09 N"),
+    ("sharper than 1 nm", _set(GOOD, F + ("finger_curvature",), 1e10), "objects[1].fingers[0].finger_curvature",
+     "within +-1e+09 1/m"),
+    ("nearly a line contact", _set(_set(GOOD, F + ("curvature",), 1e-200), F + ("finger_curvature",), 1e-200),
+     "objects[1].fingers[0]", "below 1e-06 1/m"),
+    ("101 fingers", _set(GOOD, ("objects", 1, "fingers"), GOOD["objects"][1]["fingers"] * 101),
+     "objects[1].fingers", "at most 100 fingers"),
+    ("a name of 101 characters", _set(GOOD, ("objects", 0, "fingers", 0, "name"), "x" * 101),
+     "objects[0].fingers[0].name", "at most 100 characters"),
+    ("a mass of 1e-300 kg", _set(GOOD, ("objects", 0, "inertia"),
+                                 {"mass": 1e-300, "moment_of_inertia": 1e-5, "centre_of_mass": [0.0, 0.0]}),
+     "objects[0].inertia.mass", "between 1e-12 and 1e+09 kg"),
+    ("a key that is not a name", _set(GOOD, ("objects", 0, "a b"), 1), "objects[0]['a b']", "unknown field"),
 ]
 
 
 def _write(tmp_path, content):
     p = tmp_path / "grasp.json"
-    p.write_text(content if isinstance(content, str) else json.dumps(content))
+    if isinstance(content, bytes):
+        p.write_bytes(content)
+    else:
+        p.write_text(content if isinstance(content, str) else json.dumps(content))
     return p
 
 
@@ -194,3 +239,122 @@ def test_api_grasps_are_checked_too():
         Finger("abc", [0.0, 1.0], 10.0, 100.0, [1.0, 1.0], [1.0, 0.0], False)
     with pytest.raises(GraspError, match="broadcast"):
         paper.example_grasp(1, np.ones(3), phi=np.ones(4))
+
+
+# -- issue 10: no traceback, no silent non-finite number ------------------------------------------------
+@pytest.mark.parametrize("arg", [[GOOD], None, 3, 2.5, b"g.json", GOOD["objects"]])
+def test_load_grasp_of_neither_a_path_nor_a_dict_is_a_usage_error(arg):
+    with pytest.raises(UsageError) as info:
+        gs.load_grasp(arg)
+    assert str(info.value).startswith("path_or_dict: must be the path of a grasp file") and "\n" not in str(info.value)
+
+
+@pytest.mark.parametrize("doc, field, phrase", [
+    (_set(GOOD, ("objects", 0, "contact"), {1: 2}), "objects[0].contact", "keys of an object must be strings"),
+    (_set(GOOD, F + ("stiffness",), [10 ** 5000, 500.0]), "objects[1].fingers[0].stiffness[0]",
+     "(got an integer of 5001 digits)"),
+    (_set(GOOD, F + ("stiffness",), [10 ** 400, 500.0]), "objects[1].fingers[0].stiffness[0]", "float range"),
+    (_set(GOOD, F + ("position",), np.array([0.0, 0.1])), "objects[1].fingers[0].position",
+     "not a numpy.ndarray (use .tolist())"),
+    (_set(GOOD, F + ("position",), (0.0, 0.1)), "objects[1].fingers[0].position", "not a tuple"),
+])
+def test_dicts_that_no_json_file_can_hold_are_one_line_errors(doc, field, phrase):
+    with pytest.raises(GraspError) as info:
+        gs.load_grasp(doc)
+    assert info.value.field == field and phrase in str(info.value) and "\n" not in str(info.value)
+
+
+def test_a_dict_that_holds_itself_is_reported_not_recursed_into():
+    doc = copy.deepcopy(GOOD)
+    doc["objects"][0]["fingers"][0]["name"] = doc["objects"]
+    with pytest.raises(GraspError, match="nested more than 16 levels deep"):
+        gs.load_grasp(doc)
+
+
+def test_a_finger_name_with_a_newline_keeps_the_reason_one_line():
+    doc = paper.example_grasp(2, 30.0).to_dict()  # in equilibrium; finger 12 slides
+    finger = ("objects", 0, "fingers", 1)
+    doc = _set(_set(doc, finger + ("name",), "a\nb"), finger + ("stiffness",), [500.0, 1.0])  # violates (20)
+    reason = gs.analyze(gs.load_grasp(doc)).reason
+    assert "('a\\nb') violates condition (20)" in reason and "\n" not in reason
+
+
+def test_the_schema_states_the_models_ranges():
+    from graspstab.core import model
+
+    d = grasp_file.schema()["$defs"]
+    finger = d["finger"]["properties"]
+    inertia = d["object"]["properties"]["inertia"]["properties"]
+    assert d["point"]["items"]["maximum"] == -d["point"]["items"]["minimum"] == model.MAX_LENGTH
+    assert d["contact_curvature"]["maximum"] == d["finger_contact_curvature"]["maximum"] == model.MAX_CURVATURE
+    assert d["contact_curvature"]["not"]["exclusiveMaximum"] == model.MIN_CONTACT_CURVATURE
+    items = finger["stiffness"]["items"]
+    assert (items["minimum"], items["maximum"]) == model.STIFFNESS_RANGE
+    assert finger["force"]["prefixItems"][0]["maximum"] == finger["force"]["prefixItems"][1]["maximum"] \
+        == model.MAX_FORCE
+    assert (inertia["mass"]["minimum"], inertia["mass"]["maximum"]) == model.MASS_RANGE
+    assert (inertia["moment_of_inertia"]["minimum"], inertia["moment_of_inertia"]["maximum"]) == model.MOMENT_RANGE
+    assert d["object"]["properties"]["fingers"]["maxItems"] == model.MAX_FINGERS
+    assert finger["name"]["maxLength"] == model.MAX_NAME
+
+
+@pytest.mark.parametrize("field, value, phrase", [
+    (("objects", 0, "contact", "position"), [1001.0, 0.0], "within +-1000 m"),
+    (("objects", 0, "contact", "curvature"), 2e9, "within +-1e+09 1/m"),
+    (("objects", 0, "contact", "curvature"), 5e-7, "at least 1e-06 1/m"),
+    (F + ("stiffness",), [500.0, 5e-7], "between 1e-06 and 1e+18 N/m"),
+    (F + ("stiffness",), [2e18, 500.0], "between 1e-06 and 1e+18 N/m"),
+])
+def test_the_schemas_ranges_give_the_models_messages(field, value, phrase):
+    doc = _set(GOOD, field, value)
+    assert list(jsonschema.Draft202012Validator(grasp_file.schema()).iter_errors(doc))  # the schema sees it too
+    with pytest.raises(GraspError, match=re.escape(phrase)):
+        gs.load_grasp(doc)
+
+
+def test_every_grasp_of_the_paper_the_boxes_and_the_random_checks_lies_inside_the_ranges():
+    """They are made (Grasp checks the ranges when made), and the ranges leave them a wide margin."""
+    from graspstab.core import model
+    from graspstab.design.boxes import BOX_CASES, box_pair
+
+    grasps = ([paper.example_grasp(c, paper.KAPPA_CO) for c in paper.CASES] + [box_pair(c) for c in BOX_CASES]
+              + random_grasps(500, seed=3))
+    for g in grasps:
+        for o in g.objects:
+            assert np.all(np.abs(o.contact.position) < 1e-3 * model.MAX_LENGTH)
+            assert np.all(np.abs(o.contact.curvature) >= 1e5 * model.MIN_CONTACT_CURVATURE)
+            for f in o.fingers:
+                assert np.all(np.abs(f.position) < 1e-3 * model.MAX_LENGTH)
+                assert np.all(np.abs(f.curvature) < 1e-3 * model.MAX_CURVATURE)
+                assert np.all(f.stiffness < 1e-9 * model.STIFFNESS_RANGE[1])
+                assert np.all(f.stiffness > 1e6 * model.STIFFNESS_RANGE[0])
+                assert np.all(np.abs(f.force) < 1e-6 * model.MAX_FORCE)
+
+
+@pytest.mark.parametrize("make, phrase", [
+    (lambda c, f: f(friction="yes"), "friction: must be True or False"),
+    (lambda c, f: f(name=5), "name: must be a string"),
+    (lambda c, f: f(position=[10 ** 400, 0.0]), "position: must be a number within the float range"),
+    (lambda c, f: f(position=None), "position: must be a number or an array of numbers (got None)"),
+    (lambda c, f: f(position=["0", "1"]), "position: must be a number"),
+    (lambda c, f: f(curvature=1j), "curvature: must be a number"),
+    (lambda c, f: Grasp(None, False), "objects: must be two GraspedObject records"),
+    (lambda c, f: Grasp((GraspedObject(c, None), GraspedObject(c)), False), "fingers: must be a sequence"),
+    (lambda c, f: Grasp((GraspedObject(c, (f(),)), GraspedObject(c)), np.array([True, False])),
+     "object_friction: must be True or False"),
+    (lambda c, f: Grasp((GraspedObject(c, ("finger",)), GraspedObject(c)), False),
+     "objects[0].fingers[0]: must be a Finger"),
+])
+def test_records_made_in_python_with_wrong_types_are_one_line_errors(make, phrase):
+    from graspstab.core.model import Contact, Finger
+
+    c = Contact([0.0, 0.0], [1.0, 0.0], 10.0)
+
+    def finger(**change):
+        values = dict(position=[0.0, 0.1], normal=[0.0, 1.0], curvature=10.0, finger_curvature=100.0,
+                      stiffness=[1.0, 1.0], force=[1.0, 0.0], friction=False, name="")
+        return Finger(**{**values, **change})
+
+    with pytest.raises(GraspError) as info:
+        make(c, finger)
+    assert str(info.value).startswith(phrase) and "\n" not in str(info.value)

@@ -6,11 +6,11 @@ import pytest
 
 import graspstab as gs
 from graspstab import paper
-from graspstab.paper import figures
+from graspstab.paper import claims, figures
 
 matplotlib.use("Agg")
 
-KAPPA = np.linspace(1.0, 100.0, 397)
+KAPPA = paper.KAPPA_CO  # the axis of Figures 5-10
 
 # Table 1 as printed in the paper (typed from the paper, not from the code).
 PAPER_TABLE1 = [
@@ -47,49 +47,97 @@ def test_case_sizes_are_five_then_four():
         assert paper.sweep(case, KAPPA).shape == (KAPPA.size, 5 if case <= 3 else 4)
 
 
-@pytest.mark.parametrize("case", [1, 2, 4, 5])
+def test_section5_claims_hold_except_the_comparison_past_the_critical_curvature():
+    found = claims.section5_claims()
+    verdicts = {c.statement.split(" (")[0][:40]: c.held for c in found}
+    assert [c.held for c in found] == [True, True, True, True, False, True], verdicts
+    comparison = found[4]
+    assert "more stable" in comparison.statement and comparison.partly.startswith("below each critical")
+    assert str(comparison).startswith("[FAILS as stated; holds below each critical kappa_co")
+    assert all(len(line) <= claims.WIDTH for c in found for line in str(c).splitlines())
+
+
+@pytest.mark.parametrize("case", claims.UNSTABLE_CASES)
 def test_cases_with_a_sliding_finger_lose_stability_near_kappa_co_50(case):
-    k = paper.critical_curvature(case)
-    assert k is not None and 45.0 < k < 60.0  # "around kappa_co > 50"
+    """The claim's reading of "around kappa_co > 50" (claims.AROUND_50), and a sign change at the critical value."""
+    lo, hi = claims.AROUND_50
+    k = paper.critical_curvature(case, float(KAPPA[0]), float(KAPPA[-1]))
+    assert k is not None and lo < k < hi
     lam = paper.smallest_eigenvalue(case, KAPPA)
     assert np.all(lam[KAPPA < k - 1e-6] > 0) and np.all(lam[KAPPA > k + 1e-6] < 0)
 
 
 @pytest.mark.parametrize("case", [3, 6])
 def test_cases_with_all_fingers_rolling_stay_stable_over_the_plotted_range(case):
-    assert paper.critical_curvature(case) is None
+    assert paper.critical_curvature(case, float(KAPPA[0]), float(KAPPA[-1])) is None
     assert np.all(gs.is_stable(paper.example_grasp(case, KAPPA)))
 
 
-@pytest.mark.parametrize("without, with_", [(1, 4), (2, 5), (3, 6)])
-def test_friction_between_the_objects_never_lowers_the_smallest_eigenvalue(without, with_):
-    """Section 5's comparison, at equal kappa_co wherever the grasp without friction is stable.
+@pytest.mark.parametrize("without, with_", claims.PAIRS)
+def test_friction_between_the_objects_is_higher_below_the_critical_curvature_and_lower_past_it(without, with_):
+    """Section 5's comparison as written, on the figures' axis: where it holds and where it stops."""
+    p = claims.compare_pair(without, with_)
+    below = p.stable_part
+    assert np.all(p.higher[below])
+    if p.critical is None:
+        assert np.all(below)
+    else:
+        past = p.kappa > p.critical + 1e-6
+        assert np.sum(past) > 150 and not np.any(p.higher[past])
+        # the bound of the A A^T argument: lambda_min(A H A^T) >= 2 lambda_min(H) once lambda_min(H) < 0
+        assert np.all(p.lam_with[past] >= 2 * p.lam_without[past] - 1e-9 * np.abs(p.lam_without[past]))
 
-    On a fine axis: the two curves touch at isolated kappa_co (cases 2/5 near 29.9, 3/6 near
-    25.9), where the softest motion of the sliding pair happens to be a rolling one.
-    """
-    kappa = np.linspace(1.0, 100.0, 20001)
-    k = paper.critical_curvature(without) or kappa[-1]
-    stable = kappa[kappa < k]
-    lam_without, lam_with = paper.smallest_eigenvalue(without, stable), paper.smallest_eigenvalue(with_, stable)
-    assert np.all(lam_with >= lam_without - 1e-9 * np.abs(lam_without))
-    assert np.mean(lam_with > lam_without + 1e-6) > 0.99  # strictly higher almost everywhere
+
+def test_rolling_objects_are_less_stable_past_the_critical_curvature_by_the_issues_numbers():
+    """At kappa_co = 55 1/m: case 4 -32.7 against case 1 -16.4 (numbers typed from the issue)."""
+    p = claims.compare_pair(1, 4)
+    t = int(np.argmin(np.abs(p.kappa - 55.0)))
+    assert p.kappa[t] == 55.0 and p.lam_with[t] == pytest.approx(-32.7, abs=0.05)
+    assert p.lam_without[t] == pytest.approx(-16.4, abs=0.05)
 
 
-def test_rolling_objects_never_lower_a_positive_smallest_eigenvalue_on_random_grasps():
-    """Why: A A^T = diag(1, 1, 1, 2) >= I, so v.(A H A^T).v = w.H.w >= lambda_min(H) |w|^2 >= lambda_min(H)
-    for a unit v, w = A^T v, whenever lambda_min(H) >= 0 (an argument, checked here numerically)."""
+@pytest.mark.parametrize("without, with_, where", [(2, 5, 29.88), (3, 6, 25.86)])
+def test_the_smallest_eigenvalues_touch_where_the_softest_motion_is_the_common_turn(without, with_, where):
+    close = claims.closest_approach(without, with_, 0.5, 53.0)
+    assert close.kappa == pytest.approx(where, abs=0.01) and abs(close.gap) < 1e-6 and close.turn_share > 0.999
+
+
+def test_the_finger_curvature_sweep_agrees_with_critical_curvature_and_the_issues_numbers():
+    """kappa_c = 45 1/m gives 58.8 / 78.9 / 62.2 / 78.9 for cases 1, 2, 4, 5 (typed from the issue)."""
+    sweep = claims.finger_curvature_sweep([45.0, 50.0, 55.0])
+    assert sweep.loc[45.0, ["case 1", "case 2", "case 4", "case 5"]].tolist() == pytest.approx(
+        [58.8, 78.9, 62.2, 78.9], abs=0.05)
+    for kc in (45.0, 50.0):
+        for case in claims.UNSTABLE_CASES:
+            assert sweep.loc[kc, f"case {case}"] == pytest.approx(
+                paper.critical_curvature(case, 0.5, 100.0, kappa_c=kc), abs=1e-4)
+    assert sweep.loc[55.0, "case 1"] == 0.5 and np.isnan(sweep.loc[50.0, "case 3"])  # unstable from the start
+
+
+def test_the_papers_picture_holds_for_a_band_of_readings_around_one_over_r():
+    sweep = claims.finger_curvature_sweep()
+    loose, tight = claims.band(claims.papers_picture(sweep)), claims.band(claims.papers_picture(sweep, (45.0, 60.0)))
+    assert loose == (43.0, 52.5) and tight == (48.5, 52.0)
+    picture = claims.papers_picture(sweep)
+    assert picture[(picture.index >= 43.0) & (picture.index <= 52.5)].all()  # one band, no holes
+    assert not picture[(picture.index < 43.0) | (picture.index > 52.5)].any()
+
+
+def test_rolling_objects_bound_the_smallest_eigenvalue_by_one_and_two_times_on_random_grasps():
+    """Why the comparison turns: A A^T = diag(1, 1, 1, 2), so for a unit v, w = A^T v has 1 <= |w|^2 <= 2 and
+    v.(A H A^T).v = w.H.w >= lambda_min(H) |w|^2: at least lambda_min(H) when it is >= 0, at least
+    2 lambda_min(H) when it is < 0 (an argument, checked here numerically)."""
     from graspstab.core.model import Grasp
     from graspstab.verification.random_grasps import random_grasps
 
-    seen = 0
+    seen = {True: 0, False: 0}
     for g in random_grasps(300, seed=99):
         lam_os = gs.eigenvalues(Grasp(g.objects, False))[0]
         lam_or = gs.eigenvalues(Grasp(g.objects, True))[0]
-        if lam_os >= 0:
-            seen += 1
-            assert lam_or >= lam_os * (1 - 1e-9)
-    assert seen >= 5
+        seen[bool(lam_os >= 0)] += 1
+        bound = lam_os if lam_os >= 0 else 2 * lam_os
+        assert lam_or >= bound - 1e-9 * abs(lam_os)
+    assert seen[True] >= 5 and seen[False] >= 5
 
 
 def test_all_fingers_sliding_loses_stability_exactly_at_one_over_r():
@@ -113,8 +161,9 @@ def test_critical_curvature_edges():
         paper.critical_curvature(1, lo=5.0, hi=2.0)
 
 
-def test_case_6_smallest_eigenvalue_does_not_depend_on_kappa_co():
-    lam = paper.smallest_eigenvalue(6, KAPPA)
+def test_case_6_smallest_eigenvalue_does_not_depend_on_kappa_co_from_1():
+    """From kappa_co = 1 1/m on; below about 0.7 1/m the branch proportional to kappa_co is smaller."""
+    lam = paper.smallest_eigenvalue(6, KAPPA[KAPPA >= 1.0])
     assert np.ptp(lam) < 1e-9 * lam[0]
 
 
@@ -143,20 +192,73 @@ def test_batches_of_two_parameters_broadcast():
 
 
 @pytest.mark.parametrize("case", sorted(paper.CASES))
-def test_eigenvalue_figure_has_both_panels(case):
+def test_eigenvalue_figure_has_both_panels_one_zoom_and_mathtext(case):
     import matplotlib.pyplot as plt
 
     fig = figures.eigenvalue_figure(case)
     a, b = fig.axes
     n = 5 if case <= 3 else 4
-    assert len([ln for ln in a.get_lines() if ln.get_label().startswith("$\\lambda")]) == n
-    assert "kappa" in a.get_xlabel() and "1/m" in a.get_xlabel() and a.get_ylabel()
-    assert b.get_legend() is not None
-    lo, hi = b.get_ylim()
-    assert lo == -hi and hi < 0.2 * max(a.get_ylim())  # magnified around zero
+    assert len([ln for ln in a.get_lines() if (ln.get_gid() or "").startswith("branches:")]) == n
+    assert "kappa" in a.get_xlabel() and "1/m" in a.get_xlabel() and "N/m" in a.get_ylabel()
+    assert fig.legends and a.get_xlim()[0] <= 0.5 <= KAPPA[0]
+    assert b.get_ylim() == (-figures.ZOOM, figures.ZOOM)  # the same window in all six figures
     assert fig.get_facecolor()[:3] == (1.0, 1.0, 1.0) and a.get_facecolor()[:3] == (1.0, 1.0, 1.0)
-    assert f"Figure {paper.CASES[case].figure}" in fig.texts[0].get_text()
+    title = fig.texts[0].get_text()
+    assert f"Figure {paper.CASES[case].figure}" in title and "H^{f" in title and "^fs" not in title
     plt.close(fig)
+
+
+@pytest.mark.parametrize("case", sorted(paper.CASES))
+def test_panel_b_clips_no_dip_of_a_branch_near_zero(case):
+    """Every interior minimum of a branch (a dip that comes back) above -100 lies inside panel (b)."""
+    values = figures.branches(case).values
+    for m in range(values.shape[1]):
+        v, noise = values[:, m], 1e-9 * np.max(np.abs(values))
+        dips = v[1:-1][(v[1:-1] < v[:-2] - noise) & (v[1:-1] < v[2:] - noise) & (v[1:-1] > -100)]
+        assert np.all(np.abs(dips[dips < 100]) < figures.ZOOM), (case, m, dips)
+    assert np.all(values.min(axis=1)[values.min(axis=1) > 0] < figures.ZOOM)  # stable cases' smallest ones show
+
+
+def test_case_1s_dip_below_minus_4_is_inside_panel_b():
+    v = figures.branches(1).values
+    dipping = [m for m in range(5) if np.min(v[(KAPPA > 55) & (KAPPA < 65), m]) < -4 and v[-1, m] > -4]
+    assert len(dipping) == 1 and -figures.ZOOM < np.min(v[:, dipping[0]]) < -4
+
+
+def test_follow_branches_keeps_a_branch_through_a_crossing():
+    """Two eigenvalues t and 1 - t cross at t = 0.5 (a sample): sorted they swap, followed they do not."""
+    t = np.linspace(0.0, 1.0, 101)
+    q, _ = np.linalg.qr(np.random.default_rng(1).normal(size=(3, 3)))
+    H = np.einsum("ij,tj,kj->tik", q, np.stack([t, 1.0 - t, np.full_like(t, 5.0)], -1), q)
+    found = figures.follow_branches(H)
+    assert np.allclose(found.values, np.stack([t, 1.0 - t, np.full_like(t, 5.0)], -1), atol=1e-12)
+    assert np.allclose(np.sort(found.values, axis=1), found.sorted, atol=0)
+    assert not np.allclose(found.sorted[:, 0], t)  # the sorted reading turns at the crossing
+
+
+def test_follow_branches_keeps_case_4s_constant_eigenvalue_one_branch_through_kappa_co_50():
+    """Case 4's eigenvalue 0.41684 is constant; sorted it is first below 50 1/m and second above."""
+    found = figures.branches(4)
+    constant = [m for m in range(4) if np.ptp(found.values[:, m]) < 1e-9]
+    assert len(constant) == 2 and found.values[0, constant[0]] == pytest.approx(0.41684, abs=1e-5)
+    assert found.sorted[KAPPA < 49, 0] == pytest.approx(0.41684, abs=1e-5)
+    assert found.sorted[KAPPA > 51, 1] == pytest.approx(0.41684, abs=1e-5)
+    overlap = np.abs(np.einsum("tim,tim->tm", found.vectors[1:], found.vectors[:-1]))
+    assert overlap.min() > 0.97  # each branch's eigenvector turns little from one sample to the next
+    for case in paper.CASES:  # the branches hold the same eigenvalues as the sorted reading
+        b = figures.branches(case)
+        assert np.array_equal(np.sort(b.values, axis=1), b.sorted)
+
+
+def test_the_sorted_reading_stays_available():
+    import matplotlib.pyplot as plt
+
+    fig = figures.eigenvalue_figure(4, reading="sorted")
+    lines = [ln for ln in fig.axes[0].get_lines() if (ln.get_gid() or "").startswith("sorted:")]
+    assert np.allclose(lines[0].get_ydata(), paper.smallest_eigenvalue(4, KAPPA), rtol=1e-12, atol=1e-12)
+    plt.close(fig)
+    with pytest.raises(ValueError, match="reading"):
+        figures.eigenvalue_figure(4, reading="colours")
 
 
 @pytest.mark.parametrize("case", sorted(paper.CASES))

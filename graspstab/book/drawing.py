@@ -156,14 +156,15 @@ class _Frame(NamedTuple):
     distance: float | None = None  # label distance from the origin, m (default 1.3 arrow lengths)
 
 
-def _draw_frames(ax, frames: list[_Frame], length: float, points=(), fontsize=8):
+def _draw_frames(ax, frames: list[_Frame], length: float, points=(), fontsize=8, label_scale=1.0):
     """Frame arrows (x red, y green, ``length`` m) and their labels Sigma_name.
 
     Each label goes at its distance from the frame's origin, in the one of 24
     directions that keeps it clearest of every arrow, of the given ``points``
     (m) and of the labels placed before it, its preferred direction first
     among nearly equal ones (a label is taken to be about 0.9 x 0.45 arrow
-    lengths: the decorations scale with the grasp, the text does not).
+    lengths: the decorations scale with the grasp, the text does not; times
+    ``label_scale`` in a drawing that shows more than the grasp).
     """
     tips = [f.origin + f.axes.T * length for f in frames]
     along = np.linspace(0.0, 1.0, 5)[:, None, None]
@@ -188,7 +189,8 @@ def _draw_frames(ax, frames: list[_Frame], length: float, points=(), fontsize=8)
         away = -(f.axes[:, 0] + f.axes[:, 1]) if f.away is None else np.asarray(f.away, float)
         away = away / np.hypot(*away)
         candidates = f.origin + ring * (1.3 * length if f.distance is None else f.distance)
-        score = np.minimum(clearance(candidates, obstacles, (0.5, 0.25)), clearance(candidates, placed, (0.95, 0.5)))
+        score = np.minimum(clearance(candidates, obstacles, (0.5 * label_scale, 0.25 * label_scale)),
+                           clearance(candidates, placed, (0.95 * label_scale, 0.5 * label_scale)))
         best = candidates[np.argmax(np.minimum(score, 1.3) + 0.25 * (ring @ away))]
         placed = np.vstack([placed, best])
         ax.text(*(best * MM), rf"$\Sigma_{{{f.name}}}$", fontsize=fontsize, ha="center", va="center",
@@ -213,7 +215,8 @@ def _scene_size(grasp: Grasp) -> float:
     return 0.1 * _extent(grasp)
 
 
-def draw_grasp(grasp: Grasp, ax=None, virtual_radius=None, frames=True, outlines=None):
+def draw_grasp(grasp: Grasp, ax=None, virtual_radius=None, frames=True, outlines=None, extra_frames=(),
+               extra_points=(), label_scale=1.0):
     """Draw a single grasp in Sigma_c, to scale, in mm (the paper's Figure 1); returns the Figure.
 
     For each object: bold arcs (+-45 degrees) of its circles of curvature at
@@ -235,6 +238,9 @@ def draw_grasp(grasp: Grasp, ax=None, virtual_radius=None, frames=True, outlines
     objects is drawn only as far as the grasp reaches, and its centre's frame
     Sigma_coi only when it lies within three times that reach.
     ``ax`` is an existing Axes to draw in (otherwise a new 10 x 5.5 inch figure).
+    ``extra_frames`` (``_Frame`` records) are drawn and labelled with the others, and
+    ``extra_points`` (m) kept clear of the labels: what a caller adds around the grasp
+    (``label_scale`` > 1 when that widens the view, so that the text takes more of it).
     """
     if grasp.batch_shape != ():
         raise GraspError("", f"draw_grasp needs a single grasp; this one holds a batch of shape "
@@ -305,7 +311,10 @@ def draw_grasp(grasp: Grasp, ax=None, virtual_radius=None, frames=True, outlines
         frame_list.append(_Frame(pose.point_in_c(np.zeros(2)), pose.o_R_co.T, f"o{i + 1}"))
     ax.plot(0.0, 0.0, "o", color="black", ms=3.5, zorder=4, label=once("contact point"), gid="contact:objects")
     if frames:
-        _draw_frames(ax, [_Frame(np.zeros(2), np.eye(2), "c", away=(0.3, -1.0)), *frame_list], size, points)
+        frame_list += list(extra_frames)
+        points = points + [np.asarray(p, float) for p in np.reshape(extra_points, (-1, 2))]
+        _draw_frames(ax, [_Frame(np.zeros(2), np.eye(2), "c", away=(0.3, -1.0)), *frame_list], size, points,
+                     label_scale=label_scale)
         for k, colour in enumerate(AXIS_COLOURS):
             ax.plot([], [], color=colour, marker=">", ms=4, lw=1.1, label=f"frame {'xy'[k]} axis")
     _style(ax)
@@ -335,6 +344,94 @@ def example_drawing(case: int = 2, kappa_co: float = 30.0, **overrides):
                           rf"$\kappa_{{co}}$ = {kappa_co:g} 1/m, contact between the objects {between}",
                           fontsize=10)
     return fig
+
+
+# -- Figure 1: the hand -----------------------------------------------------------
+class HandGeometry(NamedTuple):
+    """A planar hand for :func:`hand_drawing`, in Sigma_c (m): a palm and a two-link finger per spring."""
+
+    palm: np.ndarray  # (4, 2) corners of the palm
+    base: np.ndarray  # Sigma_b: the palm's centre
+    finger_bases: np.ndarray  # (F, 2) where each finger leaves the palm
+    knuckles: np.ndarray  # (F, 2) the joint between each finger's two links
+    wrists: np.ndarray  # (F, 2) the far end of each finger's spring, where its links hold it
+    names: tuple  # the fingers' names, in the order of grasp.fingers
+
+
+def hand_geometry(grasp: Grasp) -> HandGeometry:
+    """A hand that holds the grasp: its fingers end at the springs of :func:`draw_grasp`.
+
+    Each finger's spring runs from the fingertip's centre (Sigma_fij, eq 2) along
+    the object's outward normal, 2.5 decoration sizes long (as drawn by
+    :func:`draw_grasp`); two links of equal length join its far end to the palm,
+    which lies below everything, the fingers leaving it from left to right, a
+    higher spring further out so that no finger crosses another.  Each knuckle
+    is above the palm and, of the two places the two-link chain allows, the
+    one away from the contact between the objects.  Only the
+    fingertips and springs come from the model; the links show how a hand could
+    hold them.
+    """
+    size = _scene_size(grasp)
+    wrists, names = [], []
+    for i, j, finger in ((i, j, f) for i, obj in enumerate(grasp.objects) for j, f in enumerate(obj.fingers)):
+        g = finger_geometry(object_pose(grasp, i), finger)
+        start = g.contact + g.normal * (0.6 * size if g.kappa_f == 0 else max(1 / g.kappa_f, 0.0))
+        wrists.append(start + 2.5 * size * g.normal)
+        names.append(finger_name(grasp, i, j))
+    wrists = np.array(wrists)
+    reach = _extent(grasp)
+    bottom = min(float(np.min(wrists[:, 1])), -reach) - 3.0 * size
+    width = max(float(np.ptp(wrists[:, 0])) + 4.0 * size, 8.0 * size)
+    centre_x = float(np.mean(wrists[:, 0]))
+    # left to right along the palm, higher wrists further out, so that no finger crosses another
+    order = np.argsort(wrists[:, 0] + np.sign(wrists[:, 0] - centre_x) * (wrists[:, 1] - bottom), kind="stable")
+    xs = np.empty(len(wrists))
+    xs[order] = centre_x + np.linspace(-0.4, 0.4, len(wrists)) * width if len(wrists) > 1 else centre_x
+    bases = np.column_stack([xs, np.full(len(wrists), bottom)])
+    knuckles = []
+    for b, w in zip(bases, wrists, strict=True):
+        d = w - b
+        length = np.hypot(*d)
+        half = 0.5 * length
+        link = 0.62 * length  # each link a little longer than half the distance: the finger bends
+        side = np.array([-d[1], d[0]]) / length
+        mid = b + 0.5 * d
+        h = np.sqrt(max(link**2 - half**2, 0.0))
+        k1, k2 = mid + h * side, mid - h * side
+        above = [k for k in (k1, k2) if k[1] > bottom + 0.5 * size]  # a knuckle clear of the palm
+        knuckles.append(max(above or [k1, k2], key=lambda k: np.hypot(*k)))  # then the one away from Sigma_c
+    palm = np.array([[centre_x - 0.55 * width, bottom - 2.5 * size], [centre_x + 0.55 * width, bottom - 2.5 * size],
+                     [centre_x + 0.55 * width, bottom], [centre_x - 0.55 * width, bottom]])
+    return HandGeometry(palm, np.array([centre_x, bottom - 1.25 * size]), bases, np.array(knuckles), wrists,
+                        tuple(names))
+
+
+def hand_drawing(case: int = 2, kappa_co: float = 30.0, **overrides):
+    """The paper's Figure 1: two objects held by a multi-fingered hand, with the frames of section 2.2.
+
+    The example of eqs (31)-(35) (a case of Table 1, ``kappa_co`` in 1/m,
+    overrides of eq 35) drawn by :func:`draw_grasp`, held by the hand of
+    :func:`hand_geometry` with the base frame Sigma_b at its palm.  Returns the Figure.
+    """
+    grasp = paper.example_grasp(case, kappa_co, **overrides)
+    hand = hand_geometry(grasp)
+    links = [np.linspace(a, b, 9) for a, b in zip(hand.finger_bases, hand.knuckles, strict=True)]
+    links += [np.linspace(a, b, 9) for a, b in zip(hand.knuckles, hand.wrists, strict=True)]
+    size = _scene_size(grasp)
+    base = _Frame(hand.base, np.eye(2), "b", away=(1.0, 0.0), distance=2.0 * size)
+    _, ax = plt.subplots(figsize=(10.0, 6.2), facecolor="white", layout="constrained")
+    ax.add_patch(Polygon(hand.palm * MM, closed=True, fc="#e9e4dc", ec="#7a6f60", lw=1.2, zorder=1,
+                         label="palm of the hand", gid="palm"))
+    for k, name in enumerate(hand.names):
+        chain = np.array([hand.finger_bases[k], hand.knuckles[k], hand.wrists[k]])
+        ax.plot(*_mm(chain), color="#7a6f60", lw=5.0, solid_capstyle="round", zorder=1.2, alpha=0.85,
+                label="finger links (not in the model)" if k == 0 else None, gid=f"finger_links:{name}")
+        ax.plot(*_mm(chain[:2]), "o", color="#5b5247", ms=5, zorder=1.3, gid=f"joints:{name}")
+    draw_grasp(grasp, ax=ax, virtual_radius=float(overrides.get("r", paper.PARAMETERS["r"])),
+               extra_frames=[base], extra_points=np.vstack(links + [hand.palm]), label_scale=2.0)
+    ax.set_title("Figure 1: two objects held by a four-fingered hand (the example of eqs (31)-(35), case "
+                 rf"{case}, $\kappa_{{co}}$ = {kappa_co:g} 1/m), to scale", fontsize=10)
+    return ax.figure
 
 
 # -- Figure 2 ----------------------------------------------------------------------

@@ -11,19 +11,22 @@ hint that points at the mistake without giving the answer away:
 
 >>> print(check("critical-kappa-case2", 60.0))
 not correct: at kappa_co = 60 1/m the smallest eigenvalue is already negative: look lower
->>> print(check("critical-kappa-case2", 53.497942387))
+>>> print(check("critical-kappa-case2", 53.497942387))  # the brute force's root too (tests/test_closed_forms.py)
 correct
 """
 
 from __future__ import annotations
 
+import itertools
+import numbers
+import os
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from .. import paper
-from ..errors import GraspError
+from ..errors import GraspError, GraspstabError, describe
 
 #: The motion used by several exercises: alpha_1 .. alpha_5 in m, m, rad, m, m.
 ALPHA = np.array([1e-3, -2e-3, 0.05, 1e-3, 2e-3])
@@ -61,11 +64,28 @@ class Exercise:
     points: int = 1  # what it is worth in a graded assignment (graspstab.book.grading)
 
 
-def _number(answer, name="the answer") -> float:
+def _real_array(answer) -> np.ndarray | None:
+    """The answer as a float array when it is made of real numbers only (no text, bool, None, dict ...), else None."""
+    if isinstance(answer, bool | np.bool_) or not isinstance(answer, numbers.Real | np.ndarray | np.generic
+                                                                  | list | tuple):
+        return None  # text, None, a dict, a set, a range or a generator (which numpy would try to fill) ...
     try:
-        value = float(np.asarray(answer, float).reshape(()))
-    except (TypeError, ValueError):
-        raise GraspError("answer", f"{name} must be one number (got {answer!r})") from None
+        raw = np.asarray(answer)
+        if raw.dtype.kind not in "iufO" or (raw.dtype.kind == "O" and not all(
+                isinstance(x, numbers.Real) and not isinstance(x, bool | np.bool_) for x in raw.flat)):
+            return None
+        return np.asarray(raw, float)
+    except (TypeError, ValueError, OverflowError):  # ragged, or an integer beyond the float range
+        return None
+
+
+def _number(answer, name="the answer") -> float:
+    arr = _real_array(answer)
+    if isinstance(answer, numbers.Integral) and not isinstance(answer, bool) and abs(answer) > 1.7e308:
+        raise GraspError("answer", f"{name} must be a finite number (got {describe(answer)}, beyond the float range)")
+    if arr is None or arr.size != 1:
+        raise GraspError("answer", f"{name} must be one number (got {describe(answer)})")
+    value = float(arr.reshape(()))
     if not np.isfinite(value):
         raise GraspError("answer", f"{name} must be a finite number (got {value})")
     return value
@@ -100,8 +120,9 @@ def _eq11a(answer) -> CheckResult:
 
     g = paper.example_grasp(2, 30.0)
     ref, _ = finger_contact_displacement(ALPHA, finger_frame(g, 0, g.objects[0].fingers[0]))
-    v = np.asarray(answer, float).reshape(-1)
-    if v.shape != (2,) or not np.all(np.isfinite(v)):
+    v = _real_array(answer)
+    v = None if v is None else v.reshape(-1)
+    if v is None or v.shape != (2,) or not np.all(np.isfinite(v)):
         return CheckResult(False, "delta x_c11 is a vector of two numbers, in m, in the initial Sigma_c11")
     if np.allclose(v, ref, rtol=0, atol=1e-12):
         return CheckResult(True)
@@ -147,16 +168,31 @@ def _critical_case2(answer) -> CheckResult:
         return CheckResult(True)
     if not 0 < value:
         return CheckResult(False, "kappa_co is a positive curvature, in 1/m")
+    lo, hi = paper.example.RANGES["kappa_co"][:2]
+    if not lo <= value <= hi:
+        return CheckResult(False, f"kappa_co = {value:g} 1/m is outside what the model takes ({lo:g} to {hi:g} "
+                                  f"1/m): look {'lower' if value > hi else 'higher'}")
     lam = float(eigenvalues(paper.example_grasp(2, value))[0])
     where = "already negative: look lower" if lam < 0 else "still positive: look higher"
     return CheckResult(False, f"at kappa_co = {value:g} 1/m the smallest eigenvalue is {where}")
 
 
 def _unstable_cases(answer) -> CheckResult:
+    def integral(c) -> bool:
+        return (isinstance(c, numbers.Integral) and not isinstance(c, bool | np.bool_)) or (
+            isinstance(c, float | np.floating) and np.isfinite(c) and c == int(c))
+
     try:
-        cases = {int(c) for c in answer}
-    except (TypeError, ValueError):
-        raise GraspError("answer", f"give a set of case numbers, e.g. {{1, 2}} (got {answer!r})") from None
+        if isinstance(answer, str | bytes | dict):
+            raise TypeError
+        items = list(itertools.islice(iter(answer), len(paper.CASES) + 1))
+        if len(items) > len(paper.CASES) or not all(integral(c) for c in items):
+            raise TypeError
+    except TypeError:
+        raise GraspError("answer", f"give a set of case numbers, e.g. {{1, 2}} (got {describe(answer)})") from None
+    cases = {int(c) for c in items}
+    if not cases <= set(paper.CASES):
+        return CheckResult(False, f"Table 1 has cases 1 to 6 (got {describe(min(cases - set(paper.CASES)))})")
     ref = {c for c in paper.CASES if paper.critical_curvature(c, phi=0.8) is not None}
     if cases == ref:
         return CheckResult(True)
@@ -178,6 +214,9 @@ def _largest_fx(answer) -> CheckResult:
         return CheckResult(True)
     if value <= 0:
         return CheckResult(False, "f_x is a pressing force, > 0 N")
+    if value > paper.example.RANGES["f_x"][1]:
+        return CheckResult(False, f"f_x = {value:g} N is more than the model takes "
+                                  f"({paper.example.RANGES['f_x'][1]:g} N): look lower")
     lam = float(eigenvalues(paper.example_grasp(1, 30.0, f_x=value))[0])
     where = "unstable there: look lower" if lam < 0 else "still stable there: look higher"
     return CheckResult(False, f"case 1 at f_x = {value:g} N is {where}")
@@ -188,9 +227,11 @@ def _one_sliding_finger(answer) -> CheckResult:
     from ..core.model import Grasp
     from ..core.stability import analyze
 
+    if not isinstance(answer, Grasp | dict | str | os.PathLike):
+        return CheckResult(False, f"give a graspstab.Grasp or a grasp-file dict (got {describe(answer)})")
     try:
         grasp = answer if isinstance(answer, Grasp) else load_grasp(answer)
-    except GraspError as exc:
+    except GraspstabError as exc:
         return CheckResult(False, f"not a grasp the model takes: {exc}")
     if grasp.batch_shape != ():
         return CheckResult(False, "give one grasp, not a batch")
@@ -222,9 +263,12 @@ def _fd_hessian(answer) -> CheckResult:
 def _eigenvalue_mm(answer) -> CheckResult:
     from ..design.margin import hessian_in_units
 
-    ref = float(np.linalg.eigvalsh(hessian_in_units(paper.example_grasp(2, 30.0), 1e-3))[0])
+    grasp = paper.example_grasp(2, 30.0)
+    ref = float(np.linalg.eigvalsh(hessian_in_units(grasp, 1e-3))[0])
+    si = float(np.linalg.eigvalsh(hessian_in_units(grasp, 1.0))[0])  # the same eigenvalue with lengths in m
     return _close(answer, ref, 1e-6, lambda v: (
-        "that is the value in SI units: scale the length rows and columns of H by 1e-3" if abs(v - 1.25236) < 1e-3
+        "that is the value in SI units: scale the length rows and columns of H by 1e-3"
+        if abs(v - si) <= 1e-6 * abs(si)
         else "scale H as D H D with D = diag(1e-3, 1e-3, 1, 1e-3, 1e-3) before taking eigenvalues"))
 
 
@@ -346,8 +390,9 @@ EXERCISES = {e.id: e for e in [
         "of Table 1 lose stability for some $\\kappa_{co}$ in $[1, 100]$ 1/m; then check with "
         "`paper.critical_curvature(case, phi=0.8)`.",
         "cases = {...}  # the case numbers that lose stability\ncheck(\"unstable-cases-phi\", cases)",
-        "Case 3 now loses stability and case 5 no longer does: moving the fingers towards the objects' contact "
-        "helps the grasp whose objects roll, and hurts the one whose objects slide.",
+        "Case 3 now loses stability and case 5 no longer does: a smaller $\\phi$ moves the fingers away from the "
+        "objects' contact (finger 11 from $x$ = -30 mm to -33.9 mm in $\\Sigma_c$); case 3, whose objects slide, "
+        "loses stability at 59.4 1/m, and case 5, whose objects roll, stays stable up to 100 1/m.",
         "from graspstab import paper\n\n"
         "cases = {c for c in paper.CASES if paper.critical_curvature(c, phi=0.8) is not None}\n"
         "print(sorted(cases))\nprint(check(\"unstable-cases-phi\", cases))",
@@ -421,8 +466,8 @@ def check(exercise_id: str, answer) -> CheckResult:
     >>> print(check("fingertip-distance", ...))
     not correct: no answer yet: replace the ... with yours and run the cell again
     """
-    if exercise_id not in EXERCISES:
-        raise GraspError("exercise", f"no exercise {exercise_id!r} (choose from {', '.join(EXERCISES)})")
+    if not isinstance(exercise_id, str) or exercise_id not in EXERCISES:
+        raise GraspError("exercise", f"no exercise {describe(exercise_id)} (choose from {', '.join(EXERCISES)})")
     if _unanswered(answer):
         return CheckResult(False, NO_ANSWER)
     return EXERCISES[exercise_id].checker(answer)

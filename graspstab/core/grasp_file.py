@@ -10,9 +10,9 @@ checks the ranges too (and words their messages).  Every problem raises
 path and what is wrong.
 
 Before the schema, the document itself is checked, so that no input can
-upset the JSON reader or the schema validator: at most :data:`MAX_FILE_BYTES`
-bytes of UTF-8 text, nested at most :data:`MAX_DEPTH` deep, at most
-:data:`MAX_VALUES` values, each key given once and a string, every number
+upset the JSON reader or the schema validator: at most ``MAX_FILE_BYTES``
+bytes of UTF-8 text, nested at most ``MAX_DEPTH`` deep, at most
+``MAX_VALUES`` values, each key given once and a string, every number
 finite and within the float range (an integer of 5,000 digits is reported,
 not parsed).
 

@@ -7,7 +7,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import paper
-from ..errors import GraspError
+from ..errors import GraspError, describe
 from .maps import (
     DESIGN_GRID,
     PARAMETERS,
@@ -52,7 +52,7 @@ def _bounds(bounds) -> dict:
     try:
         items = list(dict(bounds).items())
     except (TypeError, ValueError):
-        raise GraspError("bounds", f"must be a dict NAME: (lo, hi) (got {bounds!r})") from None
+        raise GraspError("bounds", f"must be a dict NAME: (lo, hi) (got {describe(bounds)})") from None
     if not 1 <= len(items) <= 2:
         raise GraspError("bounds", f"must name one or two parameters (got {len(items)})")
     out = {}
@@ -60,7 +60,7 @@ def _bounds(bounds) -> dict:
         _check_name(name, "bounds")
         lohi = _check_values(name, pair, f"bounds[{name!r}]")
         if lohi.shape != (2,) or not lohi[0] < lohi[1]:
-            raise GraspError(f"bounds[{name!r}]", f"must be (lo, hi) with lo < hi (got {pair!r})")
+            raise GraspError(f"bounds[{name!r}]", f"must be (lo, hi) with lo < hi (got {describe(pair)})")
         out[name] = (float(lohi[0]), float(lohi[1]))
     return out
 

@@ -1,11 +1,19 @@
-"""The paper's claims of section 5 (and of section 4.1.4), checked on the example.
+"""The paper's claims of section 5 (and of section 4.1.4), checked on the example as the paper states them.
 
 One place for them: the book prints each :class:`Claim` with the numbers
-that decide it, and the tests assert that it holds.
+that decide it, and the tests (tests/test_paper.py) assert on the same
+objects.  Where a statement holds only on part of the plotted range, the
+claim says so and where.
+
+Everything here rests on the reading of the lost Figure 4 that
+:mod:`graspstab.paper.example` makes (the objects' curvature at the finger
+contacts kappa_c = 1/r); :func:`finger_curvature_sweep` shows which other
+readings would give the same picture.
 """
 
 from __future__ import annotations
 
+import textwrap
 from typing import NamedTuple
 
 import numpy as np
@@ -16,16 +24,140 @@ from ..core.stability import analyze
 from ..core.text import number
 from . import example as paper
 
+#: The pairs of Table 1 that differ only by friction between the objects: (without, with).
+PAIRS = ((1, 4), (2, 5), (3, 6))
+#: The cases that section 5 says become unstable "around kappa_co > 50" (those with a sliding finger).
+UNSTABLE_CASES = (1, 2, 4, 5)
+#: "Around kappa_co > 50", read as a window for the critical kappa_co (1/m).
+AROUND_50 = (45.0, 60.0)
+#: The readings of the objects' curvature at the finger contacts swept by :func:`finger_curvature_sweep` (1/m).
+KAPPA_C_SWEEP = np.arange(10.0, 150.0 + 0.25, 0.5)
+#: Claims print wrapped to this many columns (the book's page width).
+WIDTH = 76
+
 
 class Claim(NamedTuple):
-    """A statement, whether it held, and the numbers that decided it."""
+    """A statement, whether it held, the numbers that decided it, and where it holds if only in part."""
 
     statement: str
     held: bool
     evidence: str
+    partly: str = ""  # where the statement holds, when it does not hold everywhere it claims
 
     def __str__(self) -> str:
-        return f"[{'holds' if self.held else 'FAILS'}] {self.statement}\n        {self.evidence}"
+        """The verdict and the statement, then the evidence indented, wrapped to :data:`WIDTH` columns."""
+        verdict = "holds" if self.held else (f"FAILS as stated; holds {self.partly}" if self.partly else "FAILS")
+        lines = textwrap.wrap(f"[{verdict}] {self.statement}", WIDTH, subsequent_indent="    ")
+        for paragraph in self.evidence.split("\n"):
+            lines += textwrap.wrap(paragraph, WIDTH, initial_indent="      ", subsequent_indent="      ")
+        return "\n".join(lines)
+
+
+class PairComparison(NamedTuple):
+    """Smallest eigenvalues of a case without and with friction between the objects, on a kappa_co axis."""
+
+    without: int  # the case of Table 1 without friction between the objects
+    with_: int  # the same fingers, with it
+    kappa: np.ndarray  # the kappa_co axis, 1/m
+    lam_without: np.ndarray  # smallest eigenvalue of H^os along it
+    lam_with: np.ndarray  # smallest eigenvalue of H^or along it
+    critical: float | None  # the case without friction's critical kappa_co on the axis (None: stable throughout)
+
+    @property
+    def higher(self) -> np.ndarray:
+        """Where friction between the objects gives the larger smallest eigenvalue (beyond rounding)."""
+        return self.lam_with - self.lam_without > 1e-9 * np.maximum(np.abs(self.lam_without), 1e-3)
+
+    @property
+    def stable_part(self) -> np.ndarray:
+        """The part of the axis below the critical kappa_co, clear of it by 1e-6 1/m (where both are 0)."""
+        return self.kappa < (np.inf if self.critical is None else self.critical - 1e-6)
+
+
+def compare_pair(without: int, with_: int, kappa_co=None) -> PairComparison:
+    """Section 5's comparison of one pair of Table 1, on ``kappa_co`` (default the axis of Figures 5-10)."""
+    kappa = paper.KAPPA_CO if kappa_co is None else np.asarray(kappa_co, float)
+    return PairComparison(without, with_, kappa, paper.smallest_eigenvalue(without, kappa),
+                          paper.smallest_eigenvalue(with_, kappa),
+                          paper.critical_curvature(without, float(kappa[0]), float(kappa[-1])))
+
+
+class Approach(NamedTuple):
+    """Where the smallest eigenvalues of a pair come closest below the critical kappa_co."""
+
+    kappa: float  # 1/m
+    gap: float  # smallest eigenvalue with friction between the objects minus without, there
+    turn_share: float  # alpha_3's share v_3^2 of the unit eigenvector of the smallest eigenvalue without
+    step: float  # the spacing of the axis searched, 1/m
+
+
+def closest_approach(without: int, with_: int, lo: float, hi: float, step: float = 0.005) -> Approach:
+    """The kappa_co in [lo, hi) where the case with friction between the objects comes closest to the one without.
+
+    The gap is lambda_min(with) - lambda_min(without), on an axis of ``step`` (one batched call per case).
+    """
+    kappa = np.arange(lo, hi - 1e-6, step)
+    gap = paper.smallest_eigenvalue(with_, kappa) - paper.smallest_eigenvalue(without, kappa)
+    t = int(np.argmin(gap))
+    v = analyze(paper.example_grasp(without, kappa[t])).eigenvectors[:, 0]
+    return Approach(float(kappa[t]), float(gap[t]), float(v[2] ** 2), step)
+
+
+def finger_curvature_sweep(kappa_c=None, kappa_co=None):
+    """Each case's critical kappa_co for each reading kappa_c of the objects' curvature at the fingers.
+
+    The evidence for the reading of the lost Figure 4: a pandas DataFrame
+    indexed by kappa_c (1/m, default :data:`KAPPA_C_SWEEP`), one column a
+    case, an entry the first kappa_co of the axis (default that of Figures
+    5-10) at which the smallest eigenvalue reaches 0, interpolated linearly
+    between two points 1/200 of a sample apart around it (1/m, to about 1e-5
+    1/m on the default axis); the axis's first value when the grasp is unstable there; NaN when
+    it stays stable.  One batched computation per case.
+    """
+    import pandas as pd
+
+    kc = KAPPA_C_SWEEP if kappa_c is None else np.asarray(kappa_c, float)
+    k = paper.KAPPA_CO if kappa_co is None else np.asarray(kappa_co, float)
+    table = {}
+    fine = np.linspace(0.0, 1.0, 201)
+    for case in paper.CASES:
+        lam = paper.smallest_eigenvalue(case, k[None, :], kappa_c=kc[:, None])
+        neg = lam <= 0
+        t = np.where(neg.any(axis=1), np.argmax(neg, axis=1), -1)  # first sample at or below 0, -1: none
+        crit = np.where(t == 0, k[0], np.nan)
+        rows = np.nonzero(t > 0)[0]
+        if rows.size:  # refine between the two samples around the zero: 200 steps, then linearly
+            a, b = k[t[rows] - 1], k[t[rows]]
+            between = a[:, None] + (b - a)[:, None] * fine
+            mu = paper.smallest_eigenvalue(case, between, kappa_c=kc[rows, None])
+            s = np.argmax(mu <= 0, axis=1)
+            r = np.arange(rows.size)
+            k0, k1, m0, m1 = between[r, s - 1], between[r, s], mu[r, s - 1], mu[r, s]
+            crit[rows] = k0 + (k1 - k0) * m0 / (m0 - m1)
+        table[f"case {case}"] = crit
+    sweep = pd.DataFrame(table, index=pd.Index(kc, name="kappa_c (1/m)"))
+    sweep.attrs["kappa_co_start"] = float(k[0])
+    return sweep
+
+
+def papers_picture(sweep, window=None):
+    """For each reading in a :func:`finger_curvature_sweep`, whether it gives section 5's picture.
+
+    The picture: cases 1, 2, 4 and 5 lose stability inside the axis (stable at
+    its first value, unstable later) and cases 3 and 6 stay stable; with
+    ``window`` = (lo, hi) the four critical values must moreover lie in
+    (lo, hi) 1/m.  Returns a boolean pandas Series indexed like the sweep.
+    """
+    crit = sweep[[f"case {c}" for c in UNSTABLE_CASES]]
+    lo, hi = (sweep.attrs["kappa_co_start"], np.inf) if window is None else window
+    inside = (crit > max(lo, sweep.attrs["kappa_co_start"])) & (crit < hi)  # NaN (stable) compares False
+    return inside.all(axis=1) & sweep["case 3"].isna() & sweep["case 6"].isna()
+
+
+def band(picture) -> tuple[float, float] | None:
+    """The smallest and largest kappa_c of a :func:`papers_picture` that hold, or None."""
+    good = picture.index[picture.to_numpy()]
+    return (float(good.min()), float(good.max())) if good.size else None
 
 
 def section5_claims(kappa_co=None) -> list[Claim]:
@@ -39,7 +171,6 @@ def section5_claims(kappa_co=None) -> list[Claim]:
     claims = []
 
     analyses = {c: analyze(paper.example_grasp(c, kappa)) for c in paper.CASES}
-    lam = {c: a.eigenvalues[..., 0] for c, a in analyses.items()}
     G = max(float(np.max(np.abs(a.gradient))) for a in analyses.values())
     claims.append(Claim(
         "Assumption 4): the example is in equilibrium, G = 0, in every case and at every kappa_co",
@@ -47,31 +178,71 @@ def section5_claims(kappa_co=None) -> list[Claim]:
         f"largest |G_k| over the six cases and {kappa.size} values of kappa_co: below 1e-12 (N, N m): "
         f"{G < 1e-12}"))
 
-    unstable = [1, 2, 4, 5]
-    near50 = all(crit[c] is not None and 45.0 < crit[c] < 60.0 for c in unstable)
+    sizes = {c: analyses[c].eigenvalues.shape[-1] for c in paper.CASES}
     claims.append(Claim(
-        "Cases 1, 2, 4 and 5 (each with a sliding finger) become unstable around kappa_co > 50",
+        "The first 3 cases have 5 eigenvalues (frictionless contact between the objects), the last 3 have 4",
+        [sizes[c] for c in paper.CASES] == [5, 5, 5, 4, 4, 4],
+        "eigenvalues per case: " + ", ".join(f"case {c}: {n}" for c, n in sizes.items())))
+
+    sweep = finger_curvature_sweep(kappa_co=kappa)
+    loose, tight = band(papers_picture(sweep)), band(papers_picture(sweep, AROUND_50))
+
+    def span(b):
+        return "none" if b is None else f"{b[0]:g} to {b[1]:g} 1/m"
+
+    near50 = all(crit[c] is not None and AROUND_50[0] < crit[c] < AROUND_50[1] for c in UNSTABLE_CASES)
+    claims.append(Claim(
+        "In cases 1, 2, 4 and 5 (each with a frictionless finger) the grasp becomes unstable around kappa_co > 50",
         near50,
         "critical kappa_co: " + ", ".join(
-            f"case {c}: {crit[c]:.3f} 1/m" if crit[c] is not None else f"case {c}: none" for c in unstable)))
+            f"case {c}: {crit[c]:.3f} 1/m" if crit[c] is not None else f"case {c}: none" for c in UNSTABLE_CASES)
+        + f" (read as between {AROUND_50[0]:g} and {AROUND_50[1]:g} 1/m).\nThis rests on the reading of "
+        "the lost Figure 4, kappa_c = 1/r = 50 1/m, chosen because it reproduces it. A sweep of kappa_c over "
+        f"{sweep.index[0]:g}-{sweep.index[-1]:g} 1/m in steps of {sweep.index[1] - sweep.index[0]:g}: these four "
+        f"lose stability and cases 3, 6 do not for kappa_c from {span(loose)}, with the four critical values "
+        f"between {AROUND_50[0]:g} and {AROUND_50[1]:g} 1/m for kappa_c from {span(tight)}: 1/r is inside "
+        "both, not singled out"))
 
     stays = [3, 6]
+    lam = {c: a.eigenvalues[..., 0] for c, a in analyses.items()}
     claims.append(Claim(
-        f"Cases 3 and 6 (every finger rolling) stay stable for kappa_co in [{lo:g}, {hi:g}] 1/m",
+        f"(implied) Cases 3 and 6 (every finger with friction) stay stable for kappa_co in [{lo:g}, {hi:g}] 1/m",
         all(crit[c] is None for c in stays),
-        ", ".join(f"case {c}: smallest eigenvalue at least {number(np.min(lam[c]), 4)}" for c in stays)))
+        ", ".join(f"case {c}: smallest eigenvalue at least {number(np.min(lam[c]), 4)}" for c in stays)
+        + "; case 3 loses stability just past the range, at "
+        + f"{paper.critical_curvature(3, lo, 2 * hi):.2f} 1/m"))
 
-    parts, ok = [], True
-    for without, with_ in ((1, 4), (2, 5), (3, 6)):
-        k = crit[without] if crit[without] is not None else np.inf
-        stable = kappa < k - 1e-6  # clear of the boundary, where both smallest eigenvalues are 0
-        gain = lam[with_][stable] - lam[without][stable]
-        ok = ok and bool(np.all(gain >= -1e-9 * np.abs(lam[without][stable])))
-        parts.append(f"case {with_} - case {without}: at least {number(np.min(gain), 3)}")
+    pairs = [compare_pair(a, b, kappa) for a, b in PAIRS]
+    everywhere = all(bool(np.all(p.higher)) for p in pairs)
+    below = all(bool(np.all(p.higher[p.stable_part])) for p in pairs)
+    parts = []
+    for p in pairs:
+        gain, s = p.lam_with - p.lam_without, p.stable_part
+        where = "on the whole range" if p.critical is None else f"for kappa_co < {p.critical:.3f} 1/m"
+        text = f"case {p.with_} above case {p.without} {where}, by at least {number(np.min(gain[s]), 3)}"
+        close = closest_approach(p.without, p.with_, lo, p.critical if p.critical is not None else hi)
+        if close.gap < 1e-6 * max(abs(float(np.min(p.lam_without))), 1.0):
+            text += (f" on the axis; on a {close.step:g} 1/m axis the two touch at {close.kappa:.2f} 1/m "
+                     f"(difference below 1e-6), where the softest motion of both is the common turn alpha_3 "
+                     f"(its share of the eigenvector above 0.999: {close.turn_share > 0.999})")
+        if p.critical is not None:
+            past = p.kappa > p.critical + 1e-6
+            t = int(np.argmin(np.abs(p.kappa - 55.0)))
+            ratio = p.lam_with[past] / p.lam_without[past]
+            text += (f"; past it below at {int(np.sum(~p.higher[past]))} of {int(np.sum(past))} points "
+                     f"(at {p.kappa[t]:g} 1/m: {number(p.lam_with[t], 4)} against {number(p.lam_without[t], 4)}), "
+                     f"{ratio.min():.2f} to {ratio.max():.2f} times as negative")
+        parts.append(text)
     claims.append(Claim(
-        "Friction between the objects never lowers the smallest eigenvalue (cases 4-6 against 1-3 at "
-        "equal kappa_co, wherever the grasp without it is stable)",
-        ok, "; ".join(parts)))
+        "By comparing the smallest eigenvalues, the grasp with friction between the two objects (cases 4-6) is "
+        f"more stable than that without (cases 1-3), at equal kappa_co on [{lo:g}, {hi:g}] 1/m",
+        everywhere, "\n".join(parts)
+        + "\nWhy: in epsilon^or the arc alpha_4 runs on both objects at once (alpha_5 = -alpha_4), so "
+        "lambda_min(A H A^T) >= lambda_min(H) while H >= 0, but only >= 2 lambda_min(H) once H has a negative "
+        "eigenvalue (|A^T v|^2 lies between 1 and 2 for a unit v): past the critical kappa_co both grasps are "
+        "unstable and the softening motion counts up to twice",
+        "" if everywhere else ("below each critical kappa_co, where the grasps without friction are stable"
+                               if below else "")))
 
     worst, rank_one = np.inf, True
     for c in paper.CASES:
@@ -82,21 +253,20 @@ def section5_claims(kappa_co=None) -> list[Claim]:
             worst = min(worst, float(np.min(lam_fd[..., 0] / lam_fd[..., -1])))
             rank_one = rank_one and bool(np.all(np.abs(lam_fd[..., :-1]) <= 1e-9 * lam_fd[..., -1:]))
     claims.append(Claim(
-        "Section 4.1.4: H^fd of eq (25) is positive semi-definite, so friction at a finger never "
-        "lowers the Hessian",
+        "Section 4.1.4: H^fd of eq (25) is positive semi-definite, so friction between a finger and its object "
+        "never lowers the Hessian",
         worst > -1e-9 and rank_one,
         f"every finger of every case at every kappa_co: H^fd has one positive eigenvalue and the others "
         f"zero to 1e-9 of it: {rank_one}"))
     return claims
 
 
+def finger_curvature_readings(kappa_c=(45.0, 50.0, 55.0), lo: float = 0.5, hi: float = 100.0):
+    """Critical kappa_co of every case for a few readings of the objects' curvature at the fingers.
 
-def finger_curvature_readings(kappa_c=(25.0, 50.0, 100.0), lo: float = 1.0, hi: float = 100.0):
-    """Critical kappa_co of every case for other readings of the objects' curvature at the fingers.
-
-    The evidence for the reading of the lost Figure 4 (:mod:`graspstab.paper`):
-    a pandas DataFrame, one row a value of kappa_c (1/m), one column a case;
-    an entry is the critical kappa_co (1/m, 3 decimals), 'stable' when there
+    A pandas DataFrame, one row a value of kappa_c (1/m), one column a case;
+    an entry is the critical kappa_co (1/m, 3 decimals, by
+    :func:`graspstab.paper.example.critical_curvature`), 'stable' when there
     is none in [lo, hi], or 'unstable at lo' when the grasp is unstable from the start.
     """
     import pandas as pd

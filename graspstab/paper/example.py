@@ -22,16 +22,60 @@ from typing import NamedTuple
 import numpy as np
 import pandas as pd
 
+from ..core import model
 from ..core.model import Contact, Finger, Grasp, GraspedObject
-from ..core.text import number
-from ..errors import GraspError
+from ..errors import GraspError, UsageError, describe
 
 #: The parameter values of eq (35) (SI units).
 PARAMETERS = {"r": 0.02, "phi": np.pi / 3, "kappa_f": 200.0, "k": 500.0, "f_x": 3.0}
-#: The kappa_co axis of Figures 5-10, 1/m (the paper's curves end near 100).
-KAPPA_CO = np.linspace(1.0, 100.0, 397)
+#: The kappa_co axis of Figures 5-10, 1/m: from 0.5 (low enough to show the branch that falls to
+#: zero with kappa_co) to 100 (where the paper's curves end), in steps of 0.25.
+KAPPA_CO = np.linspace(0.5, 100.0, 399)
 #: The overrides example_grasp accepts besides kappa_co (eq 35, and the objects' curvature at the fingers).
 OVERRIDES = ("r", "phi", "kappa_f", "k", "f_x", "kappa_c")
+#: The objects' mass for :mod:`graspstab.dynamics` (the paper needs none), kg: each object a uniform disk of
+#: radius r about Sigma_oi, the circle of eq (32) on which its contacts lie; an aluminium disk of radius 20 mm
+#: and 15 mm thick weighs 2700 kg/m^3 x pi (0.02 m)^2 x 0.015 m = 0.051 kg.
+MASS = 0.05
+#: The overrides of the objects' inertia: ``mass`` (kg, default MASS), ``moment_of_inertia`` (kg m^2 about
+#: the centre of mass, default that of the disk, mass r^2 / 2); the centre of mass is Sigma_oi's origin.
+INERTIA_OVERRIDES = ("mass", "moment_of_inertia")
+#: The accepted range of kappa_co and of each override (SI units): (lo, hi, unit, why), from the model's ranges
+#: (:mod:`graspstab.core.model`); kappa_c + kappa_f must besides be at least ``model.MIN_CURVATURE_SUM``.
+RANGES = {
+    "kappa_co": (model.MIN_CONTACT_CURVATURE, model.MAX_CURVATURE, "1/m",
+                 "a radius of curvature from 1 nm to 1000 km (0, a flat contact, is outside the model)"),
+    "r": (1.0 / model.MAX_CURVATURE, model.MAX_LENGTH, "m", "objects from 1 nm to 1 km in size"),
+    "phi": (-2.0 * np.pi, 2.0 * np.pi, "rad", "an angle within one turn either way"),
+    "kappa_f": (-model.MAX_CURVATURE, model.MAX_CURVATURE, "1/m", "a radius of curvature of at least 1 nm"),
+    "kappa_c": (-model.MAX_CURVATURE, model.MAX_CURVATURE, "1/m", "a radius of curvature of at least 1 nm"),
+    "k": (*model.STIFFNESS_RANGE, "N/m", "from a hair spring to far stiffer than any real contact"),
+    "f_x": (0.0, model.MAX_FORCE, "N", "a fingertip can only press, and never with more than a billion newtons"),
+}
+
+
+def check_parameter(name: str, values, what: str | None = None, flat_ok: bool = False) -> np.ndarray:
+    """kappa_co or an override as a float array, checked against :data:`RANGES` (GraspError naming ``what``).
+
+    ``flat_ok``: kappa_co = 0 is let through (a stability map leaves it blank).
+
+    >>> check_parameter("r", 0.0)
+    Traceback (most recent call last):
+    ...
+    graspstab.errors.GraspError: r: must be between 1e-09 and 1000 m (got 0): objects from 1 nm to 1 km in size
+    """
+    what = what or name
+    arr = model.as_float_array(values, what)
+    if not np.all(np.isfinite(arr)):
+        raise GraspError(what, f"must be finite (got {arr[~np.isfinite(arr)].flat[0]})")
+    lo, hi, unit, why = RANGES[name]
+    bad = (arr < lo) | (arr > hi)
+    if flat_ok:
+        bad &= arr != 0
+    if np.any(bad):
+        raise GraspError(what, f"must be between {lo:g} and {hi:g} {unit}{' (or 0)' if flat_ok else ''} "
+                         f"(got {arr[bad].flat[0]:g}): {why}")
+    return arr
 
 
 class Case(NamedTuple):
@@ -61,12 +105,12 @@ FINGERS = (
 
 
 def _case(case) -> Case:
-    if case not in CASES:
-        raise GraspError("case", f"must be one of 1-6 of Table 1 (got {case!r})")
+    if isinstance(case, bool) or not isinstance(case, int | np.integer) or case not in CASES:
+        raise GraspError("case", f"must be one of 1-6 of Table 1 (got {describe(case)})")
     return CASES[case]
 
 
-def example_grasp(case: int, kappa_co, **overrides) -> Grasp:
+def example_grasp(case: int, kappa_co, *, inertia: bool = False, **overrides) -> Grasp:
     """The 4-finger grasp of eqs (31)-(35) for a case of Table 1.
 
     ``kappa_co`` is the curvature of both objects at their contact (1/m).
@@ -74,7 +118,10 @@ def example_grasp(case: int, kappa_co, **overrides) -> Grasp:
     (rad), ``kappa_f`` (1/m), ``k`` (N/m), ``f_x`` (N), and ``kappa_c``, the
     objects' curvature at the finger contacts (default 1/r, see the module
     docstring).  Any of them, and kappa_co, may be arrays: they broadcast
-    into a batch of grasps.
+    into a batch of grasps.  With ``inertia`` (or an override of
+    :data:`INERTIA_OVERRIDES`) the objects carry the mass properties that
+    :mod:`graspstab.dynamics` needs: uniform disks of radius r of mass
+    :data:`MASS`; without, none (the statics of the paper need none).
 
     >>> g = example_grasp(2, kappa_co=30.0)
     >>> [f.name for _, _, f in g.fingers], [f.friction for _, _, f in g.fingers]
@@ -83,16 +130,35 @@ def example_grasp(case: int, kappa_co, **overrides) -> Grasp:
     [-0.01, 0.0173]
     """
     spec = _case(case)
+    masses = {name: overrides.pop(name) for name in INERTIA_OVERRIDES if name in overrides}
     unknown = set(overrides) - set(OVERRIDES)
     if unknown:
         raise GraspError(", ".join(sorted(unknown)),
-                         f"not a parameter of the example (choose from {', '.join(OVERRIDES)})")
-    p = {**PARAMETERS, **overrides}
-    r = np.asarray(p["r"], float)
-    kappa_c = np.asarray(p.get("kappa_c", 1.0 / r), float)
-    k, f_x = np.asarray(p["k"], float), np.asarray(p["f_x"], float)
-    kappa_co = np.asarray(kappa_co, float)
+                         f"not a parameter of the example (choose from {', '.join(OVERRIDES + INERTIA_OVERRIDES)})")
+    p = {name: check_parameter(name, value) for name, value in {**PARAMETERS, **overrides}.items()}
+    r = p["r"]
+    kappa_c = p["kappa_c"] if "kappa_c" in p else 1.0 / r
+    total = kappa_c + p["kappa_f"]
+    if np.any((kappa_c == 0) & (p["kappa_f"] == 0)):
+        raise GraspError("kappa_c, kappa_f", "both 0: a flat fingertip on a flat face is a line contact, outside "
+                         "the point-contact model")
+    if np.any(total < model.MIN_CURVATURE_SUM):
+        bad = f"{total[total < model.MIN_CURVATURE_SUM].flat[0]:g}"
+        raise GraspError("kappa_c + kappa_f", f"must be at least {model.MIN_CURVATURE_SUM:g} 1/m (got {bad}): "
+                         + ("the fingertip cannot touch the object at a single point" if float(bad) <= 0 else
+                            "flatter together, fingertip and object make a line contact in all but name"))
+    k, f_x = p["k"], p["f_x"]
+    kappa_co = check_parameter("kappa_co", kappa_co, flat_ok=True)
+    if np.any(kappa_co == 0):
+        raise GraspError("kappa_co", "0 (a flat contact between the objects) is outside the model: eq (6) turns "
+                         "each object about its centre of curvature there, which a flat surface does not have, "
+                         "and two flats in contact cannot roll on each other")
     zero = np.zeros_like(f_x)
+    mass_properties = None
+    if inertia or masses:  # uniform disks of radius r about Sigma_oi
+        mass = model.as_float_array(masses.get("mass", MASS), "mass")
+        moment = masses.get("moment_of_inertia", 0.5 * mass * r * r)
+        mass_properties = model.Inertia(mass=mass, moment=moment, centre=np.zeros(2))
     objects = []
     for i, sign in ((0, 1.0), (1, -1.0)):
         contact = Contact(position=np.stack([sign * r, 0.0 * r], -1),  # eq (31)
@@ -101,14 +167,14 @@ def example_grasp(case: int, kappa_co, **overrides) -> Grasp:
         for (obj, name, phi_of), friction in zip(FINGERS, spec.fingers, strict=True):
             if obj != i:
                 continue
-            phi_ij = phi_of(np.asarray(p["phi"], float))  # eq (33)
+            phi_ij = phi_of(p["phi"])  # eq (33)
             n = np.stack([np.cos(phi_ij), np.sin(phi_ij)], -1)
             fingers.append(Finger(
                 position=np.asarray(r)[..., None] * n,  # eq (32)
                 normal=n, curvature=kappa_c, finger_curvature=p["kappa_f"],
                 stiffness=np.stack([k, k], -1), force=np.stack([f_x, zero], -1),  # eq (34)
                 friction=friction, name=name))
-        objects.append(GraspedObject(contact, tuple(fingers)))
+        objects.append(GraspedObject(contact, tuple(fingers), mass_properties))
     return Grasp(tuple(objects), object_friction=spec.objects)
 
 
@@ -170,41 +236,61 @@ def critical_curvature(case: int, lo: float = 1.0, hi: float = 100.0, samples: i
     The smallest eigenvalue is sampled at ``samples`` points (one batched
     call); the first sign change found is refined by Brent's bracketing
     method (scipy.optimize.brentq) to 1e-9 1/m.  Returns ``lo`` when the
-    grasp is already unstable there, and None when the smallest eigenvalue
-    stays positive over [lo, hi] (a zero touched between two samples
-    without a change of sign is not seen).
+    grasp is already unstable there (also when a sliding finger violates
+    condition (20), which does not depend on kappa_co: then no kappa_co is
+    stable), and None when the smallest eigenvalue stays positive over
+    [lo, hi] (a zero touched between two samples without a change of sign is
+    not seen).  ``lo`` and ``hi`` must lie in ``RANGES["kappa_co"]``.
 
     >>> round(critical_curvature(1), 3) > 40.0
     True
     """
+    from ..core.frames import grasp_frames
+    from ..core.hessians import sliding_margin
     from ..core.stability import first_zero
 
+    k_lo, k_hi = RANGES["kappa_co"][:2]
+    try:
+        lo, hi = float(lo), float(hi)
+    except (TypeError, ValueError, OverflowError):
+        raise UsageError("lo, hi", f"must be numbers (got {describe(lo)}, {describe(hi)})") from None
     if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi):
-        raise GraspError("lo, hi", f"need 0 < lo < hi (got lo={lo}, hi={hi})")
+        raise UsageError("lo, hi", f"need 0 < lo < hi (got lo={lo}, hi={hi})")
+    if not k_lo <= lo < hi <= k_hi:
+        raise UsageError("lo, hi", f"need {k_lo:g} <= lo < hi <= {k_hi:g} 1/m (got lo={lo:g}, hi={hi:g}): "
+                         f"kappa_co is {RANGES['kappa_co'][3]}")
+    if isinstance(samples, bool) or not isinstance(samples, int | np.integer) or not 2 <= samples <= 10**6:
+        raise UsageError("samples", f"must be a whole number from 2 to 1000000 (got {describe(samples)})")
+    g = example_grasp(case, lo, **overrides)  # condition (20) does not depend on kappa_co
+    if any(not np.all(sliding_margin(fr) > 0)
+           for fr, (_, _, f) in zip(grasp_frames(g).fingers, g.fingers, strict=True) if not f.friction):
+        return float(lo)  # a sliding finger violates condition (20): not stable at any kappa_co
     return first_zero(lambda kappa: example_grasp(case, kappa, **overrides), lo, hi, samples)
 
 
-#: kappa_co (1/m) at which the book prints the numbers behind each figure.
-FIGURE_SAMPLES = (5.0, 25.0, 45.0, 55.0, 75.0, 95.0)
+#: kappa_co (1/m) at which the book prints the numbers behind each figure (points of KAPPA_CO).
+FIGURE_SAMPLES = (0.5, 5.0, 25.0, 45.0, 55.0, 75.0, 95.0)
 
 
 def figure_numbers(case: int, kappa_co=FIGURE_SAMPLES, **overrides) -> str:
-    """The numbers behind the case's figure, as text: eigenvalues at a few kappa_co, the critical one.
+    """The numbers behind the case's figure, as text: its branches at a few kappa_co, the critical one.
 
-    Five significant digits; rounding noise (below 1e-10 of the largest
-    eigenvalue at that kappa_co) prints as 0.
+    Each column is one branch of the figure (a colour: an eigenvalue followed by its
+    eigenvector, :func:`graspstab.paper.figures.branches`), numbered ascending at the
+    figure's first kappa_co; five significant digits; rounding noise (below 1e-10 of the
+    largest eigenvalue at that kappa_co) prints as 0.  The samples must be points of
+    :data:`KAPPA_CO`.
 
-    >>> print(figure_numbers(6, kappa_co=(30.0,)).splitlines()[1])
-    kappa_co =  30.0 1/m: 2.088  433.66  2000  2025.5
+    >>> print(figure_numbers(6, kappa_co=(30.0,)).splitlines()[2])
+             30.00     433.66      2.088       2000     2025.5
     """
+    from .figures import branch_numbers
+
     spec = _case(case)
-    kappa = np.asarray(kappa_co, float)
-    lam = sweep(case, kappa, **overrides)
-    lines = [f"Figure {spec.figure}, case {case}: eigenvalues of H, ascending (5 significant digits)"]
-    for k, row in zip(kappa, lam, strict=True):
-        scale = float(np.max(np.abs(row)))
-        lines.append(f"kappa_co = {k:5.1f} 1/m: " + "  ".join(number(x, 5, scale) for x in row))
-    crit = critical_curvature(case, **overrides)
-    lines.append("critical kappa_co in [1, 100] 1/m: "
-                 + (f"{crit:.6f} 1/m" if crit is not None else "none (stable throughout)"))
-    return "\n".join(lines)
+    lo, hi = float(KAPPA_CO[0]), float(KAPPA_CO[-1])
+    crit = critical_curvature(case, lo, hi, **overrides)
+    return "\n".join([
+        f"Figure {spec.figure}, case {case}: eigenvalues of H by branch (5 significant digits)",
+        branch_numbers(case, kappa_co, **overrides),
+        f"critical kappa_co in [{lo:g}, {hi:g}] 1/m: "
+        + (f"{crit:.6f} 1/m" if crit is not None else "none (stable throughout)")])

@@ -1,0 +1,257 @@
+"""Pictures of the grasp in motion: animations after a nudge, and the linear modes as before/after sketches.
+
+Every frame is drawn by :func:`graspstab.book.drawing.draw_grasp` itself, from the grasp in its
+configuration at that moment (:func:`graspstab.dynamics.moved_grasp`: where each object now
+touches the other and its fingertips), placed in the fixed frame Sigma_c by the rigid motion of
+the contact frame (alpha_1, alpha_2, alpha_3).  Displacements of a small nudge are too small to
+see at the grasp's scale, so each picture states the factor by which they are enlarged.
+
+* :func:`nudge_animation` - the grasps after their nudges, side by side, each with its eigenvalue
+  verdict and a trace of the motion's size (matplotlib's ``FuncAnimation``);
+* :func:`as_html` - that animation as interactive JavaScript HTML for a notebook (its frames
+  embedded, so it plays on a static page with no kernel), with a still frame for the PDF;
+* :func:`save_gif` - the same as a GIF, through Pillow;
+* :func:`mode_shapes_drawing` - each linear mode before (grey) and after (colour), like the paper's
+  Figure 2.
+"""
+
+from __future__ import annotations
+
+import io
+import re
+import tempfile
+from pathlib import Path
+from typing import NamedTuple
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib import animation as mpl_animation
+from matplotlib.ticker import LogLocator, MaxNLocator, NullLocator
+from matplotlib.transforms import Affine2D
+
+from .. import dynamics
+from ..core.model import Grasp
+from ..core.text import number
+from ..errors import GraspError, UsageError
+from .drawing import BEFORE, MM, draw_grasp
+
+STABLE_COLOUR, UNSTABLE_COLOUR = "#1b7837", "#b2182b"
+
+
+def _draw_at(ax, grasp: Grasp, eps, virtual_radius=None, faded: bool = False) -> list:
+    """Draw ``grasp`` at configuration eps with draw_grasp, in Sigma_c; returns the artists drawn."""
+    moved, origin, angle = dynamics.moved_grasp(grasp, eps)
+    before = set(ax.lines) | set(ax.patches) | set(ax.texts)
+    limits = ax.get_xlim(), ax.get_ylim()
+    draw_grasp(moved, ax=ax, virtual_radius=virtual_radius, frames=False)
+    legend = ax.get_legend()
+    if legend is not None:
+        legend.remove()
+    place = Affine2D().rotate(angle).translate(*(np.asarray(origin) * MM)) + ax.transData
+    new = [a for a in list(ax.lines) + list(ax.patches) + list(ax.texts) if a not in before]
+    for artist in new:
+        artist.set_transform(place)
+        if faded:
+            artist.set_alpha(0.35)
+            if hasattr(artist, "set_color"):
+                artist.set_color(BEFORE)
+            artist.set_label("_")
+    ax.set_adjustable("box")
+    ax.set_xlim(*limits[0])
+    ax.set_ylim(*limits[1])
+    return new
+
+
+def _view(grasp: Grasp, margin: float = 1.15):
+    """Fixed axes limits (mm) that hold the grasp at rest, with room to move."""
+    fig, ax = plt.subplots()
+    draw_grasp(grasp, ax=ax, frames=False, virtual_radius=_radius(grasp))
+    xs, ys = ax.get_xlim(), ax.get_ylim()
+    plt.close(fig)
+    cx, cy, half = np.mean(xs), np.mean(ys), margin * max(np.ptp(xs), np.ptp(ys)) / 2
+    return (cx - half, cx + half), (cy - 0.62 * half, cy + 0.62 * half)
+
+
+def _radius(grasp: Grasp):
+    """The example's virtual radius r (eq 32) when every contact of object 1 lies on one circle about Sigma_o1."""
+    obj = grasp.objects[0]
+    points = [obj.contact.position] + [f.position for f in obj.fingers]
+    radii = [float(np.hypot(*p)) for p in points]
+    return radii[0] if np.allclose(radii, radii[0], rtol=1e-9) and radii[0] > 0 else None
+
+
+def verdict(grasp: Grasp) -> str:
+    """The eigenvalue verdict in a line: stable or not, and the smallest omega^2 (s^-2)."""
+    w2 = dynamics.omega_squared(grasp)
+    if w2[0] > 0:
+        return rf"H positive definite: stable, smallest $\omega^2$ = {number(w2[0], 4)} s$^{{-2}}$"
+    return (rf"H not positive definite: $\omega^2_{{min}}$ = {number(w2[0], 4)} s$^{{-2}}$, "
+            rf"leaves at $e^{{{number(np.sqrt(-w2[0]), 3)}\,t}}$")
+
+
+def nudge_animation(motions, titles=None, frames: int = 40, magnify=1.0, fps: int = 10, dpi: int = 56):
+    """The grasps of ``motions`` (:class:`graspstab.dynamics.Motion`) moving, side by side.
+
+    One column per motion: the grasp drawn at ``frames`` moments evenly spread over its run
+    (displacements enlarged ``magnify`` times, a number or one per motion; the configuration
+    at rest faded behind it), titled with its eigenvalue verdict, and below it the motion's size
+    (:func:`graspstab.dynamics.nudge_size`) against time on a log scale, a marker at the moment
+    shown.  Returns the :class:`Frames` for :func:`as_html` or :func:`save_gif`.
+    """
+    motions = list(motions)
+    if not motions:
+        raise UsageError("motions", "give at least one motion")
+    magnify = np.broadcast_to(np.asarray(magnify, float), (len(motions),))
+    titles = titles or [""] * len(motions)
+    cols = len(motions)
+    fig, axes = plt.subplots(2, cols, figsize=(5.2 * cols, 5.6), facecolor="white", squeeze=False,
+                             gridspec_kw={"height_ratios": (3.2, 1.0)}, layout="constrained")
+    picks, markers, grasps = [], [], []
+    for c, (m, title, mag) in enumerate(zip(motions, titles, magnify, strict=True)):
+        top, bottom = axes[0, c], axes[1, c]
+        grasp = m.grasp
+        grasps.append(grasp)
+        xs, ys = _view(grasp)
+        top.set_xlim(*xs)
+        top.set_ylim(*ys)
+        stable = m.omega_squared[0] > 0
+        picks.append(np.unique(np.linspace(0, m.t.size - 1, frames).round().astype(int)))
+        size = m.size * MM
+        bottom.semilogy(m.t, np.maximum(size, 1e-30), color=STABLE_COLOUR if stable else UNSTABLE_COLOUR, lw=1.2)
+        bottom.set_xlabel("time t (s)", fontsize=8)
+        bottom.set_ylabel("size of the motion (mm)", fontsize=8)
+        bottom.tick_params(labelsize=7)
+        bottom.yaxis.set_major_locator(LogLocator(numticks=4))
+        bottom.yaxis.set_minor_locator(NullLocator())
+        bottom.xaxis.set_major_locator(MaxNLocator(5))
+        bottom.grid(True, lw=0.3, alpha=0.5)
+        for axis in (top.xaxis, top.yaxis):
+            axis.set_major_locator(MaxNLocator(5))
+        markers.append(bottom.plot([], [], "o", color="black", ms=5)[0])
+        top.set_title(f"{title}\n{verdict(grasp)}\n(displacements drawn {mag:g} times enlarged)", fontsize=8.5,
+                      color=STABLE_COLOUR if stable else UNSTABLE_COLOUR)
+    count = max(p.size for p in picks)
+    radii = [_radius(g) for g in grasps]
+    for c, m in enumerate(motions):  # the configuration at rest, faded, drawn once
+        _draw_at(axes[0, c], m.grasp, np.zeros(m.q.shape[1]), radii[c], faded=True)
+    moving = [[] for _ in motions]
+
+    def frame(k):
+        for c, (m, mag) in enumerate(zip(motions, magnify, strict=True)):
+            ax = axes[0, c]
+            for artist in moving[c]:
+                artist.remove()
+            i = picks[c][min(k, picks[c].size - 1)]
+            moving[c] = _draw_at(ax, m.grasp, mag * m.q[i], radii[c])
+            moving[c].append(ax.text(0.02, 0.97, f"t = {m.t[i]:.3f} s", transform=ax.transAxes, ha="left",
+                                     va="top", fontsize=8))
+            markers[c].set_data([m.t[i]], [max(m.size[i] * MM, 1e-30)])
+        return [a for group in moving for a in group] + markers
+
+    frame(0)
+    fig.canvas.draw()
+    fig.set_layout_engine("none")  # the layout of the first frame, kept: each frame renders once
+    return Frames(fig, frame, count, fps, dpi)
+
+
+class Frames(NamedTuple):
+    """An animation as a figure and a function that draws frame k into it."""
+
+    fig: object  # the matplotlib Figure
+    draw: object  # draw(k): frame k
+    count: int  # frames
+    fps: int  # frames per second when played
+    dpi: int  # resolution of each frame
+
+
+def _write(frames: Frames, writer, path) -> None:
+    with writer.saving(frames.fig, str(path), frames.dpi):
+        for k in range(frames.count):
+            frames.draw(k)
+            writer.grab_frame(facecolor="white")
+
+
+class AnimationHTML:
+    """An animation for a notebook: interactive JavaScript HTML, a still PNG for other outputs, a fixed text."""
+
+    def __init__(self, html: str, png: bytes, frames: int):
+        self.html, self.png, self.frames = html, png, frames
+
+    def _repr_html_(self):
+        return self.html
+
+    def _repr_png_(self):
+        return self.png
+
+    def __repr__(self):
+        return f"<animation: {self.frames} frames; press play>"
+
+
+def as_html(frames: Frames, name: str = "nudge", frame_format: str = "jpeg") -> AnimationHTML:
+    """The animation as matplotlib's JavaScript HTML (``HTMLWriter``, frames embedded), with a fixed element id.
+
+    matplotlib names the elements with a random uuid; it is replaced by ``name`` so that running
+    the notebook twice gives the same bytes.
+    """
+    if not re.fullmatch(r"[A-Za-z0-9_]+", name):
+        raise UsageError("name", f"letters, digits and _ only (got {name!r})")
+    with tempfile.TemporaryDirectory() as tmp, plt.rc_context({"animation.frame_format": frame_format}):
+        path = Path(tmp) / "animation.html"
+        _write(frames, mpl_animation.HTMLWriter(fps=frames.fps, embed_frames=True, default_mode="loop",
+                                                embed_limit=20), path)
+        html = path.read_text()
+    found = re.search(r"_anim_img([0-9a-f]{32})", html)
+    if found:
+        html = html.replace(found.group(1), name)
+    frames.draw(0)
+    still = io.BytesIO()
+    frames.fig.savefig(still, format="png", dpi=frames.dpi, facecolor="white", metadata={"Software": None})
+    plt.close(frames.fig)
+    return AnimationHTML(html, still.getvalue(), frames.count)
+
+
+def save_gif(frames: Frames, path) -> None:
+    """Write the animation as a GIF through Pillow (no ffmpeg)."""
+    try:
+        _write(frames, mpl_animation.PillowWriter(fps=frames.fps), path)
+    except (OSError, ValueError) as exc:
+        raise GraspError("--out", f"cannot write {path} ({getattr(exc, 'strerror', None) or exc})") from None
+    finally:
+        plt.close(frames.fig)
+
+
+def mode_shapes_drawing(grasp: Grasp, amplitude: float = 1e-3, magnify: float = 3.0, title: str = ""):
+    """Each linear mode of the grasp drawn before (grey) and after (colour), like the paper's Figure 2.
+
+    One panel per mode, ascending in omega^2: the grasp at rest (faded) and displaced along the
+    mode shape v_k by ``amplitude`` (m, the size of :func:`graspstab.dynamics.nudge_size`), drawn
+    ``magnify`` times enlarged, titled with omega^2_k and the frequency (or the growth rate).
+    """
+    w2, V = dynamics.modes(grasp)
+    n = w2.size
+    cols = 3
+    rows = int(np.ceil(n / cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(10.0, 3.4 * rows), facecolor="white", layout="constrained",
+                             squeeze=False)
+    xs, ys = _view(grasp, margin=1.05)
+    radius = _radius(grasp)
+    for k in range(rows * cols):
+        ax = axes.flat[k]
+        if k >= n:
+            ax.axis("off")
+            continue
+        ax.set_xlim(*xs)
+        ax.set_ylim(*ys)
+        _draw_at(ax, grasp, np.zeros(n), radius, faded=True)
+        _draw_at(ax, grasp, magnify * amplitude * V[:, k], radius)
+        ax.set_xlim(*xs)
+        ax.set_ylim(*ys)
+        if w2[k] > 0:
+            what = rf"$\omega^2$ = {number(w2[k], 5)} s$^{{-2}}$, {number(np.sqrt(w2[k]) / (2 * np.pi), 4)} Hz"
+        else:
+            what = rf"$\omega^2$ = {number(w2[k], 5)} s$^{{-2}}$: leaves at rate {number(np.sqrt(-w2[k]), 4)}/s"
+        ax.set_title(f"mode {k + 1}: {what}", fontsize=9, color=STABLE_COLOUR if w2[k] > 0 else UNSTABLE_COLOUR)
+        ax.tick_params(labelsize=7)
+    fig.suptitle((title + ": " if title else "") + f"the modes, each {amplitude * MM:g} mm in size, drawn {magnify:g} "
+                 "times enlarged (grey: at rest)", fontsize=10)
+    return fig

@@ -1,0 +1,376 @@
+"""Course assignments graded with Otter-Grader, written from the exercises (the one source).
+
+An *assignment* is a list of exercises of :data:`graspstab.book.exercises.EXERCISES`
+(``book/make_assignments.py`` makes one per part of the book).  :func:`master_notebook`
+writes it as an Otter master notebook: per exercise one question ``q1``, ``q2``, ...
+worth the exercise's ``points``, with
+
+* the statement;
+* the solution (its text and its code), marked for removal: ``otter assign`` turns the
+  code cell into the exercise's starter, the empty cell of the book's student notebooks;
+* a public test, the one ``grader.check("q1")`` runs in the student's notebook: it calls
+  the exercise's checker and, when the answer is not right, fails with the checker's hint
+  (``not correct: ...``), never the answer; it carries no points;
+* a hidden test, only in the autograder: the same full check, carrying the points.
+
+Nothing of an exercise is written here: statements, starters, solutions, checkers and
+points all come from :mod:`graspstab.book.exercises`.
+
+:func:`assign` runs ``otter assign`` (the student notebook and the autograder zip);
+:func:`grade_folder` grades every notebook of a folder with ``otter run``'s engine
+(locally, no Docker) and returns one row per submission, one column per question and the
+total, as the command ``python -m graspstab grade SUBMISSIONS_DIR --out scores.csv`` writes.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import logging
+import os
+import re
+import sys
+import tempfile
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from pathlib import Path
+
+import nbformat
+import yaml
+
+from ..errors import UsageError
+from .exercises import Exercise
+
+#: The folder of the committed master notebooks (written by book/make_assignments.py).
+MASTERS = Path(__file__).resolve().parents[2] / "book" / "assignments"
+
+#: The first code cell of every assignment (after Otter's own ``grader = otter.Notebook(...)``).
+SETUP = "from graspstab import exercises\nfrom graspstab.exercises import check"
+
+KERNEL = {"kernelspec": {"display_name": "Python 3", "language": "python", "name": "python3"},
+          "language_info": {"name": "python"}}
+
+_CHECK_LINE = re.compile(r'^check\("(?P<id>[\w-]+)", (?P<var>\w+)\)$')
+
+
+def question_names(exercises: Iterable[Exercise]) -> dict[str, Exercise]:
+    """The questions of an assignment, ``q1``, ``q2``, ..., in the order given.
+
+    >>> from graspstab.book.exercises import EXERCISES
+    >>> {q: e.id for q, e in question_names([EXERCISES["eq11a"], EXERCISES["fd-hessian"]]).items()}
+    {'q1': 'eq11a', 'q2': 'fd-hessian'}
+    """
+    return {f"q{k}": e for k, e in enumerate(exercises, start=1)}
+
+
+def answer_variable(exercise: Exercise) -> str:
+    """The name the student's answer is stored in: the one the starter's last line checks.
+
+    >>> from graspstab.book.exercises import EXERCISES
+    >>> answer_variable(EXERCISES["critical-kappa-case2"])
+    'kappa'
+    """
+    m = _CHECK_LINE.match(exercise.starter.splitlines()[-1])
+    if m is None or m["id"] != exercise.id:
+        raise UsageError(f"exercises[{exercise.id!r}].starter",
+                         f'must end with check("{exercise.id}", ANSWER) (got {exercise.starter.splitlines()[-1]!r})')
+    return m["var"]
+
+
+def _solution_cell(e: Exercise) -> str:
+    """The master's answer cell: the starter as Otter's prompt, the solution code to be removed."""
+    *prompt, check_line = e.starter.splitlines()
+    code = e.solution_code.splitlines()
+    if code[-1] != f"print({check_line})":
+        raise UsageError(f"exercises[{e.id!r}].solution_code", f"must end with print({check_line})")
+    if '"""' in e.starter or any(re.search(r"#\s*(BEGIN|END)\b|#\s*SOLUTION\b|#\s*PROMPT\b", line)
+                                 for line in e.starter.splitlines() + code):
+        raise UsageError(f"exercises[{e.id!r}]", "holds an Otter marker (a '#' BEGIN/END/SOLUTION/PROMPT comment)")
+    return "\n".join(['""" # BEGIN PROMPT', *prompt, '"""  # END PROMPT',
+                      "# BEGIN SOLUTION NO PROMPT", *code[:-1], "# END SOLUTION", check_line])
+
+
+def public_test(e: Exercise) -> str:
+    """The test ``grader.check`` runs: the checker's verdict, its hint when the answer is wrong; no points."""
+    var = answer_variable(e)
+    return (f'""" # BEGIN TEST CONFIG\npoints: 0\nsuccess_message: correct\n""" # END TEST CONFIG\n'
+            f"def test_hint({var}):\n"
+            f"    from graspstab.exercises import check\n\n"
+            f'    assert {var} is not None, "no {var} yet: run the answer cell above (it assigns {var})"\n'
+            f'    result = check("{e.id}", {var})\n'
+            f"    assert result, str(result)\n\n\n"
+            f"test_hint({var})")
+
+
+def hidden_test(e: Exercise, question: str) -> str:
+    """The autograder's test of ``question``: the exercise's full check, from graspstab's own module.
+
+    It carries the question's points.  Two exercises of an assignment may answer in variables of
+    the same name (``distance``; ``H33``, where one's answer passes the other's check): the test notes in the
+    graded notebook's namespace which answer it graded, and fails a later question whose variable
+    still holds that very object, i.e. whose own cell did not assign it.
+    """
+    var = answer_variable(e)
+    return (f'""" # BEGIN TEST CONFIG\nhidden: true\n""" # END TEST CONFIG\n'
+            f"def test_full_check(env, {var}):\n"
+            f"    from graspstab.book import exercises\n\n"
+            f'    graded = env.setdefault("_graspstab_graded", {{}})\n'
+            f'    earlier = graded.setdefault("{var}", {{}})\n'
+            f'    assert not any(q != "{question}" and a is {var} for q, a in earlier.items()), (\n'
+            f'        "{var} still holds the answer of " + ", ".join(q for q, a in earlier.items() if a is {var}))\n'
+            f'    earlier["{question}"] = {var}\n'
+            f'    assert exercises.check("{e.id}", {var}).correct\n\n\n'
+            f"test_full_check(globals(), {var})")
+
+
+def master_notebook(name: str, title: str, exercises: Iterable[Exercise],
+                    prose: Callable[[str], str] = str, chapters: Callable[[str], str] = str):
+    """The Otter master notebook of an assignment called ``name`` (a file stem: letters, digits, ``_``).
+
+    ``prose`` turns the exercises' MyST markdown into what Jupyter shows (e.g. ``{ref}`` roles into
+    plain text); ``chapters`` turns a chapter's file name into its title.
+    """
+    if not re.fullmatch(r"[a-z][a-z0-9_]*", name):
+        raise UsageError("name", f"an assignment name is lower-case letters, digits and _ (got {name!r})")
+    questions = question_names(exercises)
+    if not questions:
+        raise UsageError("exercises", f"assignment {name!r} has no exercise")
+    md, code, raw = nbformat.v4.new_markdown_cell, nbformat.v4.new_code_cell, nbformat.v4.new_raw_cell
+    total = sum(e.points for e in questions.values())
+    config = {"name": name, "init_cell": True, "check_all_cell": False, "export_cell": False,
+              "show_question_points": True, "run_tests": True, "tests": {"files": False, "ok_format": False},
+              "generate": {"show_hidden": False}}
+    cells = [raw("# ASSIGNMENT CONFIG\n" + yaml.safe_dump(config, sort_keys=False).strip()),
+             md(f"# {title}\n\n"
+                f"{len(questions)} questions, {total} points. Fill in each answer cell and run it, then run the "
+                "`grader.check` cell below it: it says whether the answer is correct, or gives a hint that points at "
+                "the mistake without giving the answer away. Submit this notebook (the .ipynb file), saved after "
+                "running every cell."),
+             code(SETUP)]
+    for q, e in questions.items():
+        cells += [raw(f"# BEGIN QUESTION\nname: {q}\npoints: {e.points}"),
+                  md(f"## Question {q[1:]}: {e.title}\n\nAfter the chapter *{chapters(e.chapter)}*.\n\n"
+                     f"{prose(e.statement)}"),
+                  raw("# BEGIN SOLUTION"),
+                  md(f"**Solution.** {prose(e.solution_text)}"),
+                  code(_solution_cell(e)),
+                  raw("# END SOLUTION"),
+                  raw("# BEGIN TESTS"),
+                  code(public_test(e)),
+                  code(hidden_test(e, q)),
+                  raw("# END TESTS"),
+                  raw("# END QUESTION")]
+    for k, c in enumerate(cells):
+        c["id"] = f"{name}-{k:03d}"
+    nb = nbformat.v4.new_notebook(cells=cells)
+    nb.metadata = dict(KERNEL)
+    return nb
+
+
+def master_questions(master: Path) -> dict[str, tuple[str, int]]:
+    """``{question: (exercise id, points)}`` of a master notebook, read from its cells.
+
+    >>> sorted(master_questions(MASTERS / "beyond_the_paper.ipynb").items())[0]
+    ('q1', ('eigenvalue-mm', 1))
+    """
+    nb = nbformat.read(master, as_version=4)
+    found, name = {}, None
+    for cell in nb.cells:
+        if cell.cell_type == "raw" and cell.source.startswith("# BEGIN QUESTION"):
+            fields = dict(line.split(": ", 1) for line in cell.source.splitlines()[1:])
+            name, points = fields["name"], int(fields["points"])
+        elif name and cell.cell_type == "code" and "test_full_check(" in cell.source:
+            found[name] = (re.search(r'check\("([\w-]+)"', cell.source)[1], points)
+            name = None
+    return found
+
+
+@dataclass(frozen=True)
+class Release:
+    """What ``otter assign`` wrote for one assignment."""
+
+    student: Path  # the notebook to hand out (no solutions, the public tests in its metadata)
+    solutions: Path  # the notebook with the solutions (the autograder's copy of the master)
+    autograder: Path  # the zip ``otter run`` (or Gradescope) grades with: all tests, hidden ones too
+
+
+@contextlib.contextmanager
+def _quiet():
+    """Otter's progress messages (print, logging, and what its kernels write to stderr) kept off the terminal."""
+    loggers = [logging.getLogger(n) for n in ("otter", "")]
+    levels = [lg.level for lg in loggers]
+    for lg in loggers:
+        lg.setLevel(logging.ERROR)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    saved = os.dup(2)
+    try:
+        with open(os.devnull, "w") as devnull:
+            os.dup2(devnull.fileno(), 2)  # the kernels Otter starts inherit file descriptor 2
+            with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+                yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+        for lg, level in zip(loggers, levels, strict=True):
+            lg.setLevel(level)
+
+
+def assign(master: Path | str, out: Path | str, run_tests: bool = False) -> Release:
+    """Run ``otter assign`` on a master notebook, writing ``out/student`` and ``out/autograder``.
+
+    ``run_tests`` has Otter run every test on the solutions first (a few seconds more).
+    """
+    from otter.assign import main as otter_assign
+
+    master, out = Path(master).resolve(), Path(out).resolve()
+    if not master.is_file():
+        raise UsageError("master", f"no master notebook {master}")
+    with _quiet():
+        otter_assign(str(master), str(out), no_pdfs=True, no_run_tests=not run_tests)
+    zips = sorted((out / "autograder").glob("*.zip"))
+    if len(zips) != 1:
+        raise UsageError(str(out / "autograder"), f"expected one autograder zip, found {len(zips)}")
+    return Release(out / "student" / master.name, out / "autograder" / master.name, zips[0])
+
+
+def model_answer(exercise: Exercise):
+    """The exercise's answer as its solution code computes it (what it prints is swallowed).
+
+    >>> from graspstab.book.exercises import EXERCISES
+    >>> round(model_answer(EXERCISES["fingertip-distance"]), 6)
+    0.025
+    """
+    from . import exercises
+
+    namespace = {"check": exercises.check, "exercises": exercises}
+    with contextlib.redirect_stdout(io.StringIO()):
+        exec(exercise.solution_code, namespace)  # noqa: S102
+    return namespace[answer_variable(exercise)]
+
+
+def student_feedback(student: Path | str, question: str, **answers) -> str:
+    """What ``grader.check(question)`` prints in the student notebook ``student`` when its namespace holds ``answers``.
+
+    Runs the question's public tests, as the student's notebook does (in a scratch folder, where
+    Otter writes its log).
+    """
+    import otter
+
+    student = Path(student).resolve()
+    with tempfile.TemporaryDirectory(prefix="graspstab-check-") as tmp, contextlib.chdir(tmp), _quiet():
+        return repr(otter.Notebook(str(student)).check(question, global_env=dict(answers)))
+
+
+# -- grading a folder ------------------------------------------------------------------------------
+def _submissions(folder: Path) -> list[Path]:
+    if not folder.exists():
+        raise UsageError("SUBMISSIONS_DIR", f"no folder {folder}")
+    if not folder.is_dir():
+        raise UsageError("SUBMISSIONS_DIR", f"{folder} is a file, not a folder of submissions")
+    entries = [p for p in folder.iterdir() if not p.name.startswith(".")]
+    if not entries:
+        raise UsageError("SUBMISSIONS_DIR", f"{folder} is empty")
+    notebooks = sorted(p for p in entries if p.suffix == ".ipynb" and p.is_file())
+    if not notebooks:
+        raise UsageError("SUBMISSIONS_DIR", f"no notebooks (.ipynb) in {folder}")
+    return notebooks
+
+
+def _assignment_of(path: Path) -> str:
+    """The Otter assignment name stored in a submission, checking that it is a readable notebook."""
+    try:
+        nb = nbformat.read(path, as_version=4)
+    except Exception as exc:  # nbformat raises JSON, Unicode, validation and OS errors alike
+        raise UsageError("", f"not a readable notebook ({type(exc).__name__}: {exc})", str(path)) from None
+    name = (nb.get("metadata", {}).get("otter") or {}).get("assignment_name")
+    if not isinstance(name, str):
+        raise UsageError("", "not a notebook of an Otter assignment (no assignment name in its metadata; "
+                         "hand out the student notebooks `otter assign` writes)", str(path))
+    return name
+
+
+def _check_out(out: Path) -> None:
+    if out.is_dir():
+        raise UsageError("--out", f"{out} is a folder; give a file name such as scores.csv")
+    if not out.parent.is_dir():
+        raise UsageError("--out", f"cannot write {out}: no folder {out.parent}")
+    if not os.access(out.parent, os.W_OK) or (out.exists() and not os.access(out, os.W_OK)):
+        raise UsageError("--out", f"cannot write {out}: permission denied")
+
+
+def _score(value: float) -> str:
+    """A score as the CSV shows it: whole points without a decimal point."""
+    return f"{value:g}"
+
+
+def grade_folder(folder: Path | str, out: Path | str | None = None, masters: Path | str = MASTERS,
+                 progress: Callable[[str], None] | None = None, note: Callable[[str], None] | None = None):
+    """Grade every notebook in ``folder`` with the autograder of its assignment.
+
+    All submissions must belong to one assignment (a master notebook ``masters/NAME.ipynb``).
+    Returns a pandas DataFrame, one row per submission file (by name), one column per question
+    (the points earned) and ``total``; writes it to ``out`` as CSV when given.  Bad input (no
+    folder, no notebooks, an unreadable one, two assignments mixed, an unwritable ``out``)
+    raises :class:`~graspstab.errors.UsageError` before anything is graded.
+    """
+    import pandas as pd
+    from nbclient.exceptions import DeadKernelError
+    from otter.api import grade_submission
+
+    folder, masters = Path(folder), Path(masters)
+    if out is not None:
+        out = Path(out)
+        _check_out(out)
+    notebooks = _submissions(folder)
+    names = {p: _assignment_of(p) for p in notebooks}
+    assignments = sorted(set(names.values()))
+    if len(assignments) > 1:
+        first = {a: next(p.name for p, n in names.items() if n == a) for a in assignments}
+        raise UsageError("SUBMISSIONS_DIR", f"submissions of {len(assignments)} assignments ("
+                         + ", ".join(f"{a}: e.g. {f}" for a, f in first.items()) + "); grade each in its own folder")
+    master = masters / f"{assignments[0]}.ipynb"
+    if not master.is_file():
+        raise UsageError("", f"no assignment {assignments[0]!r} (no master notebook {master})",
+                         str(notebooks[0]))
+    questions = master_questions(master)
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="graspstab-grade-") as tmp:
+        release = assign(master, Path(tmp) / "release")
+        for k, path in enumerate(notebooks):
+            # under the name the student notebook had: its first cell, grader = otter.Notebook("NAME.ipynb"),
+            # reads that file, and each grader.check cell then grades its question right after the answer
+            copy = Path(tmp) / f"submission{k}" / master.name
+            copy.parent.mkdir()
+            nb = nbformat.read(path, as_version=4)
+            nb.metadata["kernelspec"] = dict(KERNEL["kernelspec"])  # this machine's Python, whatever the student's was
+            nbformat.write(nb, copy)
+            failure = None
+            try:
+                with _quiet():
+                    results = grade_submission(str(copy), str(release.autograder), quiet=True)
+                failure = results.catastrophic_error
+            except DeadKernelError as exc:  # the submission ended its own kernel (os._exit, a crash)
+                failure = exc
+            except Exception as exc:  # Otter itself failed (the student's own errors are caught inside)
+                raise UsageError("", f"could not be graded ({type(exc).__name__}: {exc})", str(path)) from None
+            row = {"submission": path.name}
+            if failure is not None:
+                row |= dict.fromkeys(questions, 0.0)
+                if note:
+                    what = str(failure).splitlines()[0] if str(failure).strip() else "no message"
+                    note(f"{path.name} could not be run to the end ({type(failure).__name__}: {what}): 0 points")
+            else:
+                row |= {q: float(results.get_score(q)) for q in questions}
+            row["total"] = sum(row[q] for q in questions)
+            rows.append(row)
+            if progress:
+                progress(f"graded {path.name}: {_score(row['total'])} of "
+                         f"{_score(sum(p for _, p in questions.values()))} points")
+    table = pd.DataFrame(rows, columns=["submission", *questions, "total"]).set_index("submission")
+    if out is not None:
+        try:
+            out.write_text(table.to_csv(float_format="%g"))
+        except OSError as exc:
+            raise UsageError("--out", f"cannot write {out} ({exc.strerror or exc})") from None
+    return table

@@ -1,0 +1,118 @@
+"""The motion linearised about the equilibrium: M0 eps_ddot + H eps = 0.
+
+Expanding U(eps) to second order (eq 37, with G = 0 at the equilibrium) and T at eps = 0 gives
+M0 eps_ddot + H eps = 0, M0 = M(0) the mass matrix at rest.  Its solutions are the modes
+eps = v cos(omega t), H v = omega^2 M0 v: a generalized eigenvalue problem.  M0 is positive
+definite, so by Sylvester's law of inertia the omega^2 have the signs of the eigenvalues of H: the
+verdict is the paper's.  omega^2 > 0 is a frequency squared (s^-2); omega^2 < 0 a growth rate
+squared, the motion leaving as exp(sqrt(-omega^2) t).
+
+The unit-free margin of :mod:`graspstab.design.margin` is the same kind of problem against a
+metric of the motion, Mm, in place of M0: H v = lambda Mm v.  With mu the eigenvalues of
+Mm v = mu M0 v, each omega^2_k lies between mu_min lambda_k and mu_max lambda_k (the generalized
+Ostrowski bounds: the Rayleigh quotients multiply), :func:`omega_squared_bounds`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..core.hessians import hessian
+from ..core.model import Grasp
+from ..core.stability import sign_fixed
+from ..design.margin import motion_metric, stiffness_scale, unit_free_eigenvalues
+from .mechanics import System
+
+
+def mass_matrix(grasp: Grasp, eps=None) -> np.ndarray:
+    """M(eps) of T = 1/2 eps_dot^T M eps_dot, shape batch + (n, n); at rest (M0) when eps is None.
+
+    Entries in kg (two lengths), kg m (a length and alpha_3), kg m^2 (alpha_3 twice).
+
+    >>> from graspstab import paper
+    >>> M0 = mass_matrix(paper.example_grasp(3, 30.0, inertia=True))
+    >>> print(f"{M0[0, 0]:.3f} kg")  # alpha_1 moves both objects: m_1 + m_2
+    0.100 kg
+    """
+    system = System(grasp)
+    n = grasp.n_coordinates
+    q = [0.0] * n if eps is None else [np.asarray(eps, float)[..., k] for k in range(n)]
+    M = system.mass_matrix(q)
+    if grasp.batch_shape != () and eps is None:
+        M = M.reshape(grasp.batch_shape + (n, n))
+    return M
+
+
+def _generalized(H: np.ndarray, M: np.ndarray, vectors: bool = False):
+    """Eigenvalues (and M-orthonormal eigenvectors) of H v = w M v, batched, by Cholesky reduction."""
+    L = np.linalg.cholesky(M)
+    X = np.linalg.solve(L, H)  # L^-1 H
+    S = np.linalg.solve(L, np.swapaxes(X, -1, -2))  # L^-1 H L^-T (H symmetric)
+    S = 0.5 * (S + np.swapaxes(S, -1, -2))
+    if not vectors:
+        return np.linalg.eigvalsh(S)
+    w, Y = np.linalg.eigh(S)
+    V = np.linalg.solve(np.swapaxes(L, -1, -2), Y)  # L^-T y: M-orthonormal
+    return w, V
+
+
+def omega_squared(grasp: Grasp) -> np.ndarray:
+    """omega^2 of H v = omega^2 M0 v, ascending, s^-2, shape batch + (n,): batched like ``eigenvalues``.
+
+    >0: a natural frequency squared; <0: the square of the rate at which the motion leaves,
+    exp(sqrt(-omega^2) t).  Case 3 of the example has a translation mode of its own (eq 24 with
+    four rolling fingers: H_11 = 4 k), so one omega^2 is 4 k / (m_1 + m_2) = 20000 s^-2:
+
+    >>> from graspstab import paper
+    >>> w2 = omega_squared(paper.example_grasp(3, 30.0, inertia=True))
+    >>> [f"{x:.6g}" for x in w2]
+    ['11071.9', '11330.5', '20000', '39928.1', '43069.5']
+    """
+    return _generalized(hessian(grasp), mass_matrix(grasp))
+
+
+def modes(grasp: Grasp):
+    """The linear modes: (omega^2 ascending, shapes as columns), one grasp or a batch.
+
+    Each shape v is scaled so that the nudge eps = v moves the objects' mass by 1 m root mean
+    square (v^T M0 v = m_1 + m_2; see :func:`nudge_size`), its first large component positive.
+    """
+    H, M = hessian(grasp), mass_matrix(grasp)
+    w, V = _generalized(H, M, vectors=True)
+    total = _total_mass(grasp)
+    return w, sign_fixed(V * np.sqrt(total)[..., None, None])
+
+
+def _total_mass(grasp: Grasp) -> np.ndarray:
+    m1, m2 = (np.asarray(o.inertia.mass, float) for o in grasp.objects)
+    return np.broadcast_to(m1 + m2, grasp.batch_shape)
+
+
+def nudge_size(grasp: Grasp, eps) -> np.ndarray:
+    """How far a displacement eps moves the objects: sqrt(eps^T M0 eps / (m_1 + m_2)), m.
+
+    For rigid bodies sum_i (m_i |dx_gi|^2 + I_i dzeta_i^2) is the integral of |dx|^2 over their
+    mass, so this is the root mean square displacement of the objects' material (to first order).
+
+    >>> from graspstab import paper
+    >>> g = paper.example_grasp(2, 30.0, inertia=True)
+    >>> print(f"{float(nudge_size(g, [1e-3, 0, 0, 0, 0])):.4f} m")  # alpha_1 shifts both objects alike
+    0.0010 m
+    """
+    eps = np.asarray(eps, float)
+    M = mass_matrix(grasp)
+    return np.sqrt(np.einsum("...i,...ij,...j->...", eps, M, eps) / _total_mass(grasp))
+
+
+def omega_squared_bounds(grasp: Grasp) -> np.ndarray:
+    """Where the unit-free margin puts omega^2: per mode [low, high], s^-2, shape batch + (n, 2).
+
+    lambda_k = k_bar x (unit-free eigenvalue k) solves H v = lambda Mm v with the motion metric Mm
+    of :func:`graspstab.design.margin.motion_metric`; mu_min, mu_max are the extreme eigenvalues of
+    Mm v = mu M0 v.  Then omega^2_k lies in [mu_min lambda_k, mu_max lambda_k] (for lambda_k < 0 the
+    ends swap): the two problems share their signs and differ by at most the spread of mu.
+    """
+    lam = unit_free_eigenvalues(grasp) * stiffness_scale(grasp)[..., None]
+    mu = _generalized(motion_metric(grasp), mass_matrix(grasp))
+    lo, hi = mu[..., :1] * lam, mu[..., -1:] * lam
+    return np.stack([np.minimum(lo, hi), np.maximum(lo, hi)], -1)

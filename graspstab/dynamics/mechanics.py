@@ -1,0 +1,619 @@
+"""The equations of motion: the exact potential U(epsilon), its gradient, the objects' kinetic energy.
+
+The configuration is the paper's epsilon: alpha_1 .. alpha_5 of eq (16) when the objects slide on
+each other, alpha_1 .. alpha_4 of eq (28) when they roll (alpha_5 = -alpha_4, eq 27).  The
+fingertips are massless, as in the paper: a rolling one follows eq (21), a sliding one sits where
+its spring's energy is stationary along the surface, eq (17.a).  So the potential is the springs'
+energy of eqs (14)-(15) at the finite motion, and the kinetic energy is the two objects',
+
+    T = 1/2 eps_dot^T M(eps) eps_dot,  M = sum_i m_i J_i^T J_i + I_i z_i z_i^T,
+
+where J_i = d x_gi / d eps is the Jacobian of object i's centre of mass and z_i = d zeta_i / d eps
+that of its turn (both from eq 6).  Lagrange's equations are then
+
+    M(eps) eps_ddot = -dU/deps - sum_i m_i J_i^T (dJ_i/dt eps_dot),
+
+with no gravity (the paper has none).
+
+Where eq (6) puts object i, in the fixed frame Sigma_c (the contact point before the motion, x
+axis from object 1 to object 2): a point X of the object goes to
+
+    a - Rot(alpha_3) c_coi + Rot(zeta_i) (X + c_coi),  a = (alpha_1, alpha_2),
+    zeta_i = alpha_3 + kappa_coi alpha_{4 or 5}                                    (6.b)
+
+(the centre -c_coi of its circle at the contact between the objects moves by delta x_coi of
+6.a, and the object turns by zeta_i = delta zeta_coi about it).
+
+Everything is written out by hand for finite motions, with plane vectors as complex numbers
+(x + iy: Rot(theta) v is exp(i theta) v, and (Rot(theta) - I) v is expm1(i theta) v, exact for
+small theta).  The same code runs on Python numbers (one grasp, one configuration: the fast path
+of an integration) and on numpy arrays (a batch of grasps, or every sample of a trajectory at
+once), which broadcast.  U is evaluated relative to the equilibrium, U - U(0) = sum_ij f_ij^T d_ij
++ 1/2 d_ij^T K_ij d_ij with d_ij = delta x_fij of eq (13), so that a nudge's energy is not lost in
+the rounding of U(0).  tests/test_dynamics.py checks U against
+:func:`graspstab.exact.energy.potential_energy`, dU/deps against finite differences of it, M
+against finite differences of the objects' poses from
+:func:`graspstab.exact.displacement.object_transform`, and the contact forces against Newton's
+third law and the balance of moments.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from ..core.frames import grasp_frames
+from ..core.model import Grasp
+from ..errors import GraspError
+
+#: Newton's method for the beta of a sliding fingertip, eq (17.a), stops after a step below this (rad):
+#: it converges quadratically, so the beta it returns is then within about the square of it, 1e-18.
+BETA_TOL = 1e-9
+BETA_ITERATIONS = 40
+
+
+def as_complex(v):
+    """Plane vectors (..., 2) as complex numbers x + iy."""
+    v = np.asarray(v, float)
+    return v[..., 0] + 1j * v[..., 1]
+
+
+def as_vector(z) -> np.ndarray:
+    """Complex numbers as plane vectors (..., 2)."""
+    z = np.asarray(z)
+    return np.stack([z.real, z.imag], -1)
+
+
+def _is_scalar(x) -> bool:
+    return isinstance(x, (float, int))
+
+
+def _expm1i(theta):
+    """exp(i theta) - 1 = (cos theta - 1) + i sin theta, without cancellation: (Rot(theta) - I) as a number."""
+    if _is_scalar(theta):
+        s = math.sin(0.5 * theta)
+        return complex(-2.0 * s * s, math.sin(theta))
+    s = np.sin(0.5 * theta)
+    return -2.0 * s * s + 1j * np.sin(theta)
+
+
+def _cos(x):
+    return math.cos(x) if _is_scalar(x) else np.cos(x)
+
+
+def _largest(x) -> float:
+    return abs(x) if _is_scalar(x) else float(np.max(np.abs(x)))
+
+
+def check_dynamics_grasp(grasp: Grasp) -> None:
+    """Raise GraspError unless the grasp has what the motion needs: inertia, and round contacts only."""
+    for i, obj in enumerate(grasp.objects):
+        if obj.inertia is None:
+            raise GraspError(
+                f"objects[{i}].inertia",
+                "missing: the motion needs each object's mass, moment_of_inertia and centre_of_mass "
+                "(the grasp file's \"inertia\"; `graspstab example ... --inertia` writes the example's)")
+        for j, f in enumerate(obj.fingers):
+            if np.any(np.asarray(f.curvature) == 0) or np.any(np.asarray(f.finger_curvature) == 0):
+                raise GraspError(
+                    grasp.finger_label(i, j),
+                    "a flat contact (curvature or finger_curvature 0): graspstab.dynamics covers round "
+                    "contacts only; the exact energy it is built on (graspstab.exact) turns each fingertip "
+                    "about the centres of curvature, which a flat surface has at infinity")
+    if not any(obj.fingers for obj in grasp.objects):
+        raise GraspError("objects", "no finger holds either object: there is no potential to move in")
+
+
+class FingerParameters(NamedTuple):
+    """What the motion needs of finger j on object i (numbers, or arrays over a batch)."""
+
+    on: int  # its object, 0 or 1
+    rolling: bool  # friction at the fingertip: it rolls (eq 21); otherwise it slides (eq 17.a)
+    name: str  # e.g. "11"
+    r: complex  # coi R_cij as a unit complex number
+    p: complex  # coi p_cij of eq (12), m
+    pf: float  # 1 / kappa~_ij: cij p_fij = pf u_1 (eq 2), m
+    rc: float  # 1 / kappa_cij, m
+    rho: float  # kappa~ / kappa_cij of eq (21)
+    kp: float  # (k_x + k_y) / 2: K v = kp v + km conj(v), N/m
+    km: float  # (k_x - k_y) / 2, N/m
+    f: complex  # f_ij of eq (5) in Sigma_fij, N
+    rp: float  # rho pf of a rolling fingertip (d beta / d zeta times pf, eq 21), 0 for a sliding one, m
+
+
+_ARRAY_FIELDS = ("r", "p", "pf", "rc", "rho", "kp", "km", "f", "rp")
+
+
+class Stack(NamedTuple):
+    """A batch's fingers stacked on a last axis: every field (B, F), ``rolling`` and ``sel1`` (F,)."""
+
+    fingers: FingerParameters  # fields (B, F); ``on``, ``rolling`` (F,)
+    fc: np.ndarray  # c_coi of each finger's object, (B, F) complex
+    fkappa: np.ndarray  # kappa_coi of each finger's object, (B, F)
+    sel1: np.ndarray  # 1.0 where the finger holds object 2, (F,)
+    rolling: np.ndarray | bool  # True / False when all fingers agree, else the sliding fingers' indices
+
+
+class Configuration(NamedTuple):
+    """The objects at one configuration: alpha (5), each object's turn and the rotations of eq (6)."""
+
+    alpha: list  # alpha_1 .. alpha_5 of eq (16)
+    zeta: tuple  # zeta_1, zeta_2 of eq (6.b), rad
+    e3m1: complex  # exp(i alpha_3) - 1: Rot(alpha_3) - I
+    ezm1: tuple  # exp(i zeta_i) - 1: Rot(zeta_i) - I
+    stacked: tuple | None = None  # for a batch: a, e3m1, zeta and ezm1 of each finger's object, (..., B, F)
+
+
+class FingerState(NamedTuple):
+    """A fingertip at one configuration (numbers, or arrays)."""
+
+    beta: float  # its direction on the object's circle, from the initial normal (eq 13), rad
+    ebm1: complex  # exp(i beta) - 1
+    moved: complex  # Sigma_cij after the motion, seen from the initial Sigma_coi (eq 11.a before R^T), m
+    dxf: complex  # delta x_fij of eq (13), in Sigma_fij, m
+    w: complex  # the spring's force K (x0 + dxf), pressing positive, in Sigma_fij, N
+    ew: complex  # w in the current normal frame exp(-i beta) w: real part normal, imaginary tangential, N
+
+
+def _beta_newton(fp: FingerParameters, base, beta):
+    """Newton's method on dU_ij/dbeta = 0 (eq 17.a) from ``beta``."""
+    pf, kp, km = fp.pf, fp.kp, fp.km
+    scalar = _is_scalar(beta)
+    for _ in range(BETA_ITERATIONS):
+        if scalar:
+            sh, ch = math.sin(0.5 * beta), math.cos(0.5 * beta)
+        else:
+            sh, ch = np.sin(0.5 * beta), np.cos(0.5 * beta)
+        sb = 2.0 * sh * ch
+        ebm1 = -2.0 * sh * sh + 1j * sb  # exp(i beta) - 1
+        u = pf * ebm1
+        ew = (1.0 + ebm1).conjugate() * (base + kp * u + km * u.conjugate())
+        step = ew.imag / (pf * (kp - km * (1.0 - 2.0 * sb * sb)) - ew.real)  # g / h, both divided by pf
+        beta = beta - step
+        if _largest(step) <= BETA_TOL:
+            break
+    return beta
+
+
+def _finger_state(fp: FingerParameters, rolling, a, e3m1, fc, zeta_f, ezm1_f, guess) -> FingerState:
+    """One fingertip (or a stack of them): eqs (6.a), (11.a), (13), beta of (21) or (17.a).
+
+    ``rolling``: True, False, or for a stack an index array of its sliding fingers.
+    """
+    moved = a - e3m1 * fc + ezm1_f * fp.p  # (6.a) and (11.a)
+    dxc = fp.r.conjugate() * moved  # (11.a): R^T [...]
+    base = fp.f + fp.kp * dxc + fp.km * dxc.conjugate()  # K (x0 + dxc)
+    if rolling is True:
+        beta = fp.rho * zeta_f  # (21)
+    elif rolling is False:
+        beta = _beta_newton(fp, base, guess)  # (17.a)
+    else:  # a stack with both kinds: Newton on the sliding columns only
+        beta = fp.rho * zeta_f
+        sl = rolling
+        part = FingerParameters(*(x[..., sl] if np.ndim(x) else x for x in fp))
+        beta[..., sl] = _beta_newton(part, base[..., sl], guess[..., sl])
+    ebm1 = _expm1i(beta)
+    u = fp.pf * ebm1
+    w = base + fp.kp * u + fp.km * u.conjugate()
+    return FingerState(beta, ebm1, moved, dxc + u, w, (1.0 + ebm1).conjugate() * w)
+
+
+def _finger_gradient(fp: FingerParameters, s: FingerState, e3, fc, ez_f):
+    """A fingertip's share of dU/dalpha: its force R w (Sigma_c axes), dU/dzeta_i, and dU/dalpha_3.
+
+    Re(conj(i X) Y) = Im(conj(X) Y) turns each derivative of Rot(theta) X along theta into one product.
+    """
+    wc = fp.r * s.w  # R w: the spring's force in Sigma_c axes
+    g_zeta = ((ez_f * fp.p).conjugate() * wc).imag + fp.rp * s.ew.imag  # + (dU/dbeta) (dbeta/dzeta), eq (21)
+    return wc, g_zeta, g_zeta - ((e3 * fc).conjugate() * wc).imag
+
+
+class System:
+    """One grasp, or a batch of grasps of the same structure, ready for the equations of motion.
+
+    For a single grasp every parameter is a Python number (fast scalar arithmetic, a loop over
+    the fingers); for a batch, a numpy array over the batch (flattened to one axis), and the
+    fingers are stacked on a last axis.  Configurations are sequences of n coordinates, each a
+    number or an array that broadcasts with the parameters (for a batch, its last axis the batch).
+    """
+
+    def __init__(self, grasp: Grasp):
+        check_dynamics_grasp(grasp)
+        self.grasp = grasp
+        self.n = grasp.n_coordinates
+        shape = grasp.batch_shape
+        self.shape = shape
+        self.size = int(np.prod(shape))
+        frames = grasp_frames(grasp)
+
+        def num(x, complex_=False):
+            x = np.asarray(x, float)
+            if complex_:
+                x = as_complex(x)
+            if shape == ():
+                return complex(x) if complex_ else float(x)
+            return np.broadcast_to(x, shape).reshape(-1).copy()
+
+        self.c = tuple(num(o.co_c_co, complex_=True) for o in frames.objects)  # c_coi of eq (7)
+        self.kappa = tuple(num(o.kappa_co) for o in frames.objects)
+        # the centre of mass seen from Sigma_coi's origin -c_coi, Sigma_c axes
+        self.d = tuple(num(o.point_in_c(obj.inertia.centre) + o.co_c_co, complex_=True)
+                       for o, obj in zip(frames.objects, grasp.objects, strict=True))
+        self.mass = tuple(num(obj.inertia.mass) for obj in grasp.objects)
+        self.moment = tuple(num(obj.inertia.moment) for obj in grasp.objects)
+        self.fingers = tuple(
+            FingerParameters(
+                on=i, rolling=finger.friction, name=finger.name or f"{i + 1}{j + 1}",
+                r=num(fr.co_R_c[..., :, 0], complex_=True), p=num(fr.co_p_c, complex_=True),
+                pf=num(1.0 / fr.kappa_t), rc=num(1.0 / fr.kappa_c), rho=num(fr.kappa_t / fr.kappa_c),
+                kp=num(0.5 * (fr.K[..., 0] + fr.K[..., 1])), km=num(0.5 * (fr.K[..., 0] - fr.K[..., 1])),
+                f=num(fr.f, complex_=True),
+                rp=num(1.0 / fr.kappa_c if finger.friction else 0.0 * fr.kappa_c))
+            for fr, (i, j, finger) in zip(frames.fingers, grasp.fingers, strict=True))
+        self.names = tuple(fp.name for fp in self.fingers)
+        self.source = None if shape == () else np.arange(self.size)  # each member's index in grasp's flat batch
+        self._restack()
+
+    def _restack(self):
+        self.beta_guess = [0.0] * len(self.fingers)  # the last sliding betas: Newton's start
+        self.stack_guess = 0.0
+        if self.source is None:
+            self.stack = None
+            return
+        fs = self.fingers
+        stacked = {name: np.stack([getattr(fp, name) for fp in fs], -1) for name in _ARRAY_FIELDS}
+        on = np.array([fp.on for fp in fs])
+        rolling = np.array([fp.rolling for fp in fs])
+        sel1 = (on == 1).astype(float)
+        fp = FingerParameters(on=on, rolling=rolling, name="", **stacked)
+        fc = self.c[0][:, None] + sel1 * (self.c[1] - self.c[0])[:, None]
+        fkappa = self.kappa[0][:, None] + sel1 * (self.kappa[1] - self.kappa[0])[:, None]
+        flag = bool(rolling[0]) if np.all(rolling == rolling[0]) else np.flatnonzero(~rolling)
+        self.stack = Stack(fp, fc, fkappa, sel1, flag)
+
+    def take(self, index) -> System:
+        """A batch system of the members ``index`` (an int array; a single grasp's numbers are repeated)."""
+        index = np.asarray(index, int).ravel()
+
+        def pick(x):
+            return np.full(index.shape, x) if np.ndim(x) == 0 else np.asarray(x)[index]
+
+        out = copy.copy(self)
+        out.c, out.kappa, out.d = (tuple(pick(x) for x in getattr(self, name)) for name in ("c", "kappa", "d"))
+        out.mass, out.moment = (tuple(pick(x) for x in getattr(self, name)) for name in ("mass", "moment"))
+        out.fingers = tuple(fp._replace(**{name: pick(getattr(fp, name)) for name in _ARRAY_FIELDS})
+                            for fp in self.fingers)
+        out.size, out.shape = int(index.size), index.shape
+        out.source = np.zeros(index.shape, int) if self.source is None else self.source[index]
+        out._restack()
+        return out
+
+    def hessians(self) -> np.ndarray:
+        """H of eq (24) or (29) at rest for each member, (n, n) for one grasp, (B, n, n) for a batch."""
+        from ..core.hessians import hessian
+
+        H = hessian(self.grasp)
+        return H if self.source is None else H.reshape((-1, self.n, self.n))[self.source]
+
+    # -- coordinates ---------------------------------------------------------------------------
+    def alpha(self, q) -> list:
+        """alpha of eq (16) from epsilon: eq (27) when the objects roll."""
+        q = list(q)
+        return q if self.n == 5 else q + [-q[3]]
+
+    def to_epsilon(self, g_alpha: list) -> list:
+        """A gradient in alpha (5) as one in epsilon: A g (eq 29)."""
+        return g_alpha if self.n == 5 else g_alpha[:3] + [g_alpha[3] - g_alpha[4]]
+
+    def turns(self, alpha):
+        """zeta_i = delta zeta_coi of eq (6.b), for both objects."""
+        return (alpha[2] + self.kappa[0] * alpha[3], alpha[2] + self.kappa[1] * alpha[4])
+
+    def configuration(self, q) -> Configuration:
+        """alpha, the objects' turns and the rotations of eq (6) at epsilon = q."""
+        alpha = self.alpha(q)
+        zeta = self.turns(alpha)
+        cfg = Configuration(alpha, zeta, _expm1i(alpha[2]), (_expm1i(zeta[0]), _expm1i(zeta[1])))
+        return cfg if self.stack is None else cfg._replace(stacked=self._stacked(cfg))
+
+    def _stacked(self, cfg: Configuration):
+        """The object quantities each stacked finger needs: a, e3m1, zeta and ezm1 of its object, (..., B, F)."""
+        sel1 = self.stack.sel1
+        z0, z1 = np.asarray(cfg.zeta[0])[..., None], np.asarray(cfg.zeta[1])[..., None]
+        e0, e1 = np.asarray(cfg.ezm1[0])[..., None], np.asarray(cfg.ezm1[1])[..., None]
+        a = np.asarray(cfg.alpha[0] + 1j * cfg.alpha[1])[..., None]
+        return a, np.asarray(cfg.e3m1)[..., None], z0 + sel1 * (z1 - z0), e0 + sel1 * (e1 - e0)
+
+    # -- the potential, eqs (6), (11), (13), (15), (17.a), (21) -------------------------------------
+    def springs(self, q, cfg: Configuration | None = None):
+        """Every fingertip at configuration q: eqs (6.a), (11.a), (13), with beta of (21) or (17.a).
+
+        A list of :class:`FingerState` per finger; for a batch one FingerState of arrays (..., B, F).
+        """
+        cfg = self.configuration(q) if cfg is None else cfg
+        if self.stack is not None:
+            st = self.stack
+            a, e3m1, zf, ezf = cfg.stacked
+            guess = self.stack_guess if np.shape(self.stack_guess) == np.shape(zf) else np.zeros(np.shape(zf))
+            s = _finger_state(st.fingers, st.rolling, a, e3m1, st.fc, zf, ezf, guess)
+            if st.rolling is not True:
+                self.stack_guess = s.beta
+            return s
+        alpha, zeta, e3m1, ez, _ = cfg
+        a = alpha[0] + 1j * alpha[1]
+        states = []
+        for k, fp in enumerate(self.fingers):
+            i = fp.on
+            guess = self.beta_guess[k]
+            if np.shape(guess) != np.shape(zeta[i]):  # a new shape of configurations: start at rest
+                guess = 0.0 if np.ndim(zeta[i]) == 0 else np.zeros(np.shape(zeta[i]))
+            s = _finger_state(fp, fp.rolling, a, e3m1, self.c[i], zeta[i], ez[i], guess)
+            if not fp.rolling:
+                self.beta_guess[k] = s.beta
+            states.append(s)
+        return states
+
+    def finger_states(self, states) -> list[FingerState]:
+        """The states of :meth:`springs` as one FingerState per finger (a batch's stack split)."""
+        if self.stack is None:
+            return states
+        return [FingerState(*(np.asarray(x)[..., k] for x in states)) for k in range(len(self.fingers))]
+
+    def second_derivative_in_beta(self, states) -> list:
+        """d^2 U_ij / dbeta^2 at each fingertip, J/rad^2: > 0 is eq (17.b) (condition 20 at rest)."""
+        return [fp.pf * (fp.pf * (fp.kp - fp.km * _cos(2.0 * s.beta)) - s.ew.real)
+                for fp, s in zip(self.fingers, self.finger_states(states), strict=True)]
+
+    def potential(self, q, states=None):
+        """U(eps) - U(0), J: eqs (14)-(15) relative to the equilibrium, without cancellation.
+
+        Per finger f^T d + 1/2 d^T K d = 1/2 Re(conj(d) (f + w)), d = delta x_fij, w = f + K d.
+        """
+        states = self.springs(q) if states is None else states
+        if self.stack is not None:
+            return np.sum(0.5 * (states.dxf.conjugate() * (self.stack.fingers.f + states.w)).real, -1)
+        return sum(0.5 * (s.dxf.conjugate() * (fp.f + s.w)).real for fp, s in zip(self.fingers, states, strict=True))
+
+    def rest_potential(self):
+        """U(0) = sum_ij 1/2 f_ij^T K_ij^{-1} f_ij, J: eq (15) at the equilibrium."""
+        return sum(0.5 * (fp.f.real ** 2 / (fp.kp + fp.km) + fp.f.imag ** 2 / (fp.kp - fp.km))
+                   for fp in self.fingers)
+
+    def gradient_alpha(self, q, states=None, cfg: Configuration | None = None):
+        """dU/dalpha (5 components) and each finger's force in Sigma_c axes, R w (complex).
+
+        dU/dalpha = sum_ij (d delta x_fij / dalpha)^T w_ij.  A rolling fingertip's beta follows
+        eq (21), so its beta derivative counts; a sliding one's does not, since dU_ij/dbeta = 0
+        there (eq 17.a: the envelope theorem).  The forces are a list per finger (for a batch,
+        an array (..., B, F)).
+        """
+        cfg = self.configuration(q) if cfg is None else cfg
+        states = self.springs(q, cfg) if states is None else states
+        e3 = 1.0 + cfg.e3m1
+        if self.stack is not None:
+            st = self.stack
+            a, e3m1, zf, ezf = cfg.stacked
+            wc, g_zeta, g3 = _finger_gradient(st.fingers, states, 1.0 + e3m1, st.fc, 1.0 + ezf)
+            total = np.sum(wc, -1)
+            gk = st.fkappa * g_zeta
+            gs1 = np.sum(gk * st.sel1, -1)
+            return [total.real, total.imag, np.sum(g3, -1), np.sum(gk, -1) - gs1, gs1], wc
+        ez = (1.0 + cfg.ezm1[0], 1.0 + cfg.ezm1[1])
+        total, g3, gs = 0.0, 0.0, [0.0, 0.0]
+        forces = []
+        for fp, s in zip(self.fingers, states, strict=True):
+            i = fp.on
+            wc, g_zeta, g3_f = _finger_gradient(fp, s, e3, self.c[i], ez[i])
+            forces.append(wc)
+            total = total + wc
+            g3 = g3 + g3_f
+            gs[i] = gs[i] + self.kappa[i] * g_zeta
+        return [total.real, total.imag, g3, gs[0], gs[1]], forces
+
+    def gradient(self, q, states=None) -> list:
+        """dU/deps at q (n components: N, N, N m, N, N): the exact gradient of :meth:`potential`."""
+        return self.to_epsilon(self.gradient_alpha(q, states)[0])
+
+    def _finger_forces(self, forces):
+        """The fingers' forces R w as a list per finger, and their sum on each object (with the minus sign)."""
+        if self.stack is not None:
+            on1 = np.sum(forces * self.stack.sel1, -1)
+            return [forces[..., k] for k in range(forces.shape[-1])], (-(np.sum(forces, -1) - on1), -on1)
+        push = [0.0, 0.0]
+        for fp, wc in zip(self.fingers, forces, strict=True):
+            push[fp.on] = push[fp.on] - wc
+        return forces, tuple(push)
+
+    # -- the kinetic energy -----------------------------------------------------------------------
+    def poses(self, q):
+        """The objects' centres of mass x_gi (complex, Sigma_c, m) and turns zeta_i (rad) at q."""
+        alpha = self.alpha(q)
+        zeta = self.turns(alpha)
+        a = alpha[0] + 1j * alpha[1]
+        e3 = 1.0 + _expm1i(alpha[2])
+        x = tuple(a - e3 * self.c[i] + (1.0 + _expm1i(zeta[i])) * self.d[i] for i in (0, 1))
+        return x, zeta
+
+    def jacobians(self, cfg: Configuration):
+        """Per object: J_i = d x_gi / d alpha (5 complex), z_i = d zeta_i / d alpha (5), Rot(a3) c_i, Rot(zeta_i) d_i."""
+        e3 = 1.0 + cfg.e3m1
+        out = []
+        for i in (0, 1):
+            Rc = e3 * self.c[i]
+            Rd = (1.0 + cfg.ezm1[i]) * self.d[i]
+            iRd = 1j * Rd
+            J = [1.0, 1j, iRd - 1j * Rc, self.kappa[0] * iRd if i == 0 else 0.0,
+                 self.kappa[1] * iRd if i == 1 else 0.0]
+            z = [0.0, 0.0, 1.0, self.kappa[0] if i == 0 else 0.0, self.kappa[1] if i == 1 else 0.0]
+            out.append((J, z, Rc, Rd))
+        return out
+
+    def _mass_alpha(self, jac) -> list:
+        """M in alpha (5 x 5, nested lists): sum_i m_i Re(conj(J_il) J_im) + I_i z_il z_im.
+
+        J_i1 = 1 and J_i2 = i (alpha_1, alpha_2 translate both objects), J_i3 the turn about
+        Sigma_c, J_i4 or J_i5 object i's own roll or slide (the other 0); z_i = e_3 + kappa_coi e_{4|5}.
+        """
+        m0, m1 = self.mass
+        (J0, _, _, _), (J1, _, _, _) = jac
+        k0, k1 = self.kappa
+        I0, I1 = self.moment
+        a, b = J0[2], J1[2]  # d x_g / d alpha_3
+        c0, c1 = J0[3], J1[4]  # d x_g / d alpha_{4|5}
+        total = m0 + m1
+        M02 = m0 * a.real + m1 * b.real
+        M12 = m0 * a.imag + m1 * b.imag
+        M22 = m0 * (a.conjugate() * a).real + m1 * (b.conjugate() * b).real + I0 + I1
+        M33 = m0 * (c0.conjugate() * c0).real + I0 * k0 * k0
+        M44 = m1 * (c1.conjugate() * c1).real + I1 * k1 * k1
+        M23 = m0 * (a.conjugate() * c0).real + I0 * k0
+        M24 = m1 * (b.conjugate() * c1).real + I1 * k1
+        M03, M13 = m0 * c0.real, m0 * c0.imag
+        M04, M14 = m1 * c1.real, m1 * c1.imag
+        return [[total, 0.0, M02, M03, M04],
+                [0.0, total, M12, M13, M14],
+                [M02, M12, M22, M23, M24],
+                [M03, M13, M23, M33, 0.0],
+                [M04, M14, M24, 0.0, M44]]
+
+    def _to_eps_matrix(self, M: list) -> list:
+        """A M A^T (eq 29) on nested lists, for the rolling objects."""
+        if self.n == 5:
+            return M
+        rows = [M[0], M[1], M[2], [M[3][k] - M[4][k] for k in range(5)]]
+        return [[r[0], r[1], r[2], r[3] - r[4]] for r in rows]
+
+    def mass_matrix(self, q) -> np.ndarray:
+        """M(eps), shape (..., n, n): T = 1/2 eps_dot^T M eps_dot (kg for lengths, kg m^2 for alpha_3)."""
+        return _as_matrix(self._to_eps_matrix(self._mass_alpha(self.jacobians(self.configuration(q)))))
+
+    def kinetic(self, q, qd):
+        """T = 1/2 eps_dot^T M(eps) eps_dot, J."""
+        ad = self.alpha(qd)
+        jac = self.jacobians(self.configuration(q))
+        T = 0.0
+        for i, (J, z, _, _) in enumerate(jac):
+            v = sum(J[k] * ad[k] for k in range(5))
+            om = sum(z[k] * ad[k] for k in range(5))
+            T = T + 0.5 * (self.mass[i] * (v.conjugate() * v).real + self.moment[i] * om * om)
+        return T
+
+    def accelerations(self, q, qd, states=None):
+        """eps_ddot from Lagrange's equations at (q, qd), shape (..., n); also what the forces need."""
+        cfg = self.configuration(q)
+        states = self.springs(q, cfg) if states is None else states
+        grad, forces = self.gradient_alpha(q, states, cfg)
+        jac = self.jacobians(cfg)
+        ad = self.alpha(qd)
+        zeta_d = self.turns(ad)
+        inertial = [0.0] * 5
+        convs = []
+        for i, (J, _, Rc, Rd) in enumerate(jac):
+            conv = Rc * (ad[2] * ad[2]) - Rd * (zeta_d[i] * zeta_d[i])  # (dJ_i/dt) alpha_dot
+            convs.append(conv)
+            mc = self.mass[i] * conv
+            for k in range(2, 5):
+                inertial[k] = inertial[k] + (J[k].conjugate() * mc).real
+            inertial[0] = inertial[0] + mc.real
+            inertial[1] = inertial[1] + mc.imag
+        rhs = self.to_epsilon([-(g + c) for g, c in zip(grad, inertial, strict=True)])
+        qdd = _as_vector(solve_mass(self._to_eps_matrix(self._mass_alpha(jac)), rhs))
+        return qdd, (jac, convs, states, forces, cfg)
+
+    # -- the contact forces ----------------------------------------------------------------------
+    def forces(self, q, qd) -> dict:
+        """The contact forces the motion needs at (q, qd), N.
+
+        ``finger_normal`` (list per finger): each fingertip's pressing force along its current
+        normal Rot(beta) u_1 (must stay > 0); ``finger_tangential``: along Rot(beta) u_2 (0 at a
+        sliding fingertip, eq 17.a); ``object_normal``: the compression between the objects along
+        Rot(alpha_3) u_1 (must stay > 0); ``object_tangential``: the friction force there (0 when
+        they slide); ``on_object``: the force of the other object on each object (complex,
+        Sigma_c).  The fingertips are massless, so each passes its spring's force on to its object;
+        object i's Newton equation m_i x_gi'' = (its fingers' forces) + (the other object's) gives the
+        force between the objects, from either object (a test checks Newton's third law).
+        """
+        qdd, (jac, convs, states, wc, cfg) = self.accelerations(q, qd)
+        add = self.alpha([qdd[..., k] for k in range(self.n)])
+        _, push = self._finger_forces(wc)  # the fingers' force on each object
+        on_object, acc = [], []
+        for i, (J, _, _, _) in enumerate(jac):
+            a_i = sum(J[k] * add[k] for k in range(5)) + convs[i]  # x_gi''
+            acc.append(a_i)
+            on_object.append(self.mass[i] * a_i - push[i])
+        normal = 1.0 + cfg.e3m1  # Rot(alpha_3) u_1: from object 1 to object 2
+        f21 = on_object[0] * normal.conjugate()  # in the current contact frame
+        split = self.finger_states(states)
+        return {"finger_normal": [s.ew.real for s in split], "finger_tangential": [s.ew.imag for s in split],
+                "object_normal": -f21.real, "object_tangential": f21.imag, "on_object": on_object,
+                "by_fingers": push, "acc": acc, "qdd": qdd, "states": states}
+
+    def contact_points(self, q, states=None):
+        """Each fingertip's contact point in Sigma_c and the object's outward normal there (complex).
+
+        The contact is on the object's circle at finger j, in the direction beta from its initial
+        normal: (Sigma_cij after the motion) + kappa_cij^{-1} R Rot(beta) u_1 (eqs 2, 13).
+        """
+        states = self.finger_states(self.springs(q) if states is None else states)
+        points, normals = [], []
+        for fp, s in zip(self.fingers, states, strict=True):
+            centre = -self.c[fp.on] + fp.p + s.moved
+            n = fp.r * (1.0 + s.ebm1)
+            points.append(centre + fp.rc * n)
+            normals.append(n)
+        return points, normals
+
+
+def solve_mass(M: list, b: list) -> list:
+    """x with M x = b for a mass matrix M (nested lists of numbers or arrays) and b (a list).
+
+    In both parameterisations M_11 = M_22 = m_1 + m_2 and M_12 = 0 (alpha_1, alpha_2 translate
+    both objects alike), so the two translations are eliminated first (a Schur complement); the
+    rest, symmetric positive definite, is solved by LDL^T elimination.
+    """
+    n = len(b)
+    mt = M[0][0]
+    # the remaining coordinates 2 .. n-1: S y = c
+    S = [[M[i][j] - (M[i][0] * M[0][j] + M[i][1] * M[1][j]) / mt for j in range(2, n)] for i in range(2, n)]
+    c = [b[i] - (M[i][0] * b[0] + M[i][1] * b[1]) / mt for i in range(2, n)]
+    m = n - 2
+    L = [[0.0] * m for _ in range(m)]
+    D = [0.0] * m
+    for j in range(m):
+        D[j] = S[j][j] - sum(L[j][k] * L[j][k] * D[k] for k in range(j))
+        for i in range(j + 1, m):
+            L[i][j] = (S[i][j] - sum(L[i][k] * L[j][k] * D[k] for k in range(j))) / D[j]
+    z = []
+    for i in range(m):
+        z.append(c[i] - sum(L[i][k] * z[k] for k in range(i)))
+    y = [0.0] * m
+    for i in reversed(range(m)):
+        y[i] = z[i] / D[i] - sum(L[k][i] * y[k] for k in range(i + 1, m))
+    x0 = (b[0] - sum(M[0][j + 2] * y[j] for j in range(m))) / mt
+    x1 = (b[1] - sum(M[1][j + 2] * y[j] for j in range(m))) / mt
+    return [x0, x1] + y
+
+
+def _as_matrix(M: list) -> np.ndarray:
+    """Nested lists of numbers or arrays as an array (..., n, n)."""
+    if all(_is_scalar(x) for row in M for x in row):
+        return np.array(M, float)
+    shape = np.broadcast_shapes(*(np.shape(x) for row in M for x in row))
+    out = np.empty(shape + (len(M), len(M[0])))
+    for l, row in enumerate(M):
+        for k, x in enumerate(row):
+            out[..., l, k] = x
+    return out
+
+
+def _as_vector(v: list) -> np.ndarray:
+    if all(_is_scalar(x) for x in v):
+        return np.array(v, float)
+    shape = np.broadcast_shapes(*(np.shape(x) for x in v))
+    out = np.empty(shape + (len(v),))
+    for k, x in enumerate(v):
+        out[..., k] = x
+    return out

@@ -1,0 +1,101 @@
+"""Reading a simulated motion: its modal coordinates, their frequencies and growth rates, and whether it stayed small.
+
+The linear modes v_k of :func:`graspstab.dynamics.modes` are M0-orthogonal, so the motion's
+modal coordinates are p_k(t) = v_k^T M0 eps(t) / (m_1 + m_2) (m: the nudge size along v_k).  Each
+oscillates at omega_k when omega_k^2 > 0 and grows like exp(sqrt(-omega_k^2) t) when it is < 0,
+as long as the motion stays small enough to be linear: :func:`peak_frequency` and
+:func:`growth_rate` measure what the nonlinear simulation does.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..core.model import Grasp
+from ..errors import UsageError
+from .linear import mass_matrix, modes, nudge_size
+from .mechanics import System
+from .motion import GROWTH, BATCH_RTOL, Motion, simulate, simulate_many
+
+
+def modal_coordinates(motion: Motion) -> np.ndarray:
+    """p_k(t) = v_k^T M0 eps(t) / (m_1 + m_2), (k samples, n modes), m; the modes ascending in omega^2."""
+    g = motion.grasp
+    _, V = modes(g)
+    M0 = mass_matrix(g)
+    total = float(g.objects[0].inertia.mass + g.objects[1].inertia.mass)
+    return motion.q @ M0 @ V / total
+
+
+def peak_frequency(t: np.ndarray, x: np.ndarray, pad: int = 16) -> float:
+    """The angular frequency (rad/s) of the largest peak of x(t)'s spectrum, x sampled evenly in t.
+
+    The mean is removed, a Hann window applied and the record zero-padded ``pad`` times before the
+    FFT; the peak is refined by a parabola through the logarithms of the three largest bins
+    around it (for a pure tone over a few periods, within a small fraction of a bin).
+
+    >>> t = np.linspace(0.0, 1.0, 1001)
+    >>> print(f"{peak_frequency(t, np.cos(2 * np.pi * 12.3 * t)) / (2 * np.pi):.3f} Hz")
+    12.300 Hz
+    """
+    t, x = np.asarray(t, float), np.asarray(x, float)
+    if t.size < 8 or not np.allclose(np.diff(t), t[1] - t[0], rtol=1e-6, atol=0):
+        raise UsageError("t", "needs at least 8 evenly spaced samples")
+    dt = t[1] - t[0]
+    y = (x - x.mean()) * np.hanning(x.size)
+    size = int(2 ** np.ceil(np.log2(x.size * pad)))
+    spectrum = np.abs(np.fft.rfft(y, size))
+    k = int(np.argmax(spectrum[1:-1])) + 1
+    a, b, c = np.log(spectrum[k - 1:k + 2] + 1e-300)
+    shift = 0.5 * (a - c) / (a - 2 * b + c) if (a - 2 * b + c) != 0 else 0.0
+    return float(2 * np.pi * (k + shift) / (size * dt))
+
+
+def growth_rate(t: np.ndarray, x: np.ndarray, start: float = 3.0, stop: float = 9.0) -> float:
+    """The rate sigma (1/s) at which |x| grows like exp(sigma t): a least-squares line through log |x|.
+
+    Fitted over the samples where log(|x| / |x(0)|) lies between ``start`` and ``stop`` (for x0
+    cosh(sigma t), the motion of a nudge released at rest, its slope is sigma tanh(sigma t), within
+    0.25% of sigma there).
+
+    >>> t = np.linspace(0.0, 0.5, 501)
+    >>> print(f"{growth_rate(t, 1e-9 * np.cosh(40.0 * t)):.2f} 1/s")
+    40.00 1/s
+    """
+    t, x = np.asarray(t, float), np.abs(np.asarray(x, float))
+    level = np.log(x / x[0])
+    window = (level >= start) & (level <= stop)
+    if np.count_nonzero(window) < 3:
+        raise UsageError("x", f"grows by e^{start:g} to e^{stop:g} at fewer than 3 samples")
+    slope, _ = np.polyfit(t[window], np.log(x[window]), 1)
+    return float(slope)
+
+
+def random_direction(grasp: Grasp, seed: int = 0) -> np.ndarray:
+    """A direction of epsilon drawn at random (normal in each coordinate, seeded), of size 1 m."""
+    n = grasp.n_coordinates
+    shape = grasp.batch_shape
+    v = np.random.default_rng(seed).normal(size=shape + (n,))
+    return v / np.asarray(nudge_size(grasp, v))[..., None]
+
+
+def stays_small(grasp: Grasp, size: float = 1e-6, t_end: float = 1.0, *, seed: int = 0, growth: float = GROWTH,
+                rtol: float = BATCH_RTOL):
+    """Does a small nudge stay small?  A bool, or an array of bools for a batch.
+
+    The nudge: ``size`` (m) along :func:`random_direction`, released at rest.  It stays small when
+    for ``t_end`` seconds its size stays below ``growth`` times ``size`` and the assumptions of the
+    model hold (the objects press on each other, every fingertip presses, every sliding fingertip
+    stays at a minimum, eq 17.b).  For a batch the nudges run together (:func:`simulate_many`).
+
+    >>> from graspstab import paper
+    >>> stays_small(paper.example_grasp(2, 30.0, inertia=True), t_end=0.2)
+    True
+    """
+    direction = random_direction(grasp, seed)
+    if grasp.batch_shape == ():
+        m = simulate(grasp, size * direction, t_end, rtol=rtol)
+        return m.violation is None and bool(np.max(m.size) <= growth * size)
+    system = System(grasp)
+    out = simulate_many(system, size * direction.reshape(-1, grasp.n_coordinates), t_end, growth=growth, rtol=rtol)
+    return (out.code == 0).reshape(grasp.batch_shape)
