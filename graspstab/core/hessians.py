@@ -94,57 +94,37 @@ def _leading(m: np.ndarray) -> np.ndarray:
 
 
 # -- the contact-point form, assembled (the one implementation of eqs 18-24, 29, 37) -----------------------
-def _add_object(H, G, m, w, gamma, kappa_co, index: int, rolling_objects: bool, absolute: bool = False) -> None:
-    """Add E_coi M E_coi^T to H ``(n, n, *b)`` and E_coi w to G ``(n, *b)``, E_coi of eq (19) written out.
+def _filled(H: dict, n: int, shape: tuple, symmetric: bool = True) -> np.ndarray:
+    """The (n, n, *shape) array of a lower triangle {(row, col): array}, the upper one copied when symmetric."""
+    out = np.zeros((n, n) + shape)
+    for (r, col), value in H.items():
+        out[r, col] = value
+        if symmetric and r != col:
+            out[col, r] = value
+    return out
+
+
+def _add_object(H: dict, G, m, w, gamma, kappa_co, index: int, rolling_objects: bool) -> None:
+    """Add E_coi M E_coi^T to the lower triangle H {(row, col): array} and E_coi w to G, E_coi of eq (19).
 
     E_coi has rows [1 0 0], [0 1 0], [0, e1, 1] with e1 = -gamma / kappa_co
     (-[coi c_coi x], eq 7), then kappa_co on the row of object i's own arc
     (alpha_4 for object 1, alpha_5 for object 2); when the objects roll, A E_coi has the
-    single row gamma kappa_co (eq 29).  Only the upper triangle of H is written.
-    ``absolute``: E's entries taken by their absolute values (for the rounding bound).
+    single row gamma kappa_co (eq 29).
     """
     m00, m01, m02, m11, m12, m22 = m
     e1 = -gamma / kappa_co
     row, t = (3, gamma * kappa_co) if rolling_objects else (3 + index, kappa_co)
-    if absolute:
-        e1, t = np.abs(e1), np.abs(t)
-    h02 = e1 * m01 + m02
     h12 = e1 * m11 + m12
     q = e1 * m12 + m22
-    H[0, 0] += m00
-    H[0, 1] += m01
-    H[1, 1] += m11
-    H[0, 2] += h02
-    H[1, 2] += h12
-    H[2, 2] += e1 * h12 + q
-    H[0, row] += m02 * t
-    H[1, row] += m12 * t
-    H[2, row] += q * t
-    H[row, row] += m22 * t * t
+    for key, value in (((0, 0), m00), ((1, 0), m01), ((1, 1), m11), ((2, 0), e1 * m01 + m02), ((2, 1), h12),
+                       ((2, 2), e1 * h12 + q), ((row, 0), m02 * t), ((row, 1), m12 * t), ((row, 2), q * t),
+                       ((row, row), m22 * t * t)):
+        H[key] = H[key] + value if key in H else value
     if G is not None:
         w0, w1, w2 = w
-        G[0] += w0
-        G[1] += w1
-        G[2] += e1 * w1 + w2
-        G[row] += t * w2
-
-
-def _symmetrize(H) -> None:
-    """Copy the upper triangle of H ``(n, n, *b)`` into the lower one."""
-    for a in range(H.shape[0]):
-        for b in range(a + 1, H.shape[0]):
-            H[b, a] = H[a, b]
-
-
-# -- the whole grasp, fused ---------------------------------------------------------------------
-class Assembly(NamedTuple):
-    """Eqs (24)/(29) and (37) for a (small) batch, rows first: what the verdict needs, in one pass."""
-
-    H: np.ndarray  # the Hessian, (n, n, *b)
-    H_bound: np.ndarray | None  # |E| |M| |E|^T + sum |s_b|, (n, n, *b): H's rounding is about eps H_bound
-    G: np.ndarray | None  # the gradient G of eq (37), (n, *b)
-    G_scale: np.ndarray | None  # the grasp's own scale of each G_k, (n, *b): see graspstab.core.stability
-    sliding_margin: tuple  # k_y - kappa~ f_x of each sliding finger, in grasp.fingers order, each (*b)
+        for k, value in ((0, w0), (1, w1), (2, e1 * w1 + w2), (row, t * w2)):
+            G[k] = G[k] + value if k in G else value
 
 
 def _affine(c0, cu, cv, u, v, skip_v: bool):
@@ -152,30 +132,46 @@ def _affine(c0, cu, cv, u, v, skip_v: bool):
     return c0 + u * cu if skip_v else c0 + u * cu + v * cv
 
 
+class Assembly(NamedTuple):
+    """Eqs (24)/(29) and (37) for a (small) batch, rows first: what the verdict needs, in one pass."""
+
+    H: np.ndarray  # the Hessian, (n, n, *b); only its lower triangle unless assembled symmetric
+    H_bound: np.ndarray | None  # the diagonal of a bound on |H| (see assemble), (n, *b): H's rounding ~ eps H_bound
+    G: np.ndarray | None  # the gradient G of eq (37), (n, *b)
+    G_scale: np.ndarray | None  # the grasp's own scale of each G_k, (n, *b): see graspstab.core.stability
+    sliding_margin: tuple  # k_y - kappa~ f_x of each sliding finger, in grasp.fingers order, each (*b)
+
+
 class _Sums(NamedTuple):
     """One object's fingers, summed: what :func:`_combine` needs of them (arrays of the fingers' own shapes)."""
 
-    S: dict  # m00 m01 m11, the coefficients of m02, m12, m22 and W f in o, and sum (f_x n_x - f_y n_y)
-    A: dict | None  # the same sums of absolute values (for H_bound)
+    S: dict  # m00 m01 m11, the coefficients of m02, m12 and W f in o, and sum (f_x n_x - f_y n_y)
+    A: dict | None  # sums of absolute values, for the diagonal of H_bound
     arm: np.ndarray  # the longest |q| of its fingers, m
     F: np.ndarray  # sum of |f_ij| of its fingers, N
     margins: list  # k_y - kappa~ f_x of each sliding finger
+    quadratic: list  # per finger (a0, au, av, b0, bu, bv, kx, la, K, lb, X0): m22 = a (kx a + la) + b (K b + lb) + X0
 
 
-_KEYS = ("m00", "m01", "m11", "P0", "Pu", "Pv", "Q0", "Qu", "Qv", "T0", "Tu", "Tv", "Tuu", "Tuv", "Tvv",
-         "w0", "w1", "W0", "Wu", "Wv", "sb")
+_KEYS = ("m00", "m01", "m11", "P0", "Pu", "Pv", "Q0", "Qu", "Qv", "w0", "w1", "W0", "Wu", "Wv", "sb")
+_BOUND_KEYS = ("B00", "B11", "C0", "Cu", "Cv", "D0", "Du", "Dv", "Duu", "Duv", "Dvv", "sb")
 
 
 def _object_sums(grasp: Grasp, i: int, bound: bool) -> _Sums | None:
-    """The sums over object i's fingers of the coefficients of their M_ij and W_ij f_ij (None: no finger)."""
+    """The sums over object i's fingers of the coefficients of their M_ij and W_ij f_ij (None: no finger).
+
+    The entries linear in the arms (m02, m12, W f) are summed as affine functions of o; m22, quadratic,
+    is kept per finger: expanded in o it would lose the digits that cancel when an arm is short
+    against the distance to the centre of curvature (radial fingers, kappa_co = 1/r).
+    """
     obj = grasp.objects[i]
     if not obj.fingers:
         return None
     gamma, c = GAMMA[i], obj.contact
     ncx, ncy = c.normal[..., 0], c.normal[..., 1]
     S = dict.fromkeys(_KEYS, 0.0)
-    A = dict.fromkeys(_KEYS, 0.0) if bound else None
-    arm, F, margins = 0.0, 0.0, []
+    A = dict.fromkeys(_BOUND_KEYS, 0.0) if bound else None
+    arm, F, margins, quadratic = 0.0, 0.0, [], []
     for f in obj.fingers:
         nfx, nfy = f.normal[..., 0], f.normal[..., 1]
         qx, qy = f.position[..., 0] - c.position[..., 0], f.position[..., 1] - c.position[..., 1]
@@ -199,6 +195,7 @@ def _object_sums(grasp: Grasp, i: int, bound: bool) -> _Sums | None:
             margins.append(D)
         # m22 = kx a^2 + K b^2 + la a + lb b + X0, from 2 ct w_t e3 and extra = X0 - (fx b - fy a)
         la, lb = fy, 2.0 * ct - fx
+        quadratic.append((a0, au, av, b0, bu, bv, kx, la, K, lb, X0))
         terms = {
             "m00": kx * nx * nx + K * ny * ny, "m01": (kx - K) * nx * ny, "m11": kx * ny * ny + K * nx * nx,
             # m02 = kx nx a - K ny b - ct ny ; m12 = kx ny a + K nx b + ct nx
@@ -206,31 +203,36 @@ def _object_sums(grasp: Grasp, i: int, bound: bool) -> _Sums | None:
             "Pv": kx * nx * av - K * ny * bv,
             "Q0": kx * ny * a0 + K * nx * b0 + ct * nx, "Qu": kx * ny * au + K * nx * bu,
             "Qv": kx * ny * av + K * nx * bv,
-            "T0": kx * a0 * a0 + K * b0 * b0 + la * a0 + lb * b0 + X0,
-            "Tu": 2.0 * (kx * a0 * au + K * b0 * bu) + la * au + lb * bu,
-            "Tv": 2.0 * (kx * a0 * av + K * b0 * bv) + la * av + lb * bv,
-            "Tuu": kx * au * au + K * bu * bu, "Tuv": 2.0 * (kx * au * av + K * bu * bv),
-            "Tvv": kx * av * av + K * bv * bv,
             "w0": w[0], "w1": w[1], "W0": wa * a0 + wb * b0, "Wu": wa * au + wb * bu, "Wv": wa * av + wb * bv,
             "sb": fx * nx - fy * ny,  # s_bij = (coi c_coi) . (coi f_ij) = (gamma / kappa_co) (this)
         }
         for key, value in terms.items():
             S[key] = S[key] + value
-            if bound:
-                A[key] = A[key] + np.abs(value)
+        if bound:  # the Gram form of M_ij with |.| everywhere, |a| <= |a0| + |o_x au| + |o_y av|
+            akx, aK, act, anx, any_ = np.abs(kx), np.abs(K), np.abs(ct), np.abs(nx), np.abs(ny)
+            a0_, au_, av_, b0_, bu_, bv_ = (np.abs(x) for x in (a0, au, av, b0, bu, bv))
+            la_, lb_ = np.abs(la), np.abs(lb) + 2.0 * act
+            for key, value in (
+                    ("B00", akx * anx * anx + aK * any_ * any_), ("B11", akx * any_ * any_ + aK * anx * anx),
+                    ("C0", akx * any_ * a0_ + aK * anx * b0_ + act * anx), ("Cu", akx * any_ * au_ + aK * anx * bu_),
+                    ("Cv", akx * any_ * av_ + aK * anx * bv_),
+                    ("D0", akx * a0_ * a0_ + aK * b0_ * b0_ + la_ * a0_ + lb_ * b0_ + np.abs(X0)),
+                    ("Du", 2.0 * (akx * a0_ * au_ + aK * b0_ * bu_) + la_ * au_ + lb_ * bu_),
+                    ("Dv", 2.0 * (akx * a0_ * av_ + aK * b0_ * bv_) + la_ * av_ + lb_ * bv_),
+                    ("Duu", akx * au_ * au_ + aK * bu_ * bu_), ("Duv", 2.0 * (akx * au_ * av_ + aK * bu_ * bv_)),
+                    ("Dvv", akx * av_ * av_ + aK * bv_ * bv_), ("sb", np.abs(terms["sb"]))):
+                A[key] = A[key] + value
         F = F + np.hypot(fx, fy)
         arm = np.maximum(arm, np.hypot(qx, qy))
-    return _Sums(S, A, arm, F, margins)
+    return _Sums(S, A, arm, F, margins, quadratic)
 
 
-def _combine(grasp: Grasp, sums: list, gradient: bool, bound: bool) -> Assembly:
+def _combine(grasp: Grasp, sums: list, gradient: bool, bound: bool, symmetric: bool = True) -> Assembly:
     """H (and G, H_bound) of a small batch from its objects' finger sums, which broadcast to its shape."""
     n = grasp.n_coordinates
     shape = grasp.batch_shape
-    H = np.zeros((n, n) + shape)
-    Hb = np.zeros((n, n) + shape) if bound else None
-    G = np.zeros((n,) + shape) if gradient else None
-    F, L, s_b, s_b_abs, margins = 0.0, 0.0, 0.0, 0.0, []
+    H, G, Hb = {}, ({} if gradient else None), ({} if bound else None)
+    F, L, s_b, margins = 0.0, 0.0, 0.0, []
     with np.errstate(divide="ignore", invalid="ignore"):  # D = 0 (the edge of condition 20) gives inf/nan
         for i, (obj, sm) in enumerate(zip(grasp.objects, sums, strict=True)):
             if sm is None:
@@ -240,65 +242,76 @@ def _combine(grasp: Grasp, sums: list, gradient: bool, bound: bool) -> Assembly:
             ncy = c.normal[..., 1]
             u, v = -c.normal[..., 0] / kappa_co, -ncy / kappa_co  # o: Sigma_coi seen from the contact point
             skip_v = not np.any(ncy)
+            m22 = 0.0
+            for a0, au, av, b0, bu, bv, kx, la, K, lb, X0 in sm.quadratic:
+                a, b = _affine(a0, au, av, u, v, skip_v), _affine(b0, bu, bv, u, v, skip_v)  # c x n, c . n
+                m22 = m22 + (a * (kx * a + la) + b * (K * b + lb) + X0)
             m = (S["m00"], S["m01"], _affine(S["P0"], S["Pu"], S["Pv"], u, v, skip_v), S["m11"],
-                 _affine(S["Q0"], S["Qu"], S["Qv"], u, v, skip_v),
-                 _affine(S["T0"], S["Tu"], S["Tv"], u, v, skip_v) + u * u * S["Tuu"]
-                 + (0.0 if skip_v else u * v * S["Tuv"] + v * v * S["Tvv"]))
+                 _affine(S["Q0"], S["Qu"], S["Qv"], u, v, skip_v), m22)
             w = (S["w0"], S["w1"], _affine(S["W0"], S["Wu"], S["Wv"], u, v, skip_v)) if gradient else None
             _add_object(H, G, m, w, gamma, kappa_co, i, grasp.object_friction)
             s_b = s_b + (gamma / kappa_co) * S["sb"]
             if bound:
-                A, au_, av_ = sm.A, np.abs(u), np.abs(v)
-                m_abs = (A["m00"], A["m01"], _affine(A["P0"], A["Pu"], A["Pv"], au_, av_, skip_v), A["m11"],
-                         _affine(A["Q0"], A["Qu"], A["Qv"], au_, av_, skip_v),
-                         _affine(A["T0"], A["Tu"], A["Tv"], au_, av_, skip_v) + au_ * au_ * A["Tuu"]
-                         + (0.0 if skip_v else au_ * av_ * A["Tuv"] + av_ * av_ * A["Tvv"]))
-                _add_object(Hb, None, m_abs, None, gamma, kappa_co, i, grasp.object_friction, absolute=True)
-                s_b_abs = s_b_abs + np.abs(1.0 / kappa_co) * A["sb"]
+                A, uu, vv = sm.A, np.abs(u), np.abs(v)
+                e1, t = np.abs(1.0 / kappa_co), np.abs(kappa_co)
+                m12 = _affine(A["C0"], A["Cu"], A["Cv"], uu, vv, skip_v)
+                m22 = _affine(A["D0"], A["Du"], A["Dv"], uu, vv, skip_v) + uu * uu * A["Duu"] + (
+                    0.0 if skip_v else uu * vv * A["Duv"] + vv * vv * A["Dvv"])
+                row = 3 if grasp.object_friction else 3 + i
+                for k, value in ((0, A["B00"]), (1, A["B11"]), (2, e1 * e1 * A["B11"] + 2.0 * e1 * m12 + m22
+                                                                 + e1 * A["sb"]), (row, t * t * m22)):
+                    Hb[k] = Hb[k] + value if k in Hb else value
             if gradient:  # the longest arm |c_cij| + |c_coi| <= |q| + 2 / |kappa_coi|
                 F = F + sm.F
                 L = np.maximum(L, sm.arm + 2.0 / np.abs(kappa_co))
             margins += [np.broadcast_to(d, shape) for d in sm.margins]
-    H[2, 2] += s_b  # (sum s_b) v_b v_b^T; A v_b = v_b's first four entries
-    _symmetrize(H)
+    H[(2, 2)] = H[(2, 2)] + s_b if (2, 2) in H else np.asarray(s_b)  # (sum s_b) v_b v_b^T; A v_b = v_b[:4]
+    out = _filled(H, n, shape, symmetric)
+    bound_diag = None
     if bound:
-        Hb[2, 2] += s_b_abs
-        _symmetrize(Hb)
-    scale = None
+        bound_diag = np.zeros((n,) + shape)
+        for k, value in Hb.items():
+            bound_diag[k] = value
+    G_out = scale = None
     if gradient:
+        G_out = np.zeros((n,) + shape)
+        for k, value in G.items():
+            G_out[k] = value
         k1, k2 = (np.abs(o.contact.curvature) for o in grasp.objects)
         one = np.ones(shape)
         FL = F * L * one
         scale = np.stack([F * one, F * one, FL, FL * (k1 + k2) if grasp.object_friction else FL * k1]
                          + ([] if grasp.object_friction else [FL * k2]))
-    return Assembly(H, Hb, G, scale, tuple(margins))
+    return Assembly(out, bound_diag, G_out, scale, tuple(margins))
 
 
-def assemble(grasp: Grasp, gradient: bool = True, bound: bool = False) -> Assembly:
+def assemble(grasp: Grasp, gradient: bool = True, bound: bool = False, symmetric: bool = True) -> Assembly:
     """H, G, the scale of G and condition (20) of every sliding finger, in one pass (a small batch).
 
     The frames of eqs (2), (7) and (12) are written out where they are used:
     with object i's contact normal n_co and gamma_i, a vector v of Sigma_oi is
     gamma_i [n_co . v, t_co . v] in Sigma_coi (oi R_coi = gamma_i [n_co, t_co]),
     and Sigma_coi sits at o = -n_co / kappa_coi from the object contact point.
-    The moment arms of the contact-point form (module docstring) are invariant under that rotation:
-    with q the finger's contact point relative to the object contact point,
-    c x n = (q - o) x n_f and c . n = (q - o) . n_f, affine in o.  So each
-    finger's M_ij and W_ij f_ij are polynomials in o whose coefficients depend
-    on the finger alone; the coefficients are summed over the object's fingers
-    first, and only the sums meet the object's own numbers.  In a batch where
-    the fingers and the objects vary along different axes (a sweep of kappa_co
-    against phi), every finger's work is done on the small arrays.
+    The moment arms of the contact-point form (module docstring) are invariant
+    under that rotation: with q the finger's contact point relative to the
+    object contact point, c x n = (q - o) x n_f and c . n = (q - o) . n_f,
+    affine in o.  So the entries of each finger's M_ij and W_ij f_ij that are
+    linear in the arms are affine in o with coefficients that depend on the
+    finger alone; those are summed over the object's fingers first, and only
+    the sums meet the object's own numbers (m22, quadratic in the arms, is
+    summed finger by finger).  ``symmetric=False`` fills the lower triangle only
+    (what the eigenvalues and the verdict read).
 
-    ``bound=True`` adds H_bound, the same sums with the absolute values of
-    every term, sandwiched with the absolute values of E's entries: where
-    terms cancel (the lever 1/kappa_co of E, the polynomial in o), H's rounding
-    error is about eps H_bound, not eps |H| (the verdict's tolerance,
-    :mod:`graspstab.core.stability`).
+    ``bound=True`` adds H_bound, the diagonal of |E| |M| |E|^T + |s_b| v_b v_b^T
+    with every M_ij in its Gram form (|k| |w| |w|^T) and |arm| bounded by the
+    sum of its terms' sizes: where terms cancel (the lever 1/kappa_co of E, a
+    short arm far from the centre of curvature) H's rounding error is about
+    eps H_bound, not eps |H|; and since the bound is a Gram matrix, its
+    diagonal bounds it whole (the verdict's tolerance, :mod:`graspstab.core.stability`).
     """
     with np.errstate(divide="ignore", invalid="ignore"):
         sums = [_object_sums(grasp, i, bound) for i in (0, 1)]
-    return _combine(grasp, sums, gradient, bound)
+    return _combine(grasp, sums, gradient, bound, symmetric)
 
 
 def _finger_shape(grasp: Grasp) -> tuple:
@@ -312,7 +325,7 @@ def _finger_shape(grasp: Grasp) -> tuple:
     return np.broadcast_shapes(*shapes)
 
 
-def assembled(grasp: Grasp, gradient: bool = True, bound: bool = False):
+def assembled(grasp: Grasp, gradient: bool = True, bound: bool = False, symmetric: bool = True):
     """:func:`assemble` chunk by chunk: yields (index, Assembly of grasp[index]).
 
     When the fingers vary over a small part of the batch only (a sweep of the
@@ -324,22 +337,27 @@ def assembled(grasp: Grasp, gradient: bool = True, bound: bool = False):
     if int(np.prod(_finger_shape(grasp))) <= 4 * CHUNK:
         with np.errstate(divide="ignore", invalid="ignore"):
             once = [_object_sums(grasp, i, bound) for i in (0, 1)]
+
+    def part_of(x, index):
+        return restrict_array(x, ndim, index)
+
     for index, part in grasp.chunks(CHUNK):
         if once is None:
-            yield index, assemble(part, gradient, bound)
+            yield index, assemble(part, gradient, bound, symmetric)
             continue
         sums = [None if sm is None else _Sums(
-            {k: restrict_array(x, ndim, index) for k, x in sm.S.items()},
-            None if sm.A is None else {k: restrict_array(x, ndim, index) for k, x in sm.A.items()},
-            restrict_array(sm.arm, ndim, index), restrict_array(sm.F, ndim, index),
-            [restrict_array(d, ndim, index) for d in sm.margins]) for sm in once]
-        yield index, _combine(part, sums, gradient, bound)
+            {k: part_of(x, index) for k, x in sm.S.items()},
+            None if sm.A is None else {k: part_of(x, index) for k, x in sm.A.items()},
+            part_of(sm.arm, index), part_of(sm.F, index), [part_of(d, index) for d in sm.margins],
+            [tuple(part_of(x, index) for x in q) for q in sm.quadratic]) for sm in once]
+        yield index, _combine(part, sums, gradient, bound, symmetric)
 
 
-def chunked(grasp: Grasp, block, tail: tuple, dtype=float, gradient: bool = True, bound: bool = False) -> np.ndarray:
+def chunked(grasp: Grasp, block, tail: tuple, dtype=float, gradient: bool = True, bound: bool = False,
+            symmetric: bool = True) -> np.ndarray:
     """``block`` (an :class:`Assembly` of shape b -> array of shape (*b, *tail)) chunk by chunk, into one array."""
     out = np.empty(grasp.batch_shape + tail, dtype=dtype)
-    for index, a in assembled(grasp, gradient, bound):
+    for index, a in assembled(grasp, gradient, bound, symmetric):
         out[index] = block(a)
     return out
 
@@ -444,12 +462,11 @@ def K_fs(frame: FingerFrame) -> np.ndarray:
 
 def _sandwiched(frame: FingerFrame, m, s_b) -> np.ndarray:
     """E_coi M E_coi^T + s_b v_b v_b^T of one finger, (..., 5, 5)."""
-    obj = frame.obj
-    H = np.zeros((5, 5) + np.broadcast_shapes(*(np.shape(x) for x in m), np.shape(obj.kappa_co)))
+    obj, H = frame.obj, {}
     _add_object(H, None, m, None, obj.gamma, obj.kappa_co, obj.index, rolling_objects=False)
-    H[2, 2] += s_b
-    _symmetrize(H)
-    return _leading(H)
+    H[(2, 2)] = H[(2, 2)] + s_b
+    shape = np.broadcast_shapes(*(np.shape(x) for x in H.values()))
+    return _leading(_filled(H, 5, shape))
 
 
 def _paper_H(frame: FingerFrame, friction: bool) -> np.ndarray:

@@ -10,8 +10,9 @@ spring makes some of its eigenvalues a billion times others, so a tolerance
 relative to H's largest eigenvalue misfires.  The verdict is taken on the
 scaled Hessian S = D^-1/2 H D^-1/2, D = diag(|H_kk|): a congruence, so S has
 the signs of H's eigenvalues (Sylvester's law of inertia), it does not change
-with the units of epsilon, and its entries are at most 1 in size.  With
-tau = ROUNDING n eps ||S||_inf (about the rounding error of S's eigenvalues):
+with the units of epsilon, and its entries are at most 1 in size.  With tau
+the rounding error of S's eigenvalues, estimated from the assembly's bound on
+|H| (:func:`scaled_hessian`):
 
 * lambda_min(S) > tau: positive definite;
 * lambda_min(S) < -tau: not positive definite;
@@ -40,7 +41,7 @@ from .text import VECTOR_NOISE, clean
 #: G_k counts as zero when ``abs(G_k) <= EQUILIBRIUM_TOL * scale_k``, with the grasp's own scale of G_k
 #: (see :func:`equilibrium_scale`).
 EQUILIBRIUM_TOL = 1e-9
-#: The rounding tolerance of the verdict, in units of n eps ||S||_inf (see the module docstring).
+#: The rounding tolerance of the verdict, in units of eps sum_k H_bound_kk / |H_kk| (see :func:`scaled_hessian`).
 ROUNDING = 4.0
 #: Names of the coordinates of epsilon, eq (16).
 COORDINATES = ("alpha_1", "alpha_2", "alpha_3", "alpha_4", "alpha_5")
@@ -50,54 +51,60 @@ _EPS = np.finfo(float).eps
 
 
 # -- the scaled Hessian and its two decisions (rows and columns first: (n, n, *b)) ----------------
-def scaled_hessian(H: np.ndarray, H_bound: np.ndarray | None = None):
-    """S = D^-1/2 H D^-1/2 with D = diag(|H_kk|), and tau, for H of shape ``(n, n, *b)`` (rows first).
-
-    tau = ROUNDING n eps ||D^-1/2 H_bound D^-1/2||_inf, with H_bound the
-    assembly's bound on |H| (:func:`graspstab.core.hessians.assemble`, default
-    |H|): where terms cancel in H, its entries carry more rounding than their
-    size tells, and tau grows with it.  A zero diagonal entry is scaled by the
-    largest one instead (S then has a zero on its diagonal, and cannot be
-    positive definite).
-    """
+def _scales(H: np.ndarray, H_bound: np.ndarray | None):
+    """d = D^-1/2 (n, *b) and tau for H of shape ``(n, n, *b)`` (its lower triangle), see :func:`scaled_hessian`."""
     n = H.shape[0]
     diag = np.abs(np.stack([H[k, k] for k in range(n)]))
     big = np.max(diag, axis=0)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        d = 1.0 / np.sqrt(np.where(diag > 0, diag, np.where(big > 0, big, 1.0)))
-        dd = d[:, None] * d[None, :]
-        S = H * dd
-        bound = np.abs(S) if H_bound is None else H_bound * dd
-        tau = ROUNDING * n * _EPS * np.max(np.sum(bound, axis=0), axis=0)
-    return S, tau
+        d2 = 1.0 / np.where(diag > 0, diag, np.where(big > 0, big, 1.0))
+        bound = diag if H_bound is None else H_bound
+        tau = ROUNDING * _EPS * np.sum(bound * d2, axis=0)
+    return np.sqrt(d2), tau
 
 
-def _positive_by_ldl(S: np.ndarray, shift) -> np.ndarray:
-    """Whether S - shift I is positive definite, from the pivots of its L D L^T factorisation, batched.
+def scaled_hessian(H: np.ndarray, H_bound: np.ndarray | None = None):
+    """S = D^-1/2 H D^-1/2 with D = diag(|H_kk|), and tau, for H of shape ``(n, n, *b)`` (rows first).
 
-    Without pivoting: in exact arithmetic every pivot is positive exactly when
-    the matrix is positive definite (its leading minors are the pivots' products).
+    Only H's lower triangle is read (and S's is the one to read).  tau =
+    ROUNDING eps sum_k (H_bound_kk / |H_kk|), with H_bound the diagonal of
+    the assembly's bound on |H| (:func:`graspstab.core.hessians.assemble`,
+    default |H_kk|): a bound of Gram form is bounded by its diagonal, so the
+    sum bounds the rounding of S in norm; where terms cancel in H, its entries
+    carry more rounding than their size tells, and tau grows with it.  A zero
+    diagonal entry is scaled by the largest one instead (S then has a zero on
+    its diagonal, and cannot be positive definite).
     """
-    n = S.shape[0]
-    M = S.copy()
+    d, tau = _scales(H, H_bound)
+    with np.errstate(invalid="ignore", over="ignore"):
+        return H * d[:, None] * d[None, :], tau
+
+
+def _positive_by_ldl(L: list, shift) -> np.ndarray:
+    """Whether S - shift I is positive definite, S given by its lower triangle L[i][j] (j <= i), batched.
+
+    From the pivots of its L D L^T factorisation without pivoting: in exact
+    arithmetic every pivot is positive exactly when the matrix is positive
+    definite (its leading minors are the pivots' products).
+    """
+    n = len(L)
+    M = [[L[i][j] - shift if i == j else L[i][j] for j in range(i + 1)] for i in range(n)]
+    ok = None
     for k in range(n):
-        M[k, k] -= shift
-    ok = np.ones(S.shape[2:], bool)
-    for k in range(n):
-        d = M[k, k]
-        ok &= d > 0
+        d = M[k][k]
+        ok = (d > 0) if ok is None else ok & (d > 0)
         d = np.where(d > 0, d, 1.0)  # past a bad pivot the verdict is made; keep the arithmetic finite
         for i in range(k + 1, n):
-            lik = M[i, k] / d
+            lik = M[i][k] / d
             for j in range(k + 1, i + 1):
-                M[i, j] -= lik * M[j, k]
+                M[i][j] = M[i][j] - lik * M[j][k]
     return ok
 
 
 def decide_by_eigenvalues(H: np.ndarray, H_bound: np.ndarray | None = None) -> np.ndarray:
     """The verdict on H ``(n, n, *b)`` from the eigenvalues of S: POSITIVE, NOT_POSITIVE or UNDECIDED (int8, ``b``)."""
     S, tau = scaled_hessian(H, H_bound)
-    finite = np.all(np.isfinite(S), axis=(0, 1))
+    finite = np.all(np.isfinite(np.tril(np.moveaxis(S, (0, 1), (-2, -1)))), axis=(-1, -2))
     lam = _eigvalsh(np.moveaxis(np.where(finite, S, 0.0), (0, 1), (-2, -1)))[..., 0]
     out = np.where(lam > tau, POSITIVE, np.where(lam < -tau, NOT_POSITIVE, UNDECIDED)).astype(np.int8)
     return np.where(finite, out, UNDECIDED).astype(np.int8)
@@ -107,21 +114,31 @@ def decide(H: np.ndarray, H_bound: np.ndarray | None = None) -> np.ndarray:
     """The same verdict as :func:`decide_by_eigenvalues`, by the sign-only route (int8, of shape ``b``).
 
     S - 2 tau I positive definite: POSITIVE; S + 2 tau I not: NOT_POSITIVE;
-    in between (within 2 tau of the boundary) the eigenvalues decide.
+    in between (within 2 tau of the boundary) the eigenvalues decide.  Reads
+    H's lower triangle only.
     """
-    S, tau = scaled_hessian(H, H_bound)
-    finite = np.all(np.isfinite(S), axis=(0, 1))
-    S = np.where(finite, S, 0.0)
-    out = np.full(S.shape[2:], UNDECIDED, np.int8)
-    pos = finite & _positive_by_ldl(S, 2.0 * tau)
+    n = H.shape[0]
+    d, tau = _scales(H, H_bound)
+    with np.errstate(invalid="ignore", over="ignore"):
+        L = [[H[i, j] * (d[i] * d[j]) for j in range(i + 1)] for i in range(n)]
+    finite = np.ones(H.shape[2:], bool)
+    for row in L:
+        for x in row:
+            finite &= np.isfinite(x)
+    out = np.full(H.shape[2:], UNDECIDED, np.int8)
+    pos = finite & _positive_by_ldl(L, 2.0 * tau)
     out[pos] = POSITIVE
     rest = finite & ~pos
     if np.any(rest):
-        neg = rest & ~_positive_by_ldl(S, -2.0 * tau)
-        out[neg] = NOT_POSITIVE
-        near = rest & ~neg
-        if np.any(near):
-            out[near] = decide_by_eigenvalues(H[:, :, near], None if H_bound is None else H_bound[:, :, near])
+        sub = [[x[rest] for x in row] for row in L]
+        neg = ~_positive_by_ldl(sub, -2.0 * tau[rest])
+        idx = np.flatnonzero(rest)
+        out.ravel()[idx[neg]] = NOT_POSITIVE
+        near = idx[~neg]
+        if near.size:
+            Hn = H.reshape(n, n, -1)[:, :, near]
+            Bn = None if H_bound is None else H_bound.reshape(n, -1)[:, near]
+            out.ravel()[near] = decide_by_eigenvalues(Hn, Bn)
     return out
 
 
@@ -173,7 +190,7 @@ def eigenvalues(grasp: Grasp) -> np.ndarray:
     def block(a):
         return eigvalsh_finite(np.moveaxis(a.H, (0, 1), (-2, -1)))
 
-    return chunked(grasp, block, (grasp.n_coordinates,), gradient=False)
+    return chunked(grasp, block, (grasp.n_coordinates,), gradient=False, symmetric=False)
 
 
 def smallest_scaled_eigenvalue(grasp: Grasp):
@@ -188,7 +205,7 @@ def smallest_scaled_eigenvalue(grasp: Grasp):
         lam = _eigvalsh(np.moveaxis(np.where(finite, S, 0.0), (0, 1), (-2, -1)))[..., 0]
         return np.stack([np.where(finite, lam, np.nan), tau], -1)
 
-    out = chunked(grasp, block, (2,), gradient=False, bound=True)
+    out = chunked(grasp, block, (2,), gradient=False, bound=True, symmetric=False)
     return out[..., 0], out[..., 1]
 
 
@@ -222,7 +239,8 @@ def _verdict(a, eigen: bool = False) -> np.ndarray:
 
 
 def _verdicts(grasp: Grasp, eigen: bool = False) -> _Verdict:
-    out = chunked(grasp, lambda a: np.moveaxis(_verdict(a, eigen), 0, -1), (3,), dtype=np.int8, bound=True)
+    out = chunked(grasp, lambda a: np.moveaxis(_verdict(a, eigen), 0, -1), (3,), dtype=np.int8, bound=True,
+                  symmetric=False)
     return _Verdict(out[..., 0].astype(bool), out[..., 1].astype(bool), out[..., 2])
 
 

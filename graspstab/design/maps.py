@@ -50,8 +50,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import paper
-from ..core.frames import grasp_frames
-from ..core.hessians import chunked, sliding_margin
+from ..core.hessians import chunked
 from ..core.stability import decide, eigenvalues, first_crossings, smallest_scaled_eigenvalue
 from ..errors import GraspError, describe
 from ..paper.example import check_parameter
@@ -205,13 +204,18 @@ def _example(case: int, params: dict):
     return grasp, flat, shape
 
 
-def _violates_20(grasp, shape) -> np.ndarray:
-    """Where a sliding finger violates condition (20), k_y - kappa~ f_x <= 0."""
-    bad = np.zeros(shape, bool)
-    for fr, (_, _, f) in zip(grasp_frames(grasp).fingers, grasp.fingers, strict=True):
-        if not f.friction:
-            bad |= ~(sliding_margin(fr) > 0)
-    return bad
+def _verdicts(grasp) -> np.ndarray:
+    """Per grasp: the verdict on H (1, -1, 0) where condition (20) holds at every sliding finger, 2 where it fails.
+
+    One chunked pass of the fused assembly (the sign-only route of graspstab.core.stability.decide).
+    """
+    def block(a):
+        out = decide(a.H, a.H_bound).astype(np.int8)
+        for d in a.sliding_margin:
+            out[~(d > 0)] = 2
+        return out
+
+    return chunked(grasp, block, (), dtype=np.int8, gradient=False, bound=True, symmetric=False)
 
 
 def _evaluate(case: int, params: dict, measure: str = "eigenvalue") -> _Evaluation:
@@ -221,9 +225,9 @@ def _evaluate(case: int, params: dict, measure: str = "eigenvalue") -> _Evaluati
     Where the model does not apply (kappa_co = 0, condition (20) violated) both are NaN.
     """
     grasp, flat, shape = _example(case, params)
-    blank = flat | _violates_20(grasp, shape)
-    decision = chunked(grasp, lambda a: decide(a.H, a.H_bound), (), dtype=np.int8, gradient=False, bound=True)
-    decision = np.where(blank, np.nan, np.broadcast_to(decision, shape))
+    verdict = np.broadcast_to(_verdicts(grasp), shape)
+    blank = flat | (verdict == 2)
+    decision = np.where(blank, np.nan, verdict)
     if measure == "eigenvalue":
         values = eigenvalues(grasp)[..., 0]
     elif measure == "unit-free":
@@ -240,7 +244,7 @@ def _scaled_smallest(case: int, params: dict) -> np.ndarray:
     """The smallest eigenvalue of the scaled Hessian (the sign of H's), NaN outside the model: for the roots."""
     grasp, flat, shape = _example(case, params)
     lam = np.broadcast_to(smallest_scaled_eigenvalue(grasp)[0], shape)
-    return np.where(flat | _violates_20(grasp, shape), np.nan, lam)
+    return np.where(flat | (np.broadcast_to(_verdicts(grasp), shape) == 2), np.nan, lam)
 
 
 def _grid_params(xname, xs, yname, ys, fixed) -> dict:
