@@ -16,6 +16,7 @@ parts:
       - file: book/eigenvalues
       - file: book/design
       - file: book/flat_contacts
+      - file: book/dynamics
   - caption: For courses
     chapters:
       - file: book/exercises

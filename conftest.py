@@ -3,8 +3,10 @@
 nbval runs every notebook top to bottom in a fresh kernel and compares each cell's outputs with the
 stored ones (after the sanitizers of tests/sanitize.cfg).  Each nbval cell item keeps the outputs it
 produced (``test_outputs``, streams merged the way book/execute.py merges them); after the last cell
-of a notebook, :class:`ByteIdentity` puts those outputs back into the notebook, writes it as
-book/execute.py would, and asserts that the result is the committed file byte for byte.  So the
+of a notebook, :class:`ByteIdentity` puts those outputs back into the notebook (a result's
+execution count is its cell's: nbval runs cells without history, so it reports 0, and the test of
+the stored notebooks checks that the counts are 1..n), writes it as book/execute.py would, and
+asserts that the result is the committed file byte for byte.  So the
 stored outputs are exactly what a fresh run of the code produces, checked from nbval's own run
 rather than from a second execution.
 """
@@ -56,6 +58,9 @@ class ByteIdentity(pytest.Item):
         code = [c for c in nb.cells if c.cell_type == "code"]
         for k, cell in enumerate(code):
             cell.outputs = runs[k]
+            for out in cell.outputs:  # nbval runs cells without history: its results carry execution count 0
+                if out.output_type == "execute_result":
+                    out.execution_count = cell.execution_count
         text = nbformat.writes(nb)
         rebuilt = (text if text.endswith("\n") else text + "\n").encode("utf-8")
         if rebuilt != committed:

@@ -6,7 +6,7 @@ hypothesis, at a size no test suite can afford:
 
 * ``--docs`` mutated grasp documents through ``load_grasp`` + ``analyze`` (in-process);
 * ``--files`` of them through ``python -m graspstab analyze`` (``cli.main`` in-process, text and ``--json``);
-* ``--commands`` argument sets of ``example``, ``critical``, ``map`` and ``table1``;
+* ``--commands`` argument sets of ``example``, ``critical``, ``map``, ``table1`` and ``figures``;
 * every exercise checker with every answer of ``ANSWERS``, ``--answer-rounds`` times
   (plus random numbers and sets).
 
@@ -78,7 +78,7 @@ def main(argv=None) -> int:
                    i % 2 == 1)
         rnd = random.Random(args.seed + 2)
         for i in range(args.commands):
-            argv_ = fz.other_command(rnd)
+            argv_ = fz.other_command(rnd, figures=True)
             record("command line: other commands", argv_[0], i, fz.check_other_command, argv_, folder)
         rnd = random.Random(args.seed + 3)
         for r in range(args.answer_rounds):

@@ -51,14 +51,21 @@ def _example_param(text: str):
     return name, _number(name, value)
 
 
-def _finite(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not np.isfinite(value):
-        raise argparse.ArgumentTypeError(f"must be a finite number (got {text})")
-    return value
+def _numbers(text: str) -> list[float]:
+    """Finite numbers separated by commas or spaces, e.g. '1e-4,0,0,0,0'."""
+    parts = [t for t in text.replace(",", " ").split() if t]
+    values = []
+    for t in parts:
+        try:
+            value = float(t)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{t!r} is not a number (give numbers separated by commas)") from None
+        if not np.isfinite(value):
+            raise argparse.ArgumentTypeError(f"must be finite numbers (got {t})")
+        values.append(value)
+    if not values:
+        raise argparse.ArgumentTypeError("give numbers separated by commas, e.g. 1e-4,0,0,0,0")
+    return values
 
 
 def _positive(text: str) -> float:
@@ -215,9 +222,10 @@ def build_parser() -> argparse.ArgumentParser:
                        "contact forces the motion needs, and where an assumption of the model first fails "
                        "(the run stops there).")
     p.add_argument("grasp", metavar="GRASP.json", help="the grasp file, with each object's inertia")
-    p.add_argument("--nudge", type=_finite, nargs="+", required=True, metavar="X",
-                   help="epsilon at t = 0, released at rest: alpha_1 .. alpha_5 of eq (16) (m, m, rad, m, m), or "
-                   "alpha_1 .. alpha_4 of eq (28) when the objects roll on each other, e.g. --nudge 1e-4 0 0 0 0")
+    p.add_argument("--nudge", type=_numbers, required=True, metavar="X,X,...",
+                   help="epsilon at t = 0, released at rest, as numbers separated by commas: alpha_1 .. alpha_5 of "
+                   "eq (16) (m, m, rad, m, m), or alpha_1 .. alpha_4 of eq (28) when the objects roll on each other; "
+                   "e.g. --nudge 1e-4,0,0,0,0 (--nudge=-1e-4,0,0,0,0 when the first is negative)")
     p.add_argument("--time", type=_positive, required=True, metavar="T",
                    help="how long to simulate, s (at most 100)")
     p.add_argument("--out", metavar="FILE.gif", help="also write an animation of the motion (a GIF, through Pillow)")
@@ -277,7 +285,8 @@ def cmd_critical(args) -> int:
                          f"kappa_co is {why}")
     params = dict(args.param)
     for case in paper.CASES:
-        k = paper.critical_curvature(case, args.lo, args.hi, **params)
+        c = paper.example.critical_crossing(case, args.lo, args.hi, **params)
+        k = c.value
         if k is None:
             where = f"stays stable for kappa_co in [{args.lo:g}, {args.hi:g}] 1/m"
         elif k == args.lo:  # not a loss of stability: unstable from the start (why, in one phrase)
@@ -285,6 +294,9 @@ def cmd_critical(args) -> int:
             where = f"not stable at kappa_co = {args.lo:g} 1/m already" + ("" if a.stable else f" ({a.reason})")
         else:
             where = f"loses stability at kappa_co = {k:.9f} 1/m"
+        if c.undecided:  # say where the verdict could not be told, so that no number stands unqualified
+            spans = ", ".join(f"[{a:g}, {b:g}]" for a, b in c.undecided[:3]) + (", ..." if len(c.undecided) > 3 else "")
+            where += f"; float64 cannot decide the verdict for kappa_co in {spans} 1/m"
         print(f"case {case}: {where}")
     return 0
 
@@ -405,8 +417,9 @@ def cmd_simulate(args) -> int:
     grasp = grasp_file.load_grasp(args.grasp)
     try:
         motion = dynamics.simulate(grasp, args.nudge, args.time)
-    except GraspstabError as exc:
-        raise type(exc)(exc.field if exc.field != "nudge" else "--nudge", exc.problem, args.grasp) from None
+    except GraspstabError as exc:  # name the options, not the function's arguments
+        field = {"nudge": "--nudge", "t_end": "--time"}.get(exc.field, exc.field)
+        raise type(exc)(field, exc.problem, args.grasp) from None
     if out is not None:
         import matplotlib
 

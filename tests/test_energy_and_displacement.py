@@ -16,48 +16,20 @@ from graspstab.core.frames import finger_frame, rot
 from graspstab.exact import displacement as dp
 from graspstab.exact import energy
 from graspstab.verification import brute_force as bf
+from graspstab.verification import checks
 from graspstab.verification.random_grasps import random_grasps
-
-
-def fd_hessian(fun, n, steps):
-    """Central second differences of fun at 0, all stencil points in one batched call."""
-    pts, index = [], {}
-    for a in range(n):
-        for b in range(n):
-            for sa in (1, -1):
-                for sb in (1, -1):
-                    x = np.zeros(n)
-                    x[a] += sa * steps[a]
-                    x[b] += sb * steps[b]
-                    index[(a, b, sa, sb)] = len(pts)
-                    pts.append(x)
-    U = fun(np.array(pts))
-    H = np.zeros((n, n))
-    for a in range(n):
-        for b in range(n):
-            s = sum(sa * sb * U[index[(a, b, sa, sb)]] for sa in (1, -1) for sb in (1, -1))
-            H[a, b] = s / (4 * steps[a] * steps[b])
-    return H
-
-
-def _steps(n):
-    s = np.full(n, 2e-6)  # m
-    s[2] = 2e-5  # rad
-    return s
 
 
 @pytest.mark.parametrize("case", sorted(paper.CASES))
 def test_energy_second_differences_match_brute_force_on_the_example(case):
     g = paper.example_grasp(case, 35.0)
-    n = g.n_coordinates
-    H_fd = fd_hessian(lambda e: energy.potential_energy(g, e), n, _steps(n))
+    H_fd = checks.finite_difference_hessian(g)
     assert bf.relative_difference(H_fd, bf.brute_force(g).hessian) < 1e-5
 
 
 def test_energy_second_differences_match_brute_force_on_random_grasps():
     for k, g in enumerate(random_grasps(25, seed=7)):
-        n = g.n_coordinates
-        H_fd = fd_hessian(lambda e, g=g: energy.potential_energy(g, e), n, _steps(n))
+        H_fd = checks.finite_difference_hessian(g)
         err = bf.relative_difference(H_fd, bf.brute_force(g).hessian)
         assert err < 1e-5, f"random grasp {k}: {err:.3g}"
 
@@ -65,7 +37,7 @@ def test_energy_second_differences_match_brute_force_on_random_grasps():
 def test_energy_first_differences_match_gradient_on_random_grasps():
     for g in random_grasps(25, seed=8):
         n = g.n_coordinates
-        h = _steps(n)
+        h = np.where(np.arange(n) == 2, 2e-5, 2e-6)  # m, and rad for alpha_3
         E = np.eye(n) * h
         G_fd = (energy.potential_energy(g, E) - energy.potential_energy(g, -E)) / (2 * h)
         assert np.max(np.abs(G_fd - gs.gradient(g))) <= 1e-5 * np.max(np.abs(gs.gradient(g)))
@@ -75,12 +47,7 @@ def test_energy_is_the_quadratic_model_to_third_order():
     """U(t d) - U(0) - t G.d - t^2/2 d.H.d shrinks like t^3 (eq 37)."""
     g = random_grasps(1, seed=3)[0]
     d = np.random.default_rng(0).normal(size=g.n_coordinates) * 1e-3
-    G, H = gs.gradient(g), gs.hessian(g)
-    U0 = float(energy.potential_energy(g, np.zeros(g.n_coordinates)))
-    rest = []
-    for t in (1.0, 0.5, 0.25):
-        U = float(energy.potential_energy(g, t * d))
-        rest.append(abs(U - U0 - t * G @ d - 0.5 * t**2 * d @ H @ d))
+    rest = checks.taylor_remainders(g, d, steps=(1.0, 0.5, 0.25))
     assert 5.0 < rest[0] / rest[1] < 11.0 and 5.0 < rest[1] / rest[2] < 11.0
 
 

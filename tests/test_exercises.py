@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from graspstab import exercises, paper
-from graspstab.errors import GraspError
+from graspstab.errors import UsageError
 from graspstab.exercises import EXERCISES, check
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -93,11 +93,11 @@ def test_an_empty_student_cell_answers_no_answer_yet(exercise_id):
 
 
 def test_bad_answers_and_ids_are_one_line_errors():
-    with pytest.raises(GraspError, match="one number"):
+    with pytest.raises(UsageError, match="one number"):
         check("critical-kappa-case2", "fifty")
-    with pytest.raises(GraspError, match="no exercise"):
+    with pytest.raises(UsageError, match="no exercise"):
         check("nope", 1.0)
-    with pytest.raises(GraspError, match="set of case numbers"):
+    with pytest.raises(UsageError, match="set of case numbers"):
         check("unstable-cases-phi", 3)
     assert "not a grasp" in check("one-sliding-finger", {"objects": []}).hint
 

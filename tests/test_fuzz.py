@@ -204,7 +204,8 @@ def m_normal(doc, rnd):
     if turned:  # a unit normal turned a little: still unit
         a = rnd.uniform(-3, 3)
         n = np.array([math.cos(a) * n[0] - math.sin(a) * n[1], math.sin(a) * n[0] + math.cos(a) * n[1]])
-    return _set(doc, path, [float(x) for x in (n if turned else n * factor)])
+    with np.errstate(over="ignore"):  # n * 1e300 may overflow: that is the point
+        return _set(doc, path, [float(x) for x in (n if turned else n * factor)])
 
 
 def m_objects(doc, rnd):
@@ -512,13 +513,15 @@ def _range(v, rnd) -> str:
     return f"{lo}:{hi}"
 
 
-def other_command(rnd: random.Random) -> list[str]:
-    """Arguments of example, critical or map, drawn at random (ranges, params, axes, cases)."""
+def other_command(rnd: random.Random, figures: bool = False) -> list[str]:
+    """Arguments of example, critical, map or table1 (and figures), drawn at random (ranges, params, axes, cases)."""
     v = lambda: rnd.choice(PARAM_VALUES if rnd.random() < 0.5 else PLAUSIBLE)  # noqa: E731
-    command = rnd.choice(["example", "critical", "map", "table1"])
+    command = rnd.choice(["example", "critical", "map", "table1"] + (["figures"] if figures else []))
     if command == "table1":
         return ["table1", "--format", rnd.choice(["markdown", "csv", "xml"])]
     args = [command]
+    if command == "figures":
+        args += ["--out", "FIGS", "--format", rnd.choice(["png", "svg", "pdf", "bmp"])]
     if command in ("example", "map"):
         args += ["--case", rnd.choice(["1", "2", "4", "6"] * 4 + ["0", "7", "two", "1" + "0" * 5000])]
     if command == "example":
@@ -541,7 +544,7 @@ def other_command(rnd: random.Random) -> list[str]:
 
 
 def check_other_command(args: list[str], folder: Path) -> str:
-    args = [str(folder / "map.png") if a == "MAP" else a for a in args]
+    args = [str(folder / "map.png") if a == "MAP" else str(folder / "figs") if a == "FIGS" else a for a in args]
     code, out, err = run_cli(args)
     if code == 0 and args[0] != "map":
         assert err == "", err
@@ -644,7 +647,7 @@ def test_exercise_answers_of_the_wrong_kind_say_so_in_one_line_or_not_correct():
                                 ("fd-hessian", {1.0}), ("case6-mode", 10 ** 400), ("eigenvalue-mm", None),
                                 ("unstable-cases-phi", "12"), ("unstable-cases-phi", {1.5, 2}),
                                 ("unstable-cases-phi", range(10 ** 12))]:
-        with pytest.raises(GraspError) as info:
+        with pytest.raises(UsageError) as info:
             check(exercise_id, answer)
         assert str(info.value).startswith("answer: ") and "\n" not in str(info.value)
     for exercise_id, answer, hint in [
@@ -659,7 +662,7 @@ def test_exercise_answers_of_the_wrong_kind_say_so_in_one_line_or_not_correct():
     ]:
         result = check(exercise_id, answer)
         assert not result and hint in result.hint, (exercise_id, result.hint)
-    with pytest.raises(GraspError, match="no exercise"):
+    with pytest.raises(UsageError, match="no exercise"):
         check(["critical-kappa-case2"], 1.0)  # not even hashable
 
 

@@ -26,6 +26,7 @@ from typing import NamedTuple
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib import animation as mpl_animation
+from PIL import Image
 from matplotlib.ticker import LogLocator, MaxNLocator, NullLocator
 from matplotlib.transforms import Affine2D
 
@@ -33,6 +34,7 @@ from .. import dynamics
 from ..core.model import Grasp
 from ..core.text import number
 from ..errors import GraspError, UsageError
+from ..paper import example_grasp
 from .drawing import BEFORE, MM, draw_grasp
 
 STABLE_COLOUR, UNSTABLE_COLOUR = "#1b7837", "#b2182b"
@@ -89,7 +91,7 @@ def verdict(grasp: Grasp) -> str:
             rf"leaves at $e^{{{number(np.sqrt(-w2[0]), 3)}\,t}}$")
 
 
-def nudge_animation(motions, titles=None, frames: int = 40, magnify=1.0, fps: int = 10, dpi: int = 56):
+def nudge_animation(motions, titles=None, frames: int = 32, magnify=1.0, fps: int = 8, dpi: int = 70):
     """The grasps of ``motions`` (:class:`graspstab.dynamics.Motion`) moving, side by side.
 
     One column per motion: the grasp drawn at ``frames`` moments evenly spread over its run
@@ -143,32 +145,49 @@ def nudge_animation(motions, titles=None, frames: int = 40, magnify=1.0, fps: in
                 artist.remove()
             i = picks[c][min(k, picks[c].size - 1)]
             moving[c] = _draw_at(ax, m.grasp, mag * m.q[i], radii[c])
-            moving[c].append(ax.text(0.02, 0.97, f"t = {m.t[i]:.3f} s", transform=ax.transAxes, ha="left",
-                                     va="top", fontsize=8))
+            label = f"t = {m.t[i]:.3f} s"
+            if m.violation is not None and i == m.t.size - 1:
+                label += f": {m.violation.what.split(':')[0]}"
+            moving[c].append(axes[1, c].text(0.02, 0.93, label, transform=axes[1, c].transAxes, ha="left", va="top",
+                                             fontsize=8, bbox={"fc": "white", "ec": "none", "alpha": 0.8}))
             markers[c].set_data([m.t[i]], [max(m.size[i] * MM, 1e-30)])
-        return [a for group in moving for a in group] + markers
+        out = [a for group in moving for a in group] + markers
+        for artist in out:
+            artist.set_animated(True)  # left out of the background, drawn onto it frame by frame
+        return out
 
+    fig.set_dpi(dpi)
     frame(0)
     fig.canvas.draw()
-    fig.set_layout_engine("none")  # the layout of the first frame, kept: each frame renders once
+    fig.set_layout_engine("none")  # the layout of the first frame, kept for every frame
     return Frames(fig, frame, count, fps, dpi)
 
 
 class Frames(NamedTuple):
-    """An animation as a figure and a function that draws frame k into it."""
+    """An animation as a figure and a function that draws frame k into it (returning the artists that move)."""
 
-    fig: object  # the matplotlib Figure
-    draw: object  # draw(k): frame k
+    fig: object  # the matplotlib Figure, its static parts drawn once
+    draw: object  # draw(k): frame k's moving artists, made and returned
     count: int  # frames
     fps: int  # frames per second when played
     dpi: int  # resolution of each frame
 
 
-def _write(frames: Frames, writer, path) -> None:
-    with writer.saving(frames.fig, str(path), frames.dpi):
-        for k in range(frames.count):
-            frames.draw(k)
-            writer.grab_frame(facecolor="white")
+def render(frames: Frames) -> list[np.ndarray]:
+    """Every frame as an RGB image (h, w, 3): the static figure drawn once, the moving artists onto it (blitting)."""
+    fig = frames.fig
+    canvas = fig.canvas
+    frames.draw(0)
+    canvas.draw()  # everything but the animated artists
+    background = canvas.copy_from_bbox(fig.bbox)
+    images = []
+    for k in range(frames.count):
+        artists = frames.draw(k)
+        canvas.restore_region(background)
+        for artist in artists:
+            artist.axes.draw_artist(artist)
+        images.append(np.asarray(canvas.buffer_rgba())[..., :3].copy())
+    return images
 
 
 class AnimationHTML:
@@ -187,6 +206,15 @@ class AnimationHTML:
         return f"<animation: {self.frames} frames; press play>"
 
 
+def _image_figure(first: np.ndarray, dpi: int):
+    """A figure showing one image at its own pixel size: what the writers save, frame by frame."""
+    h, w = first.shape[:2]
+    fig = plt.figure(figsize=(w / dpi, h / dpi), dpi=dpi, facecolor="white")
+    ax = fig.add_axes((0, 0, 1, 1))
+    ax.axis("off")
+    return fig, ax.imshow(first, interpolation="none", aspect="auto")
+
+
 def as_html(frames: Frames, name: str = "nudge", frame_format: str = "jpeg") -> AnimationHTML:
     """The animation as matplotlib's JavaScript HTML (``HTMLWriter``, frames embedded), with a fixed element id.
 
@@ -195,29 +223,35 @@ def as_html(frames: Frames, name: str = "nudge", frame_format: str = "jpeg") -> 
     """
     if not re.fullmatch(r"[A-Za-z0-9_]+", name):
         raise UsageError("name", f"letters, digits and _ only (got {name!r})")
+    images = render(frames)
+    plt.close(frames.fig)
+    fig, image = _image_figure(images[0], frames.dpi)
     with tempfile.TemporaryDirectory() as tmp, plt.rc_context({"animation.frame_format": frame_format}):
+        writer = mpl_animation.HTMLWriter(fps=frames.fps, embed_frames=True, default_mode="loop", embed_limit=20)
         path = Path(tmp) / "animation.html"
-        _write(frames, mpl_animation.HTMLWriter(fps=frames.fps, embed_frames=True, default_mode="loop",
-                                                embed_limit=20), path)
+        with writer.saving(fig, str(path), frames.dpi):
+            for picture in images:
+                image.set_data(picture)
+                writer.grab_frame()
         html = path.read_text()
+    plt.close(fig)
     found = re.search(r"_anim_img([0-9a-f]{32})", html)
     if found:
         html = html.replace(found.group(1), name)
-    frames.draw(0)
     still = io.BytesIO()
-    frames.fig.savefig(still, format="png", dpi=frames.dpi, facecolor="white", metadata={"Software": None})
-    plt.close(frames.fig)
-    return AnimationHTML(html, still.getvalue(), frames.count)
+    Image.fromarray(images[0]).save(still, format="png")
+    return AnimationHTML(html, still.getvalue(), len(images))
 
 
 def save_gif(frames: Frames, path) -> None:
     """Write the animation as a GIF through Pillow (no ffmpeg)."""
+    images = [Image.fromarray(picture) for picture in render(frames)]
+    plt.close(frames.fig)
     try:
-        _write(frames, mpl_animation.PillowWriter(fps=frames.fps), path)
+        images[0].save(str(path), format="GIF", save_all=True, append_images=images[1:],
+                       duration=round(1000 / frames.fps), loop=0)
     except (OSError, ValueError) as exc:
         raise GraspError("--out", f"cannot write {path} ({getattr(exc, 'strerror', None) or exc})") from None
-    finally:
-        plt.close(frames.fig)
 
 
 def mode_shapes_drawing(grasp: Grasp, amplitude: float = 1e-3, magnify: float = 3.0, title: str = ""):
@@ -254,4 +288,95 @@ def mode_shapes_drawing(grasp: Grasp, amplitude: float = 1e-3, magnify: float = 
         ax.tick_params(labelsize=7)
     fig.suptitle((title + ": " if title else "") + f"the modes, each {amplitude * MM:g} mm in size, drawn {magnify:g} "
                  "times enlarged (grey: at rest)", fontsize=10)
+    return fig
+
+
+def forces_figure(motion, title: str = ""):
+    """What a motion needs of its contacts, against time: normal forces (must stay > 0) and friction ratios."""
+    rolling = [f.friction for _, _, f in motion.grasp.fingers]
+    fig, axes = plt.subplots(1, 3, figsize=(10.0, 3.0), facecolor="white", layout="constrained")
+    ax = axes[0]
+    ax.plot(motion.t, motion.object_normal_force, color="black", lw=1.2)
+    ax.set_title("between the objects: normal force", fontsize=9)
+    ax.set_ylabel("N", fontsize=8)
+    ax = axes[1]
+    for name, col in zip(motion.finger_names, motion.finger_normal_force.T, strict=True):
+        ax.plot(motion.t, col, lw=1.0, label=f"finger {name}")
+    ax.set_title("fingertips: normal forces", fontsize=9)
+    ax.set_ylabel("N", fontsize=8)
+    ax.legend(fontsize=7, ncols=2, loc="lower left")
+    ax = axes[2]
+    ratio = motion.friction_ratio
+    for name, col, roll in zip(motion.finger_names, ratio.T, rolling, strict=True):
+        if roll:
+            ax.plot(motion.t, col, lw=1.0, label=f"finger {name}")
+    if motion.grasp.object_friction:
+        ax.plot(motion.t, motion.object_friction_ratio, color="black", lw=1.0, label="between the objects")
+    ax.set_title(r"friction needed: $|f_t| / f_n$", fontsize=9)
+    if ax.lines:
+        ax.legend(fontsize=7, loc="upper left")
+    for ax in axes:
+        ax.set_xlabel("time t (s)", fontsize=8)
+        ax.tick_params(labelsize=7)
+        ax.grid(True, lw=0.3, alpha=0.5)
+        for side in ("top", "right"):
+            ax.spines[side].set_visible(False)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    return fig
+
+
+def survival_figure(results: dict, kappa_fine=None, title: str = ""):
+    """The survivable nudge against kappa_co beside the smallest omega^2, one column per case.
+
+    ``results`` maps a case of Table 1 to (kappa_co, :class:`graspstab.dynamics.Survival`).  Top:
+    the largest surviving nudge along each mode (mm, log scale; the smallest over the modes in
+    black; a cross at the bottom where none survives, a triangle at the top where the largest
+    size tried survived).  Bottom: the smallest omega^2 of H v = omega^2 M0 v (s^-2), the grasp
+    unstable where it is below zero (shaded).
+    """
+    cases = list(results)
+    cols = len(cases)
+    fig, axes = plt.subplots(2, cols, figsize=(10.0, 4.6), facecolor="white", layout="constrained", sharex=True,
+                             squeeze=False, gridspec_kw={"height_ratios": (1.6, 1.0)})
+    colours = plt.get_cmap("viridis")(np.linspace(0.0, 0.85, 5))
+    for c, case in enumerate(cases):
+        kappa, s = results[case]
+        top, bottom = axes[0, c], axes[1, c]
+        low, high = s.low * MM, s.high * MM
+        floor = low / 3
+        size = s.size * MM
+        for k in range(size.shape[1]):
+            shown = np.where(size[:, k] > 0, size[:, k], np.nan)
+            top.plot(kappa, shown, "-o", color=colours[k], ms=2.5, lw=0.8, label=f"mode {k + 1}")
+        weakest = size.min(1)
+        top.plot(kappa, np.where(weakest > 0, weakest, np.nan), "-", color="black", lw=1.8, label="weakest mode")
+        none = weakest == 0
+        top.plot(kappa[none], np.full(np.count_nonzero(none), floor), "x", color=UNSTABLE_COLOUR, ms=6, mew=1.5,
+                 label="no nudge survives")
+        capped = size.max(1) >= high
+        top.plot(kappa[capped], np.full(np.count_nonzero(capped), high * 1.6), "^", color="0.4", ms=4,
+                 label=f"{high:g} mm survived")
+        top.set_yscale("log")
+        top.set_ylim(floor / 2, high * 3)
+        top.set_title(f"case {case}", fontsize=9)
+        fine = np.linspace(kappa.min(), kappa.max(), 400) if kappa_fine is None else kappa_fine
+        w2 = dynamics.omega_squared(example_grasp(case, fine, inertia=True))[:, 0]
+        bottom.plot(fine, w2, color="black", lw=1.2)
+        bottom.axhline(0.0, color="0.5", lw=0.8)
+        bottom.fill_between(fine, np.minimum(w2, 0.0), 0.0, color=UNSTABLE_COLOUR, alpha=0.25, lw=0)
+        bottom.set_xlabel(r"$\kappa_{co}$ (1/m)", fontsize=8)
+        for ax in (top, bottom):
+            ax.tick_params(labelsize=7)
+            ax.grid(True, lw=0.3, alpha=0.5)
+        if c == 0:
+            top.set_ylabel("largest surviving nudge (mm)", fontsize=8)
+            bottom.set_ylabel(r"smallest $\omega^2$ (s$^{-2}$)", fontsize=8)
+    seen = {}
+    for ax in axes[0]:
+        for handle, label in zip(*ax.get_legend_handles_labels(), strict=True):
+            seen.setdefault(label, handle)
+    fig.legend(list(seen.values()), list(seen), loc="outside lower center", ncols=4, fontsize=8, frameon=False)
+    if title:
+        fig.suptitle(title, fontsize=10)
     return fig

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import paper
-from ..errors import GraspError, GraspstabError, describe
+from ..errors import GraspstabError, UsageError, describe
 
 #: The motion used by several exercises: alpha_1 .. alpha_5 in m, m, rad, m, m.
 ALPHA = np.array([1e-3, -2e-3, 0.05, 1e-3, 2e-3])
@@ -82,12 +82,12 @@ def _real_array(answer) -> np.ndarray | None:
 def _number(answer, name="the answer") -> float:
     arr = _real_array(answer)
     if isinstance(answer, numbers.Integral) and not isinstance(answer, bool) and abs(answer) > 1.7e308:
-        raise GraspError("answer", f"{name} must be a finite number (got {describe(answer)}, beyond the float range)")
+        raise UsageError("answer", f"{name} must be a finite number (got {describe(answer)}, beyond the float range)")
     if arr is None or arr.size != 1:
-        raise GraspError("answer", f"{name} must be one number (got {describe(answer)})")
+        raise UsageError("answer", f"{name} must be one number (got {describe(answer)})")
     value = float(arr.reshape(()))
     if not np.isfinite(value):
-        raise GraspError("answer", f"{name} must be a finite number (got {value})")
+        raise UsageError("answer", f"{name} must be a finite number (got {value})")
     return value
 
 
@@ -189,7 +189,7 @@ def _unstable_cases(answer) -> CheckResult:
         if len(items) > len(paper.CASES) or not all(integral(c) for c in items):
             raise TypeError
     except TypeError:
-        raise GraspError("answer", f"give a set of case numbers, e.g. {{1, 2}} (got {describe(answer)})") from None
+        raise UsageError("answer", f"give a set of case numbers, e.g. {{1, 2}} (got {describe(answer)})") from None
     cases = {int(c) for c in items}
     if not cases <= set(paper.CASES):
         return CheckResult(False, f"Table 1 has cases 1 to 6 (got {describe(min(cases - set(paper.CASES)))})")
@@ -467,7 +467,7 @@ def check(exercise_id: str, answer) -> CheckResult:
     not correct: no answer yet: replace the ... with yours and run the cell again
     """
     if not isinstance(exercise_id, str) or exercise_id not in EXERCISES:
-        raise GraspError("exercise", f"no exercise {describe(exercise_id)} (choose from {', '.join(EXERCISES)})")
+        raise UsageError("exercise", f"no exercise {describe(exercise_id)} (choose from {', '.join(EXERCISES)})")
     if _unanswered(answer):
         return CheckResult(False, NO_ANSWER)
     return EXERCISES[exercise_id].checker(answer)

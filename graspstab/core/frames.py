@@ -165,14 +165,13 @@ def _object_frame(grasp: Grasp, i: int) -> ObjectFrame:
 def _finger_frame(grasp: Grasp, obj: ObjectFrame, j: int) -> FingerFrame:
     finger, batch = grasp.objects[obj.index].fingers[j], grasp.batch_shape
     R_c_o = contact_rotation(finger.normal)
-    with np.errstate(divide="ignore", invalid="ignore"):  # a flat face has its centre at infinity
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # a flat face: its centre at infinity
         p_c_o = curvature_centre(finger.position, finger.normal, finger.curvature)
     R_co_T = np.swapaxes(obj.o_R_co, -1, -2)
     R_c = _matvec(R_co_T[..., None, :, :], np.swapaxes(R_c_o, -1, -2)).swapaxes(-1, -2)  # R_co^T R_c_o
-    with np.errstate(invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # a flat surface: the tip at infinity
         p_c = _matvec(R_co_T, p_c_o - obj.o_p_co)  # eq (12)
-    kt = kappa_tilde(finger.curvature, finger.finger_curvature)
-    with np.errstate(divide="ignore", invalid="ignore"):  # a flat surface: the tip's centre is at infinity
+        kt = kappa_tilde(finger.curvature, finger.finger_curvature)
         p_f = (1.0 / kt)[..., None] * U1
     # Every array to the grasp's whole batch shape: the Hessians hold their small matrices with the
     # batch last, where arrays of fewer batch axes would misalign.

@@ -460,34 +460,30 @@ def K_fs(frame: FingerFrame) -> np.ndarray:
     return np.stack([np.broadcast_to(frame.K[..., 0], kfs.shape), kfs], -1)
 
 
-def _sandwiched(frame: FingerFrame, m, s_b) -> np.ndarray:
-    """E_coi M E_coi^T + s_b v_b v_b^T of one finger, (..., 5, 5)."""
-    obj, H = frame.obj, {}
-    _add_object(H, None, m, None, obj.gamma, obj.kappa_co, obj.index, rolling_objects=False)
-    H[(2, 2)] = H[(2, 2)] + s_b
-    shape = np.broadcast_shapes(*(np.shape(x) for x in H.values()))
-    return _leading(_filled(H, 5, shape))
+def printed_form(E, W, k, s_a, s_b, v_b=V_B) -> np.ndarray:
+    """Eqs (18) and (22) as printed: s_a v_a v_a^T + s_b v_b v_b^T + (E W) diag(k) (E W)^T, (..., 5, 5).
 
-
-def _paper_H(frame: FingerFrame, friction: bool) -> np.ndarray:
-    """H^fs_ij (eq 18) or H^fr_ij (eq 22) built as printed: M = W K W^T + s_a e3 e3^T."""
-    W = _W_cf(frame, friction)
-    s_a, s_b = s_fr(frame) if friction else s_fs(frame)
-    k = frame.K if friction else K_fs(frame)
+    ``E`` is E_coi (..., 5, 3), ``W`` W^*_ij (..., 3, 2), ``k`` the diagonal of
+    K^*_ij (..., 2), v_a = E [0, 0, 1]^T (eq 19).  The paper's form of one finger;
+    :func:`H_fs`, :func:`H_fr` and the other readings of
+    :mod:`graspstab.verification.checks` are this with their own pieces.
+    """
+    v_a = E[..., :, 2]
+    EW = E @ W
     with np.errstate(invalid="ignore"):  # an infinite K^fs (edge of condition 20) gives nan
-        M = (W[:, 0] * k[..., 0])[:, None] * W[None, :, 0] + (W[:, 1] * k[..., 1])[:, None] * W[None, :, 1]
-        M[2, 2] = M[2, 2] + s_a
-        return _sandwiched(frame, (M[0, 0], M[0, 1], M[0, 2], M[1, 1], M[1, 2], M[2, 2]), s_b)
+        H = np.einsum("...ik,...k,...jk->...ij", EW, k, EW)
+        H = H + np.asarray(s_a)[..., None, None] * v_a[..., :, None] * v_a[..., None, :]
+        return H + np.asarray(s_b)[..., None, None] * v_b[..., :, None] * v_b[..., None, :]
 
 
 def H_fs(frame: FingerFrame) -> np.ndarray:
     """H^fs_ij of eq (18), (..., 5, 5): a fingertip that slides on the object, in the paper's form."""
-    return _paper_H(frame, friction=False)
+    return printed_form(E_co(frame.obj), W_fs(frame), K_fs(frame), *s_fs(frame))
 
 
 def H_fr(frame: FingerFrame) -> np.ndarray:
     """H^fr_ij of eq (22), (..., 5, 5): a fingertip that rolls on the object, in the paper's form."""
-    return _paper_H(frame, friction=True)
+    return printed_form(E_co(frame.obj), W_fr(frame), frame.K, *s_fr(frame))
 
 
 def _alone(frame: FingerFrame, friction: bool) -> Assembly:

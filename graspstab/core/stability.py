@@ -473,7 +473,8 @@ def first_zero(grasps_at, lo: float, hi: float, samples: int = 2001) -> float | 
 
     ``grasps_at(values)`` builds the batch of grasps at an array of values of
     the parameter.  The scaled smallest eigenvalue (the sign of H's) is
-    sampled at ``samples`` points (one batched call) and the first change
+    sampled at ``samples`` points (one batched call; evenly in log when lo > 0
+    and hi / lo > 1000) and the first change
     from decided stable to decided unstable refined (:func:`first_crossings`)
     to 1e-9.  Returns ``lo`` when the grasp is already unstable there, the
     first unstable sample after an undecided stretch, and None when no sample
@@ -495,7 +496,9 @@ def crossing(grasps_at, lo: float, hi: float, samples: int = 2001) -> Crossing:
     """:func:`first_zero` with the ranges of the parameter where the verdict is undecided in float64."""
     if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
         raise UsageError("lo, hi", f"need finite lo < hi (got lo={lo}, hi={hi})")
-    grid = np.linspace(lo, hi, samples)
+    # over more than three decades the samples are spaced evenly in log: a range 1e-6 .. 1e9 still
+    # samples every decade as finely as 1 .. 100 is sampled
+    grid = np.geomspace(lo, hi, samples) if lo > 0 and hi / lo > 1e3 else np.linspace(lo, hi, samples)
     Z, T = smallest_scaled_eigenvalue(grasps_at(grid))
 
     def f(x, rows):

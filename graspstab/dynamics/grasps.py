@@ -54,16 +54,16 @@ def with_inertia(grasp: Grasp, mass=0.05, moment=None, centre=None) -> Grasp:
     return Grasp(tuple(objects), grasp.object_friction)
 
 
-def balanced(grasp: Grasp, min_force: float = 0.2, max_force: float = 5.0):
+def balanced(grasp: Grasp, min_force: float = 0.2, max_force: float = 5.0, scale: float = 1.0):
     """The grasp with fingertip forces that put it in equilibrium (G = 0), close to its own; or None.
 
     G of eq (37) is linear in the forces f_ij (at rest dU/deps = sum_ij f_ij^T d delta x_fij /
     deps), and so is the force between the objects; so is condition (20), k_y - kappa~ f_x > 0.
     Two linear programs (scipy.optimize.linprog): the largest t such that some forces with G = 0
     press every fingertip and the two objects together with at least t newtons; then, pressing
-    with at least min(t / 2, ``min_force``... ) as below, the forces nearest the grasp's own in the
-    1-norm.  A sliding fingertip keeps no tangential force; every force component stays within
-    ``max_force`` N.  None when t < ``min_force`` N.  A single grasp.
+    with at least t / 2, the forces nearest ``scale`` times the grasp's own in the 1-norm.  A
+    sliding fingertip keeps no tangential force and condition (20) (k_y - kappa~ f_x >= 0.1 k_y);
+    every force component stays within ``max_force`` N.  None when t < ``min_force`` N.  A single grasp.
     """
     from scipy.optimize import linprog
 
@@ -105,7 +105,7 @@ def balanced(grasp: Grasp, min_force: float = 0.2, max_force: float = 5.0):
         return None
     t = 0.5 * -first.fun
     # LP 2: nearest to the grasp's own forces in the 1-norm, pressing with at least t
-    x0 = np.array([float(grasp.objects[i].fingers[j].force[k]) for i, j, k in unknowns])
+    x0 = scale * np.array([float(grasp.objects[i].fingers[j].force[k]) for i, j, k in unknowns])
     c = np.r_[np.zeros(m), np.ones(m)]  # variables x, e with |x - x0| <= e
     A2 = [np.r_[A_ub[r, :m], np.zeros(m)] for r in range(len(A_ub))]
     b2 = [-t] * len(A_ub)

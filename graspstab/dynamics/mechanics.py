@@ -134,7 +134,7 @@ class Stack(NamedTuple):
     fc: np.ndarray  # c_coi of each finger's object, (B, F) complex
     fkappa: np.ndarray  # kappa_coi of each finger's object, (B, F)
     sel1: np.ndarray  # 1.0 where the finger holds object 2, (F,)
-    rolling: np.ndarray | bool  # True / False when all fingers agree, else the sliding fingers' indices
+    rolling: tuple | bool  # True / False when all fingers agree, else (the sliding fingers' indices, their parameters)
 
 
 class Configuration(NamedTuple):
@@ -181,7 +181,7 @@ def _beta_newton(fp: FingerParameters, base, beta):
 def _finger_state(fp: FingerParameters, rolling, a, e3m1, fc, zeta_f, ezm1_f, guess) -> FingerState:
     """One fingertip (or a stack of them): eqs (6.a), (11.a), (13), beta of (21) or (17.a).
 
-    ``rolling``: True, False, or for a stack an index array of its sliding fingers.
+    ``rolling``: True, False, or for a stack (the indices of its sliding fingers, their parameters).
     """
     moved = a - e3m1 * fc + ezm1_f * fp.p  # (6.a) and (11.a)
     dxc = fp.r.conjugate() * moved  # (11.a): R^T [...]
@@ -191,9 +191,8 @@ def _finger_state(fp: FingerParameters, rolling, a, e3m1, fc, zeta_f, ezm1_f, gu
     elif rolling is False:
         beta = _beta_newton(fp, base, guess)  # (17.a)
     else:  # a stack with both kinds: Newton on the sliding columns only
+        sl, part = rolling
         beta = fp.rho * zeta_f
-        sl = rolling
-        part = FingerParameters(*(x[..., sl] if np.ndim(x) else x for x in fp))
         beta[..., sl] = _beta_newton(part, base[..., sl], guess[..., sl])
     ebm1 = _expm1i(beta)
     u = fp.pf * ebm1
@@ -271,7 +270,11 @@ class System:
         fp = FingerParameters(on=on, rolling=rolling, name="", **stacked)
         fc = self.c[0][:, None] + sel1 * (self.c[1] - self.c[0])[:, None]
         fkappa = self.kappa[0][:, None] + sel1 * (self.kappa[1] - self.kappa[0])[:, None]
-        flag = bool(rolling[0]) if np.all(rolling == rolling[0]) else np.flatnonzero(~rolling)
+        if np.all(rolling == rolling[0]):
+            flag = bool(rolling[0])
+        else:  # the sliding fingers' indices and their parameters
+            sl = np.flatnonzero(~rolling)
+            flag = (sl, FingerParameters(*(x[..., sl] if np.ndim(x) else x for x in fp)))
         self.stack = Stack(fp, fc, fkappa, sel1, flag)
 
     def take(self, index) -> System:
@@ -438,7 +441,7 @@ class System:
         return x, zeta
 
     def jacobians(self, cfg: Configuration):
-        """Per object: J_i = d x_gi / d alpha (5 complex), z_i = d zeta_i / d alpha (5), Rot(a3) c_i, Rot(zeta_i) d_i."""
+        """Per object: J_i = d x_gi / d alpha (5, complex), z_i = d zeta_i / d alpha (5), Rot(a3) c_i, Rot(zeta) d_i."""
         e3 = 1.0 + cfg.e3m1
         out = []
         for i in (0, 1):
@@ -603,9 +606,9 @@ def _as_matrix(M: list) -> np.ndarray:
         return np.array(M, float)
     shape = np.broadcast_shapes(*(np.shape(x) for row in M for x in row))
     out = np.empty(shape + (len(M), len(M[0])))
-    for l, row in enumerate(M):
+    for i, row in enumerate(M):
         for k, x in enumerate(row):
-            out[..., l, k] = x
+            out[..., i, k] = x
     return out
 
 

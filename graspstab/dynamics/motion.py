@@ -130,8 +130,20 @@ class Motion:
 
     @property
     def energy_drift(self) -> float:
-        """max |E(t) - E(0)| / |E(0) - U(0)|: how well T + U is conserved, relative to the nudge's energy."""
-        return float(np.max(np.abs(self.energy_change - self.energy_change[0])) / abs(self.energy_added))
+        """max |E(t) - E(0)| / |E(0) - U(0)|: how well T + U is conserved, relative to the nudge's energy.
+
+        nan when the nudge adds no energy.  For an unstable grasp the nudge may add almost none
+        while the motion exchanges much more: see :attr:`energy_drift_of_motion`.
+        """
+        change = float(np.max(np.abs(self.energy_change - self.energy_change[0])))
+        return change / abs(self.energy_added) if self.energy_added != 0 else float("nan")
+
+    @property
+    def energy_drift_of_motion(self) -> float:
+        """max |E(t) - E(0)| / max T: the drift relative to the largest kinetic energy of the motion."""
+        change = float(np.max(np.abs(self.energy_change - self.energy_change[0])))
+        top = float(np.max(self.kinetic))
+        return change / top if top > 0 else float("nan")
 
     @property
     def friction_ratio(self) -> np.ndarray:
@@ -164,18 +176,22 @@ class Motion:
                  f"({'m, m, rad, m, m' if n == 5 else 'm, m, rad, m'}), size {number(1e3 * self.size[0], 4)} mm",
                  f"simulated: 0 to {self.t[-1]:.4f} s, {self.t.size} samples, DOP853 at rtol {self.rtol:g}"]
         added = self.energy_added
-        drift = self.energy_drift
-        lines.append(f"energy added: {number(added, 4)} J; T + U conserved to {_below(drift)} of it")
+        if added == 0.0:
+            lines.append("energy added: 0 J (no nudge: the grasp stays at rest)")
+        else:
+            lines.append(f"energy added: {number(added, 4)} J; T + U conserved to {below(self.energy_drift)} of it")
         N = self.object_normal_force
-        lines.append(f"normal force between the objects: {number(N.min(), 4)} to {number(N.max(), 4)} N")
-        parts = [f"{name} {number(col.min(), 4)} to {number(col.max(), 4)}"
+        top = float(np.max(np.abs(N)))
+        lines.append(f"normal force between the objects: {number(N.min(), 4, top)} to {number(N.max(), 4, top)} N")
+        top = float(np.max(np.abs(self.finger_normal_force)))
+        parts = [f"{name} {number(col.min(), 4, top)} to {number(col.max(), 4, top)}"
                  for name, col in zip(self.finger_names, self.finger_normal_force.T, strict=True)]
         lines.append("fingertips' normal forces (N): " + ", ".join(parts))
         ratio = self.friction_ratio
-        parts = [f"{name} {number(np.max(col), 3)}" for name, col, (_, _, f)
+        parts = [f"{name} {number(np.max(col), 3, 1.0)}" for name, col, (_, _, f)
                  in zip(self.finger_names, ratio.T, self.grasp.fingers, strict=True) if f.friction]
         if self.grasp.object_friction:
-            parts.append(f"between the objects {number(np.max(self.object_friction_ratio), 3)}")
+            parts.append(f"between the objects {number(np.max(self.object_friction_ratio), 3, 1.0)}")
         lines.append("friction needed, max |f_t| / f_n: " + (", ".join(parts) if parts else "none (no friction)"))
         v = self.violation
         lines.append("assumptions: hold throughout" if v is None else
@@ -189,6 +205,8 @@ class Motion:
             return np.where(np.isfinite(a), a, np.nan).tolist() if a.ndim else float(a)
 
         def nan_to_none(x):
+            if isinstance(x, dict):
+                return {k: nan_to_none(v) for k, v in x.items()}
             if isinstance(x, list):
                 return [nan_to_none(y) for y in x]
             return None if isinstance(x, float) and not math.isfinite(x) else x
@@ -207,7 +225,7 @@ class Motion:
             "violation": None if v is None else {"time": v.time, "what": v.what}})
 
 
-def _below(x: float) -> str:
+def below(x: float) -> str:
     """'below 1e-09' for the smallest power of ten above x."""
     if not np.isfinite(x):
         return "nan"

@@ -15,7 +15,7 @@ from ..core.model import Grasp
 from ..errors import UsageError
 from .linear import mass_matrix, modes, nudge_size
 from .mechanics import System
-from .motion import GROWTH, BATCH_RTOL, Motion, simulate, simulate_many
+from .motion import BATCH_RTOL, GROWTH, Motion, simulate, simulate_many
 
 
 def modal_coordinates(motion: Motion) -> np.ndarray:
@@ -72,10 +72,12 @@ def growth_rate(t: np.ndarray, x: np.ndarray, start: float = 3.0, stop: float = 
 
 
 def random_direction(grasp: Grasp, seed: int = 0) -> np.ndarray:
-    """A direction of epsilon drawn at random (normal in each coordinate, seeded), of size 1 m."""
+    """A direction of epsilon drawn at random (normal in each coordinate, seeded), of size 1 m.
+
+    One draw for a whole batch, scaled to size 1 m for each of its grasps.
+    """
     n = grasp.n_coordinates
-    shape = grasp.batch_shape
-    v = np.random.default_rng(seed).normal(size=shape + (n,))
+    v = np.broadcast_to(np.random.default_rng(seed).normal(size=n), grasp.batch_shape + (n,))
     return v / np.asarray(nudge_size(grasp, v))[..., None]
 
 

@@ -33,7 +33,7 @@ PARAMETERS = {"r": 0.02, "phi": np.pi / 3, "kappa_f": 200.0, "k": 500.0, "f_x": 
 KAPPA_CO = np.linspace(0.5, 100.0, 399)
 #: The overrides example_grasp accepts besides kappa_co (eq 35, and the objects' curvature at the fingers).
 OVERRIDES = ("r", "phi", "kappa_f", "k", "f_x", "kappa_c")
-#: The objects' mass for :mod:`graspstab.dynamics` (the paper needs none), kg: each object a uniform disk of
+#: The objects' mass for ``graspstab.dynamics`` (the paper needs none), kg: each object a uniform disk of
 #: radius r about Sigma_oi, the circle of eq (32) on which its contacts lie; an aluminium disk of radius 20 mm
 #: and 15 mm thick weighs 2700 kg/m^3 x pi (0.02 m)^2 x 0.015 m = 0.051 kg.
 MASS = 0.05
@@ -120,7 +120,7 @@ def example_grasp(case: int, kappa_co, *, inertia: bool = False, **overrides) ->
     docstring).  Any of them, and kappa_co, may be arrays: they broadcast
     into a batch of grasps.  With ``inertia`` (or an override of
     :data:`INERTIA_OVERRIDES`) the objects carry the mass properties that
-    :mod:`graspstab.dynamics` needs: uniform disks of radius r of mass
+    ``graspstab.dynamics`` needs: uniform disks of radius r of mass
     :data:`MASS`; without, none (the statics of the paper need none).
 
     >>> g = example_grasp(2, kappa_co=30.0)
@@ -245,9 +245,18 @@ def critical_curvature(case: int, lo: float = 1.0, hi: float = 100.0, samples: i
     >>> round(critical_curvature(1), 3) > 40.0
     True
     """
+    return critical_crossing(case, lo, hi, samples, **overrides).value
+
+
+def critical_crossing(case: int, lo: float = 1.0, hi: float = 100.0, samples: int = 2001, **overrides):
+    """:func:`critical_curvature` with the ranges of kappa_co where float64 cannot decide the verdict.
+
+    A :class:`graspstab.core.stability.Crossing`: ``value`` (as critical_curvature returns it) and
+    ``undecided``, the (from, to) ranges of kappa_co, 1/m, where the sampled verdict is undecided.
+    """
     from ..core.frames import grasp_frames
     from ..core.hessians import sliding_margin
-    from ..core.stability import first_zero
+    from ..core.stability import Crossing, crossing
 
     k_lo, k_hi = RANGES["kappa_co"][:2]
     try:
@@ -264,8 +273,8 @@ def critical_curvature(case: int, lo: float = 1.0, hi: float = 100.0, samples: i
     g = example_grasp(case, lo, **overrides)  # condition (20) does not depend on kappa_co
     if any(not np.all(sliding_margin(fr) > 0)
            for fr, (_, _, f) in zip(grasp_frames(g).fingers, g.fingers, strict=True) if not f.friction):
-        return float(lo)  # a sliding finger violates condition (20): not stable at any kappa_co
-    return first_zero(lambda kappa: example_grasp(case, kappa, **overrides), lo, hi, samples)
+        return Crossing(float(lo), ())  # a sliding finger violates condition (20): not stable at any kappa_co
+    return crossing(lambda kappa: example_grasp(case, kappa, **overrides), lo, hi, samples)
 
 
 #: kappa_co (1/m) at which the book prints the numbers behind each figure (points of KAPPA_CO).

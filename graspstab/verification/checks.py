@@ -45,7 +45,7 @@ def brute_force_differences(grasps) -> np.ndarray:
 
 # -- other readings of the printed equations ----------------------------------------------
 def _finger_hessian_variant(frame, friction: bool, variant: str) -> np.ndarray:
-    """H^fs or H^fr of one finger, written out from eqs (18)-(23) with one reading changed."""
+    """H^fs or H^fr of one finger as printed (:func:`graspstab.core.hessians.printed_form`), one reading changed."""
     E, v_b = hessians.E_co(frame.obj), hessians.V_B
     v_a = E[..., :, 2]
     if variant == "fs is friction":  # swap the two forms
@@ -62,10 +62,8 @@ def _finger_hessian_variant(frame, friction: bool, variant: str) -> np.ndarray:
         s_a, s_b = hessians.s_fs(frame)
     if variant == "no force terms":  # drop s_a and s_b: a stiffness without the initial forces
         s_a, s_b = 0.0 * s_a, 0.0 * s_b
-    EW = E @ W
-    H = np.einsum("...ik,...k,...jk->...ij", EW, k, EW) + s_a[..., None, None] * v_a[..., :, None] * v_a[..., None, :]
     vb = v_a if (variant == "v_bi is v_ai" and friction) else v_b
-    return H + s_b[..., None, None] * vb[..., :, None] * vb[..., None, :]
+    return hessians.printed_form(E, W, k, s_a, s_b, vb)
 
 
 #: The readings compared by :func:`reading_alternatives`, with what each changes.
