@@ -16,6 +16,9 @@
    the table of contents after the first one.
 4. The list of references goes into the book's Bibliography chapter instead of opening a second,
    unnumbered chapter of the same name after it.
+5. The site links the PDF: the role ``{pdf-edition}`text``` is, on an HTML page, a link to
+   ``graspstab.pdf`` at the top of the site (the CI workflow builds the PDF first and the HTML
+   build copies ``_build/latex/graspstab.pdf`` there when it exists); in the PDF itself, plain text.
 """
 
 from __future__ import annotations
@@ -103,7 +106,49 @@ def _latex_elements(app, config) -> None:
     config.latex_elements["preamble"] = config.latex_elements.get("preamble", "") + BIBLIOGRAPHY
 
 
+class pdf_edition(nodes.Inline, nodes.TextElement):  # noqa: N801 (a docutils node class)
+    """The text of a link to the PDF edition, resolved per builder."""
+
+
+def pdf_edition_role(name, rawtext, text, lineno, inliner, options=None, content=None):
+    return [pdf_edition(rawtext, text)], []
+
+
+PDF_NAME = "graspstab.pdf"
+
+
+class PdfLink(SphinxPostTransform):
+    """``{pdf-edition}``: a link to the PDF at the site's top in HTML, its text elsewhere."""
+
+    default_priority = 200
+
+    def run(self, **kwargs) -> None:
+        from sphinx.util.osutil import relative_uri
+
+        for node in list(self.document.findall(pdf_edition)):
+            if self.app.builder.format == "html":
+                base = self.app.builder.get_target_uri(self.env.docname)
+                new = nodes.reference("", node.astext(), refuri=relative_uri(base, PDF_NAME), internal=False)
+            else:
+                new = nodes.Text(node.astext())
+            node.replace_self(new)
+
+
+def _copy_pdf(app, exception) -> None:
+    """After an HTML build, put the PDF edition (when it has been built) at the site's top."""
+    import shutil
+    from pathlib import Path
+
+    pdf = Path(app.srcdir) / "_build" / "latex" / PDF_NAME
+    if exception is None and app.builder.format == "html" and pdf.is_file():
+        shutil.copy(pdf, Path(app.outdir) / PDF_NAME)
+
+
 def setup(app):
+    app.add_node(pdf_edition)
+    app.add_role("pdf-edition", pdf_edition_role)
+    app.add_post_transform(PdfLink)
+    app.connect("build-finished", _copy_pdf)
     app.add_post_transform(TagOutsideSplit)
     app.add_post_transform(BookStructure)
     app.connect("config-inited", _latex_elements)

@@ -265,7 +265,7 @@ def mode_shapes_drawing(grasp: Grasp, amplitude: float = 1e-3, magnify: float = 
     n = w2.size
     cols = 3
     rows = int(np.ceil(n / cols))
-    fig, axes = plt.subplots(rows, cols, figsize=(10.0, 3.4 * rows), facecolor="white", layout="constrained",
+    fig, axes = plt.subplots(rows, cols, figsize=(10.0, 2.5 * rows + 0.3), facecolor="white", layout="constrained",
                              squeeze=False)
     xs, ys = _view(grasp, margin=1.05)
     radius = _radius(grasp)
@@ -336,9 +336,19 @@ def survival_figure(results: dict, kappa_fine=None, title: str = ""):
     unstable where it is below zero (shaded).
     """
     cases = list(results)
-    cols = len(cases)
-    fig, axes = plt.subplots(2, cols, figsize=(10.0, 4.6), facecolor="white", layout="constrained", sharex=True,
-                             squeeze=False, gridspec_kw={"height_ratios": (1.6, 1.0)})
+    cols = min(3, len(cases))
+    blocks = int(np.ceil(len(cases) / cols))
+    fig, grid = plt.subplots(2 * blocks, cols, figsize=(10.0, 4.2 * blocks + 0.6), facecolor="white",
+                             layout="constrained", squeeze=False,
+                             gridspec_kw={"height_ratios": (1.6, 1.0) * blocks})
+    axes = np.empty((2, len(cases)), dtype=object)
+    for c in range(len(cases)):
+        axes[0, c], axes[1, c] = grid[2 * (c // cols), c % cols], grid[2 * (c // cols) + 1, c % cols]
+        axes[1, c].sharex(axes[0, c])
+    used = set(axes.flat)
+    for ax in grid.flat:
+        if ax not in used:
+            ax.axis("off")
     colours = plt.get_cmap("viridis")(np.linspace(0.0, 0.85, 5))
     for c, case in enumerate(cases):
         kappa, s = results[case]
@@ -369,8 +379,8 @@ def survival_figure(results: dict, kappa_fine=None, title: str = ""):
         for ax in (top, bottom):
             ax.tick_params(labelsize=7)
             ax.grid(True, lw=0.3, alpha=0.5)
-        if c == 0:
-            top.set_ylabel("largest surviving nudge (mm)", fontsize=8)
+        if c % cols == 0:
+            top.set_ylabel("largest surviving\nnudge (mm)", fontsize=8)
             bottom.set_ylabel(r"smallest $\omega^2$ (s$^{-2}$)", fontsize=8)
     seen = {}
     for ax in axes[0]:

@@ -274,6 +274,8 @@ def _eigenvalue_mm(answer) -> CheckResult:
 
 # -- the exercises ---------------------------------------------------------------------------------
 #: Every exercise, by its id, in the order of the book.
+#:
+#: :meta hide-value:
 EXERCISES = {e.id: e for e in [
     Exercise(
         "fingertip-distance", "formulation", "The fingertip frame",

@@ -302,11 +302,11 @@ def assemble(grasp: Grasp, gradient: bool = True, bound: bool = False, symmetric
     summed finger by finger).  ``symmetric=False`` fills the lower triangle only
     (what the eigenvalues and the verdict read).
 
-    ``bound=True`` adds H_bound, the diagonal of |E| |M| |E|^T + |s_b| v_b v_b^T
-    with every M_ij in its Gram form (|k| |w| |w|^T) and |arm| bounded by the
+    ``bound=True`` adds H_bound, the diagonal of abs(E) abs(M) abs(E)^T + abs(s_b) v_b v_b^T
+    with every M_ij in its Gram form (abs(k) abs(w) abs(w)^T) and abs(arm) bounded by the
     sum of its terms' sizes: where terms cancel (the lever 1/kappa_co of E, a
     short arm far from the centre of curvature) H's rounding error is about
-    eps H_bound, not eps |H|; and since the bound is a Gram matrix, its
+    eps H_bound, not eps abs(H); and since the bound is a Gram matrix, its
     diagonal bounds it whole (the verdict's tolerance, :mod:`graspstab.core.stability`).
     """
     with np.errstate(divide="ignore", invalid="ignore"):

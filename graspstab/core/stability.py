@@ -8,11 +8,11 @@ minimum of its own spring's energy, eq (17.b), which is condition (20).
 **Positive definite, in float64.**  H mixes lengths and an angle, and a stiff
 spring makes some of its eigenvalues a billion times others, so a tolerance
 relative to H's largest eigenvalue misfires.  The verdict is taken on the
-scaled Hessian S = D^-1/2 H D^-1/2, D = diag(|H_kk|): a congruence, so S has
+scaled Hessian S = D^-1/2 H D^-1/2, D = diag(abs(H_kk)): a congruence, so S has
 the signs of H's eigenvalues (Sylvester's law of inertia), it does not change
 with the units of epsilon, and its entries are at most 1 in size.  With tau
 the rounding error of S's eigenvalues, estimated from the assembly's bound on
-|H| (:func:`scaled_hessian`):
+abs(H) (:func:`scaled_hessian`):
 
 * lambda_min(S) > tau: positive definite;
 * lambda_min(S) < -tau: not positive definite;
@@ -64,12 +64,12 @@ def _scales(H: np.ndarray, H_bound: np.ndarray | None):
 
 
 def scaled_hessian(H: np.ndarray, H_bound: np.ndarray | None = None):
-    """S = D^-1/2 H D^-1/2 with D = diag(|H_kk|), and tau, for H of shape ``(n, n, *b)`` (rows first).
+    """S = D^-1/2 H D^-1/2 with D = diag(abs(H_kk)), and tau, for H of shape ``(n, n, *b)`` (rows first).
 
     Only H's lower triangle is read (and S's is the one to read).  tau =
-    ROUNDING eps sum_k (H_bound_kk / |H_kk|), with H_bound the diagonal of
-    the assembly's bound on |H| (:func:`graspstab.core.hessians.assemble`,
-    default |H_kk|): a bound of Gram form is bounded by its diagonal, so the
+    ROUNDING eps sum_k (H_bound_kk / abs(H_kk)), with H_bound the diagonal of
+    the assembly's bound on abs(H) (:func:`graspstab.core.hessians.assemble`,
+    default abs(H_kk)): a bound of Gram form is bounded by its diagonal, so the
     sum bounds the rounding of S in norm; where terms cancel in H, its entries
     carry more rounding than their size tells, and tau grows with it.  A zero
     diagonal entry is scaled by the largest one instead (S then has a zero on

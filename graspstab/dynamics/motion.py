@@ -18,6 +18,7 @@ along each mode, the largest nudge that does, by bisection.
 from __future__ import annotations
 
 import math
+import textwrap
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -166,8 +167,8 @@ class Motion:
         """The motion's size at each sample, m: :func:`graspstab.dynamics.nudge_size` of epsilon(t)."""
         return nudge_size(self.grasp, self.q)
 
-    def summary(self) -> str:
-        """The run in a few lines, every number at a fixed precision."""
+    def summary(self, width: int = 74) -> str:
+        """The run in a few lines of at most ``width`` characters, every number at a fixed precision."""
         n = self.q.shape[1]
         w2 = self.omega_squared
         lines = [f"linear verdict: {'stable' if self.stable else 'not stable'} (omega^2 = "
@@ -196,7 +197,8 @@ class Motion:
         v = self.violation
         lines.append("assumptions: hold throughout" if v is None else
                      f"assumptions: at t = {v.time:.4f} s {v.what}")
-        return "\n".join(lines)
+        return "\n".join(textwrap.fill(line, width, subsequent_indent="    ", break_on_hyphens=False)
+                         for line in lines)
 
     def to_dict(self) -> dict:
         """The run as JSON-ready lists (nan as None)."""
