@@ -41,7 +41,7 @@ from .text import VECTOR_NOISE, clean
 #: G_k counts as zero when ``abs(G_k) <= EQUILIBRIUM_TOL * scale_k``, with the grasp's own scale of G_k
 #: (see :func:`equilibrium_scale`).
 EQUILIBRIUM_TOL = 1e-9
-#: The rounding tolerance of the verdict, in units of eps sum_k H_bound_kk / |H_kk| (see :func:`scaled_hessian`).
+#: The rounding tolerance of the verdict, in units of eps sum_k H_bound_kk / abs(H_kk) (see :func:`scaled_hessian`).
 ROUNDING = 4.0
 #: Names of the coordinates of epsilon, eq (16).
 COORDINATES = ("alpha_1", "alpha_2", "alpha_3", "alpha_4", "alpha_5")
