@@ -302,9 +302,9 @@ EXERCISES = {e.id: e for e in [
         "import numpy as np\n\nfrom graspstab import paper\nfrom graspstab.core import frames\n"
         "from graspstab.exact import displacement\n\n"
         "g = paper.example_grasp(2, 30.0)\nfr = frames.finger_frame(g, 0, g.objects[0].fingers[0])\n"
-        "dx_co, dzeta = displacement.object_contact_displacement(exercises.ALPHA, fr.obj)\n"
+        "dx_co, dzeta = displacement.object_contact_displacement(\n    exercises.ALPHA, fr.obj)\n"
         "T_co_c = np.eye(3)\nT_co_c[:2, :2], T_co_c[:2, 2] = fr.co_R_c, fr.co_p_c  # coi T_cij\n"
-        "T_move = np.eye(3)\nT_move[:2, :2], T_move[:2, 2] = frames.rot(dzeta), dx_co  # coi T_coi'\n"
+        "T_move = np.eye(3)\nT_move[:2, :2] = frames.rot(dzeta)  # coi T_coi'\nT_move[:2, 2] = dx_co\n"
         "dx_c11 = (np.linalg.inv(T_co_c) @ T_move @ T_co_c)[:2, 2]\n"
         "print(check(\"eq11a\", dx_c11))",
         _eq11a, "vector", points=2),
@@ -319,10 +319,10 @@ EXERCISES = {e.id: e for e in [
         "and the circles touch. The turns $\\kappa_{coi}\\alpha_{4,5}$ spin each object about its own centre and do "
         "not move it.",
         "import numpy as np\n\nfrom graspstab.core import frames\n\n\n"
-        "def centre_after(kappa, gamma):  # (6.a) and (7), in Sigma_c with the contact point at the origin\n"
+        "def centre_after(kappa, gamma):\n    \"\"\"(6.a) and (7), in Sigma_c (contact point at 0).\"\"\"\n"
         "    c = frames.c_co_in_co(kappa, gamma)\n"
-        "    return -c + exercises.ALPHA[:2] - (frames.rot(exercises.ALPHA[2]) - np.eye(2)) @ c\n\n"
-        "distance = np.linalg.norm(centre_after(45.0, -1.0) - centre_after(30.0, 1.0))\n"
+        "    turn = frames.rot(exercises.ALPHA[2]) - np.eye(2)\n    return -c + exercises.ALPHA[:2] - turn @ c\n\n"
+        "one, two = centre_after(30.0, 1.0), centre_after(45.0, -1.0)\ndistance = np.linalg.norm(two - one)\n"
         "print(check(\"centre-distance\", distance))",
         _centre_distance, "number"),
     Exercise(
@@ -338,7 +338,7 @@ EXERCISES = {e.id: e for e in [
         "from graspstab.exact import displacement, energy\n\n"
         "g = paper.example_grasp(3, 30.0)\nalpha = np.array([2e-3, 0.0, 0.02, 0.0, 0.0])\nU = 0.0\n"
         "for i, _, f in g.fingers:\n    fr = frames.finger_frame(g, i, f)\n"
-        "    U += energy.finger_energy(alpha, displacement.rolling_beta(alpha, fr), fr)\n"
+        "    beta = displacement.rolling_beta(alpha, fr)\n    U += energy.finger_energy(alpha, beta, fr)\n"
         "print(f\"U = {U * 1000:.6f} mJ\")\nprint(check(\"energy-at-alpha\", U))",
         _energy_at_alpha, "number"),
     Exercise(
@@ -369,8 +369,9 @@ EXERCISES = {e.id: e for e in [
         "made of the fingers' geometry and forces alone.",
         "import numpy as np\n\nimport graspstab as gs\nfrom graspstab import paper\nfrom graspstab.core import text\n\n"
         "a = gs.analyze(paper.example_grasp(6, 30.0))\n"
-        "print(\"eigenvector:\", text.vector(a.eigenvectors[:, 0], 3, noise=text.VECTOR_NOISE))\n"
-        "H33 = a.hessian[2, 2]\nprint(f\"H33 = {H33:.4f}, smallest eigenvalue = {a.eigenvalues[0]:.4f}\")\n"
+        "v = a.eigenvectors[:, 0]\nprint(\"eigenvector:\", text.vector(v, 3, noise=text.VECTOR_NOISE))\n"
+        "H33 = a.hessian[2, 2]\nprint(f\"H33 = {H33:.4f}, \"\n"
+        "      f\"smallest eigenvalue = {a.eigenvalues[0]:.4f}\")\n"
         "print(check(\"case6-mode\", H33))",
         _case6_mode, "number"),
     Exercise(
@@ -396,7 +397,7 @@ EXERCISES = {e.id: e for e in [
         "objects' contact (finger 11 from $x$ = -30 mm to -33.9 mm in $\\Sigma_c$); case 3, whose objects slide, "
         "loses stability at 59.4 1/m, and case 5, whose objects roll, stays stable up to 100 1/m.",
         "from graspstab import paper\n\n"
-        "cases = {c for c in paper.CASES if paper.critical_curvature(c, phi=0.8) is not None}\n"
+        "cases = {c for c in paper.CASES\n         if paper.critical_curvature(c, phi=0.8) is not None}\n"
         "print(sorted(cases))\nprint(check(\"unstable-cases-phi\", cases))",
         _unstable_cases, "set of cases"),
     Exercise(
@@ -408,7 +409,7 @@ EXERCISES = {e.id: e for e in [
         "for the truncation error, large enough for rounding.",
         "import numpy as np\n\nfrom graspstab import paper\nfrom graspstab.exact import energy\n\n"
         "g = paper.example_grasp(3, 30.0)\nh, e3 = 1e-4, np.array([0.0, 0.0, 1.0, 0.0, 0.0])\n"
-        "U = [float(energy.potential_energy(g, s * h * e3)) for s in (1, 0, -1)]\n"
+        "U = [float(energy.potential_energy(g, s * h * e3))\n     for s in (1, 0, -1)]\n"
         "H33 = (U[0] - 2 * U[1] + U[2]) / h**2\nprint(f\"{H33:.4f}\")\nprint(check(\"fd-hessian\", H33))",
         _fd_hessian, "number", points=2),
     Exercise(
@@ -421,7 +422,7 @@ EXERCISES = {e.id: e for e in [
         "stays.",
         "import numpy as np\n\nimport graspstab as gs\nfrom graspstab import paper\n\n"
         "D = np.diag([1e-3, 1e-3, 1.0, 1e-3, 1e-3])\n"
-        "eigenvalue = np.linalg.eigvalsh(D @ gs.hessian(paper.example_grasp(2, 30.0)) @ D)[0]\n"
+        "H = gs.hessian(paper.example_grasp(2, 30.0))\neigenvalue = np.linalg.eigvalsh(D @ H @ D)[0]\n"
         "print(f\"{eigenvalue:.4e}\")\nprint(check(\"eigenvalue-mm\", eigenvalue))",
         _eigenvalue_mm, "number"),
     Exercise(
@@ -432,7 +433,7 @@ EXERCISES = {e.id: e for e in [
         "Scan $f_x$ in one batched call, bracket the first sign change of the smallest eigenvalue, and refine "
         "it; `graspstab.core.stability.first_zero` does both.",
         "from graspstab import paper\nfrom graspstab.core import stability\n\n"
-        "f_x = stability.first_zero(lambda f: paper.example_grasp(1, 30.0, f_x=f), 0.01, 12.0)\n"
+        "f_x = stability.first_zero(\n    lambda f: paper.example_grasp(1, 30.0, f_x=f), 0.01, 12.0)\n"
         "print(f\"{f_x:.6f} N\")\nprint(check(\"largest-fx-case1\", f_x))",
         _largest_fx, "number"),
     Exercise(
@@ -473,22 +474,3 @@ def check(exercise_id: str, answer) -> CheckResult:
     if _unanswered(answer):
         return CheckResult(False, NO_ANSWER)
     return EXERCISES[exercise_id].checker(answer)
-
-
-def time_class(seconds: float) -> str:
-    """A run time as a coarse class that does not change from run to run: under 1 s, 1-10 s, over 10 s."""
-    return "under 1 s" if seconds < 1.0 else "1-10 s" if seconds < 10.0 else "over 10 s"
-
-
-def solution_time(exercise_id: str) -> float:
-    """Seconds the exercise's solution code takes to run (its printed output is swallowed)."""
-    import contextlib
-    import io
-    import time
-
-    from . import exercises
-
-    start = time.perf_counter()
-    with contextlib.redirect_stdout(io.StringIO()):
-        exec(EXERCISES[exercise_id].solution_code, {"check": check, "exercises": exercises})  # noqa: S102
-    return time.perf_counter() - start
