@@ -26,9 +26,9 @@ from typing import NamedTuple
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib import animation as mpl_animation
-from PIL import Image
 from matplotlib.ticker import LogLocator, MaxNLocator, NullLocator
 from matplotlib.transforms import Affine2D
+from PIL import Image
 
 from .. import dynamics
 from ..core.model import Grasp

@@ -45,6 +45,7 @@ prefixed with the parameters given.
 
 from __future__ import annotations
 
+import re
 from typing import NamedTuple
 
 import numpy as np
@@ -88,9 +89,7 @@ def label(name: str) -> str:
 
 # -- checking the input -------------------------------------------------------------------
 def _check_case(case) -> int:
-    if isinstance(case, bool) or not isinstance(case, int | np.integer) or case not in paper.CASES:
-        raise GraspError("case", f"must be one of 1-6 of Table 1 (got {describe(case)})")
-    return int(case)
+    return paper.example.check_case(case)
 
 
 def _check_name(name, what: str) -> str:
@@ -165,10 +164,8 @@ def _two_axes(x, y) -> tuple[str, np.ndarray, str, np.ndarray]:
 
 def fixed_values(overrides: dict, varied: tuple[str, ...] = ()) -> dict:
     """Every parameter not varied, with its value (eq 35, kappa_c = 1/r, or the override), SI units."""
-    values = {**paper.PARAMETERS, **overrides}
-    if "kappa_c" not in values and "r" not in varied:
-        values["kappa_c"] = 1.0 / values["r"]
-    return {name: values[name] for name in PARAMETERS if name in values and name not in varied}
+    values = paper.example.parameter_values(overrides, varied)
+    return {name: values[name] for name in PARAMETERS if name in values}
 
 
 # -- evaluating the example on a batch ---------------------------------------------------------
@@ -184,17 +181,15 @@ def _grasp(case: int, kappa_co, rest: dict):
     try:
         return paper.example_grasp(case, kappa_co, **rest)
     except GraspError as exc:
+        names = {n.strip() for n in re.split(r"[,+]", exc.field)}
+        if names <= set(PARAMETERS):  # the example already names the parameters at fault
+            raise
         raise GraspError(", ".join(sorted(set(rest) | {"kappa_co"})),
                          f"these values give no grasp the model can analyse ({exc})") from None
 
 
 def _example(case: int, params: dict):
     """The example grasp at a batch of parameters, kappa_co = 0 replaced by 1 (and reported)."""
-    r = params.get("r", paper.PARAMETERS["r"])
-    total = np.asarray(params.get("kappa_c", 1.0 / np.asarray(r)) + params.get("kappa_f", paper.PARAMETERS["kappa_f"]))
-    if np.any(total <= 0):
-        raise GraspError("kappa_c + kappa_f", f"must be > 0 (got {total[total <= 0].flat[0]:g}): "
-                         "the fingertip cannot touch the object at a single point")
     shape = np.broadcast_shapes(*(np.shape(v) for v in params.values()))
     kappa_co = np.broadcast_to(np.asarray(params["kappa_co"], float), shape)
     flat = kappa_co == 0

@@ -18,7 +18,6 @@ from .maps import (
     _evaluate,
     _fixed,
     _measure,
-    fixed_values,
 )
 
 
@@ -120,9 +119,8 @@ def most_stable(case: int, bounds: dict, measure: str = "eigenvalue", **override
         for v, fv in ((res.x, res.fun), (v0, -score[index])):
             if fv < best_f:
                 best_v, best_f = np.clip(v, 0.0, 1.0), fv
-    values = {**fixed_values(fixed, names), **point(best_v)}
-    if "kappa_c" not in values:  # r was varied: kappa_c follows it
-        values["kappa_c"] = 1.0 / values["r"]
+    best = point(best_v)
+    values = {**paper.example.parameter_values({**fixed, **best}), **best}  # r varied: kappa_c follows it
     values = {name: values[name] for name in PARAMETERS}
     grasp = paper.example_grasp(case, values["kappa_co"], **{n: values[n] for n in paper.OVERRIDES})
     return Design(case, values, names, float(eigenvalues(grasp)[0]), float(unit_free_margin(grasp)),

@@ -105,9 +105,33 @@ FINGERS = (
 
 
 def _case(case) -> Case:
+    return CASES[check_case(case)]
+
+
+def check_case(case) -> int:
+    """The case number of Table 1, checked (GraspError naming ``case``).
+
+    >>> check_case(2)
+    2
+    """
     if isinstance(case, bool) or not isinstance(case, int | np.integer) or case not in CASES:
         raise GraspError("case", f"must be one of 1-6 of Table 1 (got {describe(case)})")
-    return CASES[case]
+    return int(case)
+
+
+def parameter_values(overrides: dict, varied: tuple = ()) -> dict:
+    """Every parameter of the example that is not ``varied``: eq (35), the overrides, and the objects'
+    curvature at the fingers, kappa_c = 1/r unless given (the reading of the lost Figure 4).
+
+    The one place the example's defaults are resolved (SI units, as given: no check here).
+
+    >>> parameter_values({"r": 0.025})["kappa_c"]
+    40.0
+    """
+    values = {**PARAMETERS, **overrides}
+    if "kappa_c" not in values and "r" not in varied:
+        values["kappa_c"] = 1.0 / values["r"]
+    return {name: value for name, value in values.items() if name not in varied}
 
 
 def example_grasp(case: int, kappa_co, *, inertia: bool = False, **overrides) -> Grasp:
@@ -135,9 +159,8 @@ def example_grasp(case: int, kappa_co, *, inertia: bool = False, **overrides) ->
     if unknown:
         raise GraspError(", ".join(sorted(unknown)),
                          f"not a parameter of the example (choose from {', '.join(OVERRIDES + INERTIA_OVERRIDES)})")
-    p = {name: check_parameter(name, value) for name, value in {**PARAMETERS, **overrides}.items()}
-    r = p["r"]
-    kappa_c = p["kappa_c"] if "kappa_c" in p else 1.0 / r
+    p = {name: check_parameter(name, value) for name, value in parameter_values(overrides).items()}
+    r, kappa_c = p["r"], p["kappa_c"]
     total = kappa_c + p["kappa_f"]
     if np.any((kappa_c == 0) & (p["kappa_f"] == 0)):
         raise GraspError("kappa_c, kappa_f", "both 0: a flat fingertip on a flat face is a line contact, outside "
