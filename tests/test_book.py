@@ -124,21 +124,10 @@ def test_each_equation_is_followed_by_a_code_cell_before_the_next_heading():
                 assert any(c.cell_type == "code" for c in later), f"{path.name}: no cell after {cell.source[:60]}"
 
 
-def test_reexecuting_the_notebooks_changes_no_byte(tmp_path):
-    """`python book/execute.py` on copies: the result is byte-identical to what is committed."""
-    copy = tmp_path / "book"
-    (copy / "student").mkdir(parents=True)
-    for p in NOTEBOOKS + STUDENT:
-        shutil.copy(p, copy / p.relative_to(BOOK))
-    shutil.copy(BOOK / "execute.py", copy / "execute.py")
-    r = subprocess.run([sys.executable, str(copy / "execute.py")], capture_output=True, text=True, cwd=ROOT)
-    assert r.returncode == 0, r.stderr[-2000:]
-    changed = [p.name for p in NOTEBOOKS + STUDENT
-               if (copy / p.relative_to(BOOK)).read_bytes() != p.read_bytes()]
-    assert not changed, f"re-execution changed {changed}: run `python book/execute.py` and commit"
+# Re-executing the notebooks changes no byte: checked from nbval's own run of each notebook, by the
+# byte-identity item that conftest.py adds after its last cell (one execution serves both checks).
 
 
-# -- the build ------------------------------------------------------------------------------
 @pytest.fixture(scope="session")
 def built_book():
     """A clean `jupyter-book build . -W -n --keep-going`, once per test session."""
