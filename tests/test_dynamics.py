@@ -342,7 +342,7 @@ def test_simulate_prints_the_run_and_its_json_agrees_with_the_api(tmp_path, caps
     path.write_text(json.dumps(example(2).to_dict()))
     code, out, err = run(capsys, "simulate", str(path), "--nudge", "1e-3,0,0,0,-1e-3", "--time", "0.05")
     assert code == 0 and err == ""
-    for words in ("linear verdict: stable", "T + U conserved to below 1e-", "normal force between the objects",
+    for words in ("the paper's verdict: stable: G = 0", "omega^2 = 1572.2,", "T + U conserved to below 1e-", "normal force between the objects",
                   "friction needed", "assumptions: hold throughout"):
         assert words in out
     code, out, _ = run(capsys, "simulate", str(path), "--nudge=-1e-3,0,0,0,-1e-3", "--time", "0.05", "--json")

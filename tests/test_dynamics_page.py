@@ -2,9 +2,10 @@
 
 The page is the one the book publishes (``built_book`` and ``site`` of tests/test_book.py: a clean
 ``jupyter-book build`` served locally). Headless Chromium opens it with every request outside the
-local server refused, finds matplotlib's JavaScript animation (an ``img`` fed from frames embedded
-in the page, no kernel), presses its play button and waits for the image to change. A screenshot
-of the animation lands in _build/screenshots/dynamics_animation.png.
+local server refused (and none but MathJax's asked for), finds matplotlib's JavaScript animation
+(an ``img`` fed from frames embedded in the page, no kernel), presses its play button and waits
+for the image to change. A screenshot of the animation lands in
+_build/screenshots/dynamics_animation.png.
 """
 
 from __future__ import annotations
@@ -21,11 +22,19 @@ def test_the_animation_is_on_the_page_and_its_frame_changes_when_played(site):  
     from playwright.sync_api import sync_playwright
 
     host = urlparse(site).netloc
-    errors = []
+    errors, elsewhere = [], []
+
+    def route(r):
+        if urlparse(r.request.url).netloc == host:
+            return r.continue_()
+        if "mathjax" not in r.request.url:  # MathJax is the book's (tests/test_book.py serves it); the rest, ours
+            elsewhere.append(r.request.url)
+        return r.abort()
+
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
         page = browser.new_page(viewport={"width": 1280, "height": 900})
-        page.route("**/*", lambda r: r.continue_() if urlparse(r.request.url).netloc == host else r.abort())
+        page.route("**/*", route)
         page.on("pageerror", lambda e: str(e) not in BENIGN and errors.append(str(e)))
         page.goto(f"{site}/book/dynamics.html", wait_until="load")
         images = page.locator("div.animation img")
@@ -52,3 +61,4 @@ def test_the_animation_is_on_the_page_and_its_frame_changes_when_played(site):  
         browser.close()
     assert box["width"] >= 600 and box["height"] >= 300
     assert not errors, errors
+    assert not elsewhere, f"the page asks other servers: {elsewhere}"

@@ -219,7 +219,8 @@ def as_html(frames: Frames, name: str = "nudge", frame_format: str = "jpeg") -> 
     """The animation as matplotlib's JavaScript HTML (``HTMLWriter``, frames embedded), with a fixed element id.
 
     matplotlib names the elements with a random uuid; it is replaced by ``name`` so that running
-    the notebook twice gives the same bytes.
+    the notebook twice gives the same bytes.  Its link to Font Awesome on a CDN (for the buttons'
+    icons) is left out: the book's theme brings Font Awesome, and the page asks no other server.
     """
     if not re.fullmatch(r"[A-Za-z0-9_]+", name):
         raise UsageError("name", f"letters, digits and _ only (got {name!r})")
@@ -238,6 +239,9 @@ def as_html(frames: Frames, name: str = "nudge", frame_format: str = "jpeg") -> 
     found = re.search(r"_anim_img([0-9a-f]{32})", html)
     if found:
         html = html.replace(found.group(1), name)
+    # matplotlib links Font Awesome 4 from a CDN for its buttons' icons; the book's theme has its own,
+    # and a page that works offline asks no other server
+    html = re.sub(r'<link rel="stylesheet"\s+href="https://[^"]*font-awesome[^"]*">\n?', "", html)
     still = io.BytesIO()
     Image.fromarray(images[0]).save(still, format="png")
     return AnimationHTML(html, still.getvalue(), len(images))

@@ -2,8 +2,9 @@
 
 * :func:`with_inertia` gives any grasp mass properties (the paper's example has its own, see
   :func:`graspstab.paper.example_grasp` with ``inertia=True``);
-* :func:`balanced` moves a grasp's fingertip forces the least that puts it in equilibrium (G = 0
-  of eq 37), so that random grasps (in general not in equilibrium) can be nudged;
+* :func:`balanced` gives a grasp fingertip forces, near its own, that put it in equilibrium (G = 0
+  of eq 37) with every contact pressing, so that random grasps (in general not in equilibrium)
+  can be nudged;
 * :func:`moved_grasp` describes the grasp in its configuration after a finite motion epsilon, as
   a :class:`~graspstab.core.model.Grasp` of its own, for the drawings of :mod:`graspstab.book`.
 """
@@ -19,7 +20,7 @@ from ..core.hessians import gradient
 from ..core.model import Contact, Grasp, GraspedObject, Inertia
 from ..core.stability import analyze
 from ..errors import GraspError
-from .mechanics import System, as_vector  # noqa: F401
+from .mechanics import System, as_vector
 
 
 def _rotate(v, angle):
@@ -30,6 +31,11 @@ def _rotate(v, angle):
 
 def with_inertia(grasp: Grasp, mass=0.05, moment=None, centre=None) -> Grasp:
     """The grasp with both objects given mass properties (kg, kg m^2, m in Sigma_oi).
+
+    >>> from graspstab import paper
+    >>> g = with_inertia(paper.example_grasp(2, 30.0))
+    >>> [float(x) for x in (g.objects[0].inertia.mass, g.objects[0].inertia.moment)]  # 0.05 kg, 0.05 r^2 / 2
+    [0.05, 1e-05]
 
     By default the centre of mass is the centroid of the object's contact points (its contact
     with the other object and its fingers'), and the moment of inertia that of a uniform disk

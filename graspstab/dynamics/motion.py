@@ -111,6 +111,7 @@ class Motion:
     violation: Violation | None  # the first assumption that failed, or None
     omega_squared: np.ndarray  # the linear omega^2, (n,), s^-2
     stable: bool  # the paper's verdict (graspstab.analyze)
+    reason: str  # and why (graspstab.analyze(grasp).reason)
     evaluations: int  # right-hand sides evaluated by the integrator
     rtol: float  # the integrator's relative tolerance
 
@@ -171,8 +172,8 @@ class Motion:
         """The run in a few lines of at most ``width`` characters, every number at a fixed precision."""
         n = self.q.shape[1]
         w2 = self.omega_squared
-        lines = [f"linear verdict: {'stable' if self.stable else 'not stable'} (omega^2 = "
-                 + ", ".join(number(x, 5) for x in w2) + " s^-2)",
+        lines = [f"the paper's verdict: {self.reason}",
+                 "linear motion: omega^2 = " + ", ".join(number(x, 5) for x in w2) + " s^-2",
                  f"nudge: epsilon(0) = [{', '.join(number(x, 4) for x in self.nudge)}] "
                  f"({'m, m, rad, m, m' if n == 5 else 'm, m, rad, m'}), size {number(1e3 * self.size[0], 4)} mm",
                  f"simulated: 0 to {self.t[-1]:.4f} s, {self.t.size} samples, DOP853 at rtol {self.rtol:g}"]
@@ -223,7 +224,7 @@ class Motion:
             "finger_normal_force": clean(self.finger_normal_force),
             "finger_tangential_force": clean(self.finger_tangential_force),
             "friction_ratio": clean(self.friction_ratio),
-            "omega_squared": clean(self.omega_squared), "stable": bool(self.stable),
+            "omega_squared": clean(self.omega_squared), "stable": bool(self.stable), "reason": self.reason,
             "violation": None if v is None else {"time": v.time, "what": v.what}})
 
 
@@ -356,6 +357,7 @@ def _record(grasp, system, q0, v0, t, Y, violation, w2, nfev, rtol) -> Motion:
     forces = system.forces(q, qd)
     states = forces["states"]
     F = len(system.fingers)
+    verdict = analyze(grasp)
 
     def columns(values):
         return np.stack([np.broadcast_to(np.asarray(v, float), t.shape) for v in values], -1) if F else \
@@ -370,8 +372,8 @@ def _record(grasp, system, q0, v0, t, Y, violation, w2, nfev, rtol) -> Motion:
         finger_tangential_force=columns(forces["finger_tangential"]),
         object_normal_force=np.broadcast_to(forces["object_normal"], t.shape).copy(),
         object_tangential_force=np.broadcast_to(forces["object_tangential"], t.shape).copy(),
-        violation=violation, omega_squared=w2, stable=bool(analyze(grasp).stable), evaluations=int(nfev),
-        rtol=rtol)
+        violation=violation, omega_squared=w2, stable=bool(verdict.stable), reason=str(verdict.reason),
+        evaluations=int(nfev), rtol=rtol)
 
 
 # -- batches ---------------------------------------------------------------------------------------------

@@ -159,7 +159,7 @@ def example_grasp(case: int, kappa_co, *, inertia: bool = False, **overrides) ->
     if unknown:
         raise GraspError(", ".join(sorted(unknown)),
                          f"not a parameter of the example (choose from {', '.join(OVERRIDES + INERTIA_OVERRIDES)})")
-    p = {name: check_parameter(name, value) for name, value in parameter_values(overrides).items()}
+    p = parameter_values({name: check_parameter(name, value) for name, value in {**PARAMETERS, **overrides}.items()})
     r, kappa_c = p["r"], p["kappa_c"]
     total = kappa_c + p["kappa_f"]
     if np.any((kappa_c == 0) & (p["kappa_f"] == 0)):
