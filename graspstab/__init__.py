@@ -4,15 +4,16 @@ An executable edition of the paper *Grasp Stability Analysis of Two Objects
 with both Friction and Frictionless Contacts in Two Dimensions*.  One folder
 per part, the data flowing one way (a part imports only from those above it)::
 
-    core            the grasp (model, grasp_file) -> frames (eqs 1-2, 7, 12)
-                    -> hessians (eqs 16-30, 37) -> stability (the verdict)
-      |-- exact     the same energy at finite motions: displacement (eqs 3-13,
-      |             21, 27) -> energy (eqs 14-15, 17, 36)
-      |     `-- verification   brute force, random grasps, finite differences
-      `-- paper     the example of section 5, Table 1, Figures 5-10, its claims
-            `-- design         maps, search, margin, boxes (beyond the paper)
-    book            tables, drawings, exercises (what only the book needs)
-    cli             the command line, on top of everything
+    core         the grasp (model, grasp_file) -> frames (eqs 1-2, 7, 12)
+                 -> hessians (eqs 16-30, 37) -> stability (the verdict)
+      |-- exact  the same energy at finite motions: displacement
+      |    |     (eqs 3-13, 21, 27) -> energy (eqs 14-15, 17, 36)
+      |    `-- verification  brute force, random grasps, differences
+      `-- paper  section 5: the example, Table 1, Figures 5-10, claims
+           `-- design    maps, search, margin, boxes (beyond the paper)
+                `-- dynamics  motion after a nudge (beyond the paper)
+    book         tables, drawings, animations, exercises, grading
+    cli          the command line, on top of everything
 
 The closed forms (``core``) and the exact energy (``exact``) are two routes
 to the same Hessian: ``hessians`` evaluates the paper's formulas, ``energy``

@@ -21,7 +21,8 @@ class GraspstabError(ValueError):
 
     The message is one line: line breaks in any part are shown as ``\\n``.
 
-    >>> str(GraspError("objects[0].fingers[1].stiffness", "must be > 0 (got -3)", "g.json"))
+    >>> where = "objects[0].fingers[1].stiffness"
+    >>> str(GraspError(where, "must be > 0 (got -3)", "g.json"))
     'g.json: objects[0].fingers[1].stiffness: must be > 0 (got -3)'
     """
 

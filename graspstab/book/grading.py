@@ -57,7 +57,8 @@ def question_names(exercises: Iterable[Exercise]) -> dict[str, Exercise]:
     """The questions of an assignment, ``q1``, ``q2``, ..., in the order given.
 
     >>> from graspstab.book.exercises import EXERCISES
-    >>> {q: e.id for q, e in question_names([EXERCISES["eq11a"], EXERCISES["fd-hessian"]]).items()}
+    >>> chosen = [EXERCISES["eq11a"], EXERCISES["fd-hessian"]]
+    >>> {q: e.id for q, e in question_names(chosen).items()}
     {'q1': 'eq11a', 'q2': 'fd-hessian'}
     """
     return {f"q{k}": e for k, e in enumerate(exercises, start=1)}

@@ -200,7 +200,8 @@ def grasp_frames(grasp: Grasp) -> GraspFrames:
 
     >>> from graspstab.paper import example_grasp
     >>> frames = grasp_frames(example_grasp(2, 30.0))
-    >>> len(frames.fingers), frames.fingers[2].obj.index, frames.fingers[2].co_c_c.round(5).tolist()
+    >>> f23 = frames.fingers[2]
+    >>> len(frames.fingers), f23.obj.index, f23.co_c_c.round(5).tolist()
     (4, 1, [-0.00333, 0.01732])
     """
     frames = _FRAMES.get(grasp)

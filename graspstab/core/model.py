@@ -19,18 +19,19 @@ made at all is one the model of the paper can analyse.  Problems raise
 
 For example:
 
+>>> spring = dict(finger_curvature=200.0, stiffness=[500.0, 500.0],
+...               force=[3.0, 0.0], friction=True)
 >>> g = Grasp(
 ...     objects=(
 ...         GraspedObject(
 ...             Contact(position=[0.02, 0.0], normal=[1.0, 0.0], curvature=30.0),
-...             (Finger(position=[-0.02, 0.0], normal=[-1.0, 0.0], curvature=50.0,
-...                     finger_curvature=200.0, stiffness=[500.0, 500.0],
-...                     force=[3.0, 0.0], friction=True, name="11"),)),
+...             (Finger(position=[-0.02, 0.0], normal=[-1.0, 0.0],
+...                     curvature=50.0, name="11", **spring),)),
 ...         GraspedObject(
-...             Contact(position=[-0.02, 0.0], normal=[-1.0, 0.0], curvature=30.0),
-...             (Finger(position=[0.02, 0.0], normal=[1.0, 0.0], curvature=50.0,
-...                     finger_curvature=200.0, stiffness=[500.0, 500.0],
-...                     force=[3.0, 0.0], friction=True, name="21"),)),
+...             Contact(position=[-0.02, 0.0], normal=[-1.0, 0.0],
+...                     curvature=30.0),
+...             (Finger(position=[0.02, 0.0], normal=[1.0, 0.0],
+...                     curvature=50.0, name="21", **spring),)),
 ...     ),
 ...     object_friction=False,
 ... )

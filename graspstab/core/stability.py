@@ -252,7 +252,7 @@ def is_stable(grasp: Grasp):
     Sign-only and chunk by chunk: no eigenvalues but near the boundary.
 
     >>> from graspstab.paper import example_grasp
-    >>> is_stable(example_grasp(1, kappa_co=30.0)), is_stable(example_grasp(1, kappa_co=80.0))
+    >>> is_stable(example_grasp(1, 30.0)), is_stable(example_grasp(1, 80.0))
     (True, False)
     """
     v = _verdicts(grasp)

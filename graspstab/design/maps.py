@@ -38,7 +38,8 @@ kappa_c + kappa_f <= 0, anything non-finite) raise
 parameter; anything else the model itself rejects raises its GraspError,
 prefixed with the parameters given.
 
->>> z = stability_map(1, x=("kappa_co", [0.0, 30.0, 80.0]), y=("phi", [0.8, 1.0]))
+>>> x, y = ("kappa_co", [0.0, 30.0, 80.0]), ("phi", [0.8, 1.0])
+>>> z = stability_map(1, x=x, y=y)
 >>> z.shape, bool(np.isnan(z[0, 0])), bool(z[1, 1] > 0 > z[1, 2])
 ((2, 3), True, True)
 """

@@ -64,7 +64,8 @@ def potential_energy(grasp: Grasp, eps, betas=None) -> np.ndarray:
 
     >>> from graspstab.paper import example_grasp
     >>> g = example_grasp(3, kappa_co=30.0)
-    >>> print(f"{float(potential_energy(g, np.zeros(5))):.6f} J")  # 4 x f_x^2 / (2 k)
+    >>> U0 = float(potential_energy(g, np.zeros(5)))  # 4 x f_x^2 / (2 k)
+    >>> print(f"{U0:.6f} J")
     0.036000 J
     """
     alpha = alpha_from_epsilon(eps, grasp.object_friction)
