@@ -1,5 +1,8 @@
-"""One execution of each notebook serves two checks: nbval's, and "re-executing changes no byte".
+"""Shared by the tests: the built book (a session fixture), and one execution of each notebook for two checks.
 
+The book is built once per session (``built_book``) and served locally (``site``) for every browser test.
+
+One execution of each notebook serves two checks: nbval's, and "re-executing changes no byte".
 nbval runs every notebook top to bottom in a fresh kernel and compares each cell's outputs with the
 stored ones (after the sanitizers of tests/sanitize.cfg).  Each nbval cell item keeps the outputs it
 produced (``test_outputs``, streams merged the way book/execute.py merges them); after the last cell
@@ -13,10 +16,50 @@ rather than from a second execution.
 
 from __future__ import annotations
 
+import functools
+import http.server
+import shutil
+import subprocess
+import sys
+import threading
 from pathlib import Path
 
 import nbformat
 import pytest
+
+ROOT = Path(__file__).resolve().parent
+BUILD = ROOT / "_build"
+HTML = BUILD / "html"
+JUPYTER_BOOK = [sys.executable, "-c", "import sys; from jupyter_book.cli.main import main; sys.exit(main())"]
+
+
+# -- the built book, once per test session (tests/test_book.py, tests/test_dynamics_page.py) ------------------
+@pytest.fixture(scope="session")
+def built_book():
+    """A clean `jupyter-book build . -W -n --keep-going`, once per test session."""
+    shutil.rmtree(BUILD, ignore_errors=True)
+    r = subprocess.run(JUPYTER_BOOK + ["build", ".", "-W", "-n", "--keep-going"], capture_output=True,
+                       text=True, cwd=ROOT)
+    return r
+
+
+class _Quiet(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, *args):
+        pass
+
+
+@pytest.fixture(scope="session")
+def site(built_book):
+    assert built_book.returncode == 0
+    handler = functools.partial(_Quiet, directory=str(HTML))
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{server.server_address[1]}"
+    server.shutdown()
+
+
+# -- one execution of each notebook, two checks ---------------------------------------------------------
 
 _RUNS: dict[str, dict[int, list]] = {}  # notebook path -> code cell number -> outputs of nbval's run
 _FAILED: dict[str, list[int]] = {}  # notebook path -> cells that did not run to the end under nbval

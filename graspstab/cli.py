@@ -218,9 +218,9 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Nudge a grasp file's grasp and let it move (graspstab.dynamics): Lagrange's "
                        "equations in the paper's epsilon with the exact spring energy U(epsilon) of eqs (6)-(15) and "
                        "the objects' inertia from the file (`graspstab example ... --inertia` writes one); no "
-                       "gravity, no damping. Prints the linear verdict (omega^2), how well T + U is conserved, the "
-                       "contact forces the motion needs, and where an assumption of the model first fails "
-                       "(the run stops there).")
+                       "gravity, no damping. Prints the paper's verdict, the linear omega^2, how well T + U is "
+                       "conserved, the contact forces the motion needs, and where an assumption of the model first "
+                       "fails (the run stops there).")
     p.add_argument("grasp", metavar="GRASP.json", help="the grasp file, with each object's inertia")
     p.add_argument("--nudge", type=_numbers, required=True, metavar="X,X,...",
                    help="epsilon at t = 0, released at rest, as numbers separated by commas: alpha_1 .. alpha_5 of "

@@ -10,13 +10,10 @@ wider than the page, and a full-page screenshot of each page lands in _build/scr
 
 from __future__ import annotations
 
-import functools
-import http.server
 import re
 import shutil
 import subprocess
 import sys
-import threading
 from pathlib import Path
 from urllib.parse import urlparse
 
@@ -128,15 +125,6 @@ def test_each_equation_is_followed_by_a_code_cell_before_the_next_heading():
 # byte-identity item that conftest.py adds after its last cell (one execution serves both checks).
 
 
-@pytest.fixture(scope="session")
-def built_book():
-    """A clean `jupyter-book build . -W -n --keep-going`, once per test session."""
-    shutil.rmtree(BUILD, ignore_errors=True)
-    r = subprocess.run(JUPYTER_BOOK + ["build", ".", "-W", "-n", "--keep-going"], capture_output=True,
-                       text=True, cwd=ROOT)
-    return r
-
-
 def test_book_builds_without_a_warning(built_book):
     out = built_book.stdout + built_book.stderr
     assert built_book.returncode == 0, out[-4000:]
@@ -166,22 +154,6 @@ def _mathjax_es5() -> Path:
                             "mathjax@3"], capture_output=True, text=True)
         assert r.returncode == 0, r.stderr[-2000:]
     return es5
-
-
-class _Quiet(http.server.SimpleHTTPRequestHandler):
-    def log_message(self, *args):
-        pass
-
-
-@pytest.fixture(scope="session")
-def site(built_book):
-    assert built_book.returncode == 0
-    handler = functools.partial(_Quiet, directory=str(HTML))
-    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
-    thread = threading.Thread(target=server.serve_forever, daemon=True)
-    thread.start()
-    yield f"http://127.0.0.1:{server.server_address[1]}"
-    server.shutdown()
 
 
 # Messages of the theme that are not errors of this book, each let through by its exact text only.

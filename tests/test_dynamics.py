@@ -235,7 +235,7 @@ def test_translation_mode_of_the_symmetric_grasp_has_the_frequency_derived_by_ha
 
 # -- the nonlinear motion ------------------------------------------------------------------------------------
 @pytest.mark.parametrize("size", [1e-4, 2e-3])
-def test_energy_is_conserved_to_1e_minus_6_of_the_energy_the_nudge_adds(size):
+def test_energy_drifts_by_less_than_1e_minus_8_of_the_energy_the_nudge_adds(size):
     g = example(2)
     m = dynamics.simulate(g, size * dynamics.random_direction(g, 1), 1.0)
     assert m.violation is None and m.energy_added > 0
@@ -342,8 +342,8 @@ def test_simulate_prints_the_run_and_its_json_agrees_with_the_api(tmp_path, caps
     path.write_text(json.dumps(example(2).to_dict()))
     code, out, err = run(capsys, "simulate", str(path), "--nudge", "1e-3,0,0,0,-1e-3", "--time", "0.05")
     assert code == 0 and err == ""
-    for words in ("the paper's verdict: stable: G = 0", "omega^2 = 1572.2,", "T + U conserved to below 1e-", "normal force between the objects",
-                  "friction needed", "assumptions: hold throughout"):
+    for words in ("the paper's verdict: stable: G = 0", "omega^2 = 1572.2,", "T + U conserved to below 1e-",
+                  "normal force between the objects", "friction needed", "assumptions: hold throughout"):
         assert words in out
     code, out, _ = run(capsys, "simulate", str(path), "--nudge=-1e-3,0,0,0,-1e-3", "--time", "0.05", "--json")
     d = json.loads(out)

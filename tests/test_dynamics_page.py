@@ -1,6 +1,6 @@
 """The chapter on motion, in a browser: its animation is on the built page, and playing it changes the frame.
 
-The page is the one the book publishes (``built_book`` and ``site`` of tests/test_book.py: a clean
+The page is the one the book publishes (``built_book`` and ``site`` of conftest.py: a clean
 ``jupyter-book build`` served locally). Headless Chromium opens it with every request outside the
 local server refused (and none but MathJax's asked for), finds matplotlib's JavaScript animation
 (an ``img`` fed from frames embedded in the page, no kernel), presses its play button and waits
@@ -12,13 +12,13 @@ from __future__ import annotations
 
 from urllib.parse import urlparse
 
-from test_book import BENIGN, BUILD, CHROMIUM, built_book, site  # noqa: F401
+from test_book import BENIGN, BUILD, CHROMIUM
 
 ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
         "--disable-component-update", "--disable-sync"]
 
 
-def test_the_animation_is_on_the_page_and_its_frame_changes_when_played(site):  # noqa: F811
+def test_the_animation_is_on_the_page_and_its_frame_changes_when_played(site):
     from playwright.sync_api import sync_playwright
 
     host = urlparse(site).netloc

@@ -1,7 +1,7 @@
 """Pictures of the grasp in motion: animations after a nudge, and the linear modes as before/after sketches.
 
 Every frame is drawn by :func:`graspstab.book.drawing.draw_grasp` itself, from the grasp in its
-configuration at that moment (:func:`graspstab.dynamics.moved_grasp`: where each object now
+configuration at that moment (:func:`graspstab.dynamics.grasps.moved_grasp`: where each object now
 touches the other and its fingertips), placed in the fixed frame Sigma_c by the rigid motion of
 the contact frame (alpha_1, alpha_2, alpha_3).  Displacements of a small nudge are too small to
 see at the grasp's scale, so each picture states the factor by which they are enlarged.
@@ -92,12 +92,12 @@ def verdict(grasp: Grasp) -> str:
 
 
 def nudge_animation(motions, titles=None, frames: int = 32, magnify=1.0, fps: int = 8, dpi: int = 70):
-    """The grasps of ``motions`` (:class:`graspstab.dynamics.Motion`) moving, side by side.
+    """The grasps of ``motions`` (:class:`graspstab.dynamics.motion.Motion`) moving, side by side.
 
     One column per motion: the grasp drawn at ``frames`` moments evenly spread over its run
     (displacements enlarged ``magnify`` times, a number or one per motion; the configuration
     at rest faded behind it), titled with its eigenvalue verdict, and below it the motion's size
-    (:func:`graspstab.dynamics.nudge_size`) against time on a log scale, a marker at the moment
+    (:func:`graspstab.dynamics.linear.nudge_size`) against time on a log scale, a marker at the moment
     shown.  Returns the :class:`Frames` for :func:`as_html` or :func:`save_gif`.
     """
     motions = list(motions)
@@ -262,7 +262,7 @@ def mode_shapes_drawing(grasp: Grasp, amplitude: float = 1e-3, magnify: float = 
     """Each linear mode of the grasp drawn before (grey) and after (colour), like the paper's Figure 2.
 
     One panel per mode, ascending in omega^2: the grasp at rest (faded) and displaced along the
-    mode shape v_k by ``amplitude`` (m, the size of :func:`graspstab.dynamics.nudge_size`), drawn
+    mode shape v_k by ``amplitude`` (m, the size of :func:`graspstab.dynamics.linear.nudge_size`), drawn
     ``magnify`` times enlarged, titled with omega^2_k and the frequency (or the growth rate).
     """
     w2, V = dynamics.modes(grasp)
@@ -333,7 +333,7 @@ def forces_figure(motion, title: str = ""):
 def survival_figure(results: dict, kappa_fine=None, title: str = ""):
     """The survivable nudge against kappa_co beside the smallest omega^2, one column per case.
 
-    ``results`` maps a case of Table 1 to (kappa_co, :class:`graspstab.dynamics.Survival`).  Top:
+    ``results`` maps a case of Table 1 to (kappa_co, :class:`graspstab.dynamics.motion.Survival`).  Top:
     the largest surviving nudge along each mode (mm, log scale; the smallest over the modes in
     black; a cross at the bottom where none survives, a triangle at the top where the largest
     size tried survived).  Bottom: the smallest omega^2 of H v = omega^2 M0 v (s^-2), the grasp

@@ -11,7 +11,7 @@ hint that points at the mistake without giving the answer away:
 
 >>> print(check("critical-kappa-case2", 60.0))
 not correct: at kappa_co = 60 1/m the smallest eigenvalue is already negative: look lower
->>> print(check("critical-kappa-case2", 53.497942387))  # the brute force's root
+>>> print(check("critical-kappa-case2", 53.497942387))  # = brute force
 correct
 """
 

@@ -24,7 +24,8 @@ For example:
 >>> g = Grasp(
 ...     objects=(
 ...         GraspedObject(
-...             Contact(position=[0.02, 0.0], normal=[1.0, 0.0], curvature=30.0),
+...             Contact(position=[0.02, 0.0], normal=[1.0, 0.0],
+...                     curvature=30.0),
 ...             (Finger(position=[-0.02, 0.0], normal=[-1.0, 0.0],
 ...                     curvature=50.0, name="11", **spring),)),
 ...         GraspedObject(

@@ -57,7 +57,8 @@ def box_pair(case: int, **overrides) -> Grasp:
 
     >>> g = box_pair(2)
     >>> top, bottom = g.objects[0].fingers[:2]
-    >>> [(f.name, float(f.curvature), float(f.finger_curvature)) for f in (top, bottom)]
+    >>> [(f.name, float(f.curvature), float(f.finger_curvature))
+    ...  for f in (top, bottom)]
     [('11', 0.0, 200.0), ('12', 0.0, 200.0)]
     """
     if case not in BOX_CASES:

@@ -15,8 +15,9 @@ damping, as in the paper).
 * :mod:`.grasps` - inertia for any grasp, forces that balance a random grasp, the grasp after a motion.
 
 >>> from graspstab import dynamics, paper
->>> g = paper.example_grasp(2, 30.0, inertia=True)   # uniform disks of 0.05 kg
->>> [f"{w:.5g}" for w in dynamics.omega_squared(g)]  # s^-2, ascending; all > 0: stable
+>>> g = paper.example_grasp(2, 30.0, inertia=True)  # disks of 0.05 kg
+>>> w2 = dynamics.omega_squared(g)  # s^-2, ascending; all > 0: stable
+>>> [f"{w:.5g}" for w in w2]
 ['1572.2', '10716', '11647', '21795', '32823']
 """
 

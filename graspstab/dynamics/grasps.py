@@ -1,7 +1,7 @@
 """Grasps for the motion: inertia for any grasp, forces that balance, the grasp after a motion.
 
 * :func:`with_inertia` gives any grasp mass properties (the paper's example has its own, see
-  :func:`graspstab.paper.example_grasp` with ``inertia=True``);
+  :func:`graspstab.paper.example.example_grasp` with ``inertia=True``);
 * :func:`balanced` gives a grasp fingertip forces, near its own, that put it in equilibrium (G = 0
   of eq 37) with every contact pressing, so that random grasps (in general not in equilibrium)
   can be nudged;
@@ -34,13 +34,14 @@ def with_inertia(grasp: Grasp, mass=0.05, moment=None, centre=None) -> Grasp:
 
     >>> from graspstab import paper
     >>> g = with_inertia(paper.example_grasp(2, 30.0))
-    >>> [float(x) for x in (g.objects[0].inertia.mass, g.objects[0].inertia.moment)]  # 0.05 kg, 0.05 r^2 / 2
+    >>> m = g.objects[0].inertia  # 0.05 kg, and 0.05 r^2 / 2 about the centre
+    >>> [float(x) for x in (m.mass, m.moment)]
     [0.05, 1e-05]
 
     By default the centre of mass is the centroid of the object's contact points (its contact
     with the other object and its fingers'), and the moment of inertia that of a uniform disk
     whose radius is their root mean square distance L from it, mass L^2 / 2 (for the paper's
-    example these are the disks of :func:`graspstab.paper.example_grasp`).  ``mass``, ``moment``
+    example these are the disks of :func:`graspstab.paper.example.example_grasp`).  ``mass``, ``moment``
     and ``centre`` may each be one value for both objects or a pair.
     """
     def pair(x):

@@ -75,7 +75,8 @@ def modes(grasp: Grasp):
     """The linear modes: (omega^2 ascending, shapes as columns), one grasp or a batch.
 
     Each shape v is scaled so that the nudge eps = v moves the objects' mass by 1 m root mean
-    square (v^T M0 v = m_1 + m_2; see :func:`nudge_size`), its first large component positive.
+    square (v^T M0 v = m_1 + m_2; see :func:`nudge_size`), its first large component
+    positive.
     """
     H, M = hessian(grasp), mass_matrix(grasp)
     w, V = _generalized(H, M, vectors=True)
@@ -91,12 +92,13 @@ def _total_mass(grasp: Grasp) -> np.ndarray:
 def nudge_size(grasp: Grasp, eps) -> np.ndarray:
     """How far a displacement eps moves the objects: sqrt(eps^T M0 eps / (m_1 + m_2)), m.
 
-    For rigid bodies sum_i (m_i |dx_gi|^2 + I_i dzeta_i^2) is the integral of |dx|^2 over their
+    For rigid bodies sum_i (m_i abs(dx_gi)^2 + I_i dzeta_i^2) is the integral of abs(dx)^2 over their
     mass, so this is the root mean square displacement of the objects' material (to first order).
 
     >>> from graspstab import paper
     >>> g = paper.example_grasp(2, 30.0, inertia=True)
-    >>> print(f"{float(nudge_size(g, [1e-3, 0, 0, 0, 0])):.4f} m")  # alpha_1 shifts both objects alike
+    >>> size = nudge_size(g, [1e-3, 0, 0, 0, 0])  # alpha_1 shifts both alike
+    >>> print(f"{float(size):.4f} m")
     0.0010 m
     """
     eps = np.asarray(eps, float)

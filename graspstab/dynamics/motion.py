@@ -5,7 +5,7 @@ nudge (a displacement epsilon of the independent parameters of eq 16 or 28, rele
 with a velocity) with scipy's ``solve_ivp`` (DOP853, an explicit Runge-Kutta method of order 8, at
 relative tolerance 1e-10), and reports along the way what the model assumes and a real grasp
 needs: the normal force between the objects (compressive), each fingertip's (pressing), the
-friction ratio |f_t| / f_n at each contact with friction, and the energy T + U (conserved: no
+friction ratio abs(f_t) / f_n at each contact with friction, and the energy T + U (conserved: no
 gravity, no damping, as in the paper).  The run ends where an assumption first fails (the objects
 would separate, a fingertip would lift off, a sliding fingertip would leave the minimum of its
 spring's energy, eq 17.b, or a contact would need more friction than ``friction_coefficient``).
@@ -42,7 +42,8 @@ MAX_TIME = 100.0
 SAMPLES_PER_PERIOD = 32
 MIN_SAMPLES = 201
 MAX_SAMPLES = 200_001
-#: A nudge "stays small" while its size (:func:`nudge_size`) stays below GROWTH times its initial size.
+#: A nudge "stays small" while its size (:func:`~graspstab.dynamics.linear.nudge_size`) stays below
+#: GROWTH times its initial size.
 GROWTH = 2.0
 
 #: Why a member of :func:`simulate_many` did not survive (0: it did).
@@ -132,7 +133,7 @@ class Motion:
 
     @property
     def energy_drift(self) -> float:
-        """max |E(t) - E(0)| / |E(0) - U(0)|: how well T + U is conserved, relative to the nudge's energy.
+        """max abs(E(t) - E(0)) / abs(E(0) - U(0)): how well T + U is conserved, relative to the nudge's energy.
 
         nan when the nudge adds no energy.  For an unstable grasp the nudge may add almost none
         while the motion exchanges much more: see :attr:`energy_drift_of_motion`.
@@ -142,14 +143,14 @@ class Motion:
 
     @property
     def energy_drift_of_motion(self) -> float:
-        """max |E(t) - E(0)| / max T: the drift relative to the largest kinetic energy of the motion."""
+        """max abs(E(t) - E(0)) / max T: the drift relative to the largest kinetic energy of the motion."""
         change = float(np.max(np.abs(self.energy_change - self.energy_change[0])))
         top = float(np.max(self.kinetic))
         return change / top if top > 0 else float("nan")
 
     @property
     def friction_ratio(self) -> np.ndarray:
-        """|f_t| / f_n each rolling fingertip needs, (k, F); nan at sliding fingertips (they need none)."""
+        """abs(f_t) / f_n each rolling fingertip needs, (k, F); nan at sliding fingertips (they need none)."""
         rolling = np.array([f.friction for _, _, f in self.grasp.fingers])
         with np.errstate(divide="ignore", invalid="ignore"):
             ratio = np.abs(self.finger_tangential_force) / self.finger_normal_force
@@ -157,7 +158,7 @@ class Motion:
 
     @property
     def object_friction_ratio(self) -> np.ndarray:
-        """|f_t| / f_n between the objects when they roll, (k,); nan when they slide."""
+        """abs(f_t) / f_n between the objects when they roll, (k,); nan when they slide."""
         if not self.grasp.object_friction:
             return np.full(self.t.shape, np.nan)
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -165,7 +166,7 @@ class Motion:
 
     @property
     def size(self) -> np.ndarray:
-        """The motion's size at each sample, m: :func:`graspstab.dynamics.nudge_size` of epsilon(t)."""
+        """The motion's size at each sample, m: :func:`graspstab.dynamics.linear.nudge_size` of epsilon(t)."""
         return nudge_size(self.grasp, self.q)
 
     def summary(self, width: int = 74) -> str:
@@ -274,16 +275,16 @@ def simulate(grasp: Grasp, nudge, t_end: float, *, velocity=None, samples: int |
     evenly from 0 to t_end (default: 32 samples per period of the fastest linear mode, at least
     201).  With ``stop`` the run ends where an assumption of the model first fails (see the
     module docstring); the last sample is then that moment.  ``friction_coefficient`` (mu):
-    also stop where a contact with friction would need |f_t| / f_n > mu.
+    also stop where a contact with friction would need abs(f_t) / f_n > mu.
 
     A small nudge of a stable grasp oscillates at the linear frequencies and conserves T + U:
 
     >>> from graspstab import paper
     >>> g = paper.example_grasp(3, 30.0, inertia=True)
-    >>> m = simulate(g, [1e-4, 0, 0, 0, 0], 0.1)  # alpha_1: the translation mode of its own
+    >>> m = simulate(g, [1e-4, 0, 0, 0, 0], 0.1)  # alpha_1: a mode of its own
     >>> m.violation is None, m.energy_drift < 1e-8
     (True, True)
-    >>> print(f"{m.q[:, 0].min():.6f} m")  # back and forth, 4 k / (m_1 + m_2) = 20000 s^-2
+    >>> print(f"{m.q[:, 0].min():.6f} m")  # omega^2 = 4 k / (m_1 + m_2)
     -0.000100 m
     """
     _check_single(grasp, "simulate")
@@ -483,9 +484,9 @@ def survivable_nudge(grasp: Grasp, directions=None, *, t_end: float = 0.5, low: 
                      friction_coefficient: float | None = None, rtol: float = BATCH_RTOL) -> Survival:
     """How large a nudge the grasp survives along each mode: bounded for ``t_end`` and contacts holding.
 
-    Along each direction (by default every linear mode of :func:`graspstab.dynamics.modes`, each
+    Along each direction (by default every linear mode of :func:`graspstab.dynamics.linear.modes`, each
     scaled to a size of 1 m), a nudge of size s (m, root mean square displacement of the objects'
-    mass, :func:`graspstab.dynamics.nudge_size`) released at rest *survives* when, for ``t_end``
+    mass, :func:`graspstab.dynamics.linear.nudge_size`) released at rest *survives* when, for ``t_end``
     seconds, its size stays below ``growth`` times s and every assumption of the model holds (the
     objects press on each other, every fingertip presses, every sliding fingertip stays at a
     minimum of its spring's energy, and, with ``friction_coefficient``, no contact needs more
@@ -497,8 +498,9 @@ def survivable_nudge(grasp: Grasp, directions=None, *, t_end: float = 0.5, low: 
     batch (a sweep over kappa_co, say).
 
     >>> from graspstab import paper
-    >>> s = survivable_nudge(paper.example_grasp(1, 60.0, inertia=True), t_end=0.2, sizes=2, refine=0)
-    >>> float(s.size[0]), OUTCOMES[s.failure[0]]  # the unstable mode: no nudge stays small
+    >>> g = paper.example_grasp(1, 60.0, inertia=True)
+    >>> s = survivable_nudge(g, t_end=0.2, sizes=2, refine=0)
+    >>> float(s.size[0]), OUTCOMES[s.failure[0]]  # unstable: no nudge stays small
     (0.0, 'grew')
     """
     if not (0 < low < high and sizes >= 2 and refine >= 0):

@@ -1,6 +1,6 @@
 """Reading a simulated motion: its modal coordinates, their frequencies and growth rates, and whether it stayed small.
 
-The linear modes v_k of :func:`graspstab.dynamics.modes` are M0-orthogonal, so the motion's
+The linear modes v_k of :func:`graspstab.dynamics.linear.modes` are M0-orthogonal, so the motion's
 modal coordinates are p_k(t) = v_k^T M0 eps(t) / (m_1 + m_2) (m: the nudge size along v_k).  Each
 oscillates at omega_k when omega_k^2 > 0 and grows like exp(sqrt(-omega_k^2) t) when it is < 0,
 as long as the motion stays small enough to be linear: :func:`peak_frequency` and
@@ -35,7 +35,8 @@ def peak_frequency(t: np.ndarray, x: np.ndarray, pad: int = 16) -> float:
     around it (for a pure tone over a few periods, within a small fraction of a bin).
 
     >>> t = np.linspace(0.0, 1.0, 1001)
-    >>> print(f"{peak_frequency(t, np.cos(2 * np.pi * 12.3 * t)) / (2 * np.pi):.3f} Hz")
+    >>> omega = peak_frequency(t, np.cos(2 * np.pi * 12.3 * t))
+    >>> print(f"{omega / (2 * np.pi):.3f} Hz")
     12.300 Hz
     """
     t, x = np.asarray(t, float), np.asarray(x, float)
@@ -52,9 +53,9 @@ def peak_frequency(t: np.ndarray, x: np.ndarray, pad: int = 16) -> float:
 
 
 def growth_rate(t: np.ndarray, x: np.ndarray, start: float = 3.0, stop: float = 9.0) -> float:
-    """The rate sigma (1/s) at which |x| grows like exp(sigma t): a least-squares line through log |x|.
+    """The rate sigma (1/s) at which abs(x) grows like exp(sigma t): a least-squares line through log abs(x).
 
-    Fitted over the samples where log(|x| / |x(0)|) lies between ``start`` and ``stop`` (for x0
+    Fitted over the samples where log(abs(x) / abs(x(0))) lies between ``start`` and ``stop`` (for x0
     cosh(sigma t), the motion of a nudge released at rest, its slope is sigma tanh(sigma t), within
     0.25% of sigma there).
 
@@ -88,7 +89,8 @@ def stays_small(grasp: Grasp, size: float = 1e-6, t_end: float = 1.0, *, seed: i
     The nudge: ``size`` (m) along :func:`random_direction`, released at rest.  It stays small when
     for ``t_end`` seconds its size stays below ``growth`` times ``size`` and the assumptions of the
     model hold (the objects press on each other, every fingertip presses, every sliding fingertip
-    stays at a minimum, eq 17.b).  For a batch the nudges run together (:func:`simulate_many`).
+    stays at a minimum, eq 17.b).  For a batch the nudges run together
+    (:func:`~graspstab.dynamics.motion.simulate_many`).
 
     >>> from graspstab import paper
     >>> stays_small(paper.example_grasp(2, 30.0, inertia=True), t_end=0.2)
