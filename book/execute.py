@@ -43,6 +43,8 @@ def execute(path: Path) -> None:
         if cell.cell_type == "code":
             cell.outputs = merge_streams(cell.outputs)
     nb.metadata.pop("widgets", None)
+    # the kernel reports its Python's exact version; keep what does not depend on the machine
+    nb.metadata["language_info"] = {"name": "python"}
     nbformat.write(nb, path)
 
 
