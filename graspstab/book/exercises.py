@@ -10,7 +10,7 @@ nothing is maintained twice.
 hint that points at the mistake without giving the answer away:
 
 >>> print(check("critical-kappa-case2", 60.0))
-not correct: at kappa_co = 60 1/m the smallest eigenvalue is already negative: look lower
+not correct: at kappa_co = 60 1/m the smallest eigenvalue is already ...
 >>> print(check("critical-kappa-case2", 53.497942387))  # = brute force
 correct
 """
@@ -467,7 +467,7 @@ def check(exercise_id: str, answer) -> CheckResult:
     that is still ``...`` gets :data:`NO_ANSWER`, not an error.
 
     >>> print(check("fingertip-distance", ...))
-    not correct: no answer yet: replace the ... with yours and run the cell again
+    not correct: no answer yet: replace the ... with yours and run ...
     """
     if not isinstance(exercise_id, str) or exercise_id not in EXERCISES:
         raise UsageError("exercise", f"no exercise {describe(exercise_id)} (choose from {', '.join(EXERCISES)})")

@@ -171,7 +171,8 @@ def master_notebook(name: str, title: str, exercises: Iterable[Exercise],
 def master_questions(master: Path) -> dict[str, tuple[str, int]]:
     """``{question: (exercise id, points)}`` of a master notebook, read from its cells.
 
-    >>> sorted(master_questions(MASTERS / "beyond_the_paper.ipynb").items())[0]
+    >>> questions = master_questions(MASTERS / "beyond_the_paper.ipynb")
+    >>> sorted(questions.items())[0]
     ('q1', ('eigenvalue-mm', 1))
     """
     nb = nbformat.read(master, as_version=4)

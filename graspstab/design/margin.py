@@ -121,7 +121,7 @@ def unit_free_margin(grasp: Grasp) -> np.ndarray:
     """The smallest unit-free eigenvalue: > 0 exactly when H is positive definite.
 
     >>> from graspstab.paper import example_grasp
-    >>> [bool(unit_free_margin(example_grasp(1, k)) > 0) for k in (30.0, 80.0)]
+    >>> [bool(unit_free_margin(example_grasp(1, k)) > 0) for k in (30, 80)]
     [True, False]
     """
     return unit_free_eigenvalues(grasp)[..., 0]

@@ -34,7 +34,7 @@ def with_inertia(grasp: Grasp, mass=0.05, moment=None, centre=None) -> Grasp:
 
     >>> from graspstab import paper
     >>> g = with_inertia(paper.example_grasp(2, 30.0))
-    >>> m = g.objects[0].inertia  # 0.05 kg, and 0.05 r^2 / 2 about the centre
+    >>> m = g.objects[0].inertia  # 0.05 kg, and 0.05 r^2 / 2
     >>> [float(x) for x in (m.mass, m.moment)]
     [0.05, 1e-05]
 

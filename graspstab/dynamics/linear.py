@@ -97,7 +97,7 @@ def nudge_size(grasp: Grasp, eps) -> np.ndarray:
 
     >>> from graspstab import paper
     >>> g = paper.example_grasp(2, 30.0, inertia=True)
-    >>> size = nudge_size(g, [1e-3, 0, 0, 0, 0])  # alpha_1 shifts both alike
+    >>> size = nudge_size(g, [1e-3, 0, 0, 0, 0])  # alpha_1: a shift
     >>> print(f"{float(size):.4f} m")
     0.0010 m
     """

@@ -281,7 +281,7 @@ def simulate(grasp: Grasp, nudge, t_end: float, *, velocity=None, samples: int |
 
     >>> from graspstab import paper
     >>> g = paper.example_grasp(3, 30.0, inertia=True)
-    >>> m = simulate(g, [1e-4, 0, 0, 0, 0], 0.1)  # alpha_1: a mode of its own
+    >>> m = simulate(g, [1e-4, 0, 0, 0, 0], 0.1)  # alpha_1: its own mode
     >>> m.violation is None, m.energy_drift < 1e-8
     (True, True)
     >>> print(f"{m.q[:, 0].min():.6f} m")  # omega^2 = 4 k / (m_1 + m_2)
@@ -500,7 +500,7 @@ def survivable_nudge(grasp: Grasp, directions=None, *, t_end: float = 0.5, low: 
     >>> from graspstab import paper
     >>> g = paper.example_grasp(1, 60.0, inertia=True)
     >>> s = survivable_nudge(g, t_end=0.2, sizes=2, refine=0)
-    >>> float(s.size[0]), OUTCOMES[s.failure[0]]  # unstable: no nudge stays small
+    >>> float(s.size[0]), OUTCOMES[s.failure[0]]  # no nudge stays small
     (0.0, 'grew')
     """
     if not (0 < low < high and sizes >= 2 and refine >= 0):

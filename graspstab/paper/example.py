@@ -62,7 +62,7 @@ def check_parameter(name: str, values, what: str | None = None, flat_ok: bool = 
     >>> check_parameter("r", 0.0)
     Traceback (most recent call last):
     ...
-    graspstab.errors.GraspError: r: must be between 1e-09 and 1000 m (got 0): objects from 1 nm to 1 km in size
+    graspstab.errors.GraspError: r: must be between 1e-09 and 1000 m ...
     """
     what = what or name
     arr = model.as_float_array(values, what)
@@ -148,7 +148,8 @@ def example_grasp(case: int, kappa_co, *, inertia: bool = False, **overrides) ->
     :data:`MASS`; without, none (the statics of the paper need none).
 
     >>> g = example_grasp(2, kappa_co=30.0)
-    >>> [f.name for _, _, f in g.fingers], [f.friction for _, _, f in g.fingers]
+    >>> fingers = [f for _, _, f in g.fingers]
+    >>> [f.name for f in fingers], [f.friction for f in fingers]
     (['11', '12', '23', '24'], [True, False, False, True])
     >>> g.objects[0].fingers[0].position.round(4).tolist()
     [-0.01, 0.0173]

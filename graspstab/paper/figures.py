@@ -81,7 +81,7 @@ def follow_branches(hessians) -> Branches:
 
     >>> t = np.linspace(0.0, 1.0, 11)
     >>> H = np.zeros((11, 2, 2)); H[:, 0, 0], H[:, 1, 1] = t, 1.0 - t
-    >>> follow_branches(H).values[[0, -1]].tolist()  # sorted: [[0, 1], [0, 1]]
+    >>> follow_branches(H).values[[0, -1]].tolist()  # sorted: [[0, 1]] x 2
     [[0.0, 1.0], [1.0, 0.0]]
     """
     H = np.asarray(hessians, float)
