@@ -191,6 +191,16 @@ WIDE_PRE_JS = """() => [...document.querySelectorAll('main pre')]
   .map(e => ({scroll: e.scrollWidth, client: e.clientWidth,
               line: e.innerText.split('\\n').reduce((a, l) => l.length > a.length ? l : a, '')}))"""
 
+# Tables (a DataFrame shown by a cell, a table of the text) wider than the text column: a reader
+# would have to scroll them sideways.
+WIDE_TABLE_JS = """() => {
+  const column = (document.querySelector('main article') || document.querySelector('main')).getBoundingClientRect();
+  return [...document.querySelectorAll('main table')]
+    .map(t => ({box: t.getBoundingClientRect(), head: t.innerText.split('\\n')[0].slice(0, 80)}))
+    .filter(t => t.box.width > 0 && t.box.right > column.right + 1)
+    .map(t => ({scroll: Math.round(t.box.width), client: Math.round(column.width), line: 'table: ' + t.head}));
+}"""
+
 # Display formulas that stick out of the text column (MathJax centres a formula wider than the
 # column and lets it run off both edges, clipped at the left): their TeX and how far they stick out.
 WIDE_MATH_JS = """() => {
@@ -275,7 +285,7 @@ def rendered(site):
                           " document.querySelectorAll('details').forEach(d => d.open = true); }")
             page.wait_for_timeout(100)
             assert not page.evaluate("() => document.querySelectorAll('main .toggle-hidden').length")
-            current["wide"] = page.evaluate(WIDE_PRE_JS)
+            current["wide"] = page.evaluate(WIDE_PRE_JS) + page.evaluate(WIDE_TABLE_JS)
         browser.close()
     pages["served"] = served
     return pages
@@ -318,7 +328,8 @@ def test_every_display_formula_fits_the_text_column_at_1280_px(rendered):
 
 @pytest.mark.parametrize("page", [_page_name(f) for f in _toc_files()])
 def test_code_and_outputs_fit_the_page_width_at_1280_px(rendered, page):
-    """No horizontal scroll bar: every <pre> of the page (folded solutions open) fits its box."""
+    """No horizontal scroll bar: every <pre> of the page (folded solutions open) fits its box, every table the
+    text column."""
     wide = [f"{w['scroll']} px in {w['client']} px: {w['line']!r}" for w in rendered[page]["wide"]]
     assert not wide, "\n".join(wide)
 

@@ -9,10 +9,10 @@ from ..core.text import clean
 
 
 def fingers_table(grasp):
-    """The fingers of a single grasp as a pandas DataFrame, one row a finger, SI units.
+    """The fingers of a single grasp as a pandas DataFrame, one column a finger, SI units.
 
     >>> from graspstab.paper import example_grasp
-    >>> fingers_table(example_grasp(2, 30.0))["friction"].tolist()
+    >>> fingers_table(example_grasp(2, 30.0)).loc["friction"].tolist()
     ['rolls', 'slides', 'slides', 'rolls']
     """
     import pandas as pd
@@ -28,4 +28,4 @@ def fingers_table(grasp):
             "k_x (N/m)": float(f.stiffness[0]), "k_y (N/m)": float(f.stiffness[1]),
             "f_x (N)": float(f.force[0]), "f_y (N)": float(f.force[1]),
         })
-    return pd.DataFrame(rows).set_index("finger")
+    return pd.DataFrame(rows).set_index("finger").T  # one column a finger: the table fits a page
