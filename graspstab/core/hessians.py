@@ -345,6 +345,9 @@ def assembled(grasp: Grasp, gradient: bool = True, bound: bool = False, symmetri
         if once is None:
             yield index, assemble(part, gradient, bound, symmetric)
             continue
+        if index == (Ellipsis,):  # the whole batch in one part: the sums as they are
+            yield index, _combine(part, once, gradient, bound, symmetric)
+            continue
         sums = [None if sm is None else _Sums(
             {k: part_of(x, index) for k, x in sm.S.items()},
             None if sm.A is None else {k: part_of(x, index) for k, x in sm.A.items()},

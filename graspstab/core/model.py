@@ -83,16 +83,23 @@ MAX_NAME = 100
 
 def as_float_array(value, name: str) -> np.ndarray:
     """A read-only float array of real numbers (no text, bool, complex or None), or GraspError naming it."""
-    problem = f"must be a number or an array of numbers (got {describe(value)})"
+    if isinstance(value, np.ndarray) and value.dtype.kind == "f":  # the common case: nothing to check
+        arr = np.array(value, dtype=float)
+        arr.flags.writeable = False
+        return arr
+
+    def problem():  # described only when there is one (describing an array costs more than checking it)
+        return f"must be a number or an array of numbers (got {describe(value)})"
+
     try:
         raw = np.asarray(value)
     except Exception:  # noqa: BLE001 - ragged nesting, or an object numpy cannot take
-        raise GraspError(name, problem) from None
+        raise GraspError(name, problem()) from None
     if raw.dtype.kind == "O" and not all(isinstance(x, numbers.Real) and not isinstance(x, bool | np.bool_)
                                          for x in raw.flat):
-        raise GraspError(name, problem)
+        raise GraspError(name, problem())
     if raw.dtype.kind not in "iufO":  # bool, text, complex, dates ...
-        raise GraspError(name, problem)
+        raise GraspError(name, problem())
     try:
         arr = np.array(raw, dtype=float)
     except OverflowError:  # a Python int beyond the float range
