@@ -10,6 +10,7 @@ wider than the page, and a full-page screenshot of each page lands in _build/scr
 
 from __future__ import annotations
 
+import base64
 import re
 import shutil
 import subprocess
@@ -221,6 +222,26 @@ def _page_name(f: str) -> str:
     return Path(f).name  # book/intro -> intro
 
 
+def _full_page_screenshot(page, path: Path) -> int:
+    """The whole page as one PNG, as ``page.screenshot(full_page=True)`` takes it, in half the time.
+
+    Chromium's own capture (DevTools ``Page.captureScreenshot``) beyond the viewport, with its fast
+    PNG encoder (``optimizeForSpeed``): the same pixels in a larger file; the API page, about
+    100,000 px tall, takes 3 s instead of 7 s.
+    """
+    width, height = page.evaluate("() => [document.documentElement.scrollWidth,"
+                                  " document.documentElement.scrollHeight]")
+    cdp = page.context.new_cdp_session(page)
+    try:
+        shot = cdp.send("Page.captureScreenshot", {
+            "format": "png", "captureBeyondViewport": True, "optimizeForSpeed": True,
+            "clip": {"x": 0, "y": 0, "width": width, "height": height, "scale": 1}})
+    finally:
+        cdp.detach()
+    path.write_bytes(base64.b64decode(shot["data"]))
+    return height
+
+
 @pytest.fixture(scope="session")
 def rendered(site):
     """Every page of the toc loaded in headless Chromium at 1280 x 900: what it shows, what failed.
@@ -279,7 +300,7 @@ def rendered(site):
                                    ".map(i => i.src)")
             current["problems"] += [f"image does not load: {src}" for src in broken]
             current["images"] = page.evaluate("() => document.images.length")
-            page.screenshot(path=str(shots / f"{_page_name(f)}.png"), full_page=True)
+            current["height"] = _full_page_screenshot(page, shots / f"{_page_name(f)}.png")
             # what a reader unfolds: every solution and dropdown open, then nothing may be wider than its box
             page.evaluate("() => { document.querySelectorAll('button.toggle-button').forEach(b => b.click());"
                           " document.querySelectorAll('details').forEach(d => d.open = true); }")
@@ -341,4 +362,5 @@ def test_every_page_has_a_full_page_screenshot(rendered):
         with shot.open("rb") as f:
             header = f.read(24)
         width, height = int.from_bytes(header[16:20], "big"), int.from_bytes(header[20:24], "big")
-        assert header[:8] == b"\x89PNG\r\n\x1a\n" and width == 1280 and height >= 900, (name, width, height)
+        assert header[:8] == b"\x89PNG\r\n\x1a\n" and width == 1280, (name, width, height)
+        assert height == rendered[name]["height"] >= 900, (name, height, "px; the page is", rendered[name]["height"])
