@@ -54,15 +54,8 @@ def _example_param(text: str):
 def _numbers(text: str) -> list[float]:
     """Finite numbers separated by commas or spaces, e.g. '1e-4,0,0,0,0'."""
     parts = [t for t in text.replace(",", " ").split() if t]
-    values = []
-    for t in parts:
-        try:
-            value = float(t)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{t!r} is not a number (give numbers separated by commas)") from None
-        if not np.isfinite(value):
-            raise argparse.ArgumentTypeError(f"must be finite numbers (got {t})")
-        values.append(value)
+    values = [_finite(t, f"{t!r} is not a number (give numbers separated by commas)",
+                      f"must be finite numbers (got {t})") for t in parts]
     if not values:
         raise argparse.ArgumentTypeError("give numbers separated by commas, e.g. 1e-4,0,0,0,0")
     return values
@@ -122,12 +115,17 @@ def _map_param(text: str):
 
 
 def _number(name: str, value: str) -> float:
+    return _finite(value, f"{name}: {value!r} is not a number", f"{name}: must be a finite number (got {value})")
+
+
+def _finite(text: str, not_a_number: str, not_finite: str) -> float:
+    """float(text), or the argument error that says which of the two is wrong."""
     try:
-        number = float(value)
+        number = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"{name}: {value!r} is not a number") from None
+        raise argparse.ArgumentTypeError(not_a_number) from None
     if not np.isfinite(number):
-        raise argparse.ArgumentTypeError(f"{name}: must be a finite number (got {value})")
+        raise argparse.ArgumentTypeError(not_finite)
     return number
 
 
