@@ -2,6 +2,7 @@
 
     python book/execute.py              # every chapter, and the student notebooks
     python book/execute.py examples     # only book/examples.ipynb
+    python book/execute.py assignments/the_paper   # one Otter master notebook
 
 The outputs are what nbval (in the tests) compares and what the book
 publishes (execute_notebooks: "off" in _config.yml).  Running it twice in a
@@ -50,7 +51,8 @@ def execute(path: Path) -> None:
 
 def main(argv: list[str]) -> int:
     paths = ([BOOK / f"{name.removesuffix('.ipynb')}.ipynb" for name in argv]
-             or sorted(BOOK.glob("*.ipynb")) + sorted(BOOK.glob("student/*.ipynb")))
+             or sorted(BOOK.glob("*.ipynb")) + sorted(BOOK.glob("student/*.ipynb"))
+             + sorted(BOOK.glob("assignments/*.ipynb")))
     for path in paths:
         if not path.exists():
             sys.stderr.write(f"execute.py: error: no notebook {path}\n")

@@ -27,6 +27,7 @@ BUILD = ROOT / "_build"
 HTML = BUILD / "html"
 NOTEBOOKS = sorted(BOOK.glob("*.ipynb"))
 STUDENT = sorted(BOOK.glob("student/*.ipynb"))  # worksheets, downloadable, not chapters
+ASSIGNMENTS = sorted(BOOK.glob("assignments/*.ipynb"))  # Otter master notebooks, run with their solutions
 CHROMIUM = "/usr/bin/chromium"
 JUPYTER_BOOK = [sys.executable, "-c", "import sys; from jupyter_book.cli.main import main; sys.exit(main())"]
 
@@ -39,7 +40,8 @@ def _toc_files() -> list[str]:
 
 
 # -- the notebooks as stored --------------------------------------------------------------
-@pytest.mark.parametrize("path", NOTEBOOKS + STUDENT, ids=[p.relative_to(BOOK).as_posix() for p in NOTEBOOKS + STUDENT])
+@pytest.mark.parametrize("path", NOTEBOOKS + STUDENT + ASSIGNMENTS,
+                         ids=[p.relative_to(BOOK).as_posix() for p in NOTEBOOKS + STUDENT + ASSIGNMENTS])
 def test_notebook_is_one_clean_run(path):
     nb = nbformat.read(path, as_version=4)
     code = [c for c in nb.cells if c.cell_type == "code" and c.source.strip()]
