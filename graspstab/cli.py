@@ -300,8 +300,6 @@ def cmd_critical(args) -> int:
 
 
 def cmd_figures(args) -> int:
-    import matplotlib.pyplot as plt
-
     from .paper.figures import eigenvalue_figure
 
     out = Path(args.out)
@@ -319,12 +317,7 @@ def cmd_figures(args) -> int:
     for case, spec in paper.CASES.items():
         fig = eigenvalue_figure(case, **params)
         path = out / f"figure{spec.figure:02d}_case{case}.{args.format}"
-        try:
-            fig.savefig(path, dpi=150, facecolor="white")
-        except OSError as exc:
-            raise UsageError("--out", f"cannot write {path} ({exc.strerror or exc})") from None
-        finally:
-            plt.close(fig)
+        _save(fig, path)
         print(f"wrote {path} (Figure {spec.figure}, case {case})", flush=True)
     return 0
 
@@ -343,6 +336,18 @@ def _boundary_summary(data) -> str:
     return f"boundary: {where} ({np.count_nonzero(start)} unstable from the start, {none} without a zero)"
 
 
+def _save(fig, path: Path) -> None:
+    """The figure written to ``path`` (white, 150 dpi) and closed; UsageError when it cannot be written."""
+    import matplotlib.pyplot as plt
+
+    try:
+        fig.savefig(path, dpi=150, facecolor="white")
+    except OSError as exc:
+        raise UsageError("--out", f"cannot write {path} ({exc.strerror or exc})") from None
+    finally:
+        plt.close(fig)
+
+
 def _writable_folder(folder: Path) -> None:
     """UsageError unless a file can be made in ``folder``: tried, since permission bits do not bind root."""
     import tempfile
@@ -358,7 +363,6 @@ def cmd_map(args) -> int:
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
     from . import design
 
@@ -368,12 +372,7 @@ def cmd_map(args) -> int:
     _writable_folder(out.parent)
     data = design.map_data(args.case, args.x, args.y, args.measure, **dict(args.param))
     fig = design.figure_from(data)
-    try:
-        fig.savefig(out, dpi=150, facecolor="white")
-    except OSError as exc:
-        raise UsageError("--out", f"cannot write {out} ({exc.strerror or exc})") from None
-    finally:
-        plt.close(fig)
+    _save(fig, out)
     what = "smallest eigenvalue" if data.measure == "eigenvalue" else "unit-free margin"
     print(f"wrote {out} (case {data.case}, {what} over {data.x} x {data.y}, {data.xs.size} x {data.ys.size} "
           f"points); {_boundary_summary(data)}")
