@@ -2,7 +2,7 @@
 
 The comparison is entry by entry, each entry against the size of its own row and column
 (:func:`graspstab.verification.brute_force.scaled_difference`), at the accuracy the two
-routes actually reach: about 3e-13 at worst over 1,000 random grasps, 1e-15 typically, so
+routes actually reach: at most 3.3e-13 on the 250 random grasps here, 1e-15 typically, so
 that a coefficient wrong by 1e-9 shows (tests/test_mutation.py perturbs each one).
 """
 
@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 import graspstab as gs
 from graspstab import paper
 from graspstab.core import hessians
-from graspstab.core.frames import finger_frame
+from graspstab.core.frames import finger_frame, kappa_tilde
 from graspstab.core.model import Contact, Finger, Grasp, GraspedObject
 from graspstab.verification import brute_force as bf
 from graspstab.verification.random_grasps import random_grasp, random_grasps
@@ -23,6 +23,9 @@ from graspstab.verification.random_grasps import random_grasp, random_grasps
 SCALED_TOL = 2e-12
 #: Relative difference allowed in the gradient (reached: <= 3.6e-15 on the random set).
 GRADIENT_TOL = 1e-13
+#: Scaled difference allowed between one finger's contact-point form and the paper's printed form of
+#: eqs (18)/(22) (reached: <= 5.7e-12; the printed form, a sum of products, keeps fewer digits).
+PRINTED_TOL = 2e-11
 N_RANDOM = 250
 
 
@@ -114,6 +117,36 @@ def test_H_fd_equals_H_fr_minus_H_fs(random_set):
         assert np.max(np.abs(hessians.H_fd(fr) - diff)) <= 1e-9 * np.max(np.abs(diff))
 
 
+def test_contact_point_form_equals_the_papers_form_for_either_friction_of_every_finger(random_set):
+    """H_finger (the assembly of a grasp of the finger alone) is H^fr / H^fs whatever the finger's own
+    friction, also for a rolling finger with a tangential force, which could not slide (no grasp)."""
+    from dataclasses import replace
+
+    tangential = 0
+    for _g, _i, _f, fr in _one_finger_frames(random_set):
+        for friction, closed_form in ((True, hessians.H_fr), (False, hessians.H_fs)):
+            assert bf.scaled_difference(hessians.H_finger(fr, friction), closed_form(fr)) < PRINTED_TOL
+        tangential += bool(fr.finger.friction and np.any(fr.finger.force[..., 1] != 0))
+    assert tangential > 50
+    # with its index, not the first finger's: a finger of object 2 in a grasp whose first finger is elsewhere
+    g = paper.example_grasp(2, 30.0, f_x=2.0)
+    f = replace(g.objects[1].fingers[1], force=np.array([2.0, 0.7]))
+    g = Grasp((g.objects[0], GraspedObject(g.objects[1].contact, (g.objects[1].fingers[0], f))), False)
+    fr = finger_frame(g, 1, f)
+    assert bf.scaled_difference(hessians.H_finger(fr, False), hessians.H_fs(fr)) < PRINTED_TOL
+
+
+def test_one_finger_record_on_both_objects_has_a_frame_on_each():
+    """A frozen Finger may be reused: finger_frame(g, i, f) is the frame of f on object i."""
+    g = paper.example_grasp(2, 30.0)
+    f = g.objects[0].fingers[0]
+    both = Grasp((GraspedObject(g.objects[0].contact, (f,)), GraspedObject(g.objects[1].contact, (f,))), False)
+    frames = [finger_frame(both, i, f) for i in (0, 1)]
+    assert [fr.obj.index for fr in frames] == [0, 1]
+    assert not np.allclose(frames[0].co_c_c, frames[1].co_c_c)
+    assert bf.scaled_difference(gs.hessian(both), bf.brute_force(both).hessian) < SCALED_TOL
+
+
 def test_friction_at_a_finger_adds_a_rank_one_semidefinite_term_by_the_brute_force_alone(random_set):
     """Section 4.1.4 from the brute force alone (not from the closed form of eq 25): make one finger
     rolling, then sliding; the difference of the two brute-force Hessians is positive semi-definite of
@@ -125,7 +158,7 @@ def test_friction_at_a_finger_adds_a_rank_one_semidefinite_term_by_the_brute_for
     for k, g in enumerate(random_set):
         objs = list(g.objects)
         f = objs[0].fingers[0]
-        kt = f.curvature * f.finger_curvature / (f.curvature + f.finger_curvature)
+        kt = kappa_tilde(f.curvature, f.finger_curvature)
         fx = 1.5 * f.stiffness[1] / kt if (k % 4 == 0 and kt > 0) else f.force[0]  # every fourth: (20) fails
         f = replace(f, force=np.array([fx, 0.0]))
         pair = []

@@ -223,10 +223,11 @@ def finger_frame(grasp: Grasp, i: int, finger: Finger) -> FingerFrame:
     """The frames of eqs (1), (2), (7) and (12) for ``finger``, one of the fingers of object i (0 or 1)."""
     if i not in (0, 1):
         raise UsageError("i", f"an object index is 0 or 1 (got {i!r})")
-    for k, (oi, _, f) in enumerate(grasp.fingers):
-        if f is finger:
-            if oi != i:
-                raise UsageError("finger", f"{grasp.finger_label(oi, grasp.fingers[k][1])} holds objects[{oi}], "
-                                 f"not objects[{i}]")
+    held = [(k, oi, j) for k, (oi, j, f) in enumerate(grasp.fingers) if f is finger]
+    for k, oi, _ in held:  # one Finger record may stand on both objects: the one of object i
+        if oi == i:
             return grasp_frames(grasp).fingers[k]
+    if held:
+        _, oi, j = held[0]
+        raise UsageError("finger", f"{grasp.finger_label(oi, j)} holds objects[{oi}], not objects[{i}]")
     raise UsageError("finger", f"not one of the fingers of this grasp's objects[{i}]")

@@ -62,7 +62,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .frames import GAMMA, FingerFrame, ObjectFrame
-from .model import Contact, Grasp, GraspedObject, restrict_array
+from .model import Grasp, GraspedObject, restrict_array
 
 #: v_b = [0, 0, 1, 0, 0]^T of eq (19).
 V_B = np.array([0.0, 0.0, 1.0, 0.0, 0.0])
@@ -490,13 +490,16 @@ def H_fr(frame: FingerFrame) -> np.ndarray:
 
 
 def _alone(frame: FingerFrame, friction: bool) -> Assembly:
-    """The assembly of a grasp of this finger alone (with the given friction) on its object."""
-    obj, c = frame.obj, frame.obj.contact
-    other = Contact(c.position, c.normal, 2.0 * np.abs(c.curvature) + 1.0)  # any the objects can touch with
-    objects = [GraspedObject(other, ()), GraspedObject(other, ())]
-    objects[obj.index] = GraspedObject(c, (replace(frame.finger, friction=friction),))
-    one = Grasp(tuple(objects), object_friction=False)
-    return assemble(one)
+    """The assembly of a grasp of this finger alone (with the given friction) on its object.
+
+    Made of the checked grasp's own records, so not validated again: with friction dropped, a finger
+    that carries a tangential force would not be a grasp (no equilibrium), yet its H^fs is defined.
+    The other object, without fingers, adds nothing.
+    """
+    c = frame.obj.contact
+    objects = [GraspedObject(c, ()), GraspedObject(c, ())]
+    objects[frame.obj.index] = GraspedObject(c, (replace(frame.finger, friction=friction),))
+    return assemble(Grasp._unchecked(tuple(objects), False, frame.kappa_c.shape))
 
 
 def H_finger(frame: FingerFrame, friction: bool) -> np.ndarray:
@@ -526,9 +529,3 @@ def H_fd(frame: FingerFrame) -> np.ndarray:
     v = np.einsum("...ij,...j->...i", E_co(frame.obj), w_fd(frame))
     weight = frame.K[..., 1] ** 2 / sliding_margin(frame)
     return weight[..., None, None] * v[..., :, None] * v[..., None, :]
-
-
-def finger_gradient(frame: FingerFrame, friction: bool) -> np.ndarray:
-    """Finger ij's part of G in eq (37): E_coi W^*_ij f_ij, shape (..., 5)."""
-    G = np.moveaxis(_alone(frame, friction).G, 0, -1)
-    return np.broadcast_to(G, frame.kappa_c.shape + (5,))

@@ -200,6 +200,15 @@ class Grasp:
         object.__setattr__(self, "object_friction", _as_bool(self.object_friction, "object_friction"))
         object.__setattr__(self, "_batch_shape", _validate(self))
 
+    @classmethod
+    def _unchecked(cls, objects: tuple, object_friction: bool, batch_shape: tuple) -> Grasp:
+        """A grasp of records that are already checked (a part of a checked grasp), not validated again."""
+        grasp = object.__new__(cls)
+        object.__setattr__(grasp, "objects", objects)
+        object.__setattr__(grasp, "object_friction", object_friction)
+        object.__setattr__(grasp, "_batch_shape", batch_shape)
+        return grasp
+
     # -- shape of the description ---------------------------------------
     @property
     def batch_shape(self) -> tuple[int, ...]:
@@ -284,12 +293,8 @@ class Grasp:
         objects = tuple(GraspedObject(restrict(o.contact), tuple(restrict(f) for f in o.fingers),
                                       None if o.inertia is None else restrict(o.inertia))
                         for o in self.objects)
-        part = object.__new__(Grasp)
-        object.__setattr__(part, "objects", objects)
-        object.__setattr__(part, "object_friction", self.object_friction)
         shape = np.broadcast_to(np.empty((), bool), self.batch_shape)[index].shape
-        object.__setattr__(part, "_batch_shape", shape)
-        return part
+        return Grasp._unchecked(objects, self.object_friction, shape)
 
     # -- the grasp file -----------------------------------------------------
     def to_dict(self) -> dict:

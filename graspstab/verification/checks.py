@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..core import hessians
-from ..core.frames import finger_frame
+from ..core.frames import grasp_frames
 from ..core.model import Grasp
 from ..exact.energy import potential_energy
 from . import brute_force
@@ -81,8 +81,7 @@ def reading_alternatives(grasp: Grasp) -> dict[str, float]:
     ref = brute_force.brute_force(grasp).hessian
     out = {}
     for variant in ALTERNATIVES:
-        H = sum(_finger_hessian_variant(finger_frame(grasp, i, f), f.friction, variant)
-                for i, _, f in grasp.fingers)
+        H = sum(_finger_hessian_variant(fr, fr.finger.friction, variant) for fr in grasp_frames(grasp).fingers)
         if grasp.object_friction:
             H = hessians.A @ H @ hessians.A.T
         out[variant] = float(np.max(brute_force.relative_difference(H, ref)))
