@@ -95,28 +95,29 @@ def main(argv=None):
     }
     base = None
     with tempfile.TemporaryDirectory() as tmp:
-        if not args.no_baseline:
-            base = load_baseline(args.baseline, Path(tmp) / "baseline")
-            from graspstab_baseline import paper as base_paper
+        try:
+            if not args.no_baseline:
+                base = load_baseline(args.baseline, Path(tmp) / "baseline")
+                from graspstab_baseline import paper as base_paper
 
-            gb = base_paper.example_grasp(2, kappa, phi=phi)
-            assert np.allclose(base.hessian(gb), gs.hessian(g), rtol=1e-12, atol=1e-9), "the two versions differ"
-            hb = sys.modules["graspstab_baseline.hessians"]
-            fns["baseline assembly pass"] = lambda: [hb._grasp_hessian_cf(part) for _, part in gb.chunks(hb.CHUNK)]
-            fns["baseline hessian()"] = lambda: base.hessian(gb)
-            fns["baseline is_stable()"] = lambda: base.is_stable(gb)
-        stack = np.ascontiguousarray(gs.hessian(g))
-        fns["eigvalsh alone"] = lambda: np.linalg.eigvalsh(stack)
-        from graspstab import design
+                gb = base_paper.example_grasp(2, kappa, phi=phi)
+                assert np.allclose(base.hessian(gb), gs.hessian(g), rtol=1e-12, atol=1e-9), "the two versions differ"
+                hb = sys.modules["graspstab_baseline.hessians"]
+                fns["baseline assembly pass"] = lambda: [hb._grasp_hessian_cf(part) for _, part in gb.chunks(hb.CHUNK)]
+                fns["baseline hessian()"] = lambda: base.hessian(gb)
+                fns["baseline is_stable()"] = lambda: base.is_stable(gb)
+            stack = np.ascontiguousarray(gs.hessian(g))
+            fns["eigvalsh alone"] = lambda: np.linalg.eigvalsh(stack)
+            from graspstab import design
 
-        xs, ys = ("kappa_co", np.linspace(0.0, 100.0, args.n)), ("phi", np.linspace(0.3, 1.5, args.n))
-        fns["verdict map"] = lambda: design.stability_map(2, xs, ys, measure="verdict")
-        t = interleaved(fns, args.repeat)
-        floor = bandwidth_floor(count, args.repeat)
-        if base is not None:
-            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(Path(tmp) / "baseline")],
-                           capture_output=True)
-    assert np.array_equal(gs.is_stable(g), gs.analyze(g).stable)
+            xs, ys = ("kappa_co", np.linspace(0.0, 100.0, args.n)), ("phi", np.linspace(0.3, 1.5, args.n))
+            fns["verdict map"] = lambda: design.stability_map(2, xs, ys, measure="verdict")
+            t = interleaved(fns, args.repeat)
+            floor = bandwidth_floor(count, args.repeat)
+        finally:  # no worktree left behind, also when a check above fails
+            if not args.no_baseline:
+                subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(Path(tmp) / "baseline")],
+                               capture_output=True)
 
     def rate(seconds):
         return f"{count / seconds / 1e6:6.2f} M grasps/s"

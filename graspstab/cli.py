@@ -34,21 +34,31 @@ class _Parser(argparse.ArgumentParser):
         sys.exit(2)
 
 
-def _param(text: str):
-    name, sep, value = text.partition("=")
-    if not sep or name not in paper.OVERRIDES:
-        raise argparse.ArgumentTypeError(
-            f"expected NAME=VALUE with NAME one of {', '.join(paper.OVERRIDES)} (got {text!r})")
-    return name, _number(name, value)
+def _name_value(names):
+    """The parser of NAME=VALUE for --param, NAME one of ``names`` (a function: some lists import late)."""
+
+    def parse(text: str):
+        allowed = names()
+        name, sep, value = text.partition("=")
+        if not sep or name not in allowed:
+            raise argparse.ArgumentTypeError(
+                f"expected NAME=VALUE with NAME one of {', '.join(allowed)} (got {text!r})")
+        return name, _number(name, value)
+
+    return parse
 
 
-def _example_param(text: str):
-    """NAME=VALUE for ``example``: a value of eq (35), or the objects' ``mass`` or ``moment_of_inertia``."""
-    names = paper.OVERRIDES + paper.example.INERTIA_OVERRIDES
-    name, sep, value = text.partition("=")
-    if not sep or name not in names:
-        raise argparse.ArgumentTypeError(f"expected NAME=VALUE with NAME one of {', '.join(names)} (got {text!r})")
-    return name, _number(name, value)
+def _design_parameters():
+    from . import design
+
+    return design.PARAMETERS
+
+
+#: --param of analyze's siblings: a value of eq (35); of example: also the objects' mass or moment of
+#: inertia; of map: any parameter of a map, kappa_co included.
+_param = _name_value(lambda: paper.OVERRIDES)
+_example_param = _name_value(lambda: paper.OVERRIDES + paper.example.INERTIA_OVERRIDES)
+_map_param = _name_value(_design_parameters)
 
 
 def _numbers(text: str) -> list[float]:
@@ -62,11 +72,8 @@ def _numbers(text: str) -> list[float]:
 
 
 def _positive(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not (np.isfinite(value) and value > 0):
+    value = _finite(text, f"{text!r} is not a number", f"must be a finite number > 0 (got {text})")
+    if not value > 0:
         raise argparse.ArgumentTypeError(f"must be a finite number > 0 (got {text})")
     return value
 
@@ -101,17 +108,6 @@ def _map_axis(text: str):
     if not 2 <= n <= MAP_POINTS:
         raise argparse.ArgumentTypeError(f"{name}: need N >= 2 points, at most {MAP_POINTS} (got {n})")
     return name, np.linspace(lo, hi, n)
-
-
-def _map_param(text: str):
-    """NAME=VALUE for any parameter of a map, kappa_co included."""
-    from . import design
-
-    name, sep, value = text.partition("=")
-    if not sep or name not in design.PARAMETERS:
-        raise argparse.ArgumentTypeError(
-            f"expected NAME=VALUE with NAME one of {', '.join(design.PARAMETERS)} (got {text!r})")
-    return name, _number(name, value)
 
 
 def _number(name: str, value: str) -> float:
@@ -232,19 +228,14 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _finite_or_none(a):
-    return [_finite_or_none(x) for x in a] if np.ndim(a) else (float(a) if np.isfinite(a) else None)
-
-
 def cmd_analyze(args) -> int:
     grasp = grasp_file.load_grasp(args.grasp)
     a = analyze(grasp)
     if not all(np.all(np.isfinite(x)) for x in (a.hessian, a.eigenvalues, a.gradient)):  # never printed as a result
         raise GraspError("", f"cannot be analysed: its Hessian or gradient is not finite ({a.reason})", args.grasp)
     if args.json:
-        print(json.dumps({"hessian": _finite_or_none(a.hessian),
-                          "eigenvalues": _finite_or_none(a.eigenvalues),
-                          "gradient": _finite_or_none(a.gradient),
+        print(json.dumps({"hessian": a.hessian.tolist(), "eigenvalues": a.eigenvalues.tolist(),
+                          "gradient": a.gradient.tolist(),
                           "stable": bool(a.stable), "reason": a.reason}, indent=2))
         return 0
     n = grasp.n_coordinates
@@ -275,21 +266,18 @@ def cmd_table1(args) -> int:
 
 
 def cmd_critical(args) -> int:
-    if not args.lo < args.hi:
-        raise UsageError("--lo, --hi", f"need lo < hi (got {args.lo}, {args.hi})")
-    lo, hi, _, why = paper.example.RANGES["kappa_co"]
-    if not lo <= args.lo < args.hi <= hi:
-        raise UsageError("--lo, --hi", f"need {lo:g} <= lo < hi <= {hi:g} 1/m (got {args.lo:g}, {args.hi:g}): "
-                         f"kappa_co is {why}")
     params = dict(args.param)
     for case in paper.CASES:
-        c = paper.example.critical_crossing(case, args.lo, args.hi, **params)
+        try:
+            c = paper.example.critical_crossing(case, args.lo, args.hi, **params)
+        except UsageError as exc:  # name the options, not the function's arguments
+            raise UsageError("--lo, --hi" if exc.field == "lo, hi" else exc.field, exc.problem) from None
         k = c.value
         if k is None:
             where = f"stays stable for kappa_co in [{args.lo:g}, {args.hi:g}] 1/m"
         elif k == args.lo:  # not a loss of stability: unstable from the start (why, in one phrase)
             a = analyze(paper.example_grasp(case, args.lo, **params))
-            where = f"not stable at kappa_co = {args.lo:g} 1/m already" + ("" if a.stable else f" ({a.reason})")
+            where = f"not stable at kappa_co = {args.lo:g} 1/m already ({a.reason})"
         else:
             where = f"loses stability at kappa_co = {k:.9f} 1/m"
         if c.undecided:  # say where the verdict could not be told, so that no number stands unqualified
@@ -390,14 +378,9 @@ def cmd_map(args) -> int:
 
 def cmd_grade(args) -> int:
     from .book import grading
-    from .errors import GraspstabError
 
-    try:
-        table = grading.grade_folder(args.submissions, args.out, progress=lambda line: print(line, flush=True),
-                                     note=lambda line: sys.stderr.write(f"{PROG} grade: note: {line}\n"))
-    except GraspstabError as exc:
-        sys.stderr.write(f"{PROG} grade: error: {exc}\n")
-        return 2
+    table = grading.grade_folder(args.submissions, args.out, progress=lambda line: print(line, flush=True),
+                                 note=lambda line: sys.stderr.write(f"{PROG} grade: note: {line}\n"))
     n = len(table)
     print(f"wrote {args.out} ({n} submission{'' if n == 1 else 's'}, {len(table.columns) - 1} questions)")
     return 0

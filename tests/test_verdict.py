@@ -65,14 +65,12 @@ def test_sign_only_and_eigenvalue_routes_agree_next_to_the_boundary(case):
     assert counts["positive"] > 100 and counts["not"] > 100, counts
 
 
-def test_is_stable_and_analyze_give_one_verdict():
+def test_the_verdict_agrees_with_the_eigenvalues_wherever_they_are_far_from_zero():
     g = paper.example_grasp(2, np.linspace(1.0, 100.0, 300)[:, None], phi=np.linspace(0.3, 1.5, 20)[None, :])
-    a = gs.analyze(g)
-    assert np.array_equal(gs.is_stable(g), a.stable)
-    # and the eigenvalues of H agree with it wherever they are far from zero
-    lam = gs.eigenvalues(g)[..., 0]
-    clear = np.abs(lam) > 1e-6 * np.max(np.abs(gs.eigenvalues(g)), -1)
-    assert np.array_equal(a.stable[clear], lam[clear] > 0)
+    lam = gs.eigenvalues(g)
+    clear = np.abs(lam[..., 0]) > 1e-6 * np.max(np.abs(lam), -1)
+    assert np.array_equal(gs.is_stable(g)[clear], lam[..., 0][clear] > 0)
+    assert np.count_nonzero(clear & (lam[..., 0] > 0)) > 1000 and np.count_nonzero(clear & (lam[..., 0] < 0)) > 1000
 
 
 # -- families with known answers (issue 10) ------------------------------------------------------

@@ -101,13 +101,18 @@ def _positive_by_ldl(L: list, shift) -> np.ndarray:
     return ok
 
 
-def decide_by_eigenvalues(H: np.ndarray, H_bound: np.ndarray | None = None) -> np.ndarray:
-    """The verdict on H ``(n, n, *b)`` from the eigenvalues of S: POSITIVE, NOT_POSITIVE or UNDECIDED (int8, ``b``)."""
+def _smallest_scaled(H: np.ndarray, H_bound: np.ndarray | None = None):
+    """lambda_min of S (NaN where S's lower triangle is not finite) and tau, each of shape ``b``."""
     S, tau = scaled_hessian(H, H_bound)
     finite = np.all(np.isfinite(np.tril(np.moveaxis(S, (0, 1), (-2, -1)))), axis=(-1, -2))
     lam = _eigvalsh(np.moveaxis(np.where(finite, S, 0.0), (0, 1), (-2, -1)))[..., 0]
-    out = np.where(lam > tau, POSITIVE, np.where(lam < -tau, NOT_POSITIVE, UNDECIDED)).astype(np.int8)
-    return np.where(finite, out, UNDECIDED).astype(np.int8)
+    return np.where(finite, lam, np.nan), tau
+
+
+def decide_by_eigenvalues(H: np.ndarray, H_bound: np.ndarray | None = None) -> np.ndarray:
+    """The verdict on H ``(n, n, *b)`` from the eigenvalues of S: POSITIVE, NOT_POSITIVE or UNDECIDED (int8, ``b``)."""
+    verdict = decision_of(*_smallest_scaled(H, H_bound))
+    return np.where(np.isnan(verdict), UNDECIDED, verdict).astype(np.int8)
 
 
 def decide(H: np.ndarray, H_bound: np.ndarray | None = None) -> np.ndarray:
@@ -200,10 +205,7 @@ def smallest_scaled_eigenvalue(grasp: Grasp):
     verdict and the root finders work on; NaN where H is not finite.
     """
     def block(a):
-        S, tau = scaled_hessian(a.H, a.H_bound)
-        finite = np.all(np.isfinite(S), axis=(0, 1))
-        lam = _eigvalsh(np.moveaxis(np.where(finite, S, 0.0), (0, 1), (-2, -1)))[..., 0]
-        return np.stack([np.where(finite, lam, np.nan), tau], -1)
+        return np.stack(_smallest_scaled(a.H, a.H_bound), -1)
 
     out = chunked(grasp, block, (2,), gradient=False, bound=True, symmetric=False)
     return out[..., 0], out[..., 1]
@@ -212,9 +214,11 @@ def smallest_scaled_eigenvalue(grasp: Grasp):
 def equilibrium_scale(grasp: Grasp) -> np.ndarray:
     """The scale G is compared with, made of the grasp's own forces and lengths, shape (..., n).
 
-    With ``F = sum_ij norm(f_ij)`` (N) and ``L`` the longest moment arm, the
-    largest of ``norm(coi c_cij) + norm(coi c_coi)`` over the fingers (m; the
-    contact points seen from the centres of the objects' circles): ``F`` for
+    With ``F = sum_ij norm(f_ij)`` (N) and ``L`` a bound on the longest moment arm,
+    the largest of ``norm(q_ij) + 2 / abs(kappa_coi)`` over the fingers (m; q_ij is
+    the finger's contact point seen from the objects' contact point, and the bound is
+    at least ``norm(coi c_cij) + norm(coi c_coi)``, the arm about the centre of object
+    i's circle, so that it needs no frame): ``F`` for
     alpha_1 and alpha_2, ``F L`` for alpha_3 (a moment), ``F L abs(kappa_coi)``
     for alpha_4 and alpha_5 (a moment per unit arc), added as ``abs(A)``
     combines them when the objects roll (eq 29).
@@ -255,8 +259,7 @@ def is_stable(grasp: Grasp):
     >>> is_stable(example_grasp(1, 30.0)), is_stable(example_grasp(1, 80.0))
     (True, False)
     """
-    v = _verdicts(grasp)
-    stable = v.in_equilibrium & v.sliding_ok & (v.decision == POSITIVE)
+    stable = Analysis(grasp).stable  # the verdict only: the numbers behind it are computed when asked for
     return bool(stable) if stable.shape == () else stable
 
 
@@ -320,16 +323,20 @@ class Analysis:
         return self._eig[1]
 
     @cached_property
+    def _gradient_and_scale(self) -> np.ndarray:
+        """G and its scale from one pass over the batch, (..., 2, n)."""
+        return chunked(self.grasp, lambda a: np.moveaxis(np.stack([a.G, a.G_scale]), (0, 1), (-2, -1)),
+                       (2, self.grasp.n_coordinates))
+
+    @property
     def gradient(self) -> np.ndarray:
         """G of eq (37), (..., n)."""
-        from .hessians import gradient
+        return self._gradient_and_scale[..., 0, :]
 
-        return gradient(self.grasp)
-
-    @cached_property
+    @property
     def gradient_scale(self) -> np.ndarray:
         """The grasp's own scale of G, see :func:`equilibrium_scale`, (..., n)."""
-        return equilibrium_scale(self.grasp)
+        return self._gradient_and_scale[..., 1, :]
 
     @cached_property
     def sliding_margin(self) -> dict:
@@ -338,9 +345,8 @@ class Analysis:
         from .hessians import sliding_margin
 
         shape = self.grasp.batch_shape
-        return {(i, j): np.broadcast_to(sliding_margin(fr), shape)
-                for fr, (i, j, f) in zip(grasp_frames(self.grasp).fingers, self.grasp.fingers, strict=True)
-                if not f.friction}
+        return {(fr.obj.index, fr.j): np.broadcast_to(sliding_margin(fr), shape)
+                for fr in grasp_frames(self.grasp).fingers if not fr.finger.friction}
 
     @property
     def reason(self):
@@ -355,7 +361,6 @@ class Analysis:
 
     def reason_at(self, index) -> str:
         """The reason for one grasp of the batch (index () for a single grasp)."""
-        one = self.grasp if index == () else self.grasp.item(index)
         G, scale = _one(self.gradient, index), _one(self.gradient_scale, index)
         n = G.shape[-1]
         if not self.in_equilibrium[index]:
@@ -368,10 +373,10 @@ class Analysis:
         if not self.sliding_ok[index]:
             for (i, j), d in self.sliding_margin.items():
                 if not d[index] > 0:
-                    return (f"sliding finger {one.finger_label(i, j)} violates condition (20): "
+                    return (f"sliding finger {self.grasp.finger_label(i, j)} violates condition (20): "
                             f"k_y - kappa~ f_x = {d[index]:.6g} N/m <= 0 (its spring's energy is not "
                             "a minimum along the surface, eq 17.b)")
-        a = assemble(one, gradient=False, bound=True)
+        a = assemble(self.grasp if index == () else self.grasp.item(index), gradient=False, bound=True)
         H = a.H
         if not np.all(np.isfinite(H)):
             return "cannot be analysed: the Hessian is not finite (an input far outside the model's range?)"
@@ -425,9 +430,11 @@ ROOT_XTOL = 1e-10
 
 
 def decision_of(Z: np.ndarray, T: np.ndarray) -> np.ndarray:
-    """The verdict (1, -1, 0; NaN where Z is NaN) from the scaled smallest eigenvalue Z and its tolerance T."""
+    """The verdict (POSITIVE, NOT_POSITIVE, UNDECIDED as floats; NaN where Z is NaN) from the scaled smallest
+    eigenvalue Z and its tolerance T."""
     with np.errstate(invalid="ignore"):
-        return np.where(np.isnan(Z), np.nan, np.where(Z > T, 1.0, np.where(Z < -T, -1.0, 0.0)))
+        return np.where(np.isnan(Z), np.nan, np.where(Z > T, float(POSITIVE), np.where(Z < -T, float(NOT_POSITIVE),
+                                                                                    float(UNDECIDED))))
 
 
 def first_crossings(xs: np.ndarray, D: np.ndarray, f) -> Crossings:

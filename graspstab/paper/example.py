@@ -257,9 +257,10 @@ def critical_curvature(case: int, lo: float = 1.0, hi: float = 100.0, samples: i
                        **overrides) -> float | None:
     """The kappa_co in [lo, hi] at which the smallest eigenvalue first reaches zero.
 
-    The smallest eigenvalue is sampled at ``samples`` points (one batched
-    call); the first sign change found is refined by Brent's bracketing
-    method (scipy.optimize.brentq) to 1e-9 1/m.  Returns ``lo`` when the
+    The verdict is sampled at ``samples`` points (one batched call); the
+    first change from stable to not stable is refined by
+    :func:`graspstab.core.stability.first_crossings` (Chandrupatla's bracketing
+    method, scipy.optimize.elementwise.find_root) to 1e-10 1/m.  Returns ``lo`` when the
     grasp is already unstable there (also when a sliding finger violates
     condition (20), which does not depend on kappa_co: then no kappa_co is
     stable), and None when the smallest eigenvalue stays positive over
@@ -278,9 +279,7 @@ def critical_crossing(case: int, lo: float = 1.0, hi: float = 100.0, samples: in
     A :class:`graspstab.core.stability.Crossing`: ``value`` (as critical_curvature returns it) and
     ``undecided``, the (from, to) ranges of kappa_co, 1/m, where the sampled verdict is undecided.
     """
-    from ..core.frames import grasp_frames
-    from ..core.hessians import sliding_margin
-    from ..core.stability import Crossing, crossing
+    from ..core.stability import Crossing, analyze, crossing
 
     k_lo, k_hi = RANGES["kappa_co"][:2]
     try:
@@ -294,9 +293,7 @@ def critical_crossing(case: int, lo: float = 1.0, hi: float = 100.0, samples: in
                          f"kappa_co is {RANGES['kappa_co'][3]}")
     if isinstance(samples, bool) or not isinstance(samples, int | np.integer) or not 2 <= samples <= 10**6:
         raise UsageError("samples", f"must be a whole number from 2 to 1000000 (got {describe(samples)})")
-    g = example_grasp(case, lo, **overrides)  # condition (20) does not depend on kappa_co
-    if any(not np.all(sliding_margin(fr) > 0)
-           for fr, (_, _, f) in zip(grasp_frames(g).fingers, g.fingers, strict=True) if not f.friction):
+    if not analyze(example_grasp(case, lo, **overrides)).sliding_ok:  # condition (20) does not depend on kappa_co
         return Crossing(float(lo), ())  # a sliding finger violates condition (20): not stable at any kappa_co
     return crossing(lambda kappa: example_grasp(case, kappa, **overrides), lo, hi, samples)
 
