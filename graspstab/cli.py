@@ -21,7 +21,7 @@ import numpy as np
 from . import paper
 from .core import grasp_file
 from .core.stability import analyze
-from .errors import GraspError, GraspstabError, UsageError, one_line
+from .errors import GraspError, GraspstabError, UsageError, check_writable_folder, one_line
 
 PROG = "graspstab"
 
@@ -295,7 +295,7 @@ def cmd_figures(args) -> int:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise UsageError("--out", f"cannot make folder {out} ({exc.strerror})") from None
-    _writable_folder(out)
+    check_writable_folder(out)
     params = dict(args.param)
     for case in paper.CASES:  # condition (20) does not depend on kappa_co: one grasp per case tells
         a = analyze(paper.example_grasp(case, float(paper.KAPPA_CO[0]), **params))
@@ -336,17 +336,6 @@ def _save(fig, path: Path) -> None:
         plt.close(fig)
 
 
-def _writable_folder(folder: Path) -> None:
-    """UsageError unless a file can be made in ``folder``: tried, since permission bits do not bind root."""
-    import tempfile
-
-    try:
-        with tempfile.NamedTemporaryFile(dir=folder, prefix=".graspstab-probe-"):
-            pass
-    except OSError as exc:
-        raise UsageError("--out", f"cannot write into folder {folder} ({exc.strerror or exc})") from None
-
-
 def cmd_map(args) -> int:
     import matplotlib
 
@@ -357,7 +346,7 @@ def cmd_map(args) -> int:
     out = Path(args.out)
     if out.suffix.lower() not in (".png", ".svg", ".pdf"):
         raise UsageError("--out", f"must end in .png, .svg or .pdf (got {str(out)!r})")
-    _writable_folder(out.parent)
+    check_writable_folder(out.parent)
     data = design.map_data(args.case, args.x, args.y, args.measure, **dict(args.param))
     fig = design.figure_from(data)
     _save(fig, out)
@@ -393,7 +382,7 @@ def cmd_simulate(args) -> int:
     if out is not None:
         if out.suffix.lower() != ".gif":
             raise UsageError("--out", f"must end in .gif (got {str(out)!r})")
-        _writable_folder(out.parent)
+        check_writable_folder(out.parent)
     grasp = grasp_file.load_grasp(args.grasp)
     try:
         motion = dynamics.simulate(grasp, args.nudge, args.time)
@@ -408,7 +397,10 @@ def cmd_simulate(args) -> int:
 
         size = float(np.max(motion.size))
         magnify = max(1.0, float(np.round(2e-3 / size))) if size > 0 else 1.0
-        animation.save_gif(animation.nudge_animation([motion], [Path(args.grasp).name], magnify=magnify), out)
+        try:
+            animation.save_gif(animation.nudge_animation([motion], [Path(args.grasp).name], magnify=magnify), out)
+        except UsageError as exc:
+            raise UsageError("--out", exc.problem) from None
     if args.json:
         print(json.dumps(motion.to_dict()))
     else:

@@ -88,3 +88,15 @@ def one_line(text) -> str:
     if text.isprintable():
         return text
     return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii") for c in text)
+
+
+def check_writable_folder(folder, field: str = "--out") -> None:
+    """UsageError (naming ``field``) unless a file can be made in ``folder``: tried, since permission
+    bits do not bind root."""
+    import tempfile
+
+    try:
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".graspstab-probe-"):
+            pass
+    except OSError as exc:
+        raise UsageError(field, f"cannot write into folder {folder} ({exc.strerror or exc})") from None

@@ -14,7 +14,7 @@ from matplotlib.colors import to_rgba
 from graspstab import paper
 from graspstab.book import drawing
 from graspstab.core.frames import finger_frame, rot
-from graspstab.errors import GraspError
+from graspstab.errors import GraspError, UsageError
 from graspstab.exact import displacement, energy
 from graspstab.verification.random_grasps import random_grasps
 
@@ -220,7 +220,7 @@ def test_motions_take_other_amounts_and_refuse_a_wrong_count(figures):
     for before, after in before_after(fig.axes[0]).values():
         assert np.allclose(after - before, (1.0, 0.0))
     assert "1 mm" in fig.axes[0].get_title()
-    with pytest.raises(ValueError, match="alpha_1"):
+    with pytest.raises(UsageError, match="alpha_1"):
         drawing.motions_drawing(amounts=[0.001, 0.0])
 
 

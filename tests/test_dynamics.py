@@ -141,6 +141,27 @@ def test_batch_and_single_grasp_paths_agree():
         assert np.allclose(together[k], alone, rtol=1e-12, atol=1e-12 * np.max(np.abs(alone)))
 
 
+def test_mass_matrix_of_a_batch_of_any_shape_is_the_mass_matrix_of_each_grasp():
+    g = paper.example_grasp(2, np.array([[20.0, 30.0, 40.0], [25.0, 35.0, 45.0]]), inertia=True)
+    eps = np.random.default_rng(4).normal(size=(2, 3, 5)) * SCALE
+    M = dynamics.mass_matrix(g, eps)
+    assert M.shape == (2, 3, 5, 5)
+    for idx in np.ndindex(2, 3):
+        alone = dynamics.mass_matrix(g.item(idx), eps[idx])
+        assert np.allclose(M[idx], alone, rtol=1e-14, atol=0.0)
+        assert idx == (0, 0) or not np.allclose(alone, M[0, 0])  # each grasp and configuration its own
+    assert np.array_equal(dynamics.mass_matrix(g.item((0, 1)), np.stack([eps[0, 1]] * 4)),
+                          np.stack([dynamics.mass_matrix(g.item((0, 1)), eps[0, 1])] * 4))
+
+
+def test_natural_frequencies_do_not_depend_on_the_unit_of_length():
+    """omega^2 (s^-2) is physics: a grasp written in millimetres (in_units keeps the inertia) has the same."""
+    from graspstab.design.margin import in_units
+
+    g = paper.example_grasp(2, np.array([20.0, 60.0]), inertia=True)
+    assert np.allclose(dynamics.omega_squared(in_units(g, 1e-3)), dynamics.omega_squared(g), rtol=1e-10, atol=0.0)
+
+
 # -- the contact forces ------------------------------------------------------------------------------------------
 def _cross(r, f):
     return (np.conj(r) * f).imag

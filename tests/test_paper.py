@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import graspstab as gs
+from graspstab import errors as gs_errors
 from graspstab import paper
 from graspstab.paper import claims, figures
 
@@ -257,7 +258,7 @@ def test_the_sorted_reading_stays_available():
     lines = [ln for ln in fig.axes[0].get_lines() if (ln.get_gid() or "").startswith("sorted:")]
     assert np.allclose(lines[0].get_ydata(), paper.smallest_eigenvalue(4, KAPPA), rtol=1e-12, atol=1e-12)
     plt.close(fig)
-    with pytest.raises(ValueError, match="reading"):
+    with pytest.raises(gs_errors.UsageError, match="reading"):
         figures.eigenvalue_figure(4, reading="colours")
 
 

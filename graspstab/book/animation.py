@@ -33,7 +33,7 @@ from PIL import Image
 from .. import dynamics
 from ..core.model import Grasp
 from ..core.text import number
-from ..errors import GraspError, UsageError
+from ..errors import UsageError
 from ..paper import example_grasp
 from .drawing import BEFORE, MM, draw_grasp
 
@@ -255,7 +255,7 @@ def save_gif(frames: Frames, path) -> None:
         images[0].save(str(path), format="GIF", save_all=True, append_images=images[1:],
                        duration=round(1000 / frames.fps), loop=0)
     except (OSError, ValueError) as exc:
-        raise GraspError("--out", f"cannot write {path} ({getattr(exc, 'strerror', None) or exc})") from None
+        raise UsageError("path", f"cannot write {path} ({getattr(exc, 'strerror', None) or exc})") from None
 
 
 def mode_shapes_drawing(grasp: Grasp, amplitude: float = 1e-3, magnify: float = 3.0, title: str = ""):

@@ -34,7 +34,7 @@ from matplotlib.patches import Polygon
 from .. import paper
 from ..core.frames import ObjectFrame, curvature_centre, finger_frame, object_frame, rot, tangent
 from ..core.model import Finger, Grasp
-from ..errors import GraspError
+from ..errors import GraspError, UsageError
 from ..exact import displacement, energy
 
 #: Plot coordinates are millimetres.
@@ -455,7 +455,7 @@ def motions_drawing(kappa_co: float = 30.0, amounts=None):
     """
     amounts = np.asarray(MOTION_AMOUNTS if amounts is None else amounts, float)
     if amounts.shape != (5,):
-        raise ValueError(f"amounts holds one number per alpha_1 .. alpha_5 (got shape {amounts.shape})")
+        raise UsageError("amounts", f"one number per alpha_1 .. alpha_5 (got shape {amounts.shape})")
     grasp = paper.example_grasp(1, kappa_co)
     r = paper.PARAMETERS["r"]
     fig, axes = plt.subplots(2, 3, figsize=(10.0, 5.0), facecolor="white", layout="constrained",

@@ -38,7 +38,7 @@ from pathlib import Path
 import nbformat
 import yaml
 
-from ..errors import UsageError
+from ..errors import UsageError, check_writable_folder
 from .exercises import Exercise
 
 #: The folder of the committed master notebooks (written by book/make_assignments.py).
@@ -297,7 +297,8 @@ def _check_out(out: Path) -> None:
         raise UsageError("--out", f"{out} is a folder; give a file name such as scores.csv")
     if not out.parent.is_dir():
         raise UsageError("--out", f"cannot write {out}: no folder {out.parent}")
-    if not os.access(out.parent, os.W_OK) or (out.exists() and not os.access(out, os.W_OK)):
+    check_writable_folder(out.parent)  # tried, not read off the permission bits (which do not bind root)
+    if out.exists() and not os.access(out, os.W_OK):
         raise UsageError("--out", f"cannot write {out}: permission denied")
 
 

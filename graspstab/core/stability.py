@@ -156,6 +156,25 @@ def eigvalsh_finite(H: np.ndarray) -> np.ndarray:
     return np.where(finite[..., None], _eigvalsh(np.where(finite[..., None, None], H, 0.0)), np.nan)
 
 
+def generalized_eigh(H: np.ndarray, M: np.ndarray, vectors: bool = False):
+    """Eigenvalues of H v = w M v, ascending, batched (..., n), for M positive definite; NaN where H is not finite.
+
+    By Cholesky reduction, M = L L^T: the eigenvalues of L^-1 H L^-T.  With
+    ``vectors``, also the eigenvectors as columns (..., n, n), M-orthonormal
+    (V^T M V = I).  Used by the unit-free margin and the linearised motion.
+    """
+    finite = np.all(np.isfinite(H), axis=(-1, -2))
+    L = np.linalg.cholesky(M)
+    X = np.linalg.solve(L, np.where(finite[..., None, None], H, 0.0))  # L^-1 H
+    S = np.linalg.solve(L, np.swapaxes(X, -1, -2))  # L^-1 H L^-T (H symmetric)
+    S = 0.5 * (S + np.swapaxes(S, -1, -2))
+    if not vectors:
+        return np.where(finite[..., None], eigvalsh_finite(S), np.nan)
+    w, Y = _eigh(S)
+    V = np.linalg.solve(np.swapaxes(L, -1, -2), Y)  # L^-T y
+    return np.where(finite[..., None], w, np.nan), np.where(finite[..., None, None], V, np.nan)
+
+
 def _eigvalsh(H: np.ndarray) -> np.ndarray:
     """np.linalg.eigvalsh, batched, with NaN for any matrix LAPACK fails on (never raises)."""
     try:

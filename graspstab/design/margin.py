@@ -24,7 +24,7 @@ import numpy as np
 from ..core.frames import grasp_frames
 from ..core.hessians import A, E_co, hessian
 from ..core.model import Grasp
-from ..core.stability import eigvalsh_finite
+from ..core.stability import generalized_eigh
 
 #: Which entries of epsilon are lengths (the rest, alpha_3, is an angle).
 LENGTHS = {5: np.array([1.0, 1.0, 0.0, 1.0, 1.0]), 4: np.array([1.0, 1.0, 0.0, 1.0])}
@@ -106,15 +106,9 @@ def unit_free_eigenvalues(grasp: Grasp) -> np.ndarray:
     of the motion (a change of parameters changes H and M alike), and they
     have the same signs as the eigenvalues of H.
     """
-    H, M = hessian(grasp), motion_metric(grasp)
-    finite = np.all(np.isfinite(H), axis=(-1, -2))  # H is not finite at the edge of condition (20)
-    H = np.where(finite[..., None, None], H, 0.0)
-    Lc = np.linalg.cholesky(M)  # M is positive definite: every object has a reference point and a length
-    X = np.linalg.solve(Lc, H)  # L^-1 H
-    S = np.linalg.solve(Lc, np.swapaxes(X, -1, -2))  # L^-1 H L^-T (H symmetric)
-    S = 0.5 * (S + np.swapaxes(S, -1, -2))
-    lam = eigvalsh_finite(S) / stiffness_scale(grasp)[..., None]
-    return np.where(finite[..., None], lam, np.nan)
+    # M is positive definite: every object has a reference point and a length; NaN where H is not
+    # finite (the edge of condition 20)
+    return generalized_eigh(hessian(grasp), motion_metric(grasp)) / stiffness_scale(grasp)[..., None]
 
 
 def unit_free_margin(grasp: Grasp) -> np.ndarray:
@@ -128,11 +122,14 @@ def unit_free_margin(grasp: Grasp) -> np.ndarray:
 
 
 def in_units(grasp: Grasp, metres_per_unit: float) -> Grasp:
-    """The same grasp with every length in another unit (1e-3: millimetres); forces stay in N.
+    """The same grasp with every length in another unit (1e-3: millimetres); forces stay in N, time in s.
 
     Positions are divided by the unit, curvatures multiplied by it, and
-    stiffnesses (N per unit of length) multiplied by it.  The unit-free
-    eigenvalues do not change; the paper's eigenvalues do.
+    stiffnesses (N per unit of length) multiplied by it.  An object's inertia
+    follows in the matching unit of mass, N s^2 per unit of length (kg / u):
+    its mass is multiplied by u, its moment of inertia divided by u, and its
+    centre of mass divided by u, so the natural frequencies do not change.
+    The unit-free eigenvalues do not change either; the paper's eigenvalues do.
     """
     from dataclasses import replace
 
@@ -145,5 +142,7 @@ def in_units(grasp: Grasp, metres_per_unit: float) -> Grasp:
                                 finger_curvature=f.finger_curvature * u, stiffness=f.stiffness * u)
                         for f in o.fingers)
         contact = Contact(o.contact.position / u, o.contact.normal, o.contact.curvature * u)
-        objects.append(GraspedObject(contact, fingers))
+        inertia = None if o.inertia is None else replace(o.inertia, mass=o.inertia.mass * u,
+                                                          moment=o.inertia.moment / u, centre=o.inertia.centre / u)
+        objects.append(GraspedObject(contact, fingers, inertia))
     return Grasp(tuple(objects), grasp.object_friction)

@@ -15,18 +15,17 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..core.frames import grasp_frames
+from ..core.frames import curvature_centre, grasp_frames, rot
 from ..core.hessians import gradient
 from ..core.model import Contact, Grasp, GraspedObject, Inertia
 from ..core.stability import analyze
 from ..errors import GraspError
-from .mechanics import System, as_vector
+from .mechanics import System
 
 
 def _rotate(v, angle):
-    c, s = np.cos(angle), np.sin(angle)
-    v = np.asarray(v, float)
-    return np.stack([c * v[..., 0] - s * v[..., 1], s * v[..., 0] + c * v[..., 1]], -1)
+    """Rot(angle) v of eq (4), batched."""
+    return np.einsum("...ij,...j->...i", rot(angle), np.asarray(v, float))
 
 
 def with_inertia(grasp: Grasp, mass=0.05, moment=None, centre=None) -> Grasp:
@@ -171,8 +170,8 @@ def moved_grasp(grasp: Grasp, eps):
         for f in obj.fingers:
             turn = states[k].beta - zeta[i]
             k += 1
-            centre = f.position - f.normal / f.curvature
+            centre = curvature_centre(f.position, f.normal, f.curvature)
             fingers.append(replace(f, position=centre + _rotate(f.position - centre, turn),
                                    normal=_rotate(f.normal, turn)))
         objects.append(GraspedObject(contact, tuple(fingers), obj.inertia))
-    return Grasp(tuple(objects), grasp.object_friction), as_vector(alpha[0] + 1j * alpha[1]), alpha[2]
+    return Grasp(tuple(objects), grasp.object_friction), np.stack(np.broadcast_arrays(alpha[0], alpha[1]), -1), alpha[2]

@@ -19,7 +19,7 @@ import numpy as np
 
 from ..core.hessians import hessian
 from ..core.model import Grasp
-from ..core.stability import sign_fixed
+from ..core.stability import generalized_eigh, sign_fixed
 from ..design.margin import motion_metric, stiffness_scale, unit_free_eigenvalues
 from .mechanics import System
 
@@ -36,24 +36,15 @@ def mass_matrix(grasp: Grasp, eps=None) -> np.ndarray:
     """
     system = System(grasp)
     n = grasp.n_coordinates
-    q = [0.0] * n if eps is None else [np.asarray(eps, float)[..., k] for k in range(n)]
+    if eps is None:
+        q, shape = [0.0] * n, grasp.batch_shape
+    else:  # the system holds the batch on one axis: so does eps, here
+        eps = np.asarray(eps, float)
+        shape = np.broadcast_shapes(grasp.batch_shape, eps.shape[:-1])
+        flat = np.broadcast_to(eps, shape + (n,)).reshape(-1, n) if shape else eps
+        q = [flat[..., k] for k in range(n)]
     M = system.mass_matrix(q)
-    if grasp.batch_shape != () and eps is None:
-        M = M.reshape(grasp.batch_shape + (n, n))
-    return M
-
-
-def _generalized(H: np.ndarray, M: np.ndarray, vectors: bool = False):
-    """Eigenvalues (and M-orthonormal eigenvectors) of H v = w M v, batched, by Cholesky reduction."""
-    L = np.linalg.cholesky(M)
-    X = np.linalg.solve(L, H)  # L^-1 H
-    S = np.linalg.solve(L, np.swapaxes(X, -1, -2))  # L^-1 H L^-T (H symmetric)
-    S = 0.5 * (S + np.swapaxes(S, -1, -2))
-    if not vectors:
-        return np.linalg.eigvalsh(S)
-    w, Y = np.linalg.eigh(S)
-    V = np.linalg.solve(np.swapaxes(L, -1, -2), Y)  # L^-T y: M-orthonormal
-    return w, V
+    return M.reshape(shape + (n, n)) if shape else M
 
 
 def omega_squared(grasp: Grasp) -> np.ndarray:
@@ -68,7 +59,7 @@ def omega_squared(grasp: Grasp) -> np.ndarray:
     >>> [f"{x:.6g}" for x in w2]
     ['11071.9', '11330.5', '20000', '39928.1', '43069.5']
     """
-    return _generalized(hessian(grasp), mass_matrix(grasp))
+    return generalized_eigh(hessian(grasp), mass_matrix(grasp))
 
 
 def modes(grasp: Grasp):
@@ -79,7 +70,7 @@ def modes(grasp: Grasp):
     positive.
     """
     H, M = hessian(grasp), mass_matrix(grasp)
-    w, V = _generalized(H, M, vectors=True)
+    w, V = generalized_eigh(H, M, vectors=True)
     total = _total_mass(grasp)
     return w, sign_fixed(V * np.sqrt(total)[..., None, None])
 
@@ -115,6 +106,6 @@ def omega_squared_bounds(grasp: Grasp) -> np.ndarray:
     ends swap): the two problems share their signs and differ by at most the spread of mu.
     """
     lam = unit_free_eigenvalues(grasp) * stiffness_scale(grasp)[..., None]
-    mu = _generalized(motion_metric(grasp), mass_matrix(grasp))
+    mu = generalized_eigh(motion_metric(grasp), mass_matrix(grasp))
     lo, hi = mu[..., :1] * lam, mu[..., -1:] * lam
     return np.stack([np.minimum(lo, hi), np.maximum(lo, hi)], -1)

@@ -26,10 +26,10 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..core.model import Grasp
-from ..core.stability import analyze
+from ..core.stability import analyze, generalized_eigh
 from ..core.text import number
 from ..errors import GraspError, UsageError
-from .linear import _generalized, mass_matrix, modes, nudge_size, omega_squared
+from .linear import mass_matrix, modes, nudge_size, omega_squared
 from .mechanics import System
 
 #: DOP853's relative tolerance for :func:`simulate`: T + U then drifts by some 1e-9 of the energy added.
@@ -409,7 +409,7 @@ def simulate_many(system: System, nudges: np.ndarray, t_end: float, *, growth: f
     code, when, worst = np.zeros(B, int), np.full(B, float(t_end)), np.ones(B)
     alive = np.arange(B)
     # the fastest linear mode sets the stretches and the checks
-    w2 = _generalized(system.hessians(), M0)
+    w2 = generalized_eigh(system.hessians(), M0)
     w_max = float(np.sqrt(np.max(np.abs(w2))))
     period = 2 * math.pi / w_max
     stretch = max(period, min(t_end / 8, 20 * period))
@@ -503,8 +503,10 @@ def survivable_nudge(grasp: Grasp, directions=None, *, t_end: float = 0.5, low: 
     >>> float(s.size[0]), OUTCOMES[s.failure[0]]  # no nudge stays small
     (0.0, 'grew')
     """
-    if not (0 < low < high and sizes >= 2 and refine >= 0):
+    if not (0 < low < high and sizes >= 2):
         raise UsageError("low, high, sizes", f"need 0 < low < high and sizes >= 2 (got {low:g}, {high:g}, {sizes})")
+    if not refine >= 0:
+        raise UsageError("refine", f"need refine >= 0 (got {refine})")
     system = System(grasp)
     n = system.n
     w2, V = modes(grasp)

@@ -21,6 +21,7 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from ..core.hessians import hessian
+from ..errors import UsageError
 from . import example as paper
 
 #: The kappa_co axis of Figures 5-10, 1/m (:data:`graspstab.paper.example.KAPPA_CO`).
@@ -125,7 +126,7 @@ def eigenvalue_figure(case: int, kappa_co=None, reading: str = "branches", **ove
     [-ZOOM, ZOOM] in every figure.  Returns the matplotlib Figure.
     """
     if reading not in ("branches", "sorted"):
-        raise ValueError(f"reading must be 'branches' or 'sorted' (got {reading!r})")
+        raise UsageError("reading", f"must be 'branches' or 'sorted' (got {reading!r})")
     kappa = KAPPA_CO if kappa_co is None else np.asarray(kappa_co, float)
     found = branches(case, kappa, **overrides)
     eigs = found.values if reading == "branches" else found.sorted
@@ -164,7 +165,7 @@ def branch_numbers(case: int, kappa_co, **overrides) -> str:
     kappa = np.asarray(kappa_co, float)
     index = [int(np.argmin(np.abs(KAPPA_CO - k))) for k in kappa]
     if not np.allclose(KAPPA_CO[index], kappa, rtol=0, atol=1e-12):
-        raise ValueError("branch_numbers: each kappa_co must be a point of KAPPA_CO")
+        raise UsageError("kappa_co", "each must be a point of KAPPA_CO (the figures' grid)")
     found = branches(case, KAPPA_CO, **overrides)
     n = found.values.shape[-1]
     lines = ["kappa_co (1/m)  " + "  ".join(f"{f'branch {m + 1}':>9}" for m in range(n))]
