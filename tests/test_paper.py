@@ -115,13 +115,27 @@ def test_the_finger_curvature_sweep_agrees_with_critical_curvature_and_the_issue
     assert sweep.loc[55.0, "case 1"] == 0.5 and np.isnan(sweep.loc[50.0, "case 3"])  # unstable from the start
 
 
-def test_the_papers_picture_holds_for_a_band_of_readings_around_one_over_r():
+def _picture_by_critical_curvature(kappa_c: float, window=(0.5, 100.0)) -> bool:
+    """Section 5's picture at one reading, from paper.critical_curvature alone (not from the sweep)."""
+    crit = {c: paper.critical_curvature(c, 0.5, 100.0, kappa_c=kappa_c) for c in paper.CASES}
+    lo, hi = window
+    return (all(crit[c] is not None and max(lo, 0.5) < crit[c] < hi for c in claims.UNSTABLE_CASES)
+            and crit[3] is None and crit[6] is None)
+
+
+@pytest.mark.parametrize("window", [None, claims.AROUND_50])
+def test_the_papers_picture_holds_for_one_band_of_readings_whose_edges_critical_curvature_confirms(window):
+    """The band the sweep reports is one band (no holes) around 1/r = 50, and at each of its edges the
+    picture holds while one step of the sweep beyond it does not, by paper.critical_curvature."""
     sweep = claims.finger_curvature_sweep()
-    loose, tight = claims.band(claims.papers_picture(sweep)), claims.band(claims.papers_picture(sweep, (45.0, 60.0)))
-    assert loose == (43.0, 52.5) and tight == (48.5, 52.0)
-    picture = claims.papers_picture(sweep)
-    assert picture[(picture.index >= 43.0) & (picture.index <= 52.5)].all()  # one band, no holes
-    assert not picture[(picture.index < 43.0) | (picture.index > 52.5)].any()
+    picture = claims.papers_picture(sweep, window)
+    lo, hi = claims.band(picture)
+    assert lo < 50.0 < hi and picture[(picture.index >= lo) & (picture.index <= hi)].all()
+    step = float(np.diff(claims.KAPPA_C_SWEEP)[0])
+    inside = (0.5, 100.0) if window is None else window
+    assert _picture_by_critical_curvature(lo, inside) and _picture_by_critical_curvature(hi, inside)
+    assert not _picture_by_critical_curvature(lo - step, inside)
+    assert not _picture_by_critical_curvature(hi + step, inside)
 
 
 def test_rolling_objects_bound_the_smallest_eigenvalue_by_one_and_two_times_on_random_grasps():

@@ -506,8 +506,6 @@ def first_zero(grasps_at, lo: float, hi: float, samples: int = 2001) -> float | 
     first unstable sample after an undecided stretch, and None when no sample
     is decided unstable.
     """
-    if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
-        raise UsageError("lo, hi", f"need finite lo < hi (got lo={lo}, hi={hi})")
     return crossing(grasps_at, lo, hi, samples).value
 
 

@@ -19,7 +19,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..core import hessians
-from ..core.frames import finger_frame
+from ..core.frames import grasp_frames
 from ..core.stability import analyze
 from ..core.text import number
 from . import example as paper
@@ -109,32 +109,25 @@ def finger_curvature_sweep(kappa_c=None, kappa_co=None):
     The evidence for the reading of the lost Figure 4: a pandas DataFrame
     indexed by kappa_c (1/m, default :data:`KAPPA_C_SWEEP`), one column a
     case, an entry the first kappa_co of the axis (default that of Figures
-    5-10) at which the smallest eigenvalue reaches 0, interpolated linearly
-    between two points 1/200 of a sample apart around it (1/m, to about 1e-5
-    1/m on the default axis); the axis's first value when the grasp is unstable there; NaN when
-    it stays stable.  One batched computation per case.
+    5-10) at which the grasp is decided not stable, refined by the one root
+    finder of the package (:func:`graspstab.core.stability.first_crossings`);
+    the axis's first value when the grasp is unstable there; NaN when no
+    point of the axis is decided unstable.  One batched computation per case.
     """
     import pandas as pd
+
+    from ..core.stability import decision_of, first_crossings, smallest_scaled_eigenvalue
 
     kc = KAPPA_C_SWEEP if kappa_c is None else np.asarray(kappa_c, float)
     k = paper.KAPPA_CO if kappa_co is None else np.asarray(kappa_co, float)
     table = {}
-    fine = np.linspace(0.0, 1.0, 201)
     for case in paper.CASES:
-        lam = paper.smallest_eigenvalue(case, k[None, :], kappa_c=kc[:, None])
-        neg = lam <= 0
-        t = np.where(neg.any(axis=1), np.argmax(neg, axis=1), -1)  # first sample at or below 0, -1: none
-        crit = np.where(t == 0, k[0], np.nan)
-        rows = np.nonzero(t > 0)[0]
-        if rows.size:  # refine between the two samples around the zero: 200 steps, then linearly
-            a, b = k[t[rows] - 1], k[t[rows]]
-            between = a[:, None] + (b - a)[:, None] * fine
-            mu = paper.smallest_eigenvalue(case, between, kappa_c=kc[rows, None])
-            s = np.argmax(mu <= 0, axis=1)
-            r = np.arange(rows.size)
-            k0, k1, m0, m1 = between[r, s - 1], between[r, s], mu[r, s - 1], mu[r, s]
-            crit[rows] = k0 + (k1 - k0) * m0 / (m0 - m1)
-        table[f"case {case}"] = crit
+        Z, T = smallest_scaled_eigenvalue(paper.example_grasp(case, k[None, :], kappa_c=kc[:, None]))
+
+        def f(x, rows, case=case):
+            return smallest_scaled_eigenvalue(paper.example_grasp(case, x, kappa_c=kc[rows]))[0]
+
+        table[f"case {case}"] = first_crossings(k, decision_of(Z, T), f).value
     sweep = pd.DataFrame(table, index=pd.Index(kc, name="kappa_c (1/m)"))
     sweep.attrs["kappa_co_start"] = float(k[0])
     return sweep
@@ -179,6 +172,7 @@ def section5_claims(kappa_co=None) -> list[Claim]:
         f"{G < 1e-12}"))
 
     sizes = {c: analyses[c].eigenvalues.shape[-1] for c in paper.CASES}
+    lam = {c: a.eigenvalues[..., 0] for c, a in analyses.items()}  # each case's smallest on the axis
     claims.append(Claim(
         "The first 3 cases have 5 eigenvalues (frictionless contact between the objects), the last 3 have 4",
         [sizes[c] for c in paper.CASES] == [5, 5, 5, 4, 4, 4],
@@ -204,7 +198,6 @@ def section5_claims(kappa_co=None) -> list[Claim]:
         "both, not singled out"))
 
     stays = [3, 6]
-    lam = {c: a.eigenvalues[..., 0] for c, a in analyses.items()}
     claims.append(Claim(
         f"(implied) Cases 3 and 6 (every finger with friction) stay stable for kappa_co in [{lo:g}, {hi:g}] 1/m",
         all(crit[c] is None for c in stays),
@@ -212,7 +205,7 @@ def section5_claims(kappa_co=None) -> list[Claim]:
         + "; case 3 loses stability just past the range, at "
         + f"{paper.critical_curvature(3, lo, 2 * hi):.2f} 1/m"))
 
-    pairs = [compare_pair(a, b, kappa) for a, b in PAIRS]
+    pairs = [PairComparison(a, b, kappa, lam[a], lam[b], crit[a]) for a, b in PAIRS]  # compare_pair's, computed above
     everywhere = all(bool(np.all(p.higher)) for p in pairs)
     below = all(bool(np.all(p.higher[p.stable_part])) for p in pairs)
     parts = []
@@ -246,9 +239,7 @@ def section5_claims(kappa_co=None) -> list[Claim]:
 
     worst, rank_one = np.inf, True
     for c in paper.CASES:
-        g = paper.example_grasp(c, kappa)
-        for i, _, f in g.fingers:
-            fr = finger_frame(g, i, f)
+        for fr in grasp_frames(paper.example_grasp(c, kappa)).fingers:
             lam_fd = np.linalg.eigvalsh(hessians.H_fd(fr))
             worst = min(worst, float(np.min(lam_fd[..., 0] / lam_fd[..., -1])))
             rank_one = rank_one and bool(np.all(np.abs(lam_fd[..., :-1]) <= 1e-9 * lam_fd[..., -1:]))
