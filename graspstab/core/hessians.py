@@ -529,3 +529,13 @@ def H_fd(frame: FingerFrame) -> np.ndarray:
     v = np.einsum("...ij,...j->...i", E_co(frame.obj), w_fd(frame))
     weight = frame.K[..., 1] ** 2 / sliding_margin(frame)
     return weight[..., None, None] * v[..., :, None] * v[..., None, :]
+
+
+def H_fd_kind(frame: FingerFrame, rtol: float = 1e-9):
+    """What H^fd_ij of eq (25) is, from its eigenvalues: (rank one and positive semi-definite, with a
+    negative eigenvalue), each of the batch shape; "zero" is within ``rtol`` of the largest in size."""
+    lam = np.linalg.eigvalsh(H_fd(frame))
+    size = np.max(np.abs(lam), axis=-1, keepdims=True)
+    zero = np.abs(lam) <= rtol * size
+    rank_one = np.all(zero[..., :-1], axis=-1) & (lam[..., -1] > 0)
+    return rank_one, lam[..., 0] < -rtol * size[..., 0]

@@ -11,7 +11,7 @@ damping, as in the paper).
   relation to the unit-free margin of :mod:`graspstab.design.margin`;
 * :mod:`.motion` - ``simulate`` a nudge (scipy's DOP853), ``simulate_many`` at once, and the
   ``survivable_nudge`` along each mode;
-* :mod:`.spectra` - modal coordinates, their frequencies and growth rates, ``stays_small``;
+* :mod:`.spectra` - modal coordinates, their spectra, frequencies and growth rates, ``stays_small``;
 * :mod:`.grasps` - inertia for any grasp, forces that balance a random grasp, the grasp after a motion.
 
 >>> from graspstab import dynamics, paper
@@ -25,11 +25,11 @@ from .grasps import balanced, moved_grasp, with_inertia
 from .linear import mass_matrix, modes, nudge_size, omega_squared, omega_squared_bounds
 from .mechanics import System
 from .motion import OUTCOMES, Motion, Outcome, Survival, Violation, simulate, simulate_many, survivable_nudge
-from .spectra import growth_rate, modal_coordinates, peak_frequency, random_direction, stays_small
+from .spectra import growth_rate, modal_coordinates, peak_frequency, random_direction, spectrum, stays_small
 
 __all__ = [
     "OUTCOMES", "Motion", "Outcome", "Survival", "System", "Violation", "balanced", "growth_rate", "mass_matrix",
     "modal_coordinates", "modes", "moved_grasp", "nudge_size", "omega_squared", "omega_squared_bounds",
-    "peak_frequency", "random_direction", "simulate", "simulate_many", "stays_small", "survivable_nudge",
+    "peak_frequency", "random_direction", "simulate", "simulate_many", "spectrum", "stays_small", "survivable_nudge",
     "with_inertia",
 ]

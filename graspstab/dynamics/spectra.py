@@ -27,11 +27,24 @@ def modal_coordinates(motion: Motion) -> np.ndarray:
     return motion.q @ M0 @ V / total
 
 
-def peak_frequency(t: np.ndarray, x: np.ndarray, pad: int = 16) -> float:
-    """The angular frequency (rad/s) of the largest peak of x(t)'s spectrum, x sampled evenly in t.
+def spectrum(t: np.ndarray, x: np.ndarray, pad: int = 16):
+    """(omega, amplitude): the spectrum of x(t), x sampled evenly in t; omega in rad/s.
 
-    The mean is removed, a Hann window applied and the record zero-padded ``pad`` times before the
-    FFT; the peak is refined by a parabola through the logarithms of the three largest bins
+    The mean is removed, a Hann window applied and the record zero-padded to the power of two at
+    or above ``pad`` times its length before the FFT.
+    """
+    t, x = np.asarray(t, float), np.asarray(x, float)
+    if t.size < 8 or not np.allclose(np.diff(t), t[1] - t[0], rtol=1e-6, atol=0):
+        raise UsageError("t", "needs at least 8 evenly spaced samples")
+    size = int(2 ** np.ceil(np.log2(x.size * pad)))
+    amplitude = np.abs(np.fft.rfft((x - x.mean()) * np.hanning(x.size), size))
+    return 2 * np.pi * np.fft.rfftfreq(size, t[1] - t[0]), amplitude
+
+
+def peak_frequency(t: np.ndarray, x: np.ndarray, pad: int = 16) -> float:
+    """The angular frequency (rad/s) of the largest peak of x(t)'s :func:`spectrum`, x sampled evenly in t.
+
+    The peak is refined by a parabola through the logarithms of the three largest bins
     around it (for a pure tone over a few periods, within a small fraction of a bin).
 
     >>> t = np.linspace(0.0, 1.0, 1001)
@@ -39,17 +52,11 @@ def peak_frequency(t: np.ndarray, x: np.ndarray, pad: int = 16) -> float:
     >>> print(f"{omega / (2 * np.pi):.3f} Hz")
     12.300 Hz
     """
-    t, x = np.asarray(t, float), np.asarray(x, float)
-    if t.size < 8 or not np.allclose(np.diff(t), t[1] - t[0], rtol=1e-6, atol=0):
-        raise UsageError("t", "needs at least 8 evenly spaced samples")
-    dt = t[1] - t[0]
-    y = (x - x.mean()) * np.hanning(x.size)
-    size = int(2 ** np.ceil(np.log2(x.size * pad)))
-    spectrum = np.abs(np.fft.rfft(y, size))
-    k = int(np.argmax(spectrum[1:-1])) + 1
-    a, b, c = np.log(spectrum[k - 1:k + 2] + 1e-300)
+    omega, amplitude = spectrum(t, x, pad)
+    k = int(np.argmax(amplitude[1:-1])) + 1
+    a, b, c = np.log(amplitude[k - 1:k + 2] + 1e-300)
     shift = 0.5 * (a - c) / (a - 2 * b + c) if (a - 2 * b + c) != 0 else 0.0
-    return float(2 * np.pi * (k + shift) / (size * dt))
+    return float(omega[k] + shift * (omega[1] - omega[0]))
 
 
 def growth_rate(t: np.ndarray, x: np.ndarray, start: float = 3.0, stop: float = 9.0) -> float:

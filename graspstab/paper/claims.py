@@ -237,16 +237,12 @@ def section5_claims(kappa_co=None) -> list[Claim]:
         "" if everywhere else ("below each critical kappa_co, where the grasps without friction are stable"
                                if below else "")))
 
-    worst, rank_one = np.inf, True
-    for c in paper.CASES:
-        for fr in grasp_frames(paper.example_grasp(c, kappa)).fingers:
-            lam_fd = np.linalg.eigvalsh(hessians.H_fd(fr))
-            worst = min(worst, float(np.min(lam_fd[..., 0] / lam_fd[..., -1])))
-            rank_one = rank_one and bool(np.all(np.abs(lam_fd[..., :-1]) <= 1e-9 * lam_fd[..., -1:]))
+    rank_one = all(bool(np.all(hessians.H_fd_kind(fr)[0]))
+                   for c in paper.CASES for fr in grasp_frames(paper.example_grasp(c, kappa)).fingers)
     claims.append(Claim(
         "Section 4.1.4: H^fd of eq (25) is positive semi-definite, so friction between a finger and its object "
         "never lowers the Hessian",
-        worst > -1e-9 and rank_one,
+        rank_one,
         f"every finger of every case at every kappa_co: H^fd has one positive eigenvalue and the others "
         f"zero to 1e-9 of it: {rank_one}"))
     return claims
