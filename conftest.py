@@ -31,6 +31,13 @@ ROOT = Path(__file__).resolve().parent
 BUILD = ROOT / "_build"
 HTML = BUILD / "html"
 JUPYTER_BOOK = [sys.executable, "-c", "import sys; from jupyter_book.cli.main import main; sys.exit(main())"]
+#: The paper's 40 equation labels: (1)-(37) with 6.a/b, 11.a/b and 17.a/b in place of 6, 11, 17.
+PAPER_LABELS = sorted([str(n) for n in range(1, 38) if n not in (6, 11, 17)]
+                      + ["6.a", "6.b", "11.a", "11.b", "17.a", "17.b"])
+#: Debian's chromium (.ci/run installs it), driven by playwright, and how the browser tests start it.
+CHROMIUM = "/usr/bin/chromium"
+CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
+                 "--disable-component-update", "--disable-sync"]
 
 
 # -- the built book, once per test session (tests/test_book.py, tests/test_dynamics_page.py) ------------------

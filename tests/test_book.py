@@ -14,12 +14,13 @@ import base64
 import re
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 from urllib.parse import urlparse
 
 import nbformat
 import pytest
+
+from conftest import CHROMIUM, CHROMIUM_ARGS, PAPER_LABELS
 
 ROOT = Path(__file__).resolve().parents[1]
 BOOK = ROOT / "book"
@@ -28,8 +29,6 @@ HTML = BUILD / "html"
 NOTEBOOKS = sorted(BOOK.glob("*.ipynb"))
 STUDENT = sorted(BOOK.glob("student/*.ipynb"))  # worksheets, downloadable, not chapters
 ASSIGNMENTS = sorted(BOOK.glob("assignments/*.ipynb"))  # Otter master notebooks, run with their solutions
-CHROMIUM = "/usr/bin/chromium"
-JUPYTER_BOOK = [sys.executable, "-c", "import sys; from jupyter_book.cli.main import main; sys.exit(main())"]
 
 
 def _toc_files() -> list[str]:
@@ -62,8 +61,7 @@ def _equation_numbers(text: str) -> list[str]:
 
 
 def test_every_equation_of_the_paper_is_shown_with_its_number_and_a_target():
-    expected = [str(n) for n in range(1, 38) if n not in (6, 11, 17)]
-    expected += ["6.a", "6.b", "11.a", "11.b", "17.a", "17.b"]
+    expected = PAPER_LABELS
     shown, targets = [], set()
     for path in NOTEBOOKS:
         nb = nbformat.read(path, as_version=4)
@@ -215,9 +213,6 @@ WIDE_MATH_JS = """() => {
                 out: Math.round(Math.max(column.left - m.box.left, m.box.right - column.right))}));
 }"""
 
-# The paper's 40 equation labels: (1)-(37) with 6.a/b, 11.a/b and 17.a/b in place of 6, 11, 17.
-PAPER_LABELS = sorted([str(n) for n in range(1, 38) if n not in (6, 11, 17)]
-                      + ["6.a", "6.b", "11.a", "11.b", "17.a", "17.b"])
 
 
 def _page_name(f: str) -> str:
@@ -273,9 +268,7 @@ def rendered(site):
         return r.abort()
 
     with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, args=[
-            "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-            "--disable-background-networking", "--disable-component-update", "--disable-sync"])
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
         page = browser.new_page(viewport={"width": 1280, "height": 900})
         page.route("**/*", route)
         page.on("console", lambda m: m.type == "error" and m.text not in BENIGN

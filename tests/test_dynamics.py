@@ -75,11 +75,9 @@ def test_gradient_is_the_derivative_of_the_exact_energy(random_equilibria):
         grad = np.array(System(g).gradient(eps.tolist()))
         fd = []
         for k in range(n):
-            h = 1e-3 * SCALE[k]
             e = np.zeros(n)
-            e[k] = h
-            u = [float(potential_energy(g, eps + s * e)) for s in (-2, -1, 1, 2)]
-            fd.append((u[0] - 8 * u[1] + 8 * u[2] - u[3]) / (12 * h))
+            e[k] = 1e-3 * SCALE[k]
+            fd.append(_derivative(lambda x, g=g: float(potential_energy(g, x)), eps, e))
         err = np.abs(grad - np.array(fd)) * SCALE[:n]  # in J per typical step
         assert np.max(err) <= 1e-10 * np.max(np.abs(grad) * SCALE[:n]), (grad, fd)  # the differences reach 3e-11
 

@@ -12,10 +12,9 @@ from __future__ import annotations
 
 from urllib.parse import urlparse
 
-from test_book import BENIGN, BUILD, CHROMIUM
+from test_book import BENIGN, BUILD
 
-ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-        "--disable-component-update", "--disable-sync"]
+from conftest import CHROMIUM, CHROMIUM_ARGS
 
 
 def test_the_animation_is_on_the_page_and_its_frame_changes_when_played(site):
@@ -32,7 +31,7 @@ def test_the_animation_is_on_the_page_and_its_frame_changes_when_played(site):
         return r.abort()
 
     with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
         page = browser.new_page(viewport={"width": 1280, "height": 900})
         page.route("**/*", route)
         page.on("pageerror", lambda e: str(e) not in BENIGN and errors.append(str(e)))

@@ -37,7 +37,7 @@ def test_energy_second_differences_match_brute_force_on_random_grasps():
 def test_energy_first_differences_match_gradient_on_random_grasps():
     for g in random_grasps(25, seed=8):
         n = g.n_coordinates
-        h = np.where(np.arange(n) == 2, 2e-5, 2e-6)  # m, and rad for alpha_3
+        h = checks.difference_steps(n)  # m, and rad for alpha_3
         E = np.eye(n) * h
         G_fd = (energy.potential_energy(g, E) - energy.potential_energy(g, -E)) / (2 * h)
         assert np.max(np.abs(G_fd - gs.gradient(g))) <= 1e-5 * np.max(np.abs(gs.gradient(g)))

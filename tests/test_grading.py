@@ -5,10 +5,8 @@ folders of submissions are graded by the command line, several submissions in on
 scores are derived from the exercises' points, never copied from a run.
 """
 
-import contextlib
 import csv
 import importlib.util
-import io
 import json
 import re
 import subprocess
@@ -51,13 +49,7 @@ def _questions(name):
 
 def _model_answers():
     """Each exercise's model answer: its solution code run as the book runs it."""
-    answers = {}
-    for e in EXERCISES.values():
-        namespace = {"check": check, "exercises": exercises}
-        with contextlib.redirect_stdout(io.StringIO()):
-            exec(e.solution_code, namespace)  # noqa: S102
-        answers[e.id] = namespace[grading.answer_variable(e)]
-    return answers
+    return {e.id: grading.model_answer(e) for e in EXERCISES.values()}
 
 
 def test_master_notebooks_are_written_from_the_one_source():

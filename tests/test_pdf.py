@@ -14,18 +14,15 @@ from __future__ import annotations
 import re
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import nbformat
 import pytest
 import yaml
 
+from conftest import JUPYTER_BOOK, PAPER_LABELS
+
 ROOT = Path(__file__).resolve().parents[1]
-JUPYTER_BOOK = [sys.executable, "-c", "import sys; from jupyter_book.cli.main import main; sys.exit(main())"]
-# The paper's 40 equation labels: (1)-(37) with 6.a/b, 11.a/b and 17.a/b in place of 6, 11, 17.
-PAPER_LABELS = sorted([str(n) for n in range(1, 38) if n not in (6, 11, 17)]
-                      + ["6.a", "6.b", "11.a", "11.b", "17.a", "17.b"])
 
 pytestmark = pytest.mark.slow
 

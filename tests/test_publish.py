@@ -25,10 +25,11 @@ import nbformat
 import pytest
 import yaml
 
+from conftest import JUPYTER_BOOK
+
 ROOT = Path(__file__).resolve().parents[1]
 WORKFLOW = ROOT / ".github" / "workflows" / "book.yml"
 SCRIPTS = Path(sysconfig.get_path("scripts"))
-JUPYTER_BOOK = [sys.executable, "-c", "import sys; from jupyter_book.cli.main import main; sys.exit(main())"]
 EXAMPLE_URL = "https://github.com/example-owner/example-book"  # an address for the tests to set in a copy
 
 

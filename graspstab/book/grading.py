@@ -307,6 +307,20 @@ def _score(value: float) -> str:
     return f"{value:g}"
 
 
+def scores_table(rows: list[dict], questions):
+    """The table of scores: one row per submission (``{"submission": name, question: points, ...}``),
+    one column per question in the given order, and ``total``; a pandas DataFrame indexed by submission."""
+    import pandas as pd
+
+    rows = [{**row, "total": sum(row[q] for q in questions)} for row in rows]
+    return pd.DataFrame(rows, columns=["submission", *questions, "total"]).set_index("submission")
+
+
+def scores_csv(table) -> str:
+    """The CSV that ``grade --out`` writes: whole points without a decimal point."""
+    return table.to_csv(float_format="%g")
+
+
 def grade_folder(folder: Path | str, out: Path | str | None = None, masters: Path | str = MASTERS,
                  progress: Callable[[str], None] | None = None, note: Callable[[str], None] | None = None):
     """Grade every notebook in ``folder`` with the autograder of its assignment.
@@ -317,7 +331,6 @@ def grade_folder(folder: Path | str, out: Path | str | None = None, masters: Pat
     folder, no notebooks, an unreadable one, two assignments mixed, an unwritable ``out``)
     raises :class:`~graspstab.errors.UsageError` before anything is graded.
     """
-    import pandas as pd
     from nbclient.exceptions import DeadKernelError
     from otter.api import grade_submission
 
@@ -365,15 +378,14 @@ def grade_folder(folder: Path | str, out: Path | str | None = None, masters: Pat
                     note(f"{path.name} could not be run to the end ({type(failure).__name__}: {what}): 0 points")
             else:
                 row |= {q: float(results.get_score(q)) for q in questions}
-            row["total"] = sum(row[q] for q in questions)
             rows.append(row)
             if progress:
-                progress(f"graded {path.name}: {_score(row['total'])} of "
+                progress(f"graded {path.name}: {_score(sum(row[q] for q in questions))} of "
                          f"{_score(sum(p for _, p in questions.values()))} points")
-    table = pd.DataFrame(rows, columns=["submission", *questions, "total"]).set_index("submission")
+    table = scores_table(rows, questions)
     if out is not None:
         try:
-            out.write_text(table.to_csv(float_format="%g"))
+            out.write_text(scores_csv(table))
         except OSError as exc:
             raise UsageError("--out", f"cannot write {out} ({exc.strerror or exc})") from None
     return table

@@ -89,18 +89,23 @@ def reading_alternatives(grasp: Grasp) -> dict[str, float]:
 
 
 
+def difference_steps(n: int) -> np.ndarray:
+    """The default steps of the finite differences of U(epsilon): 2 um for lengths, 20 urad for alpha_3."""
+    h = np.full(n, 2e-6)
+    h[2] = 2e-5
+    return h
+
+
 def finite_difference_hessian(grasp: Grasp, steps=None) -> np.ndarray:
     """Central second differences of the exact energy U(epsilon) of :mod:`graspstab.exact.energy`.
 
     A third route to H, through the paper's frame algebra (eqs 6-13) with
     the sliding fingers' beta found numerically (eq 17.a): it checks the
-    brute force's own steps.  Default steps: 2 um for lengths, 20 urad for alpha_3.
+    brute force's own steps.  Default steps: :func:`difference_steps`.
     All stencil points are evaluated in one batched call.
     """
     n = grasp.n_coordinates
-    h = np.full(n, 2e-6) if steps is None else np.asarray(steps, float)
-    if steps is None:
-        h[2] = 2e-5
+    h = difference_steps(n) if steps is None else np.asarray(steps, float)
     signs = np.array([[1, 1], [1, -1], [-1, 1], [-1, -1]], float)
     points = np.zeros((n, n, 4, n))
     for a in range(n):
