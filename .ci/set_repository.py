@@ -20,7 +20,6 @@ import sys
 from pathlib import Path
 
 import nbformat
-import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 ADDRESS = re.compile(r"https://github\.com/([A-Za-z0-9](?:[A-Za-z0-9-]{0,38}))/([A-Za-z0-9._-]{1,100})")
@@ -51,9 +50,8 @@ def site(url: str) -> str:
 
 
 def configured(root: Path = ROOT) -> str:
-    """The address set in _config.yml ("" while unset)."""
-    config = yaml.safe_load((root / "_config.yml").read_text())
-    return (config.get("repository") or {}).get("url") or ""
+    """The address set in root's _config.yml ("" while unset), read as the book reads it."""
+    return _make_exercises(root).repository_url()
 
 
 # -- what each file says, for an address ("" = unset) ------------------------------------------------

@@ -18,6 +18,7 @@ import scipy.linalg
 import graspstab as gs
 from graspstab import cli, dynamics, paper
 from graspstab.core.frames import grasp_frames
+from graspstab.core.text import number
 from graspstab.design import boxes
 from graspstab.dynamics.mechanics import System
 from graspstab.errors import GraspstabError
@@ -275,7 +276,7 @@ def test_small_nudge_oscillates_at_the_linear_frequencies():
     m = dynamics.simulate(g, 1e-6 * V.sum(1), 2.0)
     p = dynamics.modal_coordinates(m)
     measured = np.array([dynamics.peak_frequency(m.t, p[:, k]) for k in range(5)])
-    assert np.max(np.abs(measured / np.sqrt(w2) - 1)) < 5e-4
+    assert np.max(np.abs(measured / np.sqrt(w2) - 1)) < 2e-4  # reached: 4.6e-5 (issue: 0.5%)
 
 
 def test_small_nudge_of_an_unstable_grasp_grows_at_sqrt_of_minus_omega_min_squared():
@@ -283,7 +284,7 @@ def test_small_nudge_of_an_unstable_grasp_grows_at_sqrt_of_minus_omega_min_squar
     w2, V = dynamics.modes(g)
     m = dynamics.simulate(g, 1e-9 * V[:, 0], 0.4)
     rate = dynamics.growth_rate(m.t, dynamics.modal_coordinates(m)[:, 0])
-    assert rate == pytest.approx(np.sqrt(-w2[0]), rel=1e-3)
+    assert rate == pytest.approx(np.sqrt(-w2[0]), rel=2e-4)  # reached: 4.2e-5 (issue: 1%)
 
 
 def test_a_small_nudge_stays_small_exactly_when_H_is_positive_definite_away_from_the_boundary():
@@ -361,7 +362,8 @@ def test_simulate_prints_the_run_and_its_json_agrees_with_the_api(tmp_path, caps
     path.write_text(json.dumps(example(2).to_dict()))
     code, out, err = run(capsys, "simulate", str(path), "--nudge", "1e-3,0,0,0,-1e-3", "--time", "0.05")
     assert code == 0 and err == ""
-    for words in ("the paper's verdict: stable: G = 0", "omega^2 = 1572.2,", "T + U conserved to below 1e-",
+    lowest = number(float(dynamics.omega_squared(example(2))[0]), 5)  # the API's, as the CLI should print it
+    for words in ("the paper's verdict: stable: G = 0", f"omega^2 = {lowest},", "T + U conserved to below 1e-",
                   "normal force between the objects", "friction needed", "assumptions: hold throughout"):
         assert words in out
     code, out, _ = run(capsys, "simulate", str(path), "--nudge=-1e-3,0,0,0,-1e-3", "--time", "0.05", "--json")

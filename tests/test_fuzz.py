@@ -468,8 +468,7 @@ def check_cli(code: int, out: str, err: str, command: str, source: str | None = 
     assert code in (0, 2), (code, err)
     if code == 2:
         assert out == "" and err.count("\n") == 1 and err.endswith("\n"), (out, err)
-        assert err.startswith((f"graspstab {command}: error: ", f"graspstab {command}: error:", "graspstab: error:",
-                               f"graspstab {command}: error")), err
+        assert err.startswith((f"graspstab {command}: error: ", "graspstab: error: ")), err
         if source is not None:
             assert f": error: {source}: " in err, err
         return "rejected"

@@ -17,8 +17,8 @@
 4. The list of references goes into the book's Bibliography chapter instead of opening a second,
    unnumbered chapter of the same name after it.
 5. The site links the PDF: the role ``{pdf-edition}`text``` is, on an HTML page, a link to
-   ``graspstab.pdf`` at the top of the site (the CI workflow builds the PDF first and the HTML
-   build copies ``_build/latex/graspstab.pdf`` there when it exists); in the PDF itself, plain text.
+   ``graspstab.pdf`` at the top of the site (the CI workflow copies ``_build/latex/graspstab.pdf``
+   there after both builds); in the PDF itself, plain text.
 """
 
 from __future__ import annotations
@@ -134,21 +134,10 @@ class PdfLink(SphinxPostTransform):
             node.replace_self(new)
 
 
-def _copy_pdf(app, exception) -> None:
-    """After an HTML build, put the PDF edition (when it has been built) at the site's top."""
-    import shutil
-    from pathlib import Path
-
-    pdf = Path(app.srcdir) / "_build" / "latex" / PDF_NAME
-    if exception is None and app.builder.format == "html" and pdf.is_file():
-        shutil.copy(pdf, Path(app.outdir) / PDF_NAME)
-
-
 def setup(app):
     app.add_node(pdf_edition)
     app.add_role("pdf-edition", pdf_edition_role)
     app.add_post_transform(PdfLink)
-    app.connect("build-finished", _copy_pdf)
     app.add_post_transform(TagOutsideSplit)
     app.add_post_transform(BookStructure)
     app.connect("config-inited", _latex_elements)
