@@ -79,6 +79,16 @@ class FingerGeometry(NamedTuple):
     kappa_f: float  # the fingertip's curvature, 1/m
 
 
+#: A flat fingertip's pad is this thick, and a spring this long, in units of the scene's size.
+PAD, SPRING = 0.6, 2.5
+
+
+def spring_ends(g: FingerGeometry, size: float):
+    """Where finger g's spring starts (on the fingertip, away from the contact) and ends (at the hand)."""
+    start = g.contact + g.normal * (PAD * size if g.kappa_f == 0 else max(1 / g.kappa_f, 0.0))
+    return start, start + SPRING * size * g.normal
+
+
 def finger_geometry(pose: ObjectFrame, finger: Finger) -> FingerGeometry:
     """Where a finger and its frames are, in Sigma_c."""
     n = pose.direction_in_c(finger.normal)
@@ -282,7 +292,7 @@ def draw_grasp(grasp: Grasp, ax=None, virtual_radius=None, frames=True, outlines
             ax.plot(*_mm(surface), color=colour, lw=2.6, solid_capstyle="round", label=once(label),
                     gid=f"object_arc:{name}")
             fill, edge = TIP_COLOURS[finger.friction]
-            pad = 0.6 * size  # thickness of a flat fingertip's pad
+            pad = PAD * size  # thickness of a flat fingertip's pad
             if g.kappa_f == 0:  # a flat fingertip: a pad, tangent to the object at the contact
                 corners = g.contact + np.array([[-1.2, 0.0], [1.2, 0.0], [1.2, 1.0], [-1.2, 1.0]]) @ np.stack(
                     [t * size, g.normal * pad])
@@ -295,8 +305,8 @@ def draw_grasp(grasp: Grasp, ax=None, virtual_radius=None, frames=True, outlines
             else:  # a concave fingertip: its arc only
                 ax.plot(*_mm(_contact_arc(g.tip_centre, g.contact)), color=edge, lw=2.0,
                         label=once(TIP_LABELS[finger.friction]), gid=f"fingertip:{name}")
-            start = g.contact + g.normal * (pad if g.kappa_f == 0 else max(1 / g.kappa_f, 0.0))
-            ax.plot(*_mm(_spring(start, g.normal, 2.5 * size, 0.25 * size)), color="0.35", lw=0.9,
+            start, _ = spring_ends(g, size)
+            ax.plot(*_mm(_spring(start, g.normal, SPRING * size, 0.25 * size)), color="0.35", lw=0.9,
                     label=once("spring (eq 5)"), gid=f"spring:{name}")
             ax.plot(*_mm(g.contact), "o", color="black", ms=3.5, zorder=4, label=once("contact point"),
                     gid=f"contact:{name}")
@@ -375,8 +385,7 @@ def hand_geometry(grasp: Grasp) -> HandGeometry:
     wrists, names = [], []
     for i, j, finger in ((i, j, f) for i, obj in enumerate(grasp.objects) for j, f in enumerate(obj.fingers)):
         g = finger_geometry(object_pose(grasp, i), finger)
-        start = g.contact + g.normal * (0.6 * size if g.kappa_f == 0 else max(1 / g.kappa_f, 0.0))
-        wrists.append(start + 2.5 * size * g.normal)
+        wrists.append(spring_ends(g, size)[1])
         names.append(finger_name(grasp, i, j))
     wrists = np.array(wrists)
     reach = _extent(grasp)

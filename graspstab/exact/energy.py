@@ -70,11 +70,12 @@ def potential_energy(grasp: Grasp, eps, betas=None) -> np.ndarray:
     """
     alpha = alpha_from_epsilon(eps, grasp.object_friction)
     total = 0.0
-    for frame, (i, j, finger) in zip(grasp_frames(grasp).fingers, grasp.fingers, strict=True):
-        if finger.friction:
+    for frame in grasp_frames(grasp).fingers:
+        key = (frame.obj.index, frame.j)
+        if frame.finger.friction:
             beta = rolling_beta(alpha, frame)
-        elif betas is not None and (i, j) in betas:
-            beta = np.asarray(betas[(i, j)], float)
+        elif betas is not None and key in betas:
+            beta = np.asarray(betas[key], float)
         else:
             beta = sliding_beta(alpha, frame)
         total = total + finger_energy(alpha, beta, frame)
