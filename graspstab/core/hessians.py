@@ -104,26 +104,34 @@ def _filled(H: dict, n: int, shape: tuple, symmetric: bool = True) -> np.ndarray
     return out
 
 
-def _add_object(H: dict, G, m, w, gamma, kappa_co, index: int, rolling_objects: bool) -> None:
+def _add_object(H: dict, G, m, at_contact, w, gamma, kappa_co, index: int, rolling_objects: bool) -> None:
     """Add E_coi M E_coi^T to the lower triangle H {(row, col): array} and E_coi w to G, E_coi of eq (19).
 
     E_coi has rows [1 0 0], [0 1 0], [0, e1, 1] with e1 = -gamma / kappa_co
     (-[coi c_coi x], eq 7), then kappa_co on the row of object i's own arc
     (alpha_4 for object 1, alpha_5 for object 2); when the objects roll, A E_coi has the
     single row gamma kappa_co (eq 29).
+
+    Row 2 (alpha_3, the turn about the objects' contact point) is the moment about that
+    point: it is taken from ``at_contact`` = (m02, m12, m22, w2, sum_j s_bij kappa_co / gamma)
+    with the arms measured from the contact point (o = 0), instead of e1 m11 + m12 and
+    e1^2 m11 + 2 e1 m12 + m22 + s_bi (s_bi, the object's share of (sum s_b) v_b v_b^T, is in it),
+    which are the same numbers in exact arithmetic but, for a flat object (1 / kappa_co
+    large), differences of terms of size 1 / kappa_co^2 that cancel (eqs 19, 24 rearranged:
+    E_coi row 2 moves the reference point from the centre of curvature to the contact).
     """
     m00, m01, m02, m11, m12, m22 = m
+    p02, p12, p22, p_w2, sb = at_contact
     e1 = -gamma / kappa_co
     row, t = (3, gamma * kappa_co) if rolling_objects else (3 + index, kappa_co)
-    h12 = e1 * m11 + m12
-    q = e1 * m12 + m22
-    for key, value in (((0, 0), m00), ((1, 0), m01), ((1, 1), m11), ((2, 0), e1 * m01 + m02), ((2, 1), h12),
-                       ((2, 2), e1 * h12 + q), ((row, 0), m02 * t), ((row, 1), m12 * t), ((row, 2), q * t),
+    q = p22 - e1 * (p12 - sb)  # (E M)[2, 2] = e1 m12 + m22 at o, about the contact point (s_bi = -e1 sb)
+    for key, value in (((0, 0), m00), ((1, 0), m01), ((1, 1), m11), ((2, 0), p02), ((2, 1), p12),
+                       ((2, 2), p22), ((row, 0), m02 * t), ((row, 1), m12 * t), ((row, 2), q * t),
                        ((row, row), m22 * t * t)):
         H[key] = H[key] + value if key in H else value
     if G is not None:
         w0, w1, w2 = w
-        for k, value in ((0, w0), (1, w1), (2, e1 * w1 + w2), (row, t * w2)):
+        for k, value in ((0, w0), (1, w1), (2, p_w2), (row, t * w2)):
             G[k] = G[k] + value if k in G else value
 
 
@@ -232,7 +240,7 @@ def _combine(grasp: Grasp, sums: list, gradient: bool, bound: bool, symmetric: b
     n = grasp.n_coordinates
     shape = grasp.batch_shape
     H, G, Hb = {}, ({} if gradient else None), ({} if bound else None)
-    F, L, s_b, margins = 0.0, 0.0, 0.0, []
+    F, L, margins = 0.0, 0.0, []
     with np.errstate(divide="ignore", invalid="ignore"):  # D = 0 (the edge of condition 20) gives inf/nan
         for i, (obj, sm) in enumerate(zip(grasp.objects, sums, strict=True)):
             if sm is None:
@@ -242,30 +250,36 @@ def _combine(grasp: Grasp, sums: list, gradient: bool, bound: bool, symmetric: b
             ncy = c.normal[..., 1]
             u, v = -c.normal[..., 0] / kappa_co, -ncy / kappa_co  # o: Sigma_coi seen from the contact point
             skip_v = not np.any(ncy)
-            m22 = 0.0
+            m22 = m22_p = 0.0
             for a0, au, av, b0, bu, bv, kx, la, K, lb, X0 in sm.quadratic:
                 a, b = _affine(a0, au, av, u, v, skip_v), _affine(b0, bu, bv, u, v, skip_v)  # c x n, c . n
                 m22 = m22 + (a * (kx * a + la) + b * (K * b + lb) + X0)
+                m22_p = m22_p + (a0 * (kx * a0 + la) + b0 * (K * b0 + lb) + X0)  # the arms from the contact
             m = (S["m00"], S["m01"], _affine(S["P0"], S["Pu"], S["Pv"], u, v, skip_v), S["m11"],
                  _affine(S["Q0"], S["Qu"], S["Qv"], u, v, skip_v), m22)
+            at_contact = (S["P0"], S["Q0"], m22_p, S["W0"], S["sb"])  # the arms from the contact point, o = 0
             w = (S["w0"], S["w1"], _affine(S["W0"], S["Wu"], S["Wv"], u, v, skip_v)) if gradient else None
-            _add_object(H, G, m, w, gamma, kappa_co, i, grasp.object_friction)
-            s_b = s_b + (gamma / kappa_co) * S["sb"]
+            _add_object(H, G, m, at_contact, w, gamma, kappa_co, i, grasp.object_friction)
             if bound:
                 A, uu, vv = sm.A, np.abs(u), np.abs(v)
                 e1, t = np.abs(1.0 / kappa_co), np.abs(kappa_co)
-                m12 = _affine(A["C0"], A["Cu"], A["Cv"], uu, vv, skip_v)
                 m22 = _affine(A["D0"], A["Du"], A["Dv"], uu, vv, skip_v) + uu * uu * A["Duu"] + (
                     0.0 if skip_v else uu * vv * A["Duv"] + vv * vv * A["Dvv"])
                 row = 3 if grasp.object_friction else 3 + i
-                for k, value in ((0, A["B00"]), (1, A["B11"]), (2, e1 * e1 * A["B11"] + 2.0 * e1 * m12 + m22
-                                                                 + e1 * A["sb"]), (row, t * t * m22)):
+                # row 2 is assembled about the contact point (_add_object): its arms are those at o = 0;
+                # the entry (row, 2) = t (m22 - e1 (m12 - sb)) there rounds like t (D0 + e1 (C0 + |sb|)),
+                # which the diagonal covers (Gram form: |H_r2| <= sqrt(Hb_22 Hb_rr)) once Hb_22 is at
+                # least its square over Hb_rr
+                cross = A["D0"] + e1 * (A["C0"] + A["sb"])
+                b22 = np.maximum(A["D0"], np.where(m22 > 0, cross * cross / np.where(m22 > 0, m22, 1.0), 0.0))
+                for k, value in ((0, A["B00"]), (1, A["B11"]), (2, b22), (row, t * t * m22)):
                     Hb[k] = Hb[k] + value if k in Hb else value
             if gradient:  # the longest arm |c_cij| + |c_coi| <= |q| + 2 / |kappa_coi|
                 F = F + sm.F
                 L = np.maximum(L, sm.arm + 2.0 / np.abs(kappa_co))
             margins += [np.broadcast_to(d, shape) for d in sm.margins]
-    H[(2, 2)] = H[(2, 2)] + s_b if (2, 2) in H else np.asarray(s_b)  # (sum s_b) v_b v_b^T; A v_b = v_b[:4]
+    for key in ((0, 0), (1, 0), (1, 1), (2, 0), (2, 1), (2, 2)):  # a grasp without fingers: H = 0
+        H.setdefault(key, 0.0)
     out = _filled(H, n, shape, symmetric)
     bound_diag = None
     if bound:

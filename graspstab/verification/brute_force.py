@@ -60,8 +60,9 @@ MODELS = {
 
 
 @cache
-def _symbolic(model: str):
-    """Gradient and Hessian of one spring's energy in MOTION at zero, as numpy functions.
+def _symbolic(model: str, module: str = "numpy"):
+    """Gradient and Hessian of one spring's energy in MOTION at zero, as functions of ``module``
+    ("numpy", or "mpmath" for :mod:`graspstab.verification.high_precision`).
 
     P is the contact point, n the object's outward normal there, kc and kf
     the curvatures of the object and of the fingertip (a flat one never
@@ -109,7 +110,7 @@ def _symbolic(model: str):
     at_zero = {m: 0 for m in motion}
     grad = [sp.diff(U, m).subs(at_zero) for m in motion]
     hess = [[sp.diff(U, m1, m2).subs(at_zero) for m2 in motion] for m1 in motion]
-    return (sp.lambdify(params, grad, "numpy"), sp.lambdify(params, hess, "numpy"))
+    return (sp.lambdify(params, grad, module), sp.lambdify(params, hess, module))
 
 
 def contact_model(finger) -> str:
