@@ -247,10 +247,20 @@ def cmd_analyze(args) -> int:
         print(f"Hessian H ({n} x {n}, SI units):")
         print(a.hessian)
         print(f"eigenvalues: {a.eigenvalues}")
+        err = a.eigenvalue_error
+        loose = [k for k in range(n) if not err[k] <= PRINTED_DIGITS * abs(a.eigenvalues[k])]
+        if loose:  # digits float64 cannot back are said to be so
+            print(f"note: float64 rounding bounds the eigenvalues to +- {err}: "
+                  + ", ".join(f"eigenvalue {k + 1} ({a.eigenvalues[k]:.3g} +- {err[k]:.2g})" for k in loose)
+                  + (" is" if len(loose) == 1 else " are") + " not right to the 6 digits printed")
         print(f"gradient G (eq 37): {a.gradient}")
     print(f"stable: {'yes' if a.stable else 'no'}")
     print(f"reason: {a.reason}")
     return 0
+
+
+#: An eigenvalue printed to 6 significant digits is right to them when its rounding is below this fraction of it.
+PRINTED_DIGITS = 5e-7
 
 
 def cmd_example(args) -> int:
@@ -273,15 +283,26 @@ def cmd_critical(args) -> int:
         except UsageError as exc:  # name the options, not the function's arguments
             raise UsageError("--lo, --hi" if exc.field == "lo, hi" else exc.field, exc.problem) from None
         k = c.value
-        if k is None:
+        spans = ", ".join(f"[{a:.10g}, {b:.10g}]" for a, b in c.undecided[:3]) + (
+            ", ..." if len(c.undecided) > 3 else "")
+        before = [r for r in c.undecided if k is None or r[0] < k]
+        if k is None and c.undecided:  # nothing decided unstable, but not all decided stable: no claim
+            where = (f"undecided: float64 cannot decide the verdict for kappa_co in {spans} 1/m, and no kappa_co "
+                     f"in [{args.lo:g}, {args.hi:g}] 1/m is decided unstable")
+        elif k is None:
             where = f"stays stable for kappa_co in [{args.lo:g}, {args.hi:g}] 1/m"
         elif k == args.lo:  # not a loss of stability: unstable from the start (why, in one phrase)
             a = analyze(paper.example_grasp(case, args.lo, **params))
             where = f"not stable at kappa_co = {args.lo:g} 1/m already ({a.reason})"
+        elif len(before) == 1 and before[0][1] == k:  # the zero, located only to a stretch float64 cannot decide
+            where = (f"loses stability at kappa_co in [{before[0][0]:.9f}, {k:.9f}] 1/m (float64 cannot decide "
+                     "the verdict in between)")
+        elif before:  # the loss lies in (or before) a stretch float64 cannot decide: only a bound is known
+            where = (f"not stable at kappa_co = {k:.9f} 1/m; float64 cannot decide the verdict for kappa_co in "
+                     f"{spans} 1/m, so stability may be lost there already")
         else:
             where = f"loses stability at kappa_co = {k:.9f} 1/m"
-        if c.undecided:  # say where the verdict could not be told, so that no number stands unqualified
-            spans = ", ".join(f"[{a:g}, {b:g}]" for a, b in c.undecided[:3]) + (", ..." if len(c.undecided) > 3 else "")
+        if c.undecided and k is not None and not before:  # say where the verdict could not be told
             where += f"; float64 cannot decide the verdict for kappa_co in {spans} 1/m"
         print(f"case {case}: {where}")
     return 0

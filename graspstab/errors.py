@@ -7,7 +7,10 @@ argument, and what is wrong with it:
 * :class:`GraspError`: this grasp cannot be analysed (the grasp file, the
   records, the parameters of the paper's example);
 * :class:`UsageError`: the call itself is wrong: an unknown exercise id or
-  parameter name, a range with lo >= hi, a path that cannot be written.
+  parameter name, a range with lo >= hi, a path that cannot be written, an
+  argument of the wrong type;
+* :class:`UndecidedError`: float64 cannot decide the answer (a critical value
+  over a range where the verdict is within rounding).
 
 The command line turns either into exit status 2 and that one line on stderr.
 """
@@ -40,6 +43,15 @@ class GraspstabError(ValueError):
 
 class GraspError(GraspstabError):
     """A grasp description that graspstab cannot analyse."""
+
+
+class UndecidedError(GraspstabError):
+    """float64 cannot decide what was asked: the verdict's sign lies within its rounding (see
+    :mod:`graspstab.core.stability`), so no answer is given rather than a guess.
+
+    >>> str(UndecidedError("kappa_co", "float64 cannot decide the verdict for kappa_co in [1, 100] 1/m"))
+    'kappa_co: float64 cannot decide the verdict for kappa_co in [1, 100] 1/m'
+    """
 
 
 class UsageError(GraspstabError):

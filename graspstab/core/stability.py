@@ -34,7 +34,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import UsageError
-from .hessians import assemble, chunked
+from .hessians import _leading, assemble, chunked
 from .model import Grasp
 from .text import VECTOR_NOISE, clean
 
@@ -203,6 +203,75 @@ def _eigh(H: np.ndarray):
         return lam, vec
 
 
+def jacobi_eigh(H: np.ndarray, sweeps: int = 40):
+    """Eigenvalues (ascending) and unit eigenvectors (columns) of symmetric H (..., n, n), by Jacobi rotations.
+
+    Cyclic two-sided Jacobi, every matrix of the batch at once, until each
+    off-diagonal entry is below eps sqrt(abs(a_pp a_qq)) (Demmel and
+    Veselic's stopping rule).  Unlike LAPACK's tridiagonal QR (absolute error
+    about eps norm(H), which swamps the small eigenvalues of a graded H: a
+    stiff spring next to a weak one, kappa_co 1e9), its error in each
+    eigenvalue is that of the scaled matrix D^-1/2 H D^-1/2 (see
+    :func:`eigenvalue_error`).  Expects finite H.
+    """
+    A = np.array(H, float, copy=True)
+    n = A.shape[-1]
+    V = np.broadcast_to(np.eye(n), A.shape).copy()
+    with np.errstate(all="ignore"):
+        for _ in range(sweeps):
+            off = np.zeros(A.shape[:-2])
+            for p in range(n - 1):
+                for q in range(p + 1, n):
+                    apq, app, aqq = A[..., p, q], A[..., p, p], A[..., q, q]
+                    size = np.sqrt(np.abs(app * aqq))
+                    off = np.maximum(off, np.where(apq == 0, 0.0, np.abs(apq) / np.where(size > 0, size, _TINY)))
+                    theta = (aqq - app) / (2.0 * apq)
+                    t = np.where(apq == 0, 0.0, np.where(theta >= 0, 1.0, -1.0) / (np.abs(theta) + np.hypot(1.0, theta)))
+                    t = np.where(np.isfinite(t), t, 0.0)
+                    c = 1.0 / np.sqrt(1.0 + t * t)
+                    sn = t * c
+                    c_, s_ = c[..., None], sn[..., None]
+                    Ap, Aq = A[..., :, p].copy(), A[..., :, q].copy()
+                    A[..., :, p], A[..., :, q] = c_ * Ap - s_ * Aq, s_ * Ap + c_ * Aq
+                    Ap, Aq = A[..., p, :].copy(), A[..., q, :].copy()
+                    A[..., p, :], A[..., q, :] = c_ * Ap - s_ * Aq, s_ * Ap + c_ * Aq
+                    A[..., p, q] = A[..., q, p] = 0.0
+                    Vp, Vq = V[..., :, p].copy(), V[..., :, q].copy()
+                    V[..., :, p], V[..., :, q] = c_ * Vp - s_ * Vq, s_ * Vp + c_ * Vq
+            if np.all(off <= _EPS):
+                break
+    lam = np.diagonal(A, axis1=-2, axis2=-1)
+    order = np.argsort(lam, axis=-1)
+    return np.take_along_axis(lam, order, -1), np.take_along_axis(V, order[..., None, :], -1)
+
+
+_TINY = np.finfo(float).tiny
+#: LAPACK's eigenvalues are redone by :func:`jacobi_eigh` when one is below this fraction of the largest.
+GRADED = 1e-6
+
+
+def accurate_eigh(H: np.ndarray):
+    """Eigenvalues and eigenvectors of finite symmetric H (..., n, n): LAPACK, and Jacobi rotations for the
+    matrices where an eigenvalue is below GRADED of the largest (where LAPACK's absolute error would show)."""
+    lam, vec = _eigh(H)
+    big = np.max(np.abs(lam), axis=-1)
+    graded = ~np.all(np.isfinite(lam), axis=-1) | np.any(np.abs(lam) < GRADED * big[..., None], axis=-1)
+    if np.any(graded):
+        lam, vec = lam.copy(), vec.copy()
+        lam[graded], vec[graded] = jacobi_eigh(H[graded])
+    return lam, vec
+
+
+def eigenvalue_error(H: np.ndarray, vectors: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """The rounding of each eigenvalue of H (..., n): tau sum_i abs(H_ii) v_ik^2, first order in the error of S.
+
+    With S = D^-1/2 H D^-1/2 known to tau in norm (:func:`scaled_hessian`), an eigenvalue of H
+    with unit eigenvector v moves by v^T dH v = (D^1/2 v)^T dS (D^1/2 v), at most tau norm(D^1/2 v)^2.
+    """
+    diag = np.abs(np.diagonal(H, axis1=-2, axis2=-1))
+    return np.asarray(tau)[..., None] * np.einsum("...i,...ik->...k", diag, vectors * vectors)
+
+
 # -- what users call ---------------------------------------------------------------------------------
 def eigenvalues(grasp: Grasp) -> np.ndarray:
     """Eigenvalues of the Hessian, ascending, shape (..., n); NaN for a grasp whose Hessian is not finite.
@@ -326,15 +395,34 @@ class Analysis:
 
     @cached_property
     def _eig(self):
-        H = self.hessian
-        finite = np.all(np.isfinite(H), axis=(-1, -2))
-        lam, vec = _eigh(np.where(finite[..., None, None], H, 0.0))
-        return np.where(finite[..., None], lam, np.nan), np.where(finite[..., None, None], sign_fixed(vec), np.nan)
+        n = self.grasp.n_coordinates
+
+        def block(a):
+            H = _leading(a.H)
+            finite = np.all(np.isfinite(H), axis=(-1, -2))
+            H0 = np.where(finite[..., None, None], H, 0.0)
+            lam, vec = accurate_eigh(H0)
+            err = eigenvalue_error(H0, vec, _scales(a.H, a.H_bound)[1])
+            out = np.concatenate([sign_fixed(vec), lam[..., None, :], err[..., None, :]], axis=-2)
+            return np.where(finite[..., None, None], out, np.nan)
+
+        out = chunked(self.grasp, block, (n + 2, n), gradient=False, bound=True)
+        return out[..., n, :], out[..., :n, :], out[..., n + 1, :]
 
     @property
     def eigenvalues(self) -> np.ndarray:
-        """Ascending, (..., n); NaN where H is not finite."""
+        """Ascending, (..., n); NaN where H is not finite.
+
+        By Jacobi rotations where H is graded (:func:`accurate_eigh`): each is right to
+        :attr:`eigenvalue_error`, and the smallest has the sign of the verdict wherever
+        that error is below its size.
+        """
         return self._eig[0]
+
+    @property
+    def eigenvalue_error(self) -> np.ndarray:
+        """The float64 rounding of each eigenvalue (:func:`eigenvalue_error`), (..., n): digits below it are noise."""
+        return self._eig[2]
 
     @property
     def eigenvectors(self) -> np.ndarray:
@@ -399,7 +487,7 @@ class Analysis:
         H = a.H
         if not np.all(np.isfinite(H)):
             return "cannot be analysed: the Hessian is not finite (an input far outside the model's range?)"
-        lam, vec = np.linalg.eigh(H)
+        lam, vec = accurate_eigh(H)
         S, tau = scaled_hessian(H, a.H_bound)  # (n, n): a batch of one
         lam_s = float(np.linalg.eigvalsh(S)[0])
         if self.undecided[index]:
@@ -517,26 +605,97 @@ class Crossing(NamedTuple):
 
 
 def crossing(grasps_at, lo: float, hi: float, samples: int = 2001) -> Crossing:
-    """:func:`first_zero` with the ranges of the parameter where the verdict is undecided in float64."""
+    """:func:`first_zero` with the ranges of the parameter where the verdict is undecided in float64.
+
+    A change from decided stable to decided unstable between two samples is
+    located by :func:`refine_crossing` to :data:`ROOT_XTOL`; where float64
+    cannot tell the sign over a stretch around the zero wider than that, the
+    stretch is one of the undecided ranges, and ``value`` is its end (the
+    first decided-unstable value): the zero lies in it, no closer.
+    """
     if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
         raise UsageError("lo, hi", f"need finite lo < hi (got lo={lo}, hi={hi})")
     # over more than three decades the samples are spaced evenly in log: a range 1e-6 .. 1e9 still
     # samples every decade as finely as 1 .. 100 is sampled
     grid = np.geomspace(lo, hi, samples) if lo > 0 and hi / lo > 1e3 else np.linspace(lo, hi, samples)
     Z, T = smallest_scaled_eigenvalue(grasps_at(grid))
+    D = decision_of(Z, T)
 
     def f(x, rows):
         return smallest_scaled_eigenvalue(grasps_at(np.asarray(x, float)))[0]
 
-    c = first_crossings(grid, decision_of(Z, T), f)
+    c = first_crossings(grid, D, f)
     value = float(c.value[0]) if np.isfinite(c.value[0]) else None
-    ranges, row = [], c.undecided[0]
-    k = 0
-    while k < row.size:
-        if row[k]:
+    ranges = _runs(grid, c.undecided[0])
+    if c.crossed[0]:
+        j = int(np.argmax(D == NOT_POSITIVE))
+        i = int(np.flatnonzero(D[:j] == POSITIVE)[-1])
+
+        def decision_at(x):
+            return decision_of(*smallest_scaled_eigenvalue(grasps_at(np.asarray(x, float))))
+
+        a, b = refine_crossing(decision_at, float(grid[i]), float(grid[j]))
+        if b - a <= ROOT_XTOL:
+            value = 0.5 * (a + b)
+        else:  # float64 cannot tell the sign between a and b: the zero lies there
+            value = b
+            ranges = sorted(ranges + [(a, b)])
+    return Crossing(value, tuple(ranges))
+
+
+def _runs(grid: np.ndarray, flags: np.ndarray) -> list:
+    """The (from, to) values of each run of True in ``flags`` along ``grid``."""
+    ranges, k = [], 0
+    while k < flags.size:
+        if flags[k]:
             start = k
-            while k + 1 < row.size and row[k + 1]:
+            while k + 1 < flags.size and flags[k + 1]:
                 k += 1
             ranges.append((float(grid[start]), float(grid[k])))
         k += 1
-    return Crossing(value, tuple(ranges))
+    return ranges
+
+
+def refine_crossing(decision_at, a: float, b: float, xtol: float = ROOT_XTOL, points: int = 33):
+    """Where the verdict changes between a (decided stable) and b (decided unstable): (lo, hi).
+
+    ``decision_at(xs)`` gives the verdict (:func:`decision_of`: 1, -1, 0
+    undecided, NaN) at an array of values.  Bracketing by k-section: each
+    round samples ``points`` values evenly in the bracket and keeps the
+    last decided-stable value before the first decided-unstable one.  When
+    they are neighbours the bracket shrinks; when undecided (or NaN) values
+    lie between, each edge of that stretch is located the same way.  Returns
+    lo (decided stable) and hi (decided unstable) with hi - lo <= xtol, or
+    the edges of the stretch between them where float64 cannot tell the sign
+    (each to xtol).  Every value is a verdict, never an extrapolation, so the
+    result holds whatever the smoothness of the eigenvalue.
+    """
+    def edge(lo, hi, side):
+        # lo has the property (stable for side 1, unstable for side -1 seen from hi), hi lacks it
+        while hi - lo > xtol:
+            xs = np.linspace(lo, hi, points)
+            d = decision_at(xs)
+            ok = d == side if side == POSITIVE else d != NOT_POSITIVE
+            ok[0], ok[-1] = True, False
+            k = int(np.argmin(ok))  # the first value without the property
+            new = float(xs[k - 1]), float(xs[k])
+            if new == (lo, hi):
+                break
+            lo, hi = new
+        return lo, hi
+
+    while b - a > xtol:
+        xs = np.linspace(a, b, points)
+        d = decision_at(xs)
+        d[0], d[-1] = POSITIVE, NOT_POSITIVE
+        j = int(np.argmax(d == NOT_POSITIVE))
+        i = int(np.flatnonzero(d[:j] == POSITIVE)[-1])
+        if j == i + 1:
+            if (float(xs[i]), float(xs[j])) == (a, b):
+                break
+            a, b = float(xs[i]), float(xs[j])
+            continue
+        lo = edge(float(xs[i]), float(xs[i + 1]), POSITIVE)[0]
+        hi = edge(float(xs[j - 1]), float(xs[j]), NOT_POSITIVE)[1]
+        return lo, hi
+    return a, b

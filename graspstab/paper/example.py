@@ -267,10 +267,26 @@ def critical_curvature(case: int, lo: float = 1.0, hi: float = 100.0, samples: i
     [lo, hi] (a zero touched between two samples without a change of sign is
     not seen).  ``lo`` and ``hi`` must lie in ``RANGES["kappa_co"]``.
 
+    Where float64 cannot decide the verdict (:func:`critical_crossing` lists
+    those ranges) before the first kappa_co decided unstable, the answer is
+    not known: :class:`graspstab.errors.UndecidedError` is raised, naming the
+    ranges, rather than None (stable, which was not found) or a value that
+    would only be an upper bound.
+
     >>> round(critical_curvature(1), 3) > 40.0
     True
     """
-    return critical_crossing(case, lo, hi, samples, **overrides).value
+    from ..errors import UndecidedError
+
+    c = critical_crossing(case, lo, hi, samples, **overrides)
+    before = [r for r in c.undecided if c.value is None or r[0] < c.value]
+    if before:
+        spans = ", ".join(f"[{a:.10g}, {b:.10g}]" for a, b in before[:3]) + (", ..." if len(before) > 3 else "")
+        known = ("the first kappa_co decided unstable is {:.10g} 1/m".format(c.value) if c.value is not None
+                 else "no kappa_co in [{:g}, {:g}] is decided unstable".format(float(lo), float(hi)))
+        raise UndecidedError("kappa_co", f"case {case}: float64 cannot decide the verdict for kappa_co in {spans} "
+                             f"1/m, so where the grasp stops being stable is not known ({known})")
+    return c.value
 
 
 def critical_crossing(case: int, lo: float = 1.0, hi: float = 100.0, samples: int = 2001, **overrides):
