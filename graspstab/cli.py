@@ -10,6 +10,7 @@ and one line on stderr, never a traceback.
 from __future__ import annotations
 
 import argparse
+import errno
 import json
 import os
 import sys
@@ -447,19 +448,53 @@ def main(argv=None) -> int:
     try:
         with np.errstate(all="ignore"), warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
-            return COMMANDS[args.command](args)
+            code = COMMANDS[args.command](args)
+        if sys.stdout is None:  # started with its standard output closed: print() wrote nowhere
+            raise OSError(errno.EBADF, "the standard output is closed")
+        sys.stdout.flush()  # a full disk or a closed pipe shows here, not at exit
+        return code
     except GraspstabError as exc:
         sys.stderr.write(f"{PROG} {args.command}: error: {exc}\n")
         return 2
-    except BrokenPipeError:  # e.g. piped into `head`
-        return 0
-    except Exception as exc:  # a bug in graspstab, not bad input: one line all the same
-        if os.environ.get("GRASPSTAB_TRACEBACK"):
-            raise
-        try:
-            text = one_line(exc)[:300]
-        except Exception:  # noqa: BLE001 - an exception whose text cannot be made
-            text = ""
-        sys.stderr.write(f"{PROG} {args.command}: internal error (a bug in graspstab, please report it; "
-                         f"GRASPSTAB_TRACEBACK=1 shows where): {type(exc).__name__}: {text}\n")
-        return 1
+    except OSError as exc:
+        if not _output_error(exc):
+            return _internal_error(args, exc)
+        _silence_stdout()
+        sys.stderr.write(f"{PROG} {args.command}: error: cannot write the output: "
+                         f"{exc.strerror or type(exc).__name__}\n")
+        return 2
+    except Exception as exc:  # noqa: BLE001 - a bug in graspstab, not bad input: one line all the same
+        return _internal_error(args, exc)
+
+
+#: errno values of a write that failed for the user's reasons: a full disk or quota, a closed pipe, a
+#: file too large, a device error.
+_OUTPUT_ERRNOS = {errno.ENOSPC, errno.EPIPE, errno.EDQUOT, errno.EFBIG, errno.EIO, errno.EBADF}
+
+
+def _output_error(exc: OSError) -> bool:
+    """Whether an OSError that reached main is the standard output failing (nothing else writes unchecked)."""
+    return isinstance(exc, BrokenPipeError) or exc.errno in _OUTPUT_ERRNOS
+
+
+def _silence_stdout() -> None:
+    """Point the standard output at os.devnull, so that flushing what is left at exit cannot fail again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):  # no real file behind sys.stdout (a test's capture)
+        pass
+
+
+def _internal_error(args, exc: Exception) -> int:
+    """A bug in graspstab, not bad input: one line all the same (the traceback with GRASPSTAB_TRACEBACK=1)."""
+    if os.environ.get("GRASPSTAB_TRACEBACK"):
+        raise exc
+    try:
+        text = one_line(exc)[:300]
+    except Exception:  # noqa: BLE001 - an exception whose text cannot be made
+        text = ""
+    sys.stderr.write(f"{PROG} {args.command}: internal error (a bug in graspstab, please report it; "
+                     f"GRASPSTAB_TRACEBACK=1 shows where): {type(exc).__name__}: {text}\n")
+    return 1

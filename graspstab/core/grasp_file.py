@@ -29,6 +29,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import stat
 import sys
 from functools import lru_cache
 from importlib import resources
@@ -216,15 +217,46 @@ def grasp_from_dict(doc) -> Grasp:
     return grasp
 
 
+def _kind(mode: int) -> str:
+    """What a file that is not a regular file is, in words."""
+    for test, name in ((stat.S_ISFIFO, "a named pipe (FIFO)"), (stat.S_ISCHR, "a character device"),
+                       (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket")):
+        if test(mode):
+            return name
+    return "not a regular file"
+
+
 def _read(path: Path) -> str:
+    """The text of a regular file, at most MAX_FILE_BYTES + 1 bytes of it.
+
+    Anything that is not a regular file (a named pipe, a device, a socket) is refused at once:
+    reading it could wait forever or never end.  The file is opened without blocking and checked
+    again once open, so that a pipe put in its place meanwhile is refused too.
+    """
     source = str(path)
     try:
-        with open(path, "rb") as fh:
+        mode = os.stat(path).st_mode
+        if stat.S_ISDIR(mode):
+            raise IsADirectoryError
+        if not stat.S_ISREG(mode):
+            raise GraspError("", f"is {_kind(mode)}, not a grasp file (graspstab reads regular files only)", source)
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+        with os.fdopen(fd, "rb") as fh:
+            mode = os.fstat(fh.fileno()).st_mode
+            if not stat.S_ISREG(mode):
+                raise GraspError("", f"is {_kind(mode)}, not a grasp file (graspstab reads regular files only)",
+                                 source)
             data = fh.read(MAX_FILE_BYTES + 1)
+    except GraspError:
+        raise
     except FileNotFoundError:
         raise GraspError("", "no such file", source) from None
     except IsADirectoryError:
         raise GraspError("", "is a directory, not a grasp file", source) from None
+    except NotADirectoryError:
+        raise GraspError("", "no such file (a part of the path is not a folder)", source) from None
+    except PermissionError:
+        raise GraspError("", "cannot be read (permission denied)", source) from None
     except (OSError, ValueError) as exc:  # ValueError: a NUL in the path
         raise GraspError("", f"cannot be read ({exc.__class__.__name__}: {exc})", source) from None
     if len(data) > MAX_FILE_BYTES:
@@ -249,6 +281,8 @@ def load_grasp(path_or_dict) -> Grasp:
     if not isinstance(path_or_dict, str | os.PathLike):
         raise UsageError("path_or_dict", "must be the path of a grasp file (a str or os.PathLike) or a grasp-file "
                          f"dict (got {describe(path_or_dict)})")
+    if not os.fspath(path_or_dict):
+        raise GraspError("", "the path is empty (give the path of a grasp file)")
     path = Path(path_or_dict)
     source = str(path)
     text = _read(path)

@@ -355,10 +355,21 @@ def restrict_array(arr, batch_ndim: int, index: tuple, trailing: int = 0):
 _VECTOR_FIELDS = {"position", "normal", "stiffness", "force", "centre"}
 
 
-def _first_bad(mask: np.ndarray, values: np.ndarray) -> str:
-    """The first value where mask holds, for the message."""
+def first_bad(mask: np.ndarray, values: np.ndarray) -> str:
+    """The first value where mask holds, for the message, with its index when there are several values
+    (a batch: "-3 at index [4]", the index into the field's array, components last)."""
     mask = np.asarray(mask)
-    return f"{float(np.broadcast_to(values, mask.shape)[mask].flat[0]):.10g}"
+    value = f"{float(np.broadcast_to(values, mask.shape)[mask].flat[0]):.10g}"
+    return value if mask.ndim == 0 else f"{value} at index {_index(mask)}"
+
+
+_first_bad = first_bad
+
+
+def _index(mask: np.ndarray) -> str:
+    """The index of the first True of mask (not 0-d), as "[i, j]"."""
+    at = np.unravel_index(int(np.argmax(mask)), mask.shape)
+    return "[" + ", ".join(str(int(k)) for k in at) + "]"
 
 
 def _g(x: float) -> str:
@@ -397,8 +408,9 @@ def _validate(g: Grasp) -> tuple[int, ...]:
 
     def check_finite(arr, path):
         if not np.all(np.isfinite(arr)):
-            bad = arr[~np.isfinite(arr)].flat[0]
-            raise GraspError(path, f"must be a finite number (got {bad})")
+            bad = ~np.isfinite(arr)
+            at = "" if arr.ndim == 0 else f" at index {_index(bad)}"
+            raise GraspError(path, f"must be a finite number (got {arr[bad].flat[0]}{at})")
 
     def check_normal(arr, path):
         length = np.hypot(arr[..., 0], arr[..., 1])

@@ -67,14 +67,14 @@ def check_parameter(name: str, values, what: str | None = None, flat_ok: bool = 
     what = what or name
     arr = model.as_float_array(values, what)
     if not np.all(np.isfinite(arr)):
-        raise GraspError(what, f"must be finite (got {arr[~np.isfinite(arr)].flat[0]})")
+        raise GraspError(what, f"must be finite (got {model.first_bad(~np.isfinite(arr), arr)})")
     lo, hi, unit, why = RANGES[name]
     bad = (arr < lo) | (arr > hi)
     if flat_ok:
         bad &= arr != 0
-    if np.any(bad):
+    if np.any(bad):  # the value, and its index in a batch
         raise GraspError(what, f"must be between {lo:g} and {hi:g} {unit}{' (or 0)' if flat_ok else ''} "
-                         f"(got {arr[bad].flat[0]:g}): {why}")
+                         f"(got {model.first_bad(bad, arr)}): {why}")
     return arr
 
 
