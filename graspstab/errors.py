@@ -33,7 +33,7 @@ class GraspstabError(ValueError):
         self.field = field
         self.problem = problem
         self.source = source
-        parts = [one_line(p) for p in (source, field, problem) if p]
+        parts = [text for text in (one_line(p) if p is not None else "" for p in (source, field, problem)) if text]
         super().__init__(": ".join(parts))
 
     def with_source(self, source: str):

@@ -231,3 +231,8 @@ def finger_frame(grasp: Grasp, i: int, finger: Finger) -> FingerFrame:
         _, oi, j = held[0]
         raise UsageError("finger", f"{grasp.finger_label(oi, j)} holds objects[{oi}], not objects[{i}]")
     raise UsageError("finger", f"not one of the fingers of this grasp's objects[{i}]")
+
+
+from .args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

@@ -304,3 +304,8 @@ def load_grasp(path_or_dict) -> Grasp:
 def dumps(grasp: Grasp) -> str:
     """The grasp as the text of a grasp file (indented JSON)."""
     return json.dumps(grasp.to_dict(), indent=2)
+
+
+from .args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

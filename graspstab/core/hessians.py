@@ -553,3 +553,8 @@ def H_fd_kind(frame: FingerFrame, rtol: float = 1e-9):
     zero = np.abs(lam) <= rtol * size
     rank_one = np.all(zero[..., :-1], axis=-1) & (lam[..., -1] > 0)
     return rank_one, lam[..., 0] < -rtol * size[..., 0]
+
+
+from .args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

@@ -538,3 +538,8 @@ def _validate(g: Grasp) -> tuple[int, ...]:
         return tuple(int(n) for n in np.broadcast_shapes(*shapes))
     except ValueError:
         raise GraspError("", f"the arrays of this batch do not broadcast together (shapes {shapes})") from None
+
+
+from .args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

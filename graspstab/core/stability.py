@@ -226,7 +226,8 @@ def jacobi_eigh(H: np.ndarray, sweeps: int = 40):
                     size = np.sqrt(np.abs(app * aqq))
                     off = np.maximum(off, np.where(apq == 0, 0.0, np.abs(apq) / np.where(size > 0, size, _TINY)))
                     theta = (aqq - app) / (2.0 * apq)
-                    t = np.where(apq == 0, 0.0, np.where(theta >= 0, 1.0, -1.0) / (np.abs(theta) + np.hypot(1.0, theta)))
+                    t = np.where(theta >= 0, 1.0, -1.0) / (np.abs(theta) + np.hypot(1.0, theta))
+                    t = np.where(apq == 0, 0.0, t)
                     t = np.where(np.isfinite(t), t, 0.0)
                     c = 1.0 / np.sqrt(1.0 + t * t)
                     sn = t * c
@@ -378,6 +379,9 @@ class Analysis:
     """
 
     def __init__(self, grasp: Grasp):
+        from .args import as_grasp
+
+        grasp = as_grasp(grasp)  # a path or a grasp-file dict is read; anything else is refused
         self.grasp = grasp  # the grasp analysed
         v = _verdicts(grasp)
         self.in_equilibrium = v.in_equilibrium  # condition 1 of the Appendix, (...)
@@ -699,3 +703,8 @@ def refine_crossing(decision_at, a: float, b: float, xtol: float = ROOT_XTOL, po
         hi = edge(float(xs[j - 1]), float(xs[j]), NOT_POSITIVE)[1]
         return lo, hi
     return a, b
+
+
+from .args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

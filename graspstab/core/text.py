@@ -56,3 +56,8 @@ def matrix(m, digits: int = 4, scale=None) -> str:
     m = np.asarray(m, float)
     scale = np.max(np.abs(m)) if scale is None else scale
     return "\n".join(vector(row, digits, scale) for row in m)
+
+
+from .args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

@@ -130,3 +130,8 @@ def finger_displacement(alpha: np.ndarray, beta, frame: FingerFrame) -> np.ndarr
     """
     dx_c, _ = finger_contact_displacement(alpha, frame)
     return dx_c + np.einsum("...ij,...j->...i", rot(beta) - np.eye(2), frame.c_p_f)
+
+
+from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

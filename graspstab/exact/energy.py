@@ -80,3 +80,8 @@ def potential_energy(grasp: Grasp, eps, betas=None) -> np.ndarray:
             beta = sliding_beta(alpha, frame)
         total = total + finger_energy(alpha, beta, frame)
     return total
+
+
+from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

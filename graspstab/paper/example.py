@@ -282,8 +282,8 @@ def critical_curvature(case: int, lo: float = 1.0, hi: float = 100.0, samples: i
     before = [r for r in c.undecided if c.value is None or r[0] < c.value]
     if before:
         spans = ", ".join(f"[{a:.10g}, {b:.10g}]" for a, b in before[:3]) + (", ..." if len(before) > 3 else "")
-        known = ("the first kappa_co decided unstable is {:.10g} 1/m".format(c.value) if c.value is not None
-                 else "no kappa_co in [{:g}, {:g}] is decided unstable".format(float(lo), float(hi)))
+        known = (f"the first kappa_co decided unstable is {c.value:.10g} 1/m" if c.value is not None
+                 else f"no kappa_co in [{float(lo):g}, {float(hi):g}] is decided unstable")
         raise UndecidedError("kappa_co", f"case {case}: float64 cannot decide the verdict for kappa_co in {spans} "
                              f"1/m, so where the grasp stops being stable is not known ({known})")
     return c.value

@@ -259,3 +259,8 @@ def relative_difference(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``max(abs(a - b)) / max(abs(b))`` over the last two axes (the last axis for vectors)."""
     axes = (-1, -2) if np.ndim(b) >= 2 else (-1,)
     return np.max(np.abs(a - b), axis=axes) / np.max(np.abs(b), axis=axes)
+
+
+from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

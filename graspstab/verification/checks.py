@@ -114,3 +114,8 @@ def finite_difference_hessian(grasp: Grasp, steps=None) -> np.ndarray:
             points[a, b, :, b] += signs[:, 1] * h[b]
     U = potential_energy(grasp, points)
     return np.einsum("abk,k->ab", U, signs[:, 0] * signs[:, 1]) / (4 * np.outer(h, h))
+
+
+from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

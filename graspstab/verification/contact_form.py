@@ -91,3 +91,8 @@ def identities() -> list[Identity]:
             diff = simplify(paper - rearranged)
         out.append(Identity(name, paper, rearranged, diff))
     return out
+
+
+from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

@@ -113,3 +113,8 @@ def oracle(grasp: Grasp, dps: int = DIGITS) -> Oracle:
                 S[a, b] = H[a, b] * d[a] * d[b]
         lam_s = sorted(mpmath.eigsy(S, eigvals_only=True, overwrite_a=False))
     return Oracle(H, list(lam), list(lam_s))
+
+
+from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

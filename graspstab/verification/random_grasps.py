@@ -68,3 +68,8 @@ def random_grasps(n: int, seed: int = 0, concave_probability: float = 0.3) -> li
     """n random grasps from a seeded generator (reproducible)."""
     rng = np.random.default_rng(seed)
     return [random_grasp(rng, concave_probability) for _ in range(n)]
+
+
+from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

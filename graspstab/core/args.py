@@ -1,0 +1,171 @@
+"""What the public functions take: their arguments checked, and nothing but graspstab's errors let out.
+
+:func:`checked` wraps a public function.  Before the call, every argument whose
+annotation it knows is checked, and a wrong one raises
+:class:`~graspstab.errors.UsageError` naming the argument and what it takes:
+
+* ``Grasp``: a :class:`~graspstab.core.model.Grasp`; a grasp file's path (str or
+  os.PathLike) or a grasp-file dict is read by :func:`~graspstab.core.grasp_file.load_grasp`
+  (its GraspError, naming the file and the field, when it is not a grasp);
+* ``np.ndarray``, ``float``: a real number or an array of real numbers (no text, bool,
+  complex, None, ragged nesting); ``int``: a whole number; ``bool``; ``str``;
+* a class of graspstab's (``FingerFrame``, ``Motion``, ...): an instance of it;
+* ``X | None``: also None.
+
+An argument of another value that the function cannot use (a shape it cannot
+broadcast, an index out of range, an object without the attributes it reads)
+makes numpy or Python raise deep inside; that too leaves as a UsageError,
+naming the function and what went wrong, never as a TypeError or AttributeError.
+"""
+
+from __future__ import annotations
+
+import functools
+import inspect
+import numbers
+import os
+
+import numpy as np
+
+from ..errors import GraspstabError, UsageError, describe, one_line
+
+#: What a call with arguments the function cannot use raises deep inside (converted to UsageError).
+FOREIGN = (TypeError, ValueError, IndexError, AttributeError, KeyError, np.linalg.LinAlgError, OverflowError,
+           ZeroDivisionError, RecursionError)
+
+
+def as_grasp(value, name: str = "grasp"):
+    """``value`` as a Grasp: a Grasp as it is, a path or a grasp-file dict through load_grasp, else UsageError."""
+    from .grasp_file import load_grasp
+    from .model import Grasp
+
+    if isinstance(value, Grasp):
+        return value
+    if isinstance(value, dict | str | os.PathLike):
+        return load_grasp(value)
+    raise UsageError(name, "must be a Grasp, or a grasp file's path or dict (read by graspstab.load_grasp) "
+                     f"(got {describe(value)})")
+
+
+def _real_array(value) -> bool:
+    """Whether value is a real number or an array (nested sequence) of real numbers."""
+    if isinstance(value, bool | np.bool_):
+        return False
+    if isinstance(value, numbers.Real):
+        return True
+    if isinstance(value, np.ndarray):
+        return value.dtype.kind in "iuf" or value.dtype.kind == "O" and all(_real_array(x) for x in value.flat)
+    if isinstance(value, list | tuple):
+        try:
+            arr = np.asarray(value)
+        except (ValueError, TypeError):  # ragged
+            return False
+        return arr.dtype.kind in "iuf" or arr.dtype.kind == "O" and all(_real_array(x) for x in arr.flat)
+    return False
+
+
+def _whole(value) -> bool:
+    return isinstance(value, numbers.Integral) and not isinstance(value, bool | np.bool_)
+
+
+_WHAT = {
+    "np.ndarray": ("a number or an array of numbers", _real_array),
+    "float": ("a number or an array of numbers", _real_array),
+    "int": ("a whole number", _whole),
+    "bool": ("True or False", lambda v: isinstance(v, bool | np.bool_)),
+    "str": ("a string", lambda v: isinstance(v, str)),
+    "dict": ("a dict", lambda v: isinstance(v, dict)),
+}
+
+
+def _checker(annotation: str, namespace: dict):
+    """(what it takes, test, convert) for an annotation string, or None when it is not one this knows."""
+    options = [a.strip() for a in annotation.split("|")]
+    optional = "None" in options
+    options = [a for a in options if a != "None"]
+    if options == ["Grasp"]:
+        return "grasp", optional
+    tests, words = [], []
+    for a in options:
+        if a in _WHAT:
+            words.append(_WHAT[a][0])
+            tests.append(_WHAT[a][1])
+            continue
+        cls = namespace.get(a)
+        if not (isinstance(cls, type) and cls.__module__.startswith("graspstab")):
+            return None  # an annotation this does not know: left to the function
+        words.append(f"a {a}")
+        tests.append(lambda v, cls=cls: isinstance(v, cls))
+    if not tests:
+        return None
+    what = " or ".join(dict.fromkeys(words)) + (" or None" if optional else "")
+    return (what, lambda v: (optional and v is None) or any(t(v) for t in tests)), optional
+
+
+def checked(func):
+    """``func`` with its arguments checked (module docstring) and foreign exceptions raised as UsageError."""
+    if not inspect.isfunction(func):
+        raise UsageError("func", f"must be a function (got {describe(func)})")
+    sig = inspect.signature(func)
+    checks = {}
+    for p in sig.parameters.values():
+        ann = p.annotation
+        if isinstance(ann, str):
+            c = _checker(ann, func.__globals__)
+            if c is not None:
+                checks[p.name] = c
+    generator = inspect.isgeneratorfunction(func)
+
+    @functools.wraps(func)
+    def wrapper(*args, **kwargs):
+        try:
+            bound = sig.bind(*args, **kwargs)
+        except TypeError as exc:
+            raise UsageError(f"{func.__name__}()", one_line(exc)) from None
+        changed = False
+        for name, (check, optional) in checks.items():
+            if name not in bound.arguments:
+                continue
+            value = bound.arguments[name]
+            if check == "grasp":
+                if value is None and optional:
+                    continue
+                grasp = as_grasp(value, name)
+                if grasp is not value:
+                    bound.arguments[name], changed = grasp, True
+            else:
+                what, test = check
+                kind = sig.parameters[name].kind
+                values = value if kind is inspect.Parameter.VAR_POSITIONAL else (value,)
+                for v in values:
+                    if not test(v):
+                        raise UsageError(name, f"must be {what} (got {describe(v)})")
+        if changed:
+            args, kwargs = bound.args, bound.kwargs
+        if generator:
+            return func(*args, **kwargs)
+        try:
+            return func(*args, **kwargs)
+        except GraspstabError:
+            raise
+        except FOREIGN as exc:
+            raise UsageError(f"{func.__name__}()", "cannot be carried out with these arguments "
+                             f"({type(exc).__name__}: {one_line(exc)[:200]})") from None
+
+    wrapper.__wrapped__ = func
+    return wrapper
+
+
+def check_module(namespace: dict, names=None) -> None:
+    """Wrap with :func:`checked` every public function defined in the module whose globals are ``namespace``
+    (or those of ``names``): called at the end of a module."""
+    if not isinstance(namespace, dict) or not isinstance(namespace.get("__name__"), str):
+        raise UsageError("namespace", f"must be a module's globals() (got {describe(namespace)})")
+    module = namespace["__name__"]
+    for name in list(names or namespace):
+        f = namespace.get(name)
+        if name.startswith("_") or not inspect.isfunction(f) or f.__module__ != module:
+            continue
+        if getattr(f, "__wrapped__", None) is not None:
+            continue
+        namespace[name] = checked(f)
