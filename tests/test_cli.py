@@ -288,3 +288,103 @@ def test_a_bug_is_one_line_with_exit_1_not_a_traceback(capsys, monkeypatch):
     code, out, err = run(capsys, "table1")
     assert code == 1 and out == "" and err.count("\n") == 1 and "Traceback" not in err
     assert err.startswith("graspstab table1: internal error (a bug in graspstab") and "ZeroDivisionError" in err
+
+
+# -- issue 19: no claim float64 cannot back, no hang, the right kind of error ------------------------------
+def test_critical_never_reports_stable_where_float64_cannot_decide(capsys):
+    code, out, _ = run(capsys, "critical", "--param", "k=1e18")
+    lines = out.splitlines()
+    assert code == 0 and len(lines) == 6
+    for case in (1, 4):  # undecided over [1, 100]: neither "stays stable" nor a number
+        assert lines[case - 1] == (f"case {case}: undecided: float64 cannot decide the verdict for kappa_co in "
+                                   "[1, 100] 1/m, and no kappa_co in [1, 100] 1/m is decided unstable")
+    assert all("stays stable" not in line or "float64" not in line for line in lines)
+
+
+def test_critical_gives_the_stretch_where_float64_cannot_place_the_zero(capsys):
+    params = ["--param", "r=0.01385002465456269", "--param", "phi=0.8721545229616408", "--param",
+              "kappa_f=205.12225483551347", "--param", "k=78461.82772266543", "--param", "f_x=0.3518480223554058",
+              "--param", "kappa_c=-8.253677879683783e-06"]
+    code, out, _ = run(capsys, "critical", "--lo", "1e-6", "--hi", "1e6", *params)
+    line = out.splitlines()[1]
+    assert code == 0 and line.startswith("case 2: loses stability at kappa_co in [52547.05")
+    assert line.endswith("1/m (float64 cannot decide the verdict in between)")
+
+
+def test_analyze_prints_the_eigenvalues_of_the_verdicts_computation_at_kappa_co_1e9(tmp_path, capsys):
+    p = tmp_path / "g.json"
+    p.write_text(grasp_file_text(3, 1e9))
+    code, out, _ = run(capsys, "analyze", str(p))
+    eig = next(line for line in out.splitlines() if line.startswith("eigenvalues:"))
+    assert code == 0 and eig.startswith("eigenvalues: [-6.000000e-09  2.758621e+02") and "stable: no" in out
+    note = next(line for line in out.splitlines() if line.startswith("note:"))
+    assert "eigenvalue 1 (-6e-09 +- 2.2e-14) is not right to the 6 digits printed" in note
+
+
+def test_analyze_says_nothing_of_rounding_where_every_printed_digit_holds(tmp_path, capsys):
+    p = tmp_path / "g.json"
+    p.write_text(grasp_file_text(3, 30.0))
+    _, out, _ = run(capsys, "analyze", str(p))
+    assert "note:" not in out
+
+
+def grasp_file_text(case, kappa_co) -> str:
+    from graspstab.core import grasp_file
+
+    return grasp_file.dumps(paper.example_grasp(case, kappa_co))
+
+
+def test_analyze_refuses_a_named_pipe_at_once(tmp_path):
+    import os
+
+    fifo = tmp_path / "p.json"
+    os.mkfifo(fifo)
+    r = subprocess.run([sys.executable, "-m", "graspstab", "analyze", str(fifo)], capture_output=True, text=True,
+                       timeout=60)
+    assert r.returncode == 2 and r.stdout == ""
+    assert r.stderr == (f"graspstab analyze: error: {fifo}: is a named pipe (FIFO), not a grasp file "
+                        "(graspstab reads regular files only)\n")
+
+
+def test_simulate_refuses_a_device(capsys):
+    code, _, err = run(capsys, "simulate", "/dev/zero", "--nudge", "1e-4,0,0,0,0", "--time", "0.1")
+    assert code == 2 and err == ("graspstab simulate: error: /dev/zero: is a character device, not a grasp file "
+                                 "(graspstab reads regular files only)\n")
+
+
+def test_analyze_of_an_empty_path_says_the_path_is_empty(capsys):
+    code, _, err = run(capsys, "analyze", "")
+    assert code == 2 and err == "graspstab analyze: error: the path is empty (give the path of a grasp file)\n"
+
+
+@pytest.mark.parametrize("argv", [["table1"], ["example", "--case", "1", "--kappa-co", "30"]])
+def test_a_full_disk_is_one_line_exit_2_not_an_internal_error(argv):
+    with open("/dev/full", "w") as full:
+        r = subprocess.run([sys.executable, "-m", "graspstab", *argv], stdout=full, stderr=subprocess.PIPE,
+                           text=True, timeout=120)
+    assert r.returncode == 2
+    assert r.stderr == f"graspstab {argv[0]}: error: cannot write the output: No space left on device\n"
+
+
+def test_analyze_into_a_full_disk_is_one_line_exit_2(tmp_path):
+    p = tmp_path / "g.json"
+    p.write_text(grasp_file_text(1, 30.0))
+    with open("/dev/full", "w") as full:
+        r = subprocess.run([sys.executable, "-m", "graspstab", "analyze", str(p)], stdout=full,
+                           stderr=subprocess.PIPE, text=True, timeout=120)
+    assert (r.returncode, r.stderr) == (2, "graspstab analyze: error: cannot write the output: No space left on "
+                                           "device\n")
+
+
+def test_a_closed_pipe_or_standard_output_is_one_line_exit_2():
+    r = subprocess.run([sys.executable, "-m", "graspstab", "table1"], stdout=subprocess.DEVNULL,
+                       stderr=subprocess.PIPE, text=True, timeout=120, close_fds=True,
+                       preexec_fn=lambda: __import__("os").close(1))
+    assert (r.returncode, r.stderr) == (2, "graspstab table1: error: cannot write the output: the standard output "
+                                           "is closed\n")
+    reader = subprocess.Popen([sys.executable, "-c", "pass"], stdin=subprocess.PIPE)
+    reader.wait()  # a pipe whose reader is gone
+    r = subprocess.run([sys.executable, "-m", "graspstab", "example", "--case", "1", "--kappa-co", "30"],
+                       stdout=reader.stdin, stderr=subprocess.PIPE, text=True, timeout=120)
+    reader.stdin.close()
+    assert (r.returncode, r.stderr) == (2, "graspstab example: error: cannot write the output: Broken pipe\n")

@@ -68,8 +68,17 @@ def _whole(value) -> bool:
     return isinstance(value, numbers.Integral) and not isinstance(value, bool | np.bool_)
 
 
+def _array(value) -> bool:
+    """Whether value is a number, a bool or an array of them (an np.ndarray argument may be a mask)."""
+    if isinstance(value, bool | np.bool_):
+        return True
+    if isinstance(value, np.ndarray) and value.dtype.kind == "b":
+        return True
+    return _real_array(value)
+
+
 _WHAT = {
-    "np.ndarray": ("a number or an array of numbers", _real_array),
+    "np.ndarray": ("a number or an array of numbers", _array),
     "float": ("a number or an array of numbers", _real_array),
     "int": ("a whole number", _whole),
     "bool": ("True or False", lambda v: isinstance(v, bool | np.bool_)),

@@ -671,12 +671,13 @@ def refine_crossing(decision_at, a: float, b: float, xtol: float = ROOT_XTOL, po
     lie between, each edge of that stretch is located the same way.  Returns
     lo (decided stable) and hi (decided unstable) with hi - lo <= xtol, or
     the edges of the stretch between them where float64 cannot tell the sign
-    (each to xtol).  Every value is a verdict, never an extrapolation, so the
+    (each to xtol / 4).  Every value is a verdict, never an extrapolation, so the
     result holds whatever the smoothness of the eigenvalue.
     """
     def edge(lo, hi, side):
-        # lo has the property (stable for side 1, unstable for side -1 seen from hi), hi lacks it
-        while hi - lo > xtol:
+        # lo has the property (stable for side 1, unstable for side -1 seen from hi), hi lacks it; each edge
+        # to xtol / 4, so that a stretch of no width is found narrower than xtol
+        while hi - lo > xtol / 4:
             xs = np.linspace(lo, hi, points)
             d = decision_at(xs)
             ok = d == side if side == POSITIVE else d != NOT_POSITIVE
