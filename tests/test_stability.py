@@ -90,3 +90,24 @@ def test_sweep_of_is_stable_agrees_with_critical_curvature(case):
     k = paper.critical_curvature(case)
     expected = kappa < k if k is not None else np.ones_like(kappa, bool)
     assert np.array_equal(gs.is_stable(paper.example_grasp(case, kappa)), expected)
+
+
+def test_a_rejected_batch_names_the_bad_elements_index():
+    """Issue 19: the value and where it is in the batch (components last), for the records and the example."""
+    from dataclasses import replace
+
+    from graspstab.errors import GraspError
+
+    g = paper.example_grasp(1, 30.0)
+    f = g.objects[0].fingers[0]
+    bad = replace(f, stiffness=np.array([[500.0, 500.0], [500.0, 500.0], [500.0, -4.0]]))
+    with pytest.raises(GraspError, match=r"^objects\[0\]\.fingers\[0\]\.stiffness: must be > 0 \(got -4 at index "
+                                         r"\[2, 1\]\)$"):
+        Grasp((GraspedObject(g.objects[0].contact, (bad,) + g.objects[0].fingers[1:]), g.objects[1]), False)
+    with pytest.raises(GraspError, match=r"^kappa_co: must be between 1e-06 and 1e\+09 1/m \(or 0\) "
+                                         r"\(got -1 at index \[2\]\)"):
+        paper.example_grasp(1, np.array([30.0, 40.0, -1.0]))
+    with pytest.raises(GraspError, match=r"^kappa_co: must be finite \(got nan at index \[1, 0\]\)"):
+        paper.example_grasp(1, np.array([[30.0], [np.nan]]))
+    with pytest.raises(GraspError, match=r"^kappa_co: must be between .* \(got -1\)"):  # a single value: no index
+        paper.example_grasp(1, -1.0)
