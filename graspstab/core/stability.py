@@ -24,6 +24,16 @@ factors S - 2 tau I and S + 2 tau I as L D L^T (all pivots positive exactly
 when the matrix is positive definite), batched, and asks the eigenvalues only
 for the grasps it cannot decide.  :func:`is_stable` and :func:`analyze` work
 chunk by chunk, so that a batch of any size needs memory for its verdicts only.
+
+**The numbers printed with it.**  LAPACK's eigenvalues of H are right to
+about eps norm(H), which swamps the small ones of a graded H (kappa_co 1e9:
+entries of 1e18 next to 2); where an eigenvalue falls below 1e-6 of the largest
+they are redone by Jacobi rotations (:func:`accurate_eigh`), right to the
+rounding of the same scaled matrix S (:func:`eigenvalue_error`), so that the
+smallest printed has the verdict's sign.  A critical value of a parameter
+(:func:`crossing`) is located on the verdict itself (:func:`refine_crossing`):
+to :data:`ROOT_XTOL` where float64 decides the sign on both sides, and
+otherwise as the stretch where it cannot, reported as undecided.
 """
 
 from __future__ import annotations
