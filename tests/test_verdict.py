@@ -114,14 +114,19 @@ def test_the_verdict_does_not_depend_on_the_unit_of_length(unit):
 
 
 def test_critical_curvature_with_very_stiff_springs_stays_at_one_over_r():
-    """As k grows, case 1's critical kappa_co stays 1/r = 50 (the spin about the centre costs nothing there);
-    at small kappa_co, where float64 cannot resolve the softest motion under springs of 1e15 N/m, the
-    verdict says undecided instead of crossing early."""
-    for k, resolution in ((500.0, 1e-9), (1e9, 1e-6), (1e13, 1e-6), (1e15, 1e-4)):
+    """As k grows, case 1's critical kappa_co stays 1/r = 50 (the spin about the centre costs nothing there).
+    Where float64 cannot tell the sign near it (springs of 1e9 N/m and more: S's eigenvalue there is
+    rounding), the crossing is the stretch it cannot decide, which holds 50, ending at the value given
+    (the first decided-unstable kappa_co); never a value off the zero without a word."""
+    for k, width in ((500.0, 0.0), (1e9, 1e-4), (1e13, 0.5), (1e15, 20.0)):
         c = stability.crossing(lambda x, k=k: paper.example_grasp(1, x, k=k), 1.0, 100.0)
-        assert c.value == pytest.approx(50.0, abs=resolution), k  # near the root S's eigenvalue is rounding
-        if k <= 1e9:
-            assert c.undecided == ()
+        stretch = [(a, b) for a, b in c.undecided if b == c.value]
+        if not stretch:
+            assert c.value == pytest.approx(50.0, abs=1e-9), k
+            assert k > 1e9 or c.undecided == ()
+        else:
+            (a, b), = stretch
+            assert a <= 50.0 <= b and b - a <= width, (k, a, b)
 
 
 def test_an_undecided_grasp_is_not_stable_and_says_why():
