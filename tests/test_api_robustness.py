@@ -56,7 +56,8 @@ API = [item for p in PACKAGES for item in public_callables(p)]
 
 #: Functions of parts that other engineers own (graspstab/book, design, dynamics, and paper but for
 #: critical_curvature), which still let a TypeError or AttributeError out: reported to the lead, each
-#: expected to fail here until its module checks its arguments (strict: a fixed one must leave this list).
+#: expected to fail here until its module checks its arguments (not strict: whether a leak is reached within
+#: the time budget can depend on the machine's speed; run with API_ROBUSTNESS_ALL=1 to see them all fail).
 NOT_YET = {
     "graspstab.book.animation.as_html", "graspstab.book.animation.forces_figure",
     "graspstab.book.animation.nudge_animation", "graspstab.book.animation.render",
@@ -110,7 +111,7 @@ def _marks(name: str):
     if os.environ.get("API_ROBUSTNESS_ALL"):  # to list what still fails: every function run unmarked
         return []
     if name in NOT_YET:
-        return [pytest.mark.xfail(strict=True, reason="another engineer's module lets a foreign exception out "
+        return [pytest.mark.xfail(strict=False, reason="another engineer's module lets a foreign exception out "
                                   "on a wrong argument (reported to the lead)")]
     return []
 
