@@ -78,6 +78,15 @@ def _positive(text: str) -> float:
     return value
 
 
+def _memory(text: str) -> int:
+    from .book import sandbox
+
+    try:
+        return sandbox.parse_memory(text)
+    except UsageError as exc:
+        raise argparse.ArgumentTypeError(exc.problem) from None
+
+
 #: The most points an axis of ``map`` may have (a 2000 x 2000 map takes some 10 s).
 MAP_POINTS = 2000
 
@@ -206,7 +215,20 @@ def build_parser() -> argparse.ArgumentParser:
                        "(book/assignments/), with its Otter autograder, locally (otter run, no Docker), and write "
                        "a CSV: one row per submission file, one column per question (points earned) and the total.")
     p.add_argument("submissions", metavar="SUBMISSIONS_DIR", help="the folder of submitted notebooks")
-    p.add_argument("--out", required=True, metavar="FILE", help="the CSV file to write, e.g. scores.csv")
+    p.add_argument("--out", required=True, metavar="FILE", help="the CSV file to write, e.g. scores.csv "
+                   "(also a status column: graded, timed out, crashed, out of memory, tampered; and notes)")
+    p.add_argument("--timeout", type=_positive, default=600.0, metavar="SECONDS",
+                   help="the time a submission may take in all; past it, it is stopped and keeps the points "
+                   "earned so far (default 600)")
+    p.add_argument("--cell-timeout", type=_positive, default=60.0, metavar="SECONDS",
+                   help="the time one cell may take; past it, the kernel is interrupted, the cell's question "
+                   "scores 0 (timed out) and grading goes on with the next cells (default 60)")
+    p.add_argument("--memory", type=_memory, default="2G", metavar="SIZE",
+                   help="the address space each process of a submission may use, e.g. 2G or 1536M (default 2G)")
+    p.add_argument("--isolation", choices=("auto", "bwrap", "none"), default="auto",
+                   help="run each submission in bubblewrap (bwrap: read-only files but its scratch folder, no "
+                   "network, its own /tmp and processes); auto (default) uses it when it works here, else "
+                   "warns and runs unisolated; none never uses it")
 
     p = sub.add_parser("simulate", help="simulate a nudge of a grasp file: the motion, its energy, the contact forces",
                        description="Nudge a grasp file's grasp and let it move (graspstab.dynamics): Lagrange's "
@@ -369,9 +391,12 @@ def cmd_grade(args) -> int:
     from .book import grading
 
     table = grading.grade_folder(args.submissions, args.out, progress=lambda line: print(line, flush=True),
-                                 note=lambda line: sys.stderr.write(f"{PROG} grade: note: {line}\n"))
+                                 note=lambda line: sys.stderr.write(f"{PROG} grade: note: {line}\n"),
+                                 timeout=args.timeout, cell_timeout=args.cell_timeout, memory=args.memory,
+                                 isolation=args.isolation,
+                                 warn=lambda line: sys.stderr.write(f"{PROG} grade: warning: {line}\n"))
     n = len(table)
-    print(f"wrote {args.out} ({n} submission{'' if n == 1 else 's'}, {len(table.columns) - 1} questions)")
+    print(f"wrote {args.out} ({n} submission{'' if n == 1 else 's'}, {len(table.columns) - 3} questions)")
     return 0
 
 

@@ -131,8 +131,8 @@ def _submission(release, questions, answers, path):
     nbformat.write(nb, path)
 
 
-def _grade(folder, out):
-    return subprocess.run([sys.executable, "-m", "graspstab", "grade", str(folder), "--out", str(out)],
+def _grade(folder, out, *options):
+    return subprocess.run([sys.executable, "-m", "graspstab", "grade", str(folder), "--out", str(out), *options],
                           capture_output=True, text=True, timeout=600)
 
 
@@ -154,28 +154,33 @@ def test_a_folder_of_submissions_grades_to_the_expected_csv(releases, tmp_path):
                 subs / "one_wrong.ipynb")
     _submission(release, questions, model | {raise_q: 'raise RuntimeError("a bug in my code")\n' + model[raise_q]},
                 subs / "raises.ipynb")
-    # a submission that ends its own kernel cannot be graded: 0 points and a note, the others graded all the same
+    # a submission that ends its own kernel keeps what it earned before (fd-hessian is the last question),
+    # is marked crashed, and the others are graded all the same
+    assert list(questions)[-1] == raise_q
     _submission(release, questions, model | {raise_q: "import os\nos._exit(1)"}, subs / "crash.ipynb")
     start = time.perf_counter()
     run = _grade(subs, tmp_path / "scores.csv")
     per_submission = (time.perf_counter() - start) / 5
     assert run.returncode == 0, run.stderr
-    assert run.stderr.splitlines() == [
-        "graspstab grade: note: crash.ipynb could not be run to the end (DeadKernelError: Kernel died): 0 points"]
+    assert [line for line in run.stderr.splitlines() if " warning: " not in line] == [
+        "graspstab grade: note: crash.ipynb: crashed: its kernel died (the code ended or crashed its own process); "
+        "scored what it earned before"]
     full = sum(points.values())
     expected = {"ada.ipynb": points,
                 "blank.ipynb": dict.fromkeys(points, 0),
-                "crash.ipynb": dict.fromkeys(points, 0),
+                "crash.ipynb": points | {raise_q: 0},
                 "one_wrong.ipynb": points | {wrong_q: 0},
                 "raises.ipynb": points | {raise_q: 0}}
     with open(tmp_path / "scores.csv", newline="") as f:
         rows = list(csv.reader(f))
-    assert rows[0] == ["submission", *questions, "total"]
+    assert rows[0] == ["submission", *questions, "total", "status", "notes"]
     assert [r[0] for r in rows[1:]] == sorted(expected)
     for row in rows[1:]:
         want = expected[row[0]]
-        assert [float(x) for x in row[1:]] == [*map(float, want.values()), float(sum(want.values()))], row[0]
-    assert float(rows[2][-1]) == 0 and float(rows[4][-1]) == full - points[wrong_q] < full
+        assert [float(x) for x in row[1:-2]] == [*map(float, want.values()), float(sum(want.values()))], row[0]
+        assert row[-2:] == (["crashed", "its kernel died (the code ended or crashed its own process); scored what it "
+                             "earned before"] if row[0] == "crash.ipynb" else ["graded", ""]), row[0]
+    assert float(rows[2][-3]) == 0 and float(rows[4][-3]) == full - points[wrong_q] < full
     assert f"graded ada.ipynb: {full} of {full} points" in run.stdout
     assert per_submission < 30, f"{per_submission:.1f} s per submission"
 
@@ -189,10 +194,15 @@ def test_model_answers_get_full_marks_in_every_assignment(releases, tmp_path):
         subs.mkdir()
         _submission(releases[name], questions, {q: e.solution_code for q, e in questions.items()},
                     subs / "model.ipynb")
-        run = _grade(subs, tmp_path / f"{name}.csv")
+        # unisolated, on purpose: the one-line warning says so, and the scores are the same
+        run = _grade(subs, tmp_path / f"{name}.csv", "--isolation", "none")
         assert run.returncode == 0, run.stderr
+        assert run.stderr == ("graspstab grade: warning: --isolation none: submissions run unisolated: their code can "
+                              "read, change and delete your files and use the network; only the time and memory "
+                              "limits apply\n")
         rows = list(csv.reader((tmp_path / f"{name}.csv").open()))
-        assert [float(x) for x in rows[1][1:]] == [*(float(e.points) for e in questions.values()),
+        assert rows[1][-2:] == ["graded", ""]
+        assert [float(x) for x in rows[1][1:-2]] == [*(float(e.points) for e in questions.values()),
                                                    float(sum(e.points for e in questions.values()))]
 
 

@@ -39,6 +39,7 @@ import nbformat
 import yaml
 
 from ..errors import UsageError, check_writable_folder
+from . import sandbox
 from .exercises import Exercise
 
 #: The folder of the committed master notebooks (written by book/make_assignments.py).
@@ -308,12 +309,14 @@ def _score(value: float) -> str:
 
 
 def scores_table(rows: list[dict], questions):
-    """The table of scores: one row per submission (``{"submission": name, question: points, ...}``),
-    one column per question in the given order, and ``total``; a pandas DataFrame indexed by submission."""
+    """The table of scores: one row per submission (``{"submission": name, question: points, ...}``,
+    optionally ``status`` and ``notes``), one column per question in the given order, ``total``, then
+    ``status`` (``graded`` unless given: see :data:`graspstab.book.sandbox.STATUSES`) and ``notes``
+    (what happened, when anything did); a pandas DataFrame indexed by submission."""
     import pandas as pd
 
-    rows = [{**row, "total": sum(row[q] for q in questions)} for row in rows]
-    return pd.DataFrame(rows, columns=["submission", *questions, "total"]).set_index("submission")
+    rows = [{"status": "graded", "notes": "", **row, "total": sum(row[q] for q in questions)} for row in rows]
+    return pd.DataFrame(rows, columns=["submission", *questions, "total", "status", "notes"]).set_index("submission")
 
 
 def scores_csv(table) -> str:
@@ -321,20 +324,46 @@ def scores_csv(table) -> str:
     return table.to_csv(float_format="%g")
 
 
+def _snapshot(folder: Path) -> dict[str, bytes]:
+    """Every file directly in ``folder`` and its content (to see what a submission changed)."""
+    found = {}
+    for p in folder.iterdir():
+        try:
+            if p.is_file() and not p.is_symlink():
+                found[p.name] = p.read_bytes()
+        except OSError:
+            found[p.name] = b""
+    return found
+
+
+def _changes(before: dict[str, bytes], after: dict[str, bytes]) -> list[str]:
+    return ([f"{n} (changed)" for n in sorted(before) if n in after and after[n] != before[n]]
+            + [f"{n} (deleted)" for n in sorted(set(before) - set(after))]
+            + [f"{n} (created)" for n in sorted(set(after) - set(before))])
+
+
 def grade_folder(folder: Path | str, out: Path | str | None = None, masters: Path | str = MASTERS,
-                 progress: Callable[[str], None] | None = None, note: Callable[[str], None] | None = None):
+                 progress: Callable[[str], None] | None = None, note: Callable[[str], None] | None = None, *,
+                 timeout: float = sandbox.DEFAULT_TIMEOUT, cell_timeout: float = sandbox.DEFAULT_CELL_TIMEOUT,
+                 memory: int = sandbox.DEFAULT_MEMORY, isolation: str = "auto",
+                 warn: Callable[[str], None] | None = None):
     """Grade every notebook in ``folder`` with the autograder of its assignment.
 
     All submissions must belong to one assignment (a master notebook ``masters/NAME.ipynb``).
     Returns a pandas DataFrame, one row per submission file (by name), one column per question
-    (the points earned) and ``total``; writes it to ``out`` as CSV when given.  Bad input (no
-    folder, no notebooks, an unreadable one, two assignments mixed, an unwritable ``out``)
-    raises :class:`~graspstab.errors.UsageError` before anything is graded.
-    """
-    from nbclient.exceptions import DeadKernelError
-    from otter.api import grade_submission
+    (the points earned), ``total``, ``status`` and ``notes`` (:func:`scores_table`); writes it to
+    ``out`` as CSV when given.  Bad input (no folder, no notebooks, an unreadable one, two
+    assignments mixed, an unwritable ``out``, a bad limit, ``isolation="bwrap"`` where bwrap does
+    not work) raises :class:`~graspstab.errors.UsageError` before anything is graded.
 
+    Each submission is graded by :func:`graspstab.book.sandbox.run_submission`: in a process of its
+    own, on a copy read before any submission ran, within ``timeout`` seconds (``cell_timeout`` per
+    cell) and ``memory`` bytes, isolated by bwrap (``isolation``: ``auto``, ``bwrap`` or ``none``;
+    ``warn`` gets the one-line warning when it runs unisolated).  ``note`` gets one line per
+    submission that did not simply run to the end (its status and what happened).
+    """
     folder, masters = Path(folder), Path(masters)
+    sandbox.check_limits(timeout, cell_timeout, memory, isolation)
     if out is not None:
         out = Path(out)
         _check_out(out)
@@ -350,38 +379,49 @@ def grade_folder(folder: Path | str, out: Path | str | None = None, masters: Pat
         raise UsageError("", f"no assignment {assignments[0]!r} (no master notebook {master})",
                          str(notebooks[0]))
     questions = master_questions(master)
+    points = {q: float(p) for q, (_, p) in questions.items()}
+    mode, warning = sandbox.choose_isolation(isolation)
+    if warning and warn:
+        warn(warning)
+    # every submission as it was handed in, read before any runs: one cannot change what another is graded on
+    copies = {}
+    for path in notebooks:
+        nb = nbformat.read(path, as_version=4)
+        nb.metadata["kernelspec"] = dict(KERNEL["kernelspec"])  # this machine's Python, whatever the student's was
+        copies[path] = nbformat.writes(nb).encode()
+    originals = {p: p.read_bytes() for p in notebooks}
+    # what bwrap hides from a submission (where none of what grading needs lies inside): the submissions,
+    # the scores' folder, your home
+    hide = [folder.resolve(), *([out.resolve().parent] if out is not None else []), Path.home()]
     rows = []
     with tempfile.TemporaryDirectory(prefix="graspstab-grade-") as tmp:
         release = assign(master, Path(tmp) / "release")
-        for k, path in enumerate(notebooks):
+        for path in notebooks:
+            before = _snapshot(folder)
             # under the name the student notebook had: its first cell, grader = otter.Notebook("NAME.ipynb"),
             # reads that file, and each grader.check cell then grades its question right after the answer
-            copy = Path(tmp) / f"submission{k}" / master.name
-            copy.parent.mkdir()
-            nb = nbformat.read(path, as_version=4)
-            nb.metadata["kernelspec"] = dict(KERNEL["kernelspec"])  # this machine's Python, whatever the student's was
-            nbformat.write(nb, copy)
-            failure = None
-            try:
-                with _quiet():
-                    results = grade_submission(str(copy), str(release.autograder), quiet=True)
-                failure = results.catastrophic_error
-            except DeadKernelError as exc:  # the submission ended its own kernel (os._exit, a crash)
-                failure = exc
-            except Exception as exc:  # Otter itself failed (the student's own errors are caught inside)
-                raise UsageError("", f"could not be graded ({type(exc).__name__}: {exc})", str(path)) from None
-            row = {"submission": path.name}
-            if failure is not None:
-                row |= dict.fromkeys(questions, 0.0)
-                if note:
-                    what = str(failure).splitlines()[0] if str(failure).strip() else "no message"
-                    note(f"{path.name} could not be run to the end ({type(failure).__name__}: {what}): 0 points")
-            else:
-                row |= {q: float(results.get_score(q)) for q in questions}
+            outcome = sandbox.run_submission(copies[path], master.name, release.autograder, points,
+                                             timeout=timeout, cell_timeout=cell_timeout, memory=memory,
+                                             isolation=mode, hide=hide)
+            changed = _changes(before, _snapshot(folder))
+            if changed:
+                for p in notebooks:  # put the submissions back as they were handed in
+                    with contextlib.suppress(OSError):
+                        if not p.is_file() or p.read_bytes() != originals[p]:
+                            p.write_bytes(originals[p])
+                outcome.notes.append(f"changed files of the submissions folder: {', '.join(changed)} "
+                                     "(submissions put back as handed in)")
+                if outcome.status == "graded":
+                    outcome.status = "tampered"
+            row = {"submission": path.name, **outcome.scores, "status": outcome.status,
+                   "notes": "; ".join(outcome.notes)}
             rows.append(row)
+            total = _score(sum(row[q] for q in questions))
             if progress:
-                progress(f"graded {path.name}: {_score(sum(row[q] for q in questions))} of "
-                         f"{_score(sum(p for _, p in questions.values()))} points")
+                progress(f"graded {path.name}: {total} of {_score(sum(points.values()))} points"
+                         + ("" if outcome.status == "graded" else f" ({outcome.status})"))
+            if note and (outcome.status != "graded" or outcome.notes):
+                note(f"{path.name}: {outcome.status}: {'; '.join(outcome.notes)}")
     table = scores_table(rows, questions)
     if out is not None:
         try:
