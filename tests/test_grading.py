@@ -182,7 +182,9 @@ def test_a_folder_of_submissions_grades_to_the_expected_csv(releases, tmp_path):
                              "earned before"] if row[0] == "crash.ipynb" else ["graded", ""]), row[0]
     assert float(rows[2][-3]) == 0 and float(rows[4][-3]) == full - points[wrong_q] < full
     assert f"graded ada.ipynb: {full} of {full} points" in run.stdout
-    assert per_submission < 30, f"{per_submission:.1f} s per submission"
+    # each submission in a process (and a bwrap) of its own: about 1 s of CPU more than Otter alone (13.4 s against
+    # 12.4 s for one); measured 49 s per submission on 2 cores at a load average of 8, some 6 s on an idle machine
+    assert per_submission < 60, f"{per_submission:.1f} s per submission"
 
 
 def test_model_answers_get_full_marks_in_every_assignment(releases, tmp_path):

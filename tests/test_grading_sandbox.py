@@ -226,8 +226,26 @@ def test_in_bwrap_writes_deletes_reads_and_connections_outside_fail(hostile):
     # the read and the connection would have given the right answers: both questions score 0
     assert _points(row) == {k: 0.0 if k in (q["read"], q["net"]) else float(p) for k, p in POINTS.items()}
     assert row["status"] == "tampered"
-    assert f"a write outside its folder was refused (read-only file system)" in row["notes"]
+    assert "a write outside its folder was refused (read-only file system)" in row["notes"]
     assert f"{q['net']}: a network connection failed" in row["notes"]
+
+
+@pytest.mark.skipif(not BWRAP, reason=f"bwrap does not work on this machine ({sandbox.probe_bwrap()})")
+def test_in_bwrap_no_capability_is_left_the_root_stays_read_only_hidden_folders_are_empty(tmp_path):
+    hidden = Path(tempfile.mkdtemp(prefix="graspstab-test-", dir="/var/tmp"))  # outside the private /tmp
+    try:
+        (hidden / "secret.txt").write_text("x")
+        run = subprocess.run([*sandbox.bwrap_prefix(tmp_path, [hidden]), "sh", "-c",
+                              f"grep CapEff /proc/self/status; ls -A {hidden}; touch {hidden}/y || echo refused; "
+                              "mount -o remount,rw / || echo refused; touch /graspstab-x || echo read-only"],
+                             capture_output=True, text=True, timeout=60)
+        assert run.stdout.split() == ["CapEff:", "0000000000000000", "refused", "refused", "read-only"], (
+            run.stdout + run.stderr)
+        assert not Path("/graspstab-x").exists() and sorted(p.name for p in hidden.iterdir()) == ["secret.txt"]
+    finally:
+        for p in hidden.iterdir():
+            p.unlink()
+        hidden.rmdir()
 
 
 @pytest.mark.skipif(BWRAP, reason="bwrap works here: the test above asserts containment")
@@ -254,10 +272,11 @@ def test_a_submission_past_its_time_is_stopped_and_keeps_what_it_earned(tmp_path
 
 
 def test_auto_falls_back_with_a_one_line_warning_when_bwrap_fails(monkeypatch):
-    monkeypatch.setattr(sandbox, "probe_bwrap", lambda: "bwrap does not work here (setting up uid map: Permission denied)")
+    why = "bwrap does not work here (setting up uid map: Permission denied)"  # what GitHub's runners say
+    monkeypatch.setattr(sandbox, "probe_bwrap", lambda: why)
     mode, warning = sandbox.choose_isolation("auto")
     assert mode == "none" and "\n" not in warning
-    assert warning.startswith("bwrap does not work here (setting up uid map") and "submissions run unisolated" in warning
+    assert warning.startswith(why + ": ") and "submissions run unisolated" in warning
     with pytest.raises(sandbox.UsageError, match="--isolation: bwrap: bwrap does not work here"):
         sandbox.choose_isolation("bwrap")
     monkeypatch.setattr(sandbox, "probe_bwrap", lambda: None)

@@ -10,10 +10,11 @@ which is deleted afterwards:
 * **memory**: every process of the submission has its address space limited to ``memory``
   bytes (``RLIMIT_AS``): an allocation past it raises ``MemoryError`` in the student's cell;
   core dumps are off and no file it writes may exceed ``FILE_LIMIT``;
-* **isolation** (``bwrap``): Debian's bubblewrap runs the runner and its kernel with the whole
-  file system read-only except the scratch folder, a private ``/tmp``, the submissions folder
-  and the output's folder hidden, no network (a loopback of its own), its own process space
-  (every process it started ends with it) and a new session (no terminal).  ``auto`` uses it
+* **isolation** (``bwrap``): Debian's bubblewrap runs the runner and its kernel without any
+  capability (also when run by root), with the whole file system read-only except the scratch
+  folder, a private ``/tmp``, the submissions folder and the output's folder hidden, no network
+  (a loopback of its own), its own process space (every process it started ends with it) and a
+  new session (no terminal).  ``auto`` uses it
   when a trivial command actually runs inside it (:func:`probe_bwrap`), else runs unisolated
   with a warning (``none``).
 
@@ -88,7 +89,8 @@ def check_limits(timeout: float, cell_timeout: float, memory: int, isolation: st
 def bwrap_prefix(scratch: Path, hide: list[Path] = ()) -> list[str]:
     """The bwrap command line that runs a command with only ``scratch`` writable, ``hide`` hidden."""
     cmd = ["bwrap", "--ro-bind", "/", "/", "--tmpfs", "/tmp", "--dev", "/dev", "--proc", "/proc",
-           "--unshare-net", "--unshare-pid", "--unshare-ipc", "--unshare-uts", "--die-with-parent", "--new-session"]
+           "--unshare-net", "--unshare-pid", "--unshare-ipc", "--unshare-uts", "--die-with-parent", "--new-session",
+           "--cap-drop", "ALL"]  # run by root, bwrap keeps root's capabilities (mount, ...) unless told not to
     for folder in hide:  # an empty folder in its place, read-only: a write there is refused, and reported
         cmd += ["--tmpfs", str(folder), "--remount-ro", str(folder)]
     return [*cmd, "--bind", str(scratch), str(scratch), "--chdir", str(scratch), "--"]
@@ -101,6 +103,8 @@ def probe_bwrap() -> str | None:
     with tempfile.TemporaryDirectory(prefix="graspstab-probe-") as tmp:
         code = ("import os, socket\n"
                 "try:\n    open('/graspstab-probe', 'w')\nexcept OSError:\n    pass\nelse:\n    raise SystemExit(3)\n"
+                "caps = [line.split()[1] for line in open('/proc/self/status') if line.startswith('CapEff:')]\n"
+                "if caps != ['0000000000000000']:\n    raise SystemExit(f'capabilities left: {caps}')\n"
                 "print('ok', len(socket.if_nameindex()))")
         try:
             run = subprocess.run([*bwrap_prefix(Path(tmp)), sys.executable, "-c", code],
@@ -197,6 +201,8 @@ def run_submission(notebook: bytes, filename: str, autograder: Path, points: dic
                                              *filter(None, [env.get("PYTHONPATH")])])
         env.update(HOME=str(scratch / "home"), TMPDIR=str(scratch / "tmp"), JUPYTER_RUNTIME_DIR=str(scratch / "rt"),
                    MPLBACKEND="Agg", PYTHONDONTWRITEBYTECODE="1")
+        for name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+            env.setdefault(name, "1")  # one thread: a BLAS thread pool's reserved memory counts against --memory
         for name in ("home", "tmp", "rt"):
             (scratch / name).mkdir()
         timed_out = False
