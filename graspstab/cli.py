@@ -224,7 +224,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="the time one cell may take; past it, the kernel is interrupted, the cell's question "
                    "scores 0 (timed out) and grading goes on with the next cells (default 60)")
     p.add_argument("--memory", type=_memory, default="2G", metavar="SIZE",
-                   help="the address space each process of a submission may use, e.g. 2G or 1536M (default 2G)")
+                   help="the address space each process of a submission may use, at least 1G, e.g. 2G or 1536M "
+                   "(default 2G; a kernel grading the book's assignments peaks at about 1.4G)")
     p.add_argument("--isolation", choices=("auto", "bwrap", "none"), default="auto",
                    help="run each submission in bubblewrap (bwrap: read-only files but its scratch folder, no "
                    "network, its own /tmp and processes); auto (default) uses it when it works here, else "

@@ -290,7 +290,7 @@ def test_auto_falls_back_with_a_one_line_warning_when_bwrap_fails(monkeypatch):
     (["--cell-timeout", "0"], "argument --cell-timeout: must be a finite number > 0 (got 0)"),
     (["--isolation", "docker"], "argument --isolation: invalid choice: 'docker'"),
     (["--memory", "lots"], "argument --memory: expected a size such as 2G or 1536M (got 'lots')"),
-    (["--memory", "100M"], "argument --memory: must be at least 512M"),
+    (["--memory", "768M"], "argument --memory: must be at least 1G, what a grading kernel needs to start (got 768M)"),
 ])
 def test_bad_limits_are_exit_2_and_one_line(tmp_path, options, message):
     run = _grade(tmp_path, tmp_path / "s.csv", *options)

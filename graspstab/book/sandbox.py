@@ -44,8 +44,8 @@ from ..errors import UsageError
 ISOLATIONS = ("auto", "bwrap", "none")
 DEFAULT_TIMEOUT = 600.0  # s per submission (Gradescope's default is 10 minutes too)
 DEFAULT_CELL_TIMEOUT = 60.0  # s per cell
-DEFAULT_MEMORY = 2 * 2**30  # bytes of address space per process: a grading kernel uses under 1 GiB
-MIN_MEMORY = 512 * 2**20  # below this a kernel with numpy and scipy cannot start
+DEFAULT_MEMORY = 2 * 2**30  # bytes of address space per process: a kernel grading the_paper peaked at 1.4 GiB
+MIN_MEMORY = 2**30  # below this a grading kernel does not even start (measured: at 768 MiB it died at once)
 FILE_LIMIT = 256 * 2**20  # the largest file a submission may write (RLIMIT_FSIZE)
 
 #: What a submission can be marked with, in the CSV's ``status`` column.
@@ -62,15 +62,15 @@ _NO_NETWORK = ("ConnectionRefusedError", "Network is unreachable", "Temporary fa
 def parse_memory(text: str) -> int:
     """A memory size: bytes, or a number with K, M, G (powers of 1024), e.g. ``2G``, ``1536M``.
 
-    >>> parse_memory("2G"), parse_memory("512M"), parse_memory("1073741824")
-    (2147483648, 536870912, 1073741824)
+    >>> parse_memory("2G"), parse_memory("1536M"), parse_memory("1073741824")
+    (2147483648, 1610612736, 1073741824)
     """
     m = re.fullmatch(r"\s*(\d+(?:\.\d+)?)\s*([KMG]?)i?B?\s*", str(text), re.I)
     if m is None:
         raise UsageError("--memory", f"expected a size such as 2G or 1536M (got {text!r})")
     value = int(float(m[1]) * 1024 ** " KMG".index(m[2].upper() or " "))
     if value < MIN_MEMORY:
-        raise UsageError("--memory", f"must be at least {MIN_MEMORY // 2**20}M, what a kernel needs (got {text})")
+        raise UsageError("--memory", f"must be at least 1G, what a grading kernel needs to start (got {text})")
     return value
 
 
