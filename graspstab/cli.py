@@ -213,7 +213,11 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("grade", help="grade a folder of course-assignment submissions (Otter-Grader)",
                        description="Grade every notebook (.ipynb) in SUBMISSIONS_DIR, all of one assignment "
                        "(book/assignments/), with its Otter autograder, locally (otter run, no Docker), and write "
-                       "a CSV: one row per submission file, one column per question (points earned) and the total.")
+                       "a CSV: one row per submission file, one column per question (points earned) and the total.",
+                       epilog="Each submission runs in a process of its own on a throwaway copy, within --timeout, "
+                       "--cell-timeout and --memory, isolated by bubblewrap where it works; the CSV's status column "
+                       "says how it went (graded, timed out, crashed, out of memory, tampered) and notes what "
+                       "happened.")
     p.add_argument("submissions", metavar="SUBMISSIONS_DIR", help="the folder of submitted notebooks")
     p.add_argument("--out", required=True, metavar="FILE", help="the CSV file to write, e.g. scores.csv "
                    "(also a status column: graded, timed out, crashed, out of memory, tampered; and notes)")

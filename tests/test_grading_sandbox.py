@@ -5,7 +5,8 @@ One folder of submissions is graded once (module fixture ``hostile``), by the co
 allocates 4 GiB (``loop``), one that writes, deletes and reads files outside its folder, connects to a
 port the test listens on and overwrites ``victim.ipynb`` (``files``), and one that kills its kernel
 (``crash``).  Where bwrap works here the tests assert containment (each hostile act fails, the scores
-show it); where it does not, they assert the warning and what the other limits still guarantee.
+show it); where it does not, they assert the warning and what the other limits still guarantee
+(``GRASPSTAB_TEST_ISOLATION=none`` has them do so here).
 Expected scores come from the exercises' points, never from a run.
 """
 
@@ -34,7 +35,9 @@ CELL_TIMEOUT = 30  # s: well above an honest cell on a loaded 2-core machine, an
 FORKS = 20  # the forked processes' own bound
 SLEEP = "4321.5"  # the forked processes sleep this long: their command line marks them
 MARKER = "HOSTILE-OUTPUT-7f3a"
-BWRAP = sandbox.probe_bwrap() is None
+#: GRASPSTAB_TEST_ISOLATION=none runs the hostile folder unisolated, as where bwrap does not work (GitHub's runners)
+ISOLATION = os.environ.get("GRASPSTAB_TEST_ISOLATION", "auto")
+BWRAP = ISOLATION != "none" and sandbox.probe_bwrap() is None
 
 
 def _q(exercise_id):
@@ -142,7 +145,7 @@ def hostile(tmp_path_factory):
     }, subs / "files.ipynb")
     q_crash = _q("eq11a")
     _submission(release.student, MODEL | {q_crash: "import os\nos._exit(1)"}, subs / "crash.ipynb")
-    run = _grade(subs, base / "scores.csv", "--cell-timeout", str(CELL_TIMEOUT))
+    run = _grade(subs, base / "scores.csv", "--cell-timeout", str(CELL_TIMEOUT), "--isolation", ISOLATION)
     yield {"run": run, "rows": _rows(base / "scores.csv") if run.returncode == 0 else {}, "outside": outside,
            "base": base, "server": server, "subs": subs, "victim": victim_bytes, "sleepers": _sleepers(),
            "q": {"loop": q_loop, "fork": q_fork, "mem": q_mem, "write": q_write, "delete": q_delete,
