@@ -8,6 +8,7 @@ scores are derived from the exercises' points, never copied from a run.
 import csv
 import importlib.util
 import json
+import os
 import re
 import subprocess
 import sys
@@ -183,8 +184,10 @@ def test_a_folder_of_submissions_grades_to_the_expected_csv(releases, tmp_path):
     assert float(rows[2][-3]) == 0 and float(rows[4][-3]) == full - points[wrong_q] < full
     assert f"graded ada.ipynb: {full} of {full} points" in run.stdout
     # each submission in a process (and a bwrap) of its own: about 1 s of CPU more than Otter alone (13.4 s against
-    # 12.4 s for one); measured 49 s per submission on 2 cores at a load average of 8, some 6 s on an idle machine
-    assert per_submission < 60, f"{per_submission:.1f} s per submission"
+    # 12.4 s for one); 30 s on a machine to itself, more when others share its cores (measured on 2 cores: 49 s per
+    # submission at a load average of 8, 61 s at 13)
+    busy = max(1.0, os.getloadavg()[0] / (os.cpu_count() or 1))
+    assert per_submission < 30 * busy, f"{per_submission:.1f} s per submission (load {busy:.1f} per core)"
 
 
 def test_model_answers_get_full_marks_in_every_assignment(releases, tmp_path):

@@ -18,8 +18,9 @@ points all come from :mod:`graspstab.book.exercises`.
 
 :func:`assign` runs ``otter assign`` (the student notebook and the autograder zip);
 :func:`grade_folder` grades every notebook of a folder with ``otter run``'s engine
-(locally, no Docker) and returns one row per submission, one column per question and the
-total, as the command ``python -m graspstab grade SUBMISSIONS_DIR --out scores.csv`` writes.
+(locally, no Docker), each submission in a process of its own (:mod:`graspstab.book.sandbox`), and
+returns one row per submission, one column per question, the total, the status and notes, as the
+command ``python -m graspstab grade SUBMISSIONS_DIR --out scores.csv`` writes.
 """
 
 from __future__ import annotations
