@@ -1,17 +1,21 @@
-"""Write the Otter master notebooks of the course assignments from graspstab.exercises (the one source).
+"""Write the Otter master notebooks of the course assignments from the exercises and their solutions.
 
     python book/make_assignments.py
 
-One assignment per part of the book (the captions of _toc.yml) that has exercises:
-book/assignments/<part>.ipynb, e.g. the_paper.ipynb, with one question per exercise
-of that part, in the book's order (graspstab.book.grading.master_notebook says what a
-question holds).  `otter assign book/assignments/the_paper.ipynb DIR` then writes the
-student notebook and the autograder zip; `python -m graspstab grade SUBMISSIONS_DIR
---out scores.csv` grades a folder of submissions.  Each master notebook is stored
-executed with its solutions (book/execute.py), so nbval shows that every test cell
-passes on the model answers.  Nothing here is edited by hand:
-change graspstab/book/exercises.py (points included) and run this again
-(tests/test_grading.py fails when the two are out of step).
+One assignment per part of the book (the captions of _toc.yml) that has exercises, e.g.
+the_paper, with one question per exercise of that part, in the book's order
+(graspstab.book.grading.master_notebook says what a question holds), written twice:
+
+- book/assignments/<part>.ipynb, with the solutions of book/solutions.py, stored executed
+  (book/execute.py), so that nbval shows every test cell passing on the model answers;
+- graspstab/book/assignments/<part>.ipynb, the package's copy without any solution (each
+  answer cell is the starter), from which an installed graspstab releases the assignment
+  (`python -m graspstab release the_paper DIR`: the student notebook and the autograder zip)
+  and grades it (`python -m graspstab grade SUBMISSIONS_DIR --out scores.csv`).
+
+Nothing here is edited by hand: change graspstab/book/exercises.py (statements, points) or
+book/solutions.py and run this again (tests/test_grading.py fails when they are out of step).
+An exercise without a solution in book/solutions.py stops it with an error naming it.
 """
 
 from __future__ import annotations
@@ -25,6 +29,7 @@ import nbformat
 
 BOOK = Path(__file__).resolve().parent
 ASSIGNMENTS = BOOK / "assignments"
+SHIPPED = BOOK.parent / "graspstab" / "book" / "assignments"  # the package's copies, without solutions
 sys.path.insert(0, str(BOOK.parent))
 
 from graspstab.book import grading  # noqa: E402
@@ -37,6 +42,9 @@ def _book_module(name: str):
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
+
+
+solutions = _book_module("solutions")
 
 
 def parts() -> dict[str, tuple[str, list[str]]]:
@@ -60,25 +68,39 @@ def assignments() -> dict[str, tuple[str, list]]:
     return found
 
 
-def masters() -> dict[str, nbformat.NotebookNode]:
-    """The master notebook of each assignment, by name."""
+def masters(with_solutions: bool = True) -> dict[str, nbformat.NotebookNode]:
+    """The master notebook of each assignment, by name: the book's, with the solutions, or the package's, without."""
     gen = _book_module("make_exercises")
-    return {name: grading.master_notebook(name, title, items, prose=gen.plain, chapters=gen.chapter_title)
+    given = solutions.checked(EXERCISES) if with_solutions else None
+    return {name: grading.master_notebook(name, title, items, prose=gen.plain, chapters=gen.chapter_title,
+                                          solutions=given)
             for name, (title, items) in assignments().items()}
 
 
-def main() -> int:
-    ASSIGNMENTS.mkdir(exist_ok=True)
-    written = masters()
-    for stale in ASSIGNMENTS.glob("*.ipynb"):
+def _remove_stale(folder: Path, written) -> None:
+    for stale in folder.glob("*.ipynb"):
         if stale.stem not in written:
             stale.unlink()
-            print(f"removed book/assignments/{stale.name} (no such part with exercises)")
+            print(f"removed {stale.relative_to(BOOK.parent)} (no such part with exercises)")
+
+
+def main() -> int:
+    try:
+        written, shipped = masters(), masters(with_solutions=False)
+    except solutions.MissingSolution as exc:
+        sys.stderr.write(f"make_assignments.py: error: {exc}\n")
+        return 2
+    for folder in (ASSIGNMENTS, SHIPPED):
+        folder.mkdir(exist_ok=True)
+        _remove_stale(folder, written)
     execute = _book_module("execute").execute
     for name, nb in written.items():
         nbformat.write(nb, ASSIGNMENTS / f"{name}.ipynb")
         execute(ASSIGNMENTS / f"{name}.ipynb")  # with its solutions: every test cell passes (nbval keeps it so)
         print(f"wrote and executed book/assignments/{name}.ipynb")
+    for name, nb in shipped.items():
+        nbformat.write(nb, SHIPPED / f"{name}.ipynb")  # not executed: otter assign reads it as it is
+        print(f"wrote {SHIPPED.relative_to(BOOK.parent) / name}.ipynb (without solutions)")
     return 0
 
 

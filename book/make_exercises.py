@@ -1,18 +1,22 @@
-"""Write the exercises chapter and the student notebooks from graspstab.exercises (the one source).
+"""Write the exercises chapter and the student notebooks from the exercises and their solutions.
 
     python book/make_exercises.py && python book/execute.py
 
-book/exercises.ipynb is the book's chapter: every exercise with its solution,
+The exercises (statement, starter, checker, points) are graspstab.book.exercises.EXERCISES
+(re-exported as graspstab.exercises); their worked solutions are book/solutions.py, outside
+the package.  book/exercises.ipynb is the book's chapter: every exercise with its solution,
 folded (sphinx-exercise); book/student/<chapter>.ipynb has, for each chapter
 with exercises, the statements and an empty cell per exercise to fill in and
 check.  Both are then executed by book/execute.py (the student notebooks run
 as they are, each empty cell answering "no answer yet") and verified by
-nbval.  Nothing here is edited by hand: change graspstab/exercises.py and
-run this again (tests/test_exercises.py fails when the two are out of step).
+nbval.  Nothing here is edited by hand: change graspstab/book/exercises.py or
+book/solutions.py and run this again (tests/test_exercises.py fails when they are out of
+step).  An exercise without a solution in book/solutions.py stops it with an error naming it.
 """
 
 from __future__ import annotations
 
+import importlib.util
 import re
 import sys
 from pathlib import Path
@@ -24,6 +28,16 @@ STUDENT = BOOK / "student"
 sys.path.insert(0, str(BOOK.parent))
 
 from graspstab.exercises import EXERCISES  # noqa: E402
+
+_spec = importlib.util.spec_from_file_location("solutions", BOOK / "solutions.py")
+solutions = importlib.util.module_from_spec(_spec)  # book/solutions.py (the book's scripts are not a package)
+_spec.loader.exec_module(solutions)
+
+#: The exercises chapter's sentence on its solutions; the student edition (book/student_edition.py) puts
+#: STUDENT_NOTE in its place.
+SOLUTIONS_NOTE = ("Each worked solution is folded below its exercise: open it after trying. {doc}`instructors` "
+                  "explains how to build a student edition without them.")
+STUDENT_NOTE = "This is the student edition of the book: it holds the exercises and their checkers, no solutions."
 
 SETUP = "from graspstab import exercises\nfrom graspstab.exercises import check"
 KERNEL = {"kernelspec": {"display_name": "Python 3", "language": "python", "name": "python3"},
@@ -100,14 +114,14 @@ def by_chapter():
 
 def book_chapter():
     md, code = nbformat.v4.new_markdown_cell, nbformat.v4.new_code_cell
+    given = solutions.checked(EXERCISES)
     chapters = by_chapter()
     downloads = "\n".join(f"- {chapter_title(c)}: {{download}}`student/{c}.ipynb`" for c in chapters)
     cells = [md(
         "# Exercises\n\n"
         "Exercises for each chapter, from derivations to design. Every exercise with a numeric (or set, or grasp)\n"
         "answer has a checker: `check(\"exercise-id\", answer)` says `correct`, or `not correct:` with a hint\n"
-        "that points at the mistake without giving the answer away. The solutions are folded: open one on\n"
-        "purpose, after trying. {doc}`instructors` explains how to hand out a student edition without them.\n\n"
+        "that points at the mistake without giving the answer away. " + SOLUTIONS_NOTE + "\n\n"
         "A notebook per chapter with the statements and an empty cell for each exercise, to download and fill\n"
         "in:\n\n" + downloads), code(SETUP)]
     for chapter, items in chapters.items():
@@ -115,8 +129,8 @@ def book_chapter():
         for e in items:
             cells.append(md(f":::{{exercise}} {e.title}\n:label: ex-{e.id}\n\n{e.statement}\n\n"
                             f"Check your answer with `{e.starter.splitlines()[-1]}`.\n:::"))
-            cells.append(md(f"```{{solution-start}} ex-{e.id}\n:class: dropdown\n```\n\n{e.solution_text}"))
-            cells.append(code(e.solution_code))
+            cells.append(md(f"```{{solution-start}} ex-{e.id}\n:class: dropdown\n```\n\n{given[e.id].text}"))
+            cells.append(code(given[e.id].code))
             cells.append(md("```{solution-end}\n```"))
     return _notebook(cells, "exercises")
 
@@ -124,8 +138,8 @@ def book_chapter():
 def student_notebook(chapter: str, items):
     md, code = nbformat.v4.new_markdown_cell, nbformat.v4.new_code_cell
     cells = [md(f"# Exercises: {chapter_title(chapter)}\n\n"
-                "Fill in each empty cell and run it: `check` says `correct`, or gives a hint.\n"
-                "The solutions are in the book's exercises chapter, folded."), code(student_setup(repository_url()))]
+                "Fill in each empty cell and run it: `check` says `correct`, or gives a hint."),
+             code(student_setup(repository_url()))]
     for e in items:
         cells.append(md(f"## {e.title}\n\n{plain(e.statement)}"))
         cells.append(code(e.starter))  # runs as it is: check() answers "no answer yet"
@@ -144,8 +158,13 @@ def write(nb, path: Path) -> None:
 
 
 def main() -> int:
+    try:
+        chapter = book_chapter()
+    except solutions.MissingSolution as exc:
+        sys.stderr.write(f"make_exercises.py: error: {exc}\n")
+        return 2
     STUDENT.mkdir(exist_ok=True)
-    write(book_chapter(), BOOK / "exercises.ipynb")
+    write(chapter, BOOK / "exercises.ipynb")
     print("wrote book/exercises.ipynb")
     for chapter, items in by_chapter().items():
         write(student_notebook(chapter, items), STUDENT / f"{chapter}.ipynb")

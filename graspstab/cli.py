@@ -2,8 +2,8 @@
 
 Commands: ``analyze`` a grasp file, print the paper's ``example`` as a grasp
 file, ``table1``, the ``critical`` kappa_co of each case, write the
-``figures`` 5-10, draw a stability ``map`` over two parameters, and ``grade``
-a folder of course-assignment submissions.  Bad input ends with exit status 2
+``figures`` 5-10, draw a stability ``map`` over two parameters, ``release`` a
+course assignment and ``grade`` a folder of its submissions.  Bad input ends with exit status 2
 and one line on stderr, never a traceback.
 """
 
@@ -201,9 +201,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--param", type=_map_param, action="append", default=[], metavar="NAME=VALUE",
                    help="fix a parameter that is not an axis (SI units; repeatable), e.g. --param kappa_co=30")
 
+    p = sub.add_parser("release", help="write a course assignment's student notebook and autograder zip (Otter-Grader)",
+                       description="Release a course assignment that this graspstab ships (`--list` names them): "
+                       "write OUTDIR/ASSIGNMENT.ipynb, the student notebook to hand out (statements, empty answer "
+                       "cells, public tests), and OUTDIR/ASSIGNMENT-autograder.zip, the autograder with every test "
+                       "(otter run, Gradescope). OUTDIR is made if missing; existing files are not overwritten. "
+                       "Needs graspstab[course].")
+    p.add_argument("assignment", nargs="?", metavar="ASSIGNMENT", help="the assignment, e.g. the_paper")
+    p.add_argument("outdir", nargs="?", metavar="OUTDIR", help="the folder to write into")
+    p.add_argument("--list", action="store_true", help="print the names of the assignments, one per line")
+
     p = sub.add_parser("grade", help="grade a folder of course-assignment submissions (Otter-Grader)",
                        description="Grade every notebook (.ipynb) in SUBMISSIONS_DIR, all of one assignment "
-                       "(book/assignments/), with its Otter autograder, locally (otter run, no Docker), and write "
+                       "(one that `release` wrote, from this version of graspstab), with its Otter autograder, "
+                       "locally (otter run, no Docker), and write "
                        "a CSV: one row per submission file, one column per question (points earned) and the total.")
     p.add_argument("submissions", metavar="SUBMISSIONS_DIR", help="the folder of submitted notebooks")
     p.add_argument("--out", required=True, metavar="FILE", help="the CSV file to write, e.g. scores.csv")
@@ -365,6 +376,28 @@ def cmd_map(args) -> int:
     return 0
 
 
+def cmd_release(args) -> int:
+    try:
+        import otter  # noqa: F401 - what release runs; only in graspstab[course]
+
+        from .book import grading
+    except ModuleNotFoundError as exc:
+        raise UsageError("release", f"needs the course tools, which are not installed (no module {exc.name!r}): "
+                         "pip install \"graspstab[course]\"") from None
+    if args.list:
+        if args.assignment is not None:
+            raise UsageError("--list", "takes no ASSIGNMENT or OUTDIR")
+        print("\n".join(grading.shipped()))
+        return 0
+    if args.outdir is None:
+        raise UsageError("ASSIGNMENT OUTDIR", "give an assignment and a folder, e.g. `release the_paper handout` "
+                         "(`release --list` names the assignments)")
+    handout = grading.release(args.assignment, args.outdir)
+    print(f"wrote {handout.student} (the student notebook: hand it out under this name)")
+    print(f"wrote {handout.autograder} (the autograder: otter run or Gradescope)")
+    return 0
+
+
 def cmd_grade(args) -> int:
     from .book import grading
 
@@ -413,7 +446,7 @@ def cmd_simulate(args) -> int:
 
 COMMANDS = {"analyze": cmd_analyze, "example": cmd_example, "table1": cmd_table1,
             "critical": cmd_critical, "figures": cmd_figures, "map": cmd_map,
-            "grade": cmd_grade, "simulate": cmd_simulate}
+            "release": cmd_release, "grade": cmd_grade, "simulate": cmd_simulate}
 
 
 def main(argv=None) -> int:

@@ -18,6 +18,10 @@ from graspstab.exercises import EXERCISES, check
 
 ROOT = Path(__file__).resolve().parents[1]
 BOOK = ROOT / "book"
+_spec = importlib.util.spec_from_file_location("solutions", BOOK / "solutions.py")
+solutions = importlib.util.module_from_spec(_spec)  # the worked solutions, with the book (not in the package)
+_spec.loader.exec_module(solutions)
+SOLUTIONS = solutions.SOLUTIONS
 
 # A wrong answer for each exercise, of the right kind (typed here, not taken from the code).
 WRONG = {
@@ -40,7 +44,7 @@ def _run_solution(e):
     """Execute an exercise's solution as the book does; return what it printed and its namespace."""
     out, namespace = io.StringIO(), {"check": check, "exercises": exercises}
     with contextlib.redirect_stdout(out):
-        exec(e.solution_code, namespace)  # noqa: S102
+        exec(SOLUTIONS[e.id].code, namespace)  # noqa: S102
     return out.getvalue(), namespace
 
 
@@ -49,7 +53,7 @@ def test_at_least_ten_exercises_spanning_the_chapters():
     assert len({e.chapter for e in EXERCISES.values()}) >= 8
     for e in EXERCISES.values():
         assert (BOOK / f"{e.chapter}.ipynb").exists(), e.chapter
-        assert f'check("{e.id}"' in e.starter and f'check("{e.id}"' in e.solution_code
+        assert f'check("{e.id}"' in e.starter and f'check("{e.id}"' in SOLUTIONS[e.id].code
 
 
 @pytest.mark.parametrize("exercise_id", list(EXERCISES))
@@ -134,7 +138,7 @@ def test_student_notebooks_hold_the_empty_cells_and_no_solution():
         assert all(c.outputs and c.outputs[-1].get("data", {}).get("text/plain", "").strip("'\"")
                    == f"not correct: {exercises.NO_ANSWER}" for c in starters)
         for e in EXERCISES.values():
-            assert e.solution_code not in text and e.solution_text not in text
+            assert SOLUTIONS[e.id].code not in text and SOLUTIONS[e.id].text not in text
             if e.chapter == path.stem:
                 assert e.starter in code
         assert "{ref}" not in text and "{doc}" not in text  # plain text for Jupyter

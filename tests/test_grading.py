@@ -28,11 +28,19 @@ BOOK = ROOT / "book"
 MASTERS = BOOK / "assignments"
 
 
-def _generator():
-    spec = importlib.util.spec_from_file_location("make_assignments", BOOK / "make_assignments.py")
+def _book_module(name):
+    spec = importlib.util.spec_from_file_location(name, BOOK / f"{name}.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
+
+
+def _generator():
+    return _book_module("make_assignments")
+
+
+solutions = _book_module("solutions")  # the worked solutions, with the book (not in the package)
+SOLUTIONS = solutions.SOLUTIONS
 
 
 @pytest.fixture(scope="session")
@@ -49,7 +57,7 @@ def _questions(name):
 
 def _model_answers():
     """Each exercise's model answer: its solution code run as the book runs it."""
-    return {e.id: grading.model_answer(e) for e in EXERCISES.values()}
+    return {e.id: solutions.model_answer(e.id) for e in EXERCISES.values()}
 
 
 def test_master_notebooks_are_written_from_the_one_source():
@@ -81,8 +89,8 @@ def test_otter_assign_writes_student_notebooks_without_any_solution(releases):
             f'grader.check("{q}")' for q in questions]
         assert nb.metadata["otter"]["assignment_name"] == name
         for e in questions.values():
-            assert e.solution_text not in text and "Solution." not in text
-            lines = [line.strip() for line in e.solution_code.splitlines()]
+            assert SOLUTIONS[e.id].text not in text and "Solution." not in text
+            lines = [line.strip() for line in SOLUTIONS[e.id].code.splitlines()]
             for line in lines[:-1]:  # the last line prints check(...), as the starter does
                 if line and not line.startswith(("import ", "from ")) and line not in e.starter:
                     assert json.dumps(line)[1:-1] not in text, (name, e.id, line)
@@ -139,7 +147,7 @@ def _grade(folder, out):
 def test_a_folder_of_submissions_grades_to_the_expected_csv(releases, tmp_path):
     release, questions = releases["the_paper"], _questions("the_paper")
     points = {q: e.points for q, e in questions.items()}
-    model = {q: e.solution_code for q, e in questions.items()}
+    model = {q: SOLUTIONS[e.id].code for q, e in questions.items()}
     wrong_q = next(q for q, e in questions.items() if e.id == "critical-kappa-case2")
     # fd-hessian answers in H33, as case6-mode does, and its right answer is the same number: the cell
     # that raises must not be graded on case6-mode's H33 left over
@@ -187,7 +195,7 @@ def test_model_answers_get_full_marks_in_every_assignment(releases, tmp_path):
         questions = _questions(name)
         subs = tmp_path / name
         subs.mkdir()
-        _submission(releases[name], questions, {q: e.solution_code for q, e in questions.items()},
+        _submission(releases[name], questions, {q: SOLUTIONS[e.id].code for q, e in questions.items()},
                     subs / "model.ipynb")
         run = _grade(subs, tmp_path / f"{name}.csv")
         assert run.returncode == 0, run.stderr

@@ -1,17 +1,20 @@
-"""Exercises with checkable answers: the one source of the book's exercises and the student notebooks.
+"""Exercises with checkable answers: what a student works on, and the checkers that judge the answers.
 
 Each :class:`Exercise` holds its statement, the empty cell a student starts
-from, the solution (words and code) and a checker.  ``book/make_exercises.py``
-writes from :data:`EXERCISES` both the book's exercises chapter (with the
-solutions, folded) and one student notebook per chapter (without them), so
-nothing is maintained twice.
+from, its points and a checker.  A checker computes the right answer from the
+model (graspstab computes every answer anyway) and compares; none holds a
+worked solution.  The worked solutions (words and code) are not part of the
+package: they live with the book's sources (``book/solutions.py``), from which
+``book/make_exercises.py`` writes the book's exercises chapter (with the
+solutions, folded) and the student notebooks (without them), and
+``book/make_assignments.py`` the course assignments.
 
 :func:`check` says whether an answer is correct and, when it is not, gives a
 hint that points at the mistake without giving the answer away:
 
 >>> print(check("critical-kappa-case2", 60.0))
 not correct: at kappa_co = 60 1/m the smallest eigenvalue is already ...
->>> print(check("critical-kappa-case2", 53.497942387))  # = brute force
+>>> print(check("critical-kappa-case2", paper.critical_curvature(2)))  # the model's own value
 correct
 """
 
@@ -50,15 +53,13 @@ class CheckResult:
 
 @dataclass(frozen=True)
 class Exercise:
-    """One exercise: where it belongs, what it asks, how it is solved and checked."""
+    """One exercise: where it belongs, what it asks, how it is checked (its solution is the book's, not here)."""
 
     id: str  # what check() is called with
     chapter: str  # the book chapter it follows (the notebook's file name)
     title: str
     statement: str  # MyST markdown
     starter: str  # the student's empty cell
-    solution_text: str  # MyST markdown
-    solution_code: str  # ends by printing check(id, answer)
     checker: Callable  # answer -> CheckResult
     kind: str  # what the answer is: number, vector, set of cases, integer, grasp
     points: int = 1  # what it is worth in a graded assignment (graspstab.book.grading)
@@ -282,10 +283,6 @@ EXERCISES = {e.id: e for e in [
         "For finger 11 of the example (the object's curvature there is $1/r = 50$ 1/m, the fingertip's "
         "$\\kappa_f = 200$ 1/m), how far is $\\Sigma_{f11}$ from $\\Sigma_{c11}$, in metres? Use {ref}`(2) <eq-2>`.",
         "distance = ...  # m\ncheck(\"fingertip-distance\", distance)",
-        "By {ref}`(2) <eq-2>` the distance is $\\tilde\\kappa^{-1} = \\kappa_c^{-1} + \\kappa_f^{-1}$, the sum of "
-        "the two radii: the object's circle and the fingertip's touch from outside.",
-        "from graspstab.core import frames\n\ndistance = 1.0 / frames.kappa_tilde(50.0, 200.0)\n"
-        "print(f\"{distance:.4f} m\")\nprint(check(\"fingertip-distance\", distance))",
         _fingertip_distance, "number"),
     Exercise(
         "eq11a", "displacement", "Eq. (11.a) from eq. (10)",
@@ -294,19 +291,6 @@ EXERCISES = {e.id: e for e in [
         "`exercises.ALPHA`, build the three homogeneous matrices of (10) yourself with numpy and give "
         "$\\delta\\mathbf{x}_{c11}$ (m).",
         "dx_c11 = ...  # two numbers, m\ncheck(\"eq11a\", dx_c11)",
-        "${}^{cij}T_{coi} = ({}^{coi}T_{cij})^{-1}$ has rotation $R^T$ and translation $-R^T\\mathbf{p}$; the "
-        "product's translation is "
-        "$R^T(\\mathrm{Rot}(\\delta\\zeta)\\mathbf{p} + \\delta\\mathbf{x}) - R^T\\mathbf{p}$, "
-        "which is (11.a), and its rotation $R^T\\mathrm{Rot}(\\delta\\zeta)R = \\mathrm{Rot}(\\delta\\zeta)$ in the "
-        "plane, which is (11.b).",
-        "import numpy as np\n\nfrom graspstab import paper\nfrom graspstab.core import frames\n"
-        "from graspstab.exact import displacement\n\n"
-        "g = paper.example_grasp(2, 30.0)\nfr = frames.finger_frame(g, 0, g.objects[0].fingers[0])\n"
-        "dx_co, dzeta = displacement.object_contact_displacement(\n    exercises.ALPHA, fr.obj)\n"
-        "T_co_c = np.eye(3)\nT_co_c[:2, :2], T_co_c[:2, 2] = fr.co_R_c, fr.co_p_c  # coi T_cij\n"
-        "T_move = np.eye(3)\nT_move[:2, :2] = frames.rot(dzeta)  # coi T_coi'\nT_move[:2, 2] = dx_co\n"
-        "dx_c11 = (np.linalg.inv(T_co_c) @ T_move @ T_co_c)[:2, 2]\n"
-        "print(check(\"eq11a\", dx_c11))",
         _eq11a, "vector", points=2),
     Exercise(
         "centre-distance", "displacement", "The circles stay in contact",
@@ -314,16 +298,6 @@ EXERCISES = {e.id: e for e in [
         "for any finite $\\boldsymbol\\alpha$. Then, for $\\kappa_{co1} = 30$ and $\\kappa_{co2} = 45$ 1/m and "
         "the motion `exercises.ALPHA`, compute the distance between the two centres after the motion (m).",
         "distance = ...  # m\ncheck(\"centre-distance\", distance)",
-        "Both centres undergo the same rigid motion (a turn $\\alpha_3$ about the contact point, then the shift "
-        "$[\\alpha_1, \\alpha_2]$), which keeps distances: the centres stay $1/\\kappa_{co1} + 1/\\kappa_{co2}$ apart "
-        "and the circles touch. The turns $\\kappa_{coi}\\alpha_{4,5}$ spin each object about its own centre and do "
-        "not move it.",
-        "import numpy as np\n\nfrom graspstab.core import frames\n\n\n"
-        "def centre_after(kappa, gamma):\n    \"\"\"(6.a) and (7), in Sigma_c (contact point at 0).\"\"\"\n"
-        "    c = frames.c_co_in_co(kappa, gamma)\n"
-        "    turn = frames.rot(exercises.ALPHA[2]) - np.eye(2)\n    return -c + exercises.ALPHA[:2] - turn @ c\n\n"
-        "one, two = centre_after(30.0, 1.0), centre_after(45.0, -1.0)\ndistance = np.linalg.norm(two - one)\n"
-        "print(check(\"centre-distance\", distance))",
         _centre_distance, "number"),
     Exercise(
         "energy-at-alpha", "energy", "The energy after a finite motion",
@@ -332,14 +306,6 @@ EXERCISES = {e.id: e for e in [
         "[2, 0, 0, 0, 0]\\cdot 10^{-3}$ m plus a turn $\\alpha_3 = 0.02$ rad (J). Each rolling fingertip's "
         "$\\beta$ follows {ref}`(21) <eq-21>`.",
         "U = ...  # J\ncheck(\"energy-at-alpha\", U)",
-        "Sum $U_{ij}$ of (15) over the four fingers, with $\\delta\\mathbf{x}_{fij}$ from (13) and $\\beta_{ij}$ "
-        "from (21); `graspstab.exact.energy` does exactly that, step by step.",
-        "import numpy as np\n\nfrom graspstab import paper\nfrom graspstab.core import frames\n"
-        "from graspstab.exact import displacement, energy\n\n"
-        "g = paper.example_grasp(3, 30.0)\nalpha = np.array([2e-3, 0.0, 0.02, 0.0, 0.0])\nU = 0.0\n"
-        "for i, _, f in g.fingers:\n    fr = frames.finger_frame(g, i, f)\n"
-        "    beta = displacement.rolling_beta(alpha, fr)\n    U += energy.finger_energy(alpha, beta, fr)\n"
-        "print(f\"U = {U * 1000:.6f} mJ\")\nprint(check(\"energy-at-alpha\", U))",
         _energy_at_alpha, "number"),
     Exercise(
         "hfd-eigenvalue", "frictionless_objects", "Eq. (25) is positive semi-definite",
@@ -347,15 +313,6 @@ EXERCISES = {e.id: e for e in [
         "{ref}`(20) <eq-20>` holds. For finger 12 of case 2 at $\\kappa_{co} = 30$ 1/m, give its non-zero "
         "eigenvalue.",
         "eigenvalue = ...\ncheck(\"hfd-eigenvalue\", eigenvalue)",
-        "(25) is $w\\,\\mathbf{u}\\mathbf{u}^T$ with $\\mathbf{u} = E\\mathbf{w}^{fd}$ and the weight "
-        "$w = k_y^2/(k_y - \\tilde\\kappa f_x) > 0$ under (20): for any $\\mathbf{v}$, "
-        "$\\mathbf{v}^T H^{fd}\\mathbf{v} = w(\\mathbf{u}\\cdot\\mathbf{v})^2 \\ge 0$, zero on the four directions "
-        "orthogonal to $\\mathbf{u}$. Its one non-zero eigenvalue is $w|\\mathbf{u}|^2$.",
-        "import numpy as np\n\nfrom graspstab import paper\nfrom graspstab.core import frames, hessians\n\n"
-        "g = paper.example_grasp(2, 30.0)\nfr = frames.finger_frame(g, 0, g.objects[0].fingers[1])\n"
-        "u = hessians.E_co(fr.obj) @ hessians.w_fd(fr)\n"
-        "eigenvalue = fr.K[1] ** 2 / hessians.sliding_margin(fr) * (u @ u)\n"
-        "print(f\"{eigenvalue:.4f}\")\nprint(check(\"hfd-eigenvalue\", eigenvalue))",
         _hfd_eigenvalue, "number"),
     Exercise(
         "case6-mode", "friction_objects", "Why case 6 does not care about kappa_co",
@@ -363,29 +320,12 @@ EXERCISES = {e.id: e for e in [
         "Find its eigenvector, say which motion it is and why that motion does not feel $\\kappa_{co}$, and "
         "give the entry $H_{33}$ of $H^{or}$ at $\\kappa_{co} = 30$ 1/m.",
         "H33 = ...\ncheck(\"case6-mode\", H33)",
-        "The eigenvector is $[0, 0, 1, 0]$: a rigid turn $\\alpha_3$ of both objects together about their contact "
-        "point. That motion does not depend on where the centres of curvature at the contact are, and by the "
-        "symmetry of the example it does not couple to the other coordinates, so its eigenvalue is $H_{33}$, "
-        "made of the fingers' geometry and forces alone.",
-        "import numpy as np\n\nimport graspstab as gs\nfrom graspstab import paper\nfrom graspstab.core import text\n\n"
-        "a = gs.analyze(paper.example_grasp(6, 30.0))\n"
-        "v = a.eigenvectors[:, 0]\nprint(\"eigenvector:\", text.vector(v, 3, noise=text.VECTOR_NOISE))\n"
-        "H33 = a.hessian[2, 2]\nprint(f\"H33 = {H33:.4f}, \"\n"
-        "      f\"smallest eigenvalue = {a.eigenvalues[0]:.4f}\")\n"
-        "print(check(\"case6-mode\", H33))",
         _case6_mode, "number"),
     Exercise(
         "critical-kappa-case2", "examples", "Case 2's critical curvature by bisection",
         "Write your own bisection (no scipy) on $\\kappa_{co}$ for the smallest eigenvalue of case 2, and find "
         "the curvature at which it loses stability, to $10^{-6}$ 1/m.",
         "kappa = ...  # 1/m\ncheck(\"critical-kappa-case2\", kappa)",
-        "The smallest eigenvalue is positive at 1 1/m and negative at 100 1/m; halve the bracket until it is "
-        "narrower than the tolerance.",
-        "import graspstab as gs\nfrom graspstab import paper\n\n\n"
-        "def smallest(k):\n    return gs.eigenvalues(paper.example_grasp(2, k))[0]\n\n"
-        "lo, hi = 1.0, 100.0\nwhile hi - lo > 1e-8:\n    mid = 0.5 * (lo + hi)\n"
-        "    lo, hi = (mid, hi) if smallest(mid) > 0 else (lo, mid)\n"
-        "kappa = 0.5 * (lo + hi)\nprint(f\"{kappa:.6f} 1/m\")\nprint(check(\"critical-kappa-case2\", kappa))",
         _critical_case2, "number", points=2),
     Exercise(
         "unstable-cases-phi", "examples", "A different finger placement",
@@ -393,58 +333,30 @@ EXERCISES = {e.id: e for e in [
         "of Table 1 lose stability for some $\\kappa_{co}$ in $[1, 100]$ 1/m; then check with "
         "`paper.critical_curvature(case, phi=0.8)`.",
         "cases = {...}  # the case numbers that lose stability\ncheck(\"unstable-cases-phi\", cases)",
-        "Case 3 now loses stability and case 5 no longer does: a smaller $\\phi$ moves the fingers away from the "
-        "objects' contact (finger 11 from $x$ = -30 mm to -33.9 mm in $\\Sigma_c$); case 3, whose objects slide, "
-        "loses stability at 59.4 1/m, and case 5, whose objects roll, stays stable up to 100 1/m.",
-        "from graspstab import paper\n\n"
-        "cases = {c for c in paper.CASES\n         if paper.critical_curvature(c, phi=0.8) is not None}\n"
-        "print(sorted(cases))\nprint(check(\"unstable-cases-phi\", cases))",
         _unstable_cases, "set of cases"),
     Exercise(
         "fd-hessian", "verification", "A finite-difference Hessian of your own",
         "Write a central finite-difference second derivative of the energy `energy.potential_energy` of case 3 "
         "at $\\kappa_{co} = 30$ 1/m with respect to $\\alpha_3$, and give $H_{33}$ to a relative $10^{-4}$.",
         "H33 = ...\ncheck(\"fd-hessian\", H33)",
-        "$H_{33} \\approx (U(h e_3) - 2U(0) + U(-h e_3))/h^2$ with a step $h$ of about $10^{-4}$ rad: small enough "
-        "for the truncation error, large enough for rounding.",
-        "import numpy as np\n\nfrom graspstab import paper\nfrom graspstab.exact import energy\n\n"
-        "g = paper.example_grasp(3, 30.0)\nh, e3 = 1e-4, np.array([0.0, 0.0, 1.0, 0.0, 0.0])\n"
-        "U = [float(energy.potential_energy(g, s * h * e3))\n     for s in (1, 0, -1)]\n"
-        "H33 = (U[0] - 2 * U[1] + U[2]) / h**2\nprint(f\"{H33:.4f}\")\nprint(check(\"fd-hessian\", H33))",
         _fd_hessian, "number", points=2),
     Exercise(
         "eigenvalue-mm", "eigenvalues", "The smallest eigenvalue in millimetres",
         "Give the smallest eigenvalue of case 2's Hessian at $\\kappa_{co} = 30$ 1/m with every length of "
         "$\\boldsymbol\\varepsilon$ measured in millimetres. Does the verdict change?",
         "eigenvalue = ...\ncheck(\"eigenvalue-mm\", eigenvalue)",
-        "With lengths in mm, $H$ becomes $DHD$, $D = \\mathrm{diag}(10^{-3}, 10^{-3}, 1, 10^{-3}, 10^{-3})$. The "
-        "eigenvalues change, not by one factor; their signs do not (Sylvester's law of inertia), so the verdict "
-        "stays.",
-        "import numpy as np\n\nimport graspstab as gs\nfrom graspstab import paper\n\n"
-        "D = np.diag([1e-3, 1e-3, 1.0, 1e-3, 1e-3])\n"
-        "H = gs.hessian(paper.example_grasp(2, 30.0))\neigenvalue = np.linalg.eigvalsh(D @ H @ D)[0]\n"
-        "print(f\"{eigenvalue:.4e}\")\nprint(check(\"eigenvalue-mm\", eigenvalue))",
         _eigenvalue_mm, "number"),
     Exercise(
         "largest-fx-case1", "design", "How hard may case 1 press?",
         "At $\\kappa_{co} = 30$ 1/m, case 1 is stable for small fingertip forces. Find the largest $f_x$ (N) "
         "that keeps it stable, to $10^{-6}$ N.",
         "f_x = ...  # N\ncheck(\"largest-fx-case1\", f_x)",
-        "Scan $f_x$ in one batched call, bracket the first sign change of the smallest eigenvalue, and refine "
-        "it; `graspstab.core.stability.first_zero` does both.",
-        "from graspstab import paper\nfrom graspstab.core import stability\n\n"
-        "f_x = stability.first_zero(\n    lambda f: paper.example_grasp(1, 30.0, f_x=f), 0.01, 12.0)\n"
-        "print(f\"{f_x:.6f} N\")\nprint(check(\"largest-fx-case1\", f_x))",
         _largest_fx, "number"),
     Exercise(
         "one-sliding-finger", "design", "Design a grasp with one frictionless finger on each object",
         "Design a stable grasp (any geometry, as a `Grasp` or a grasp-file dictionary) in which each object has "
         "exactly one frictionless finger; its other fingers may roll.",
         "grasp = ...  # a graspstab.Grasp or a grasp-file dict\ncheck(\"one-sliding-finger\", grasp)",
-        "Case 2 of the paper already is one: fingers 12 and 23 slide, 11 and 24 roll, and it is stable at "
-        "$\\kappa_{co} = 30$ 1/m. Any grasp that passes the checker will do.",
-        "from graspstab import paper\n\ngrasp = paper.example_grasp(2, 30.0)\n"
-        "print(check(\"one-sliding-finger\", grasp))",
         _one_sliding_finger, "grasp", points=2),
 ]}
 

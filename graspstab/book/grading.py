@@ -6,17 +6,22 @@ writes it as an Otter master notebook: per exercise one question ``q1``, ``q2``,
 worth the exercise's ``points``, with
 
 * the statement;
-* the solution (its text and its code), marked for removal: ``otter assign`` turns the
-  code cell into the exercise's starter, the empty cell of the book's student notebooks;
+* the answer cell, marked as Otter's solution: in the book's master notebooks
+  (``book/assignments/``) the solution's text and code, which ``otter assign`` removes, turning
+  the cell into the exercise's starter, the empty cell of the book's student notebooks; in the
+  masters this package ships (``graspstab/book/assignments/``, what ``release`` and ``grade`` use)
+  the starter itself, for the package holds no solution;
 * a public test, the one ``grader.check("q1")`` runs in the student's notebook: it calls
   the exercise's checker and, when the answer is not right, fails with the checker's hint
   (``not correct: ...``), never the answer; it carries no points;
 * a hidden test, only in the autograder: the same full check, carrying the points.
 
-Nothing of an exercise is written here: statements, starters, solutions, checkers and
-points all come from :mod:`graspstab.book.exercises`.
+Nothing of an exercise is written here: statements, starters, checkers and points come from
+:mod:`graspstab.book.exercises`, the solutions from the book (``book/solutions.py``, given to
+:func:`master_notebook` by ``book/make_assignments.py``).
 
 :func:`assign` runs ``otter assign`` (the student notebook and the autograder zip);
+:func:`release` does it on a shipped master, as ``python -m graspstab release NAME OUTDIR``;
 :func:`grade_folder` grades every notebook of a folder with ``otter run``'s engine
 (locally, no Docker) and returns one row per submission, one column per question and the
 total, as the command ``python -m graspstab grade SUBMISSIONS_DIR --out scores.csv`` writes.
@@ -31,7 +36,7 @@ import os
 import re
 import sys
 import tempfile
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -41,8 +46,8 @@ import yaml
 from ..errors import UsageError, check_writable_folder
 from .exercises import Exercise
 
-#: The folder of the committed master notebooks (written by book/make_assignments.py).
-MASTERS = Path(__file__).resolve().parents[2] / "book" / "assignments"
+#: The folder of the master notebooks this package ships, without solutions (written by book/make_assignments.py).
+MASTERS = Path(__file__).resolve().parent / "assignments"
 
 #: The first code cell of every assignment (after Otter's own ``grader = otter.Notebook(...)``).
 SETUP = "from graspstab import exercises\nfrom graspstab.exercises import check"
@@ -78,12 +83,13 @@ def answer_variable(exercise: Exercise) -> str:
     return m["var"]
 
 
-def _solution_cell(e: Exercise) -> str:
-    """The master's answer cell: the starter as Otter's prompt, the solution code to be removed."""
+def _solution_cell(e: Exercise, solution_code: str | None) -> str:
+    """The master's answer cell: the starter as Otter's prompt, the solution code (or, without one, the
+    starter again: an answer cell that runs and answers "no answer yet") as Otter's solution."""
     *prompt, check_line = e.starter.splitlines()
-    code = e.solution_code.splitlines()
+    code = (solution_code or "\n".join([*prompt, f"print({check_line})"])).splitlines()
     if code[-1] != f"print({check_line})":
-        raise UsageError(f"exercises[{e.id!r}].solution_code", f"must end with print({check_line})")
+        raise UsageError(f"solutions[{e.id!r}].code", f"must end with print({check_line})")
     if '"""' in e.starter or any(re.search(r"#\s*(BEGIN|END)\b|#\s*SOLUTION\b|#\s*PROMPT\b", line)
                                  for line in e.starter.splitlines() + code):
         raise UsageError(f"exercises[{e.id!r}]", "holds an Otter marker (a '#' BEGIN/END/SOLUTION/PROMPT comment)")
@@ -125,11 +131,14 @@ def hidden_test(e: Exercise, question: str) -> str:
 
 
 def master_notebook(name: str, title: str, exercises: Iterable[Exercise],
-                    prose: Callable[[str], str] = str, chapters: Callable[[str], str] = str):
+                    prose: Callable[[str], str] = str, chapters: Callable[[str], str] = str,
+                    solutions: Mapping[str, tuple[str, str]] | None = None):
     """The Otter master notebook of an assignment called ``name`` (a file stem: letters, digits, ``_``).
 
     ``prose`` turns the exercises' MyST markdown into what Jupyter shows (e.g. ``{ref}`` roles into
-    plain text); ``chapters`` turns a chapter's file name into its title.
+    plain text); ``chapters`` turns a chapter's file name into its title.  ``solutions`` gives each
+    exercise's solution, ``{id: (text, code)}`` (book/solutions.py); without it the master holds none:
+    each answer cell is the starter, and the student notebook ``otter assign`` writes is the same.
     """
     if not re.fullmatch(r"[a-z][a-z0-9_]*", name):
         raise UsageError("name", f"an assignment name is lower-case letters, digits and _ (got {name!r})")
@@ -149,12 +158,13 @@ def master_notebook(name: str, title: str, exercises: Iterable[Exercise],
                 "running every cell."),
              code(SETUP)]
     for q, e in questions.items():
+        text, solution_code = solutions[e.id] if solutions is not None else (None, None)
         cells += [raw(f"# BEGIN QUESTION\nname: {q}\npoints: {e.points}"),
                   md(f"## Question {q[1:]}: {e.title}\n\nAfter the chapter *{chapters(e.chapter)}*.\n\n"
                      f"{prose(e.statement)}"),
                   raw("# BEGIN SOLUTION"),
-                  md(f"**Solution.** {prose(e.solution_text)}"),
-                  code(_solution_cell(e)),
+                  *([md(f"**Solution.** {prose(text)}")] if text is not None else []),
+                  code(_solution_cell(e, solution_code)),
                   raw("# END SOLUTION"),
                   raw("# BEGIN TESTS"),
                   code(public_test(e)),
@@ -236,19 +246,69 @@ def assign(master: Path | str, out: Path | str, run_tests: bool = False) -> Rele
     return Release(out / "student" / master.name, out / "autograder" / master.name, zips[0])
 
 
-def model_answer(exercise: Exercise):
-    """The exercise's answer as its solution code computes it (what it prints is swallowed).
+def shipped() -> list[str]:
+    """The assignments this package releases and grades: the names of the master notebooks it ships.
 
-    >>> from graspstab.book.exercises import EXERCISES
-    >>> round(model_answer(EXERCISES["fingertip-distance"]), 6)
-    0.025
+    >>> shipped()
+    ['beyond_the_paper', 'the_paper']
     """
-    from . import exercises
+    return sorted(p.stem for p in MASTERS.glob("*.ipynb"))
 
-    namespace = {"check": exercises.check, "exercises": exercises}
-    with contextlib.redirect_stdout(io.StringIO()):
-        exec(exercise.solution_code, namespace)  # noqa: S102
-    return namespace[answer_variable(exercise)]
+
+@dataclass(frozen=True)
+class Handout:
+    """What ``release`` wrote for one assignment."""
+
+    student: Path  # OUTDIR/NAME.ipynb: the notebook to hand out, under the name its grader cell reads
+    autograder: Path  # OUTDIR/NAME-autograder.zip: the tests, hidden ones too (``otter run``, Gradescope)
+
+
+#: The time stamp of every file in a released autograder zip (zip's earliest): the same release, the same bytes.
+ZIP_TIME = (1980, 1, 1, 0, 0, 0)
+
+
+def _copy_zip(source: Path, target: Path) -> None:
+    """``source`` rewritten to ``target`` with its files in name order and one fixed time stamp."""
+    import zipfile
+
+    with zipfile.ZipFile(source) as z, zipfile.ZipFile(target, "x", zipfile.ZIP_DEFLATED) as out:
+        for info in sorted(z.infolist(), key=lambda i: i.filename):
+            fixed = zipfile.ZipInfo(info.filename, ZIP_TIME)
+            fixed.external_attr, fixed.compress_type = info.external_attr, zipfile.ZIP_DEFLATED
+            out.writestr(fixed, z.read(info))
+
+
+def release(name: str, outdir: Path | str) -> Handout:
+    """Release the shipped assignment ``name`` into ``outdir``: its student notebook and its autograder zip.
+
+    Runs ``otter assign`` (without running the tests: the shipped master holds no solution to run
+    them on) on ``MASTERS/NAME.ipynb``.  ``outdir`` is made when missing; a file it would overwrite,
+    an unknown ``name`` or a folder that cannot be written is a :class:`~graspstab.errors.UsageError`,
+    raised before anything is written.
+    """
+    names = shipped()
+    if name not in names:
+        raise UsageError("ASSIGNMENT", f"no assignment {name!r} (choose from {', '.join(names)})")
+    outdir = Path(outdir)
+    handout = Handout(outdir / f"{name}.ipynb", outdir / f"{name}-autograder.zip")
+    for path in (handout.student, handout.autograder):
+        if path.exists() or path.is_symlink():
+            raise UsageError("OUTDIR", f"{path} exists already (remove it, or release into another folder)")
+    if outdir.exists() and not outdir.is_dir():
+        raise UsageError("OUTDIR", f"{outdir} is a file, not a folder")
+    try:
+        outdir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError("OUTDIR", f"cannot make folder {outdir} ({exc.strerror or exc})") from None
+    check_writable_folder(outdir, "OUTDIR")
+    with tempfile.TemporaryDirectory(prefix="graspstab-release-") as tmp:
+        made = assign(MASTERS / f"{name}.ipynb", Path(tmp) / "release")
+        student = nbformat.read(made.student, as_version=4)
+        for k, cell in enumerate(student.cells):  # Otter draws random ids for the cells it adds
+            cell["id"] = f"{name}-{k:03d}"
+        nbformat.write(student, handout.student)
+        _copy_zip(made.autograder, handout.autograder)
+    return handout
 
 
 def student_feedback(student: Path | str, question: str, **answers) -> str:
