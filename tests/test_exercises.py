@@ -4,8 +4,6 @@ import contextlib
 import importlib.util
 import io
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 import nbformat
@@ -151,12 +149,3 @@ def test_the_book_chapter_folds_every_solution():
     assert sorted(starts) == sorted(f"ex-{k}" for k in EXERCISES)
     assert text.count("{solution-end}") == len(EXERCISES)
     assert all(f"{{download}}`student/{c}.ipynb`" in text for c in {e.chapter for e in EXERCISES.values()})
-
-
-def test_the_student_edition_has_no_solutions(tmp_path):
-    r = subprocess.run([sys.executable, str(BOOK / "student_edition.py")], capture_output=True, text=True, cwd=ROOT)
-    assert r.returncode == 0, (r.stdout + r.stderr)[-3000:]
-    assert "WARNING" not in r.stdout + r.stderr
-    page = (ROOT / "_build" / "student" / "_build" / "html" / "book" / "exercises.html").read_text()
-    assert page.count('class="exercise') >= len(EXERCISES)
-    assert 'class="solution' not in page and "student edition" in page

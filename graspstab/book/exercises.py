@@ -6,7 +6,7 @@ model (graspstab computes every answer anyway) and compares; none holds a
 worked solution.  The worked solutions (words and code) are not part of the
 package: they live with the book's sources (``book/solutions.py``), from which
 ``book/make_exercises.py`` writes the book's exercises chapter (with the
-solutions, folded) and the student notebooks (without them), and
+solutions) and the student notebooks (without them), and
 ``book/make_assignments.py`` the course assignments.
 
 :func:`check` says whether an answer is correct and, when it is not, gives a

@@ -47,6 +47,8 @@ from ..errors import UsageError, check_writable_folder
 from .exercises import Exercise
 
 #: The folder of the master notebooks this package ships, without solutions (written by book/make_assignments.py).
+#:
+#: :meta hide-value:
 MASTERS = Path(__file__).resolve().parent / "assignments"
 
 #: The first code cell of every assignment (after Otter's own ``grader = otter.Notebook(...)``).
@@ -348,7 +350,7 @@ def _assignment_of(path: Path) -> str:
     name = (nb.get("metadata", {}).get("otter") or {}).get("assignment_name")
     if not isinstance(name, str):
         raise UsageError("", "not a notebook of an Otter assignment (no assignment name in its metadata; "
-                         "hand out the student notebooks `otter assign` writes)", str(path))
+                         "hand out the student notebooks `graspstab release` writes)", str(path))
     return name
 
 
