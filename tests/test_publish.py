@@ -8,6 +8,7 @@ tests/test_pdf.py.
 
 from __future__ import annotations
 
+import csv
 import importlib.util
 import json
 import os
@@ -23,9 +24,11 @@ from pathlib import Path
 
 import nbformat
 import pytest
+import solution_search
 import yaml
 
 from conftest import JUPYTER_BOOK
+from graspstab.book import grading
 
 ROOT = Path(__file__).resolve().parents[1]
 WORKFLOW = ROOT / ".github" / "workflows" / "book.yml"
@@ -339,6 +342,14 @@ def test_build_makes_an_sdist_and_a_wheel_with_the_schema_and_the_metadata(dist)
         metadata = z.read(f"graspstab-{version}.dist-info/METADATA").decode()
     assert "graspstab/schema/grasp.schema.json" in names and "graspstab/cli.py" in names
     assert not [n for n in names if n.startswith(("tests/", "book/"))]
+    # the assignments the package releases and grades, and no solution anywhere in it
+    assert {f"graspstab/book/assignments/{n}.ipynb" for n in grading.shipped()} <= names
+    assert "Provides-Extra: course" in metadata
+    assert 'Requires-Dist: otter-grader==7.0.0; extra == "course"' in metadata
+    only_the_wheel = dist / "wheel"
+    only_the_wheel.mkdir(exist_ok=True)
+    shutil.copy(wheel, only_the_wheel / wheel.name)
+    assert solution_search.found_in(only_the_wheel) == {k: [] for k in solution_search.EXERCISES}
     assert "License-Expression: MIT" in metadata and "Classifier: Programming Language :: Python :: 3.11" in metadata
     assert metadata.count("Project-URL:") == len(repo.project_urls(repo.configured(ROOT)))
 
@@ -418,3 +429,60 @@ def test_the_wheel_installs_and_works_in_a_fresh_venv_outside_the_checkout(dist,
     assert installed["stable"] is True
     assert subprocess.run([str(venv / "bin" / "graspstab"), "analyze", "grasp.json"], cwd=work, env=env,
                           capture_output=True, text=True).stdout == run("-m", "graspstab", "analyze", "grasp.json")
+
+
+@pytest.mark.slow
+def test_an_installed_course_package_releases_and_grades_outside_the_checkout(dist, tmp_path):
+    """Issue 18's contract: in a fresh virtual environment with only the wheel installed with its course extra
+    (`pip install "graspstab[course]"`, here the wheel's file with [course]) and no checkout, `release` writes
+    both assignments, holding no solution, and `grade` scores a model-answer submission of what it released
+    full marks and a blank one nothing."""
+    wheel = next(dist.glob("graspstab-*.whl"))
+    venv, work = tmp_path / "venv", tmp_path / "work"
+    work.mkdir()
+    subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
+    python = str(venv / "bin" / "python")
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("PYTHON", "PIP_", "JUPYTER", "VIRTUAL_ENV"))}
+    env |= {"PIP_CONSTRAINT": str(_constraints(tmp_path / "constraints.txt")), "PIP_DISABLE_PIP_VERSION_CHECK": "1",
+            "PIP_COMPILE": "0", "PYTHONNOUSERSITE": "1", "JUPYTER_DATA_DIR": str(tmp_path / "jupyter"),
+            "JUPYTER_CONFIG_DIR": str(tmp_path / "jupyter-config"), "PATH": f"{venv / 'bin'}:{env['PATH']}"}
+
+    def run(*args, code=0):
+        r = subprocess.run([python, *args], capture_output=True, text=True, cwd=work, env=env, timeout=1800)
+        assert r.returncode == code, (r.stdout + r.stderr)[-3000:]
+        return r
+
+    run("-m", "pip", "install", "--quiet", f"{wheel}[course]")
+    where = Path(run("-c", "import graspstab; print(graspstab.__file__)").stdout.strip())
+    assert where.is_relative_to(venv) and not where.is_relative_to(ROOT)
+    assert solution_search.found_in(where.parent) == {k: [] for k in solution_search.EXERCISES}  # what it holds
+
+    assert run("-m", "graspstab", "release", "--list").stdout.splitlines() == grading.shipped()
+    for name in grading.shipped():
+        run("-m", "graspstab", "release", name, "handout")
+    assert sorted(p.name for p in (work / "handout").iterdir()) == sorted(
+        f"{n}{end}" for n in grading.shipped() for end in (".ipynb", "-autograder.zip"))
+    assert solution_search.found_in(work / "handout") == {k: [] for k in solution_search.EXERCISES}
+    r = run("-m", "graspstab", "release", "nope", "handout", code=2)
+    assert r.stderr == ("graspstab release: error: ASSIGNMENT: no assignment 'nope' (choose from "
+                        f"{', '.join(grading.shipped())})\n")
+
+    name = "the_paper"
+    student = work / "handout" / f"{name}.ipynb"
+    qs = grading.master_questions(grading.MASTERS / f"{name}.ipynb")  # the checkout's, of the same version
+    exercises = [solution_search.EXERCISES[i] for i, _ in qs.values()]
+    (work / "submissions").mkdir()
+    for who, answers in (("model", [solution_search.solutions.SOLUTIONS[e.id].code for e in exercises]),
+                         ("blank", [None] * len(exercises))):
+        nb = nbformat.read(student, as_version=4)
+        cells = [c for c in nb.cells if "otter_answer_cell" in c.metadata.get("tags", [])]
+        for cell, answer in zip(cells, answers, strict=True):
+            cell.source = answer or cell.source
+        nbformat.write(nb, work / "submissions" / f"{who}.ipynb")
+    run("-m", "graspstab", "grade", "submissions", "--out", "scores.csv")
+    with open(work / "scores.csv", newline="") as f:
+        rows = {row[0]: row[1:] for row in csv.reader(f)}
+    points = [float(e.points) for e in exercises]
+    assert rows["submission"] == [*qs, "total"]
+    assert [float(x) for x in rows["model.ipynb"]] == [*points, sum(points)]
+    assert [float(x) for x in rows["blank.ipynb"]] == [0.0] * (len(points) + 1)
