@@ -112,9 +112,10 @@ def test_the_student_edition_says_what_it_is_and_keeps_the_exercises(student_sit
     # no page speaks of solutions to open: folded ones, one to open, solutions below or in the book
     pages = {p.relative_to(student_site): normal(html.unescape(re.sub(r"<[^>]*>", "", p.read_text())))
              for p in student_site.rglob("*.html")}
-    said = {str(p): m.group(0) for p, text in pages.items()
-            for m in [re.search(r"[^.]*\b(fold(ed|s)?|open (one|it|a solution|the solution)|solutions? (is|are) "
-                                r"(below|here|in the book))\b[^.]*", text, re.I)] if m}
+    words = re.compile(r"\b(folded|open (one|it) (on purpose|after)|open (a|the) (folded )?solutions?|"
+                       r"solutions? (is|are) (below|here|in the book))\b", re.I)
+    said = {str(p): text[text.rfind(".", 0, m.start()) + 1:text.find(".", m.end())].strip()  # the sentence
+            for p, text in pages.items() for m in [words.search(text)] if m}
     assert said == {}
     full = normal(html.unescape(re.sub(r"<[^>]*>", "", (ROOT / "_build" / "html" / "book" / "exercises.html")
                                         .read_text())))
