@@ -1,8 +1,8 @@
 """The paper's numerical example, section 5: eqs (31)-(35), Table 1, Figures 5-10, its claims.
 
 ``example`` builds the example grasp and Table 1; ``figures`` draws Figures
-5-10 (imported on its own: it needs matplotlib); ``claims`` checks every
-statement of section 5 on the example.
+5-10 (imported on its own: it needs matplotlib); ``modes`` names the motion
+of an eigenvector; ``claims`` checks every statement of section 5 on the example.
 """
 
 from .example import (
@@ -16,13 +16,18 @@ from .example import (
     critical_curvature,
     example_grasp,
     figure_numbers,
+    Table1Display,
     hessian_expression,
+    hessian_latex,
+    kinetic_metric,
     smallest_eigenvalue,
     sweep,
     table1,
+    table1_display,
 )
 
 __all__ = [
     "CASES", "FIGURE_SAMPLES", "FINGERS", "KAPPA_CO", "OVERRIDES", "PARAMETERS", "Case", "critical_curvature",
-    "example_grasp", "figure_numbers", "hessian_expression", "smallest_eigenvalue", "sweep", "table1",
+    "Table1Display", "example_grasp", "figure_numbers", "hessian_expression", "hessian_latex", "kinetic_metric",
+    "smallest_eigenvalue", "sweep", "table1", "table1_display",
 ]

@@ -43,10 +43,13 @@ class Claim(NamedTuple):
     held: bool
     evidence: str
     partly: str = ""  # where the statement holds, when it does not hold everywhere it claims
+    caveat: str = ""  # what a statement that holds rests on, said in its verdict
 
     def __str__(self) -> str:
         """The verdict and the statement, then the evidence indented, wrapped to :data:`WIDTH` columns."""
         verdict = "holds" if self.held else (f"FAILS as stated; holds {self.partly}" if self.partly else "FAILS")
+        if self.caveat:
+            verdict += f", but {self.caveat}"
         lines = textwrap.wrap(f"[{verdict}] {self.statement}", WIDTH, subsequent_indent="    ")
         for paragraph in self.evidence.split("\n"):
             lines += textwrap.wrap(paragraph, WIDTH, initial_indent="      ", subsequent_indent="      ")
@@ -153,6 +156,162 @@ def band(picture) -> tuple[float, float] | None:
     return (float(good.min()), float(good.max())) if good.size else None
 
 
+def alpha_metric(grasp) -> np.ndarray:
+    """The Euclidean metric of alpha (eq 16) as a metric of the motion: I_5, or A A^T once the objects roll.
+
+    Not a physical metric (it adds metres to radians), but one metric for both parameterisations:
+    eps^or = A alpha on the motions alpha = A^T eps^or that rolling leaves, and |A^T eps^or|^2 = eps^T A A^T eps.
+    """
+    n = grasp.n_coordinates
+    one = np.eye(5) if n == 5 else hessians.A @ hessians.A.T
+    return np.broadcast_to(one, grasp.batch_shape + (n, n))
+
+
+class MetricComparison(NamedTuple):
+    """Section 5's comparison of one pair in one metric M for both: the smallest w of H v = w M v."""
+
+    without: int  # the case of Table 1 without friction between the objects (eps^os, 5 coordinates)
+    with_: int  # the same fingers, with it (eps^or, 4 coordinates)
+    kappa: np.ndarray  # the kappa_co axis, 1/m
+    w_without: np.ndarray  # smallest w with the sliding objects (unit of H over unit of M)
+    w_with: np.ndarray  # smallest w with the rolling objects
+    outside: np.ndarray  # the share (in M) of the sliding pair's softest mode outside the rolling motions
+    multiple: np.ndarray  # where the sliding pair's smallest w is multiple (its modes then include a rolling one)
+    mode: np.ndarray  # the sliding pair's softest mode in alpha, (..., 5), v^T M v = 1
+    restricted: float  # largest abs(M_or - A M_os A^T) / abs(M_or): 0 when M_or is M_os on the rolling motions
+    scale: np.ndarray  # the largest abs(w) of the sliding pair at each kappa_co: what "equal" is relative to
+
+    @property
+    def equal(self) -> np.ndarray:
+        """Where the two smallest values agree to 1e-9 of the spectrum's scale (rounding)."""
+        return np.abs(self.w_with - self.w_without) <= 1e-9 * self.scale
+
+    @property
+    def at_least(self) -> np.ndarray:
+        """Where the rolling pair's smallest value is at least the sliding pair's (to rounding)."""
+        return self.w_with >= self.w_without - 1e-9 * self.scale
+
+
+def same_metric_comparison(without: int, with_: int, metric=None, kappa_co=None) -> MetricComparison:
+    """Compare a pair of Table 1 in one metric: the smallest generalized eigenvalue of H v = w M v for both.
+
+    ``metric(grasp)`` gives M (..., n, n) for a grasp of the example built with inertia, of either
+    parameterisation (default :func:`graspstab.paper.example.kinetic_metric`, the objects' kinetic
+    energy; :func:`alpha_metric`, or the design chapter's ``graspstab.design.margin.motion_metric``,
+    also serve).  The rolling pair's motions are the sliding pair's with alpha_5 = -alpha_4,
+    alpha = A^T eps^or; if M_or = A M_os A^T (``restricted`` says how far it is from that), w_with is the
+    minimum of the same Rayleigh quotient v^T H v / v^T M v over a subspace, so it is at least w_without
+    (Courant-Fischer).  It is equal exactly when a softest mode of the sliding pair lies in that
+    subspace: ``outside`` is that mode's share, in M, off it (M-orthogonal projection onto the range
+    of A^T), and 0 where the smallest w is ``multiple`` (to 1e-9 of the spectrum's scale): then its
+    modes span a plane or more, which always meets the rolling motions (a hyperplane).
+    """
+    from ..core.stability import generalized_eigh
+
+    kappa = paper.KAPPA_CO if kappa_co is None else np.asarray(kappa_co, float)
+    metric = paper.kinetic_metric if metric is None else metric
+    g_os, g_or = (paper.example_grasp(c, kappa, inertia=True) for c in (without, with_))
+    M_os, M_or = metric(g_os), metric(g_or)
+    A = hessians.A
+    restricted = float(np.max(np.abs(M_or - A @ M_os @ A.T)) / np.max(np.abs(M_or)))
+    w_os, V = generalized_eigh(hessians.hessian(g_os), M_os, vectors=True)  # V^T M V = I
+    w_or = generalized_eigh(hessians.hessian(g_or), M_or)
+    v = V[..., :, 0]
+    Mv = np.einsum("...ij,...j->...i", M_os, v)
+    AMv = np.einsum("ij,...j->...i", A, Mv)
+    inside = np.einsum("...i,...i->...", AMv, np.linalg.solve(A @ M_os @ A.T, AMv[..., None])[..., 0])
+    scale = np.max(np.abs(w_os), axis=-1)
+    multiple = w_os[..., 1] - w_os[..., 0] <= 1e-9 * scale
+    outside = np.where(multiple, 0.0, np.clip(1.0 - inside, 0.0, 1.0))
+    return MetricComparison(without, with_, kappa, w_os[..., 0], w_or[..., 0], outside, multiple, v, restricted,
+                            scale)
+
+
+def runs(mask: np.ndarray, x: np.ndarray) -> list[tuple[float, float]]:
+    """The stretches of x where mask holds, as (first, last) values."""
+    out, k = [], 0
+    while k < mask.size:
+        if mask[k]:
+            start = k
+            while k + 1 < mask.size and mask[k + 1]:
+                k += 1
+            out.append((float(x[start]), float(x[k])))
+        k += 1
+    return out
+
+
+#: The parameters whose stability edges :func:`parameter_edges` looks for: (name, unit, searched from, to).
+EDGE_SEARCH = (("f_x", "N", 0.05, 12.0), ("phi", "rad", 0.2, 1.5), ("k", "N/m", 125.0, 5000.0),
+               ("kappa_f", "1/m", 20.0, 2000.0))
+
+
+def parameter_edges(case: int, kappa_co: float = 30.0, search=EDGE_SEARCH):
+    """The nearest values of eq (35)'s parameters, one at a time, at which the case stops being stable.
+
+    For each (name, unit, lo, hi) of ``search``, the grasp at ``kappa_co`` is followed from the value
+    of eq (35) up to hi and down to lo, and the first value at which H stops being positive
+    definite is found by the package's root finder
+    (:func:`graspstab.core.stability.first_zero`, to 1e-9).  Returns a pandas DataFrame, one row a
+    parameter: its eq (35) value, the edge below and above (NaN: none in the range searched), the
+    nearer one's change relative to eq (35), and the share of the sideways shift alpha_1 in the
+    mode that goes soft there (the eigenvector of the smallest eigenvalue at the edge).
+    """
+    import pandas as pd
+
+    from ..core.stability import first_zero
+
+    rows = {}
+    for name, unit, lo, hi in search:
+        p0 = float(paper.PARAMETERS[name])
+
+        def at(values, name=name, sign=1.0):
+            return paper.example_grasp(case, kappa_co, **{name: sign * np.asarray(values, float)})
+
+        up = first_zero(at, p0, hi)
+        down = first_zero(lambda v, at=at: at(v, sign=-1.0), -p0, -lo)
+        down = None if down is None else -down
+        edges = [e for e in (down, up) if e is not None and e != p0]
+        near = min(edges, key=lambda e: abs(e - p0)) if edges else None
+        share = np.nan
+        if near is not None:
+            v = analyze(at(near)).eigenvectors[:, 0]
+            share = float(v[0] ** 2)
+        rows[name] = {"unit": unit, "eq (35)": p0, "edge below": np.nan if down is None else down,
+                      "edge above": np.nan if up is None else up,
+                      "nearest change": np.nan if near is None else (near - p0) / p0, "alpha_1 share": share}
+    return pd.DataFrame.from_dict(rows, orient="index")
+
+
+#: kappa_co (1/m) at which the claims report case 1's nearest edges in the other parameters (stable there).
+FRAGILITY_KAPPA = 30.0
+_SYMBOL = {"f_x": "f_x", "phi": "phi", "k": "k", "kappa_f": "kappa_f"}
+
+
+def fragility_text(edges) -> str:
+    """The evidence sentence of :func:`parameter_edges` (case 1) for the claim 'unstable around 50'."""
+    parts = []
+    for name, row in edges.iterrows():
+        if np.isfinite(row["nearest change"]):
+            edge = row["eq (35)"] * (1.0 + row["nearest change"])
+            parts.append(f"{_SYMBOL[name]} = {edge:.4g} {row['unit']} (eq 35: {row['eq (35)']:.4g}, "
+                         f"{100 * row['nearest change']:+.1f}%)")
+    shift = bool(np.all(edges["alpha_1 share"].dropna() > 0.999))
+    return (f"Fragile: at kappa_co = {FRAGILITY_KAPPA:g} 1/m case 1 (and case 4, the same sliding fingers) also "
+            "loses stability, one parameter at a time, at " + ", ".join(parts)
+            + (": each time the sideways shift alpha_1 (its share of the softest mode above 0.999), whose "
+               "stiffness does not depend on kappa_co, so that past those values no kappa_co is stable"
+               if shift else ""))
+
+
+def fragility_verdict(edges) -> str:
+    """The verdict's caveat: how close eq (35) lies to other edges of case 1's stability."""
+    near = edges.dropna(subset=["nearest change"])
+    near = near[np.abs(near["nearest change"]) <= 0.05]
+    moves = ", ".join(f"{'+' if row['nearest change'] > 0 else '-'}{100 * abs(row['nearest change']):.1f}% in "
+                      f"{_SYMBOL[name]}" for name, row in near.iterrows())
+    return (f"fragile: {moves} from eq (35) make cases 1 and 4 unstable at every kappa_co" if moves else "")
+
+
 def section5_claims(kappa_co=None) -> list[Claim]:
     """The statements of section 5 (and of section 4.1.4) checked on the example.
 
@@ -184,6 +343,7 @@ def section5_claims(kappa_co=None) -> list[Claim]:
     def span(b):
         return "none" if b is None else f"{b[0]:g} to {b[1]:g} 1/m"
 
+    edges = parameter_edges(1, FRAGILITY_KAPPA)
     near50 = all(crit[c] is not None and AROUND_50[0] < crit[c] < AROUND_50[1] for c in UNSTABLE_CASES)
     claims.append(Claim(
         "In cases 1, 2, 4 and 5 (each with a frictionless finger) the grasp becomes unstable around kappa_co > 50",
@@ -195,7 +355,8 @@ def section5_claims(kappa_co=None) -> list[Claim]:
         f"{sweep.index[0]:g}-{sweep.index[-1]:g} 1/m in steps of {sweep.index[1] - sweep.index[0]:g}: these four "
         f"lose stability and cases 3, 6 do not for kappa_c from {span(loose)}, with the four critical values "
         f"between {AROUND_50[0]:g} and {AROUND_50[1]:g} 1/m for kappa_c from {span(tight)}: 1/r is inside "
-        "both, not singled out"))
+        "both, not singled out.\n" + fragility_text(edges),
+        caveat=fragility_verdict(edges)))
 
     stays = [3, 6]
     claims.append(Claim(
@@ -221,21 +382,51 @@ def section5_claims(kappa_co=None) -> list[Claim]:
         if p.critical is not None:
             past = p.kappa > p.critical + 1e-6
             t = int(np.argmin(np.abs(p.kappa - 55.0)))
-            ratio = p.lam_with[past] / p.lam_without[past]
             text += (f"; past it below at {int(np.sum(~p.higher[past]))} of {int(np.sum(past))} points "
-                     f"(at {p.kappa[t]:g} 1/m: {number(p.lam_with[t], 4)} against {number(p.lam_without[t], 4)}), "
-                     f"{ratio.min():.2f} to {ratio.max():.2f} times as negative")
+                     f"(at {p.kappa[t]:g} 1/m: {number(p.lam_with[t], 4)} against {number(p.lam_without[t], 4)})")
         parts.append(text)
     claims.append(Claim(
         "By comparing the smallest eigenvalues, the grasp with friction between the two objects (cases 4-6) is "
         f"more stable than that without (cases 1-3), at equal kappa_co on [{lo:g}, {hi:g}] 1/m",
         everywhere, "\n".join(parts)
-        + "\nWhy: in epsilon^or the arc alpha_4 runs on both objects at once (alpha_5 = -alpha_4), so "
-        "lambda_min(A H A^T) >= lambda_min(H) while H >= 0, but only >= 2 lambda_min(H) once H has a negative "
-        "eigenvalue (|A^T v|^2 lies between 1 and 2 for a unit v): past the critical kappa_co both grasps are "
-        "unstable and the softening motion counts up to twice",
+        + "\nWhat this comparison shows: the signs, which decide stability and do not depend on the "
+        "coordinates (Sylvester's law of inertia). What it does not: the sizes. The smallest eigenvalue of "
+        "H^os is that of v^T H v over unit v in alpha (5 coordinates), that of H^or over unit v in eps^or (4): "
+        "two different metrics, for |A^T v|^2 = v^T A A^T v with A A^T = diag(1, 1, 1, 2). Proved from that: "
+        "lambda_min(H^or) >= lambda_min(H^os) while H^os >= 0, and only lambda_min(H^or) >= 2 lambda_min(H^os) "
+        "once it has a negative eigenvalue; that the order then reverses is observed, not implied, and it is "
+        "the coordinates' doing: how much more negative one unstable grasp's eigenvalue is than another's "
+        "means little (in one metric for both the order does not reverse, next claim)",
         "" if everywhere else ("below each critical kappa_co, where the grasps without friction are stable"
                                if below else "")))
+
+    same = [same_metric_comparison(a, b, kappa_co=kappa) for a, b in PAIRS]
+    parts = []
+    for c in same:
+        eq, gain = c.equal, c.w_with - c.w_without
+        text = f"cases {c.without}/{c.with_}: "
+        text += ("equal on " + ", ".join(f"[{a:g}, {b:g}]" if a != b else f"{a:g}" for a, b in runs(eq, c.kappa))
+                 + " 1/m, where the sliding pair's softest mode is a rolling motion (its share off them: at most "
+                 f"{number(np.max(c.outside[eq]), 2)})" if np.any(eq) else "nowhere equal")
+        if np.any(~eq):
+            text += (f"; elsewhere larger by at least {number(np.min(gain[~eq]), 3)} s^-2, the softest mode's share "
+                     f"off the rolling motions there at least {number(np.min(c.outside[~eq]), 2)}")
+        k_os, k_or = (paper.critical_curvature(x, lo, 2 * hi) for x in (c.without, c.with_))
+        text += (f"; critical kappa_co on [{lo:g}, {2 * hi:g}] 1/m: "
+                 + " and ".join("none" if k is None else f"{k:.3f}" for k in (k_os, k_or)))
+        parts.append(text)
+    claims.append(Claim(
+        "(the same statement, free of coordinates) With one metric for both, the objects' kinetic energy, "
+        "the smallest omega^2 of H v = omega^2 M0 v with friction between the objects is at least that without, "
+        f"at every kappa_co on [{lo:g}, {hi:g}] 1/m",
+        all(bool(np.all(c.at_least)) for c in same) and max(c.restricted for c in same) < 1e-12,
+        "Proved: the rolling motions are the sliding ones with alpha_5 = -alpha_4, M0 of the rolling pair is "
+        "A M0 A^T (largest relative difference "
+        f"{max(c.restricted for c in same):.1e}), and a minimum over a subspace is at least the minimum over "
+        "the whole space (Courant-Fischer), in any one metric; equal exactly where a softest mode of the sliding "
+        "pair is a rolling motion, which depends on the metric.\n" + "\n".join(parts)
+        + "\nSo friction between the objects never lowers the smallest omega^2, but for cases 1/4 and 2/5 it "
+        "does not move the critical kappa_co either: there it widens no stable range; only for 3/6 it does"))
 
     rank_one = all(bool(np.all(hessians.H_fd_kind(fr)[0]))
                    for c in paper.CASES for fr in grasp_frames(paper.example_grasp(c, kappa)).fingers)

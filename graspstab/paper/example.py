@@ -202,6 +202,18 @@ def example_grasp(case: int, kappa_co, *, inertia: bool = False, **overrides) ->
     return Grasp(tuple(objects), object_friction=spec.objects)
 
 
+def hessian_latex(case: int) -> str:
+    """The 'Hessian of the grasp' entry of Table 1 typeset, as LaTeX (also matplotlib's mathtext).
+
+    >>> hessian_latex(5)
+    'A(H^{fr}_{11} + H^{fs}_{12} + H^{fs}_{23} + H^{fr}_{24})A^T'
+    """
+    spec = _case(case)
+    terms = " + ".join(f"H^{{{'fr' if fr else 'fs'}}}_{{{name}}}"
+                       for (_, name, _), fr in zip(FINGERS, spec.fingers, strict=True))
+    return f"A({terms})A^T" if spec.objects else terms
+
+
 def hessian_expression(case: int) -> str:
     """The 'Hessian of the grasp' entry of Table 1, from the case's friction pattern.
 
@@ -235,6 +247,80 @@ def table1() -> pd.DataFrame:
         row["Figure No."] = spec.figure
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+class Table1Display:
+    """Table 1 as the book shows it: a Markdown table whose Hessian column is typeset ($H^{fs}_{11} + ...$).
+
+    Jupyter shows it through ``_repr_markdown_`` (the book's notebooks render that Markdown as MyST,
+    so the math is typeset in the HTML and in the PDF); ``str`` gives the same Markdown.
+    ``frame`` is :func:`table1`, the DataFrame, unchanged (its Hessian column in ASCII).
+    """
+
+    def __init__(self):
+        self.frame = table1()
+
+    def _repr_markdown_(self) -> str:
+        t = self.frame
+        head = "| " + " | ".join(t.columns) + " |"
+        rule = "|" + "|".join(":---:" if c != "Hessian of the grasp" else ":---" for c in t.columns) + "|"
+        rows = []
+        for _, row in t.iterrows():
+            cells = [f"${hessian_latex(int(row['Case']))}$" if c == "Hessian of the grasp" else str(row[c])
+                     for c in t.columns]
+            rows.append("| " + " | ".join(cells) + " |")
+        return "\n".join([head, rule, *rows])
+
+    __str__ = _repr_markdown_
+
+    def __repr__(self) -> str:
+        return self.frame.to_string(index=False)
+
+
+def table1_display() -> Table1Display:
+    """Table 1 for display, its Hessian column typeset (see :class:`Table1Display`).
+
+    >>> print(str(table1_display()).splitlines()[2])
+    | 1 | w/o | w/o | w/o | w/o | w/o | $H^{fs}_{11} + H^{fs}_{12} + H^{fs}_{23} + H^{fs}_{24}$ | 5 |
+    """
+    return Table1Display()
+
+
+def kinetic_metric(grasp: Grasp) -> np.ndarray:
+    """The objects' kinetic energy as a metric of the motion: M0 of T = 1/2 eps_dot^T M0 eps_dot, (..., n, n).
+
+    Needs the objects' inertia (``example_grasp(..., inertia=True)``).  To first order object i
+    moves by E_coi^T alpha = [delta x_coi; delta zeta_coi] (eq 6, Sigma_coi's axes), so its centre
+    of mass g_i (at the arm a_i from Sigma_coi's origin) moves by delta x_coi + delta zeta_coi J a_i,
+    J the quarter turn; M0 = sum_i E_coi B_i^T diag(m_i, m_i, I_i) B_i E_coi^T with B_i that map,
+    and A M0 A^T when the objects roll (eq 29: the same kinetic energy on the motions left).
+    Units kg (two lengths), kg m (a length and alpha_3), kg m^2 (alpha_3 twice).  One metric for
+    both parameterisations: with it, eigenvalues of H v = w M0 v do not depend on the coordinates.
+
+    >>> M0 = kinetic_metric(example_grasp(1, 30.0, inertia=True))
+    >>> print(f"{M0[0, 0]:.3f} kg")  # alpha_1 shifts both objects: m_1 + m_2
+    0.100 kg
+    """
+    from ..core.frames import grasp_frames
+    from ..core.hessians import A, E_co
+
+    if any(o.inertia is None for o in grasp.objects):
+        raise GraspError("inertia", "the objects carry no mass properties: build the grasp with inertia=True")
+    batch = grasp.batch_shape
+    M = np.zeros(batch + (5, 5))
+    for frame, obj in zip(grasp_frames(grasp).objects, grasp.objects, strict=True):
+        R_T = np.swapaxes(frame.o_R_co, -1, -2)
+        arm = np.einsum("...ij,...j->...i", R_T, np.asarray(obj.inertia.centre, float) - frame.o_p_co)
+        B = np.zeros(batch + (3, 3))  # rows: the centre's two velocity components, the turn
+        B[..., 0, 0] = B[..., 1, 1] = B[..., 2, 2] = 1.0
+        B[..., 0, 2], B[..., 1, 2] = -arm[..., 1], arm[..., 0]
+        m = np.broadcast_to(obj.inertia.mass, batch)
+        D = np.zeros(batch + (3, 3))
+        D[..., 0, 0] = D[..., 1, 1] = m
+        D[..., 2, 2] = np.broadcast_to(obj.inertia.moment, batch)
+        EB = E_co(frame) @ np.swapaxes(B, -1, -2)  # (5, 3): alpha -> (velocity of g_i, turn)
+        M = M + EB @ D @ np.swapaxes(EB, -1, -2)
+    return A @ M @ A.T if grasp.object_friction else M
 
 
 def sweep(case: int, kappa_co, **overrides) -> np.ndarray:

@@ -1,15 +1,16 @@
 """Figures 5-10 of the paper: the eigenvalues of each case against kappa_co.
 
-Each figure has the paper's two panels: (a) every eigenvalue of the case's
-Hessian against kappa_co, (b) the same with the vertical axis magnified
-around zero, where the smallest eigenvalue decides stability.  The sweep is
-one batched call of :func:`graspstab.core.hessians.hessian`.
+Each figure has two panels: (a) every eigenvalue of the case's Hessian against kappa_co on a
+linear axis, as the paper draws it, (b) the same on a signed logarithmic axis (linear within
++-:data:`LINTHRESH` of zero), which shows the sign and the size of the eigenvalues that decide
+stability however close to zero they come.  Every zero crossing of a branch in the plotted range
+is marked.  The sweep is one batched call of :func:`graspstab.core.hessians.hessian`.
 
-A colour is one *branch*: an eigenvalue followed through the sweep by its
-eigenvector (:func:`follow_branches`), so that two eigenvalues that cross
-keep their colours.  The sorted reading of the paper's sweep (the smallest,
-the second smallest, ...), in which colours swap at a crossing, stays
-available with ``reading="sorted"``.
+A colour is one *branch*: an eigenvalue followed through the sweep by its eigenvector
+(:func:`follow_branches`), so that two eigenvalues that cross keep their colours; the legend
+names each branch by its motion (:mod:`graspstab.paper.modes`).  The sorted reading of the
+paper's sweep (the smallest, the second smallest, ...), in which colours swap at a crossing,
+stays available with ``reading="sorted"``.
 """
 
 from __future__ import annotations
@@ -23,17 +24,21 @@ from scipy.optimize import linear_sum_assignment
 from ..core.hessians import hessian
 from ..errors import UsageError
 from . import example as paper
+from . import modes
 
 #: The kappa_co axis of Figures 5-10, 1/m (:data:`graspstab.paper.example.KAPPA_CO`).
 KAPPA_CO = paper.KAPPA_CO
 #: The y label: an eigenvalue is a stiffness along its eigenvector, whose kind sets its unit
 #: (the book's chapter on the eigenvalues explains it).
 EIGENVALUE_LABEL = "eigenvalue of the Hessian $H$\n(N/m along shifts, N m along a turn)"
-#: Panel (b), the same for all six figures: the vertical axis from -ZOOM to +ZOOM.  Wide enough
-#: for every dip of a branch near zero (the deepest, case 1's second branch, reaches -11.2 at
-#: kappa_co = 57.5 1/m and comes back), narrow enough to tell the smallest eigenvalues of the
-#: stable cases apart (0.42, 1.25 and 2.09 in cases 4, 5, 6).
-ZOOM = 15.0
+#: Panel (b), the same for all six figures: a signed logarithmic axis, linear within +-LINTHRESH of zero
+#: (in N/m or N m), from YLIM[0] to YLIM[1].  LINTHRESH is below every value that decides in the plotted
+#: range (case 3's smallest branch comes down to 6.3e-4 at 100 1/m, case 2's first reaches -0.0096);
+#: YLIM holds every eigenvalue of the six figures (-333 to 1.3e4).
+LINTHRESH = 1e-4
+YLIM = (-1e3, 1e5)
+#: Panel (b)'s labelled ticks: every second decade, and zero.
+YTICKS = (-1e3, -1e1, -1e-1, -1e-3, 0.0, 1e-3, 1e-1, 1e1, 1e3, 1e5)
 #: Eigenvalues closer than this fraction of the largest absolute eigenvalue count as equal (one subspace).
 DEGENERATE = 1e-9
 
@@ -110,44 +115,143 @@ def hessian_mathtext(case: int) -> str:
     >>> hessian_mathtext(5)
     '$A(H^{fr}_{11} + H^{fs}_{12} + H^{fs}_{23} + H^{fr}_{24})A^T$'
     """
-    spec = paper.CASES[case]
-    terms = " + ".join(f"H^{{{'fr' if fr else 'fs'}}}_{{{name}}}"
-                       for (_, name, _), fr in zip(paper.FINGERS, spec.fingers, strict=True))
-    return f"$A({terms})A^T$" if spec.objects else f"${terms}$"
+    return f"${paper.hessian_latex(case)}$"
+
+
+def branch_motions(case: int, kappa_co=None, found: Branches | None = None, **overrides) -> list[str]:
+    """The motion of each branch of the case's figure, by name (:func:`graspstab.paper.modes.branch_name`).
+
+    Read from the branch's eigenvector at the first and the last kappa_co of the sweep, in the
+    objects' kinetic metric (:func:`graspstab.paper.example.kinetic_metric`).  ``found``: the
+    :func:`branches` of the same sweep, when already computed.
+
+    >>> branch_motions(4)
+    ['common turn', 'vertical shift + rolling, then rolling', 'sideways shift', 'vertical shift + rolling']
+    """
+    kappa = KAPPA_CO if kappa_co is None else np.asarray(kappa_co, float)
+    found = branches(case, kappa, **overrides) if found is None else found
+    ends = np.array([kappa[0], kappa[-1]])
+    metric = paper.kinetic_metric(paper.example_grasp(case, ends, inertia=True, **overrides))
+    shares = modes.motion_shares(found.vectors[[0, -1]], metric)  # (2, motions, branches)
+    return [modes.branch_name(shares[:, :, m]) for m in range(found.values.shape[1])]
+
+
+class ZeroCrossing(NamedTuple):
+    """Where a branch of a figure changes sign."""
+
+    branch: int  # the branch, numbered from 1 as in the figure
+    kappa: float  # kappa_co of the crossing, 1/m (to 1e-10)
+    down: bool  # True: from positive to negative (the grasp gains an unstable mode)
+
+
+def zero_crossings(case: int, kappa_co=None, found: Branches | None = None, **overrides) -> list[ZeroCrossing]:
+    """Every change of sign of a branch of the case's figure on the sweep, refined, in order of kappa_co.
+
+    On the sweep a branch changes sign between two samples (an eigenvalue within 1e-12 of the
+    largest of its sample counts as zero, and the change is taken across it); there the
+    eigenvalue of H whose eigenvector lies closest to the branch's at the left sample is refined
+    to its zero by Brent's method (scipy.optimize.brentq, xtol 1e-10 1/m).
+
+    >>> [f"{c.kappa:.4f}" for c in zero_crossings(4)]
+    ['50.0000']
+    """
+    from scipy.optimize import brentq
+
+    kappa = KAPPA_CO if kappa_co is None else np.asarray(kappa_co, float)
+    found = branches(case, kappa, **overrides) if found is None else found
+    noise = 1e-12 * np.max(np.abs(found.values), axis=1, keepdims=True)
+    sign = np.where(np.abs(found.values) <= noise, 0.0, np.sign(found.values))
+    out = []
+    for m in range(sign.shape[1]):
+        seen = np.flatnonzero(sign[:, m])  # samples with a sign
+        for a, b in zip(seen[:-1], seen[1:], strict=True):
+            if sign[a, m] == sign[b, m]:
+                continue
+            v = found.vectors[a, :, m]
+
+            def f(x, v=v):
+                lam, vec = np.linalg.eigh(hessian(paper.example_grasp(case, float(x), **overrides)))
+                return float(lam[int(np.argmax(np.abs(v @ vec)))])
+
+            x = brentq(f, float(kappa[a]), float(kappa[b]), xtol=1e-10, rtol=4 * np.finfo(float).eps)
+            out.append(ZeroCrossing(m + 1, float(x), bool(sign[a, m] > 0)))
+    return sorted(out, key=lambda c: (c.kappa, c.branch))
+
+
+def unstable_modes(case: int, kappa_co=None, found: Branches | None = None, **overrides) -> list[tuple]:
+    """How many branches are negative where: (from, to, count) over the sweep, split at the zero crossings."""
+    kappa = KAPPA_CO if kappa_co is None else np.asarray(kappa_co, float)
+    found = branches(case, kappa, **overrides) if found is None else found
+    cuts = [float(kappa[0])] + [c.kappa for c in zero_crossings(case, kappa, found, **overrides)]
+    cuts.append(float(kappa[-1]))
+    out = []
+    for lo, hi in zip(cuts[:-1], cuts[1:], strict=True):
+        inside = (kappa > lo + 1e-9) & (kappa < hi - 1e-9)
+        if not np.any(inside):
+            continue
+        count = int(np.sum(found.values[np.flatnonzero(inside)[0]] < 0))
+        if out and out[-1][2] == count:
+            out[-1] = (out[-1][0], hi, count)
+        else:
+            out.append((lo, hi, count))
+    return out
 
 
 def eigenvalue_figure(case: int, kappa_co=None, reading: str = "branches", **overrides):
-    """Figure 5-10 for a case of Table 1: panels (a) all eigenvalues, (b) around zero.
+    """Figure 5-10 for a case of Table 1: panels (a) all eigenvalues, (b) the same, signed log scale.
 
-    ``kappa_co`` defaults to :data:`KAPPA_CO`; ``reading`` is "branches" (a
-    colour is one eigenvalue followed by its eigenvector, :func:`branches`)
-    or "sorted" (a colour is the m-th smallest); overrides are those of
-    :func:`graspstab.paper.example.example_grasp`.  Panel (b) spans
-    [-ZOOM, ZOOM] in every figure.  Returns the matplotlib Figure.
+    ``kappa_co`` defaults to :data:`KAPPA_CO`; ``reading`` is "branches" (a colour is one
+    eigenvalue followed by its eigenvector, :func:`branches`, named by its motion,
+    :func:`branch_motions`) or "sorted" (a colour is the m-th smallest); overrides are those of
+    :func:`graspstab.paper.example.example_grasp`.  Panel (b) is symmetric-logarithmic, linear
+    within +-:data:`LINTHRESH`, from YLIM[0] to YLIM[1] in every figure; each zero crossing of a
+    branch (:func:`zero_crossings`) is marked in both panels.  Returns the matplotlib Figure.
     """
     if reading not in ("branches", "sorted"):
         raise UsageError("reading", f"must be 'branches' or 'sorted' (got {reading!r})")
     kappa = KAPPA_CO if kappa_co is None else np.asarray(kappa_co, float)
     found = branches(case, kappa, **overrides)
     eigs = found.values if reading == "branches" else found.sorted
-    critical = paper.critical_curvature(case, float(kappa[0]), float(kappa[-1]), **overrides)
-    fig, axes = plt.subplots(1, 2, figsize=(10.5, 4.2), facecolor="white", layout="constrained")
+    names = branch_motions(case, kappa, found, **overrides) if reading == "branches" else None
+    crossings = zero_crossings(case, kappa, found, **overrides)
+    lo, hi = float(kappa[0]), float(kappa[-1])
+    critical = paper.critical_curvature(case, lo, hi, **overrides)
+    fig, axes = plt.subplots(1, 2, figsize=(11.0, 4.6), facecolor="white", layout="constrained")
     for ax, panel in zip(axes, "ab", strict=True):
         ax.set_facecolor("white")
+        if panel == "b":
+            ax.set_yscale("symlog", linthresh=LINTHRESH, linscale=1.0)
+            ax.axhspan(-LINTHRESH, LINTHRESH, color="0.92", zorder=0,
+                       label=rf"linear within $\pm${LINTHRESH:g} (panel b)")
         for m in range(eigs.shape[-1]):
-            label = f"branch {m + 1}" if reading == "branches" else rf"$\lambda_{m + 1}$ ({m + 1}. smallest)"
+            label = (f"{m + 1}: {names[m]}" if reading == "branches"
+                     else rf"$\lambda_{m + 1}$ ({m + 1}. smallest)")
             ax.plot(kappa, eigs[:, m], lw=1.6, label=label, gid=f"{reading}:{m + 1}")
         ax.axhline(0.0, color="black", lw=0.8)
         if critical is not None:
             ax.axvline(critical, color="grey", ls="--", lw=1.0,
                        label=rf"critical $\kappa_{{co}}$ = {critical:.2f} 1/m")
+        if crossings:
+            where = ", ".join(f"{c.kappa:.2f} (branch {c.branch})" for c in crossings)
+            ax.plot([c.kappa for c in crossings], [0.0] * len(crossings), "o", ms=7, mfc="none", mec="black",
+                    mew=1.4, ls="none", label=f"zero crossings at {where} 1/m", gid="zero-crossings")
         ax.set_xlabel(r"$\kappa_{co}$, curvature of the objects at their contact (1/m)")
         ax.set_ylabel(EIGENVALUE_LABEL)
         ax.set_xlim(0.0, kappa[-1])
-        ax.set_title(f"({panel})" + (f" magnified: {-ZOOM:g} to {ZOOM:g}" if panel == "b" else " all eigenvalues"))
+        ax.set_title("(a) all eigenvalues, linear scale" if panel == "a"
+                     else f"(b) the same, signed log scale (linear within $\\pm${LINTHRESH:g})", fontsize=10)
         ax.grid(True, lw=0.4, alpha=0.5)
-    axes[1].set_ylim(-ZOOM, ZOOM)
-    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside right center", fontsize=8)
+    axes[1].set_ylim(*YLIM)
+    axes[1].set_yticks(YTICKS)
+    if critical is None:  # say where the smallest eigenvalue, still positive, reaches zero beyond the axis
+        beyond = paper.critical_curvature(case, hi, 2.0 * hi, **overrides)
+        note = (f"stable on the whole axis; the smallest eigenvalue\nreaches zero beyond it, "
+                f"at {beyond:.2f} 1/m" if beyond is not None else
+                f"stable on the whole axis and up to {2.0 * hi:g} 1/m")
+        axes[1].text(0.02, 0.04, note, transform=axes[1].transAxes, fontsize=8, va="bottom",
+                     bbox={"facecolor": "white", "edgecolor": "0.7", "alpha": 0.9})
+    handles, labels = axes[1].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncols=2, fontsize=8.5, frameon=False)
     spec = paper.CASES[case]
     fig.suptitle(f"Figure {spec.figure}: case {case}, {hessian_mathtext(case)}")
     return fig
@@ -156,9 +260,10 @@ def eigenvalue_figure(case: int, kappa_co=None, reading: str = "branches", **ove
 def branch_numbers(case: int, kappa_co, **overrides) -> str:
     """The branches of the case's figure at the given kappa_co (points of :data:`KAPPA_CO`), as text.
 
-    One line per kappa_co, one column per branch in the figure's order
-    (colours), five significant digits; rounding noise (below 1e-10 of the
-    largest eigenvalue at that kappa_co) prints as 0.
+    First each branch's motion (:func:`branch_motions`), then one line per kappa_co, one column
+    per branch in the figure's order (colours), five significant digits; rounding noise (below
+    1e-10 of the largest eigenvalue at that kappa_co) prints as 0; then the zero crossings and
+    how many branches are negative where (:func:`unstable_modes`), kappa_co to 4 decimals.
     """
     from ..core.text import number
 
@@ -168,11 +273,19 @@ def branch_numbers(case: int, kappa_co, **overrides) -> str:
         raise UsageError("kappa_co", "each must be a point of KAPPA_CO (the figures' grid)")
     found = branches(case, KAPPA_CO, **overrides)
     n = found.values.shape[-1]
-    lines = ["kappa_co (1/m)  " + "  ".join(f"{f'branch {m + 1}':>9}" for m in range(n))]
+    names = branch_motions(case, KAPPA_CO, found, **overrides)
+    lines = [f"branch {m + 1}: {name}" for m, name in enumerate(names)]
+    lines.append("kappa_co (1/m)  " + "  ".join(f"{f'branch {m + 1}':>9}" for m in range(n)))
     for k, t in zip(kappa, index, strict=True):
         row = found.values[t]
         scale = float(np.max(np.abs(row)))
         lines.append(f"{k:14.2f}  " + "  ".join(f"{number(x, 5, scale):>9}" for x in row))
+    crossings = zero_crossings(case, KAPPA_CO, found, **overrides)
+    lines.append("zero crossings: " + ("; ".join(
+        f"branch {c.branch} {'falls below' if c.down else 'rises above'} 0 at {c.kappa:.4f} 1/m"
+        for c in crossings) if crossings else f"none on [{KAPPA_CO[0]:g}, {KAPPA_CO[-1]:g}] 1/m"))
+    lines.append("negative branches (unstable modes): " + "; ".join(
+        f"{count} on [{lo:.4f}, {hi:.4f}]" for lo, hi, count in unstable_modes(case, KAPPA_CO, found, **overrides)))
     return "\n".join(lines)
 
 
