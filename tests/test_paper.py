@@ -51,11 +51,37 @@ def test_case_sizes_are_five_then_four():
 def test_section5_claims_hold_except_the_comparison_past_the_critical_curvature():
     found = claims.section5_claims()
     verdicts = {c.statement.split(" (")[0][:40]: c.held for c in found}
-    assert [c.held for c in found] == [True, True, True, True, False, True], verdicts
-    comparison = found[4]
+    assert [c.held for c in found] == [True, True, True, True, False, True, True], verdicts
+    comparison, free = found[4], found[5]
     assert "more stable" in comparison.statement and comparison.partly.startswith("below each critical")
     assert str(comparison).startswith("[FAILS as stated; holds below each critical kappa_co")
+    assert "means little" in comparison.evidence and "observed, not implied" in comparison.evidence
+    assert "free of coordinates" in free.statement and "Courant-Fischer" in free.evidence
     assert all(len(line) <= claims.WIDTH for c in found for line in str(c).splitlines())
+
+
+def test_the_verdict_on_unstable_around_50_says_how_fragile_it_is():
+    """Its verdict line names the nearby edges: +4.2% in f_x, +1.1% in phi, -4.0% in k (typed from the issue's
+    3.125 N, 1.06 rad, 480 N/m)."""
+    claim = claims.section5_claims()[2]
+    first = str(claim).split("] ")[0]
+    assert first.startswith("[holds, but fragile:")
+    assert "+4.2% in f_x" in str(claim) and "+1.1% in phi" in str(claim) and "-4.0% in k" in str(claim)
+
+
+def test_case_1_at_kappa_co_30_loses_stability_at_the_issues_parameter_values():
+    """f_x = 3.125 N = k / (4 kappa~), phi = 1.06 rad, k = 480 N/m (from the issue); checked on both sides by
+    is_stable, which shares no root finder with parameter_edges."""
+    edges = claims.parameter_edges(1, kappa_co=30.0)
+    assert edges.loc["f_x", "edge above"] == pytest.approx(500.0 / (4 * 40.0), abs=1e-8)
+    assert edges.loc["phi", "edge above"] == pytest.approx(1.06, abs=0.002)
+    assert edges.loc["k", "edge below"] == pytest.approx(480.0, abs=1e-6)
+    for name, edge, step in [("f_x", 3.125, 1e-6), ("phi", edges.loc["phi", "edge above"], 1e-6), ("k", 480.0, -1e-4)]:
+        assert gs.is_stable(paper.example_grasp(1, 30.0, **{name: edge - step}))
+        assert not gs.is_stable(paper.example_grasp(1, 30.0, **{name: edge + step}))
+    assert np.all(edges["alpha_1 share"] > 0.999)  # the sideways shift each time
+    for k in (10.0, 45.0):  # it does not depend on kappa_co
+        assert claims.parameter_edges(1, kappa_co=k).loc["f_x", "edge above"] == pytest.approx(3.125, abs=1e-8)
 
 
 @pytest.mark.parametrize("case", claims.UNSTABLE_CASES)
@@ -207,16 +233,28 @@ def test_batches_of_two_parameters_broadcast():
 
 
 @pytest.mark.parametrize("case", sorted(paper.CASES))
-def test_eigenvalue_figure_has_both_panels_one_zoom_and_mathtext(case):
+def test_eigenvalue_figure_has_a_linear_and_a_signed_log_panel_named_branches_and_marked_crossings(case):
     import matplotlib.pyplot as plt
 
     fig = figures.eigenvalue_figure(case)
     a, b = fig.axes
     n = 5 if case <= 3 else 4
-    assert len([ln for ln in a.get_lines() if (ln.get_gid() or "").startswith("branches:")]) == n
+    lines = [ln for ln in a.get_lines() if (ln.get_gid() or "").startswith("branches:")]
+    assert len(lines) == n
+    names = figures.branch_motions(case)
+    assert [ln.get_label() for ln in lines] == [f"{m + 1}: {name}" for m, name in enumerate(names)]
+    assert not any("branch" in ln.get_label() for ln in lines)
     assert "kappa" in a.get_xlabel() and "1/m" in a.get_xlabel() and "N/m" in a.get_ylabel()
     assert fig.legends and a.get_xlim()[0] <= 0.5 <= KAPPA[0]
-    assert b.get_ylim() == (-figures.ZOOM, figures.ZOOM)  # the same window in all six figures
+    assert a.get_yscale() == "linear" and b.get_yscale() == "symlog"
+    assert b.get_yaxis().get_transform().linthresh == figures.LINTHRESH
+    assert b.get_ylim() == figures.YLIM  # the same window in all six figures
+    crossings = figures.zero_crossings(case)
+    marks = [ln for ln in b.get_lines() if ln.get_gid() == "zero-crossings"]
+    if crossings:
+        assert len(marks) == 1 and np.allclose(marks[0].get_xdata(), [c.kappa for c in crossings])
+    else:
+        assert not marks
     assert fig.get_facecolor()[:3] == (1.0, 1.0, 1.0) and a.get_facecolor()[:3] == (1.0, 1.0, 1.0)
     title = fig.texts[0].get_text()
     assert f"Figure {paper.CASES[case].figure}" in title and "H^{f" in title and "^fs" not in title
@@ -224,20 +262,86 @@ def test_eigenvalue_figure_has_both_panels_one_zoom_and_mathtext(case):
 
 
 @pytest.mark.parametrize("case", sorted(paper.CASES))
-def test_panel_b_clips_no_dip_of_a_branch_near_zero(case):
-    """Every interior minimum of a branch (a dip that comes back) above -100 lies inside panel (b)."""
+def test_panel_b_holds_every_eigenvalue_and_shows_the_smallest_outside_its_linear_band(case):
+    """Every eigenvalue of the figure lies inside panel (b); away from a zero crossing (by 1 1/m) the smallest
+    one is larger in size than LINTHRESH, so that the log scale shows its size and sign."""
     values = figures.branches(case).values
-    for m in range(values.shape[1]):
-        v, noise = values[:, m], 1e-9 * np.max(np.abs(values))
-        dips = v[1:-1][(v[1:-1] < v[:-2] - noise) & (v[1:-1] < v[2:] - noise) & (v[1:-1] > -100)]
-        assert np.all(np.abs(dips[dips < 100]) < figures.ZOOM), (case, m, dips)
-    assert np.all(values.min(axis=1)[values.min(axis=1) > 0] < figures.ZOOM)  # stable cases' smallest ones show
+    assert np.all((values > figures.YLIM[0]) & (values < figures.YLIM[1]))
+    far = np.ones(KAPPA.size, bool)
+    for c in figures.zero_crossings(case):
+        far &= np.abs(KAPPA - c.kappa) > 1.0
+    assert np.all(np.abs(values.min(axis=1)[far]) > figures.LINTHRESH)
 
 
-def test_case_1s_dip_below_minus_4_is_inside_panel_b():
-    v = figures.branches(1).values
-    dipping = [m for m in range(5) if np.min(v[(KAPPA > 55) & (KAPPA < 65), m]) < -4 and v[-1, m] > -4]
-    assert len(dipping) == 1 and -figures.ZOOM < np.min(v[:, dipping[0]]) < -4
+def test_case_3s_smallest_branch_falls_to_6e_4_and_case_2s_first_branch_goes_negative():
+    """The issue's numbers: case 3's smallest comes down to 6e-4 at 100 1/m; case 2's branch 1 reaches about
+    -0.004 near 95 1/m."""
+    b3, b2 = figures.branches(3).values, figures.branches(2).values
+    assert b3[-1].min() == pytest.approx(6.3e-4, abs=0.1e-4)
+    t = int(np.argmin(np.abs(KAPPA - 95.0)))
+    assert b2[t, 0] == pytest.approx(-0.004, abs=0.0005)
+
+
+@pytest.mark.parametrize("case, expected", [
+    (1, [(2, 50.0), (4, 50.0)]), (2, [(2, None), (1, None)]), (3, []), (4, [(2, 50.0)]), (5, [(2, None)]), (6, [])])
+def test_zero_crossings_change_the_number_of_negative_eigenvalues(case, expected):
+    """At each crossing the count of negative eigenvalues (gs.eigenvalues, no branch following) goes up by the
+    number of branches crossing there; the first crossing is the critical kappa_co of critical_curvature."""
+    found = figures.zero_crossings(case)
+    assert [c.branch for c in found] == [b for b, _ in expected] and all(c.down for c in found)
+    for c, (_, k) in zip(found, expected, strict=True):
+        if k is not None:
+            assert c.kappa == pytest.approx(k, abs=1e-8)
+    for k in sorted({round(c.kappa, 8) for c in found}):
+        n = sum(abs(c.kappa - k) < 1e-6 for c in found)
+        below = int(np.sum(gs.eigenvalues(paper.example_grasp(case, k - 1e-5)) < 0))
+        above = int(np.sum(gs.eigenvalues(paper.example_grasp(case, k + 1e-5)) < 0))
+        assert above - below == n
+    if found:
+        assert found[0].kappa == pytest.approx(paper.critical_curvature(case, 0.5, 100.0), abs=1e-8)
+
+
+def test_case_1_has_two_unstable_modes_from_50_and_case_2_two_from_92():
+    assert figures.unstable_modes(1) == [(0.5, pytest.approx(50.0, abs=1e-8), 0),
+                                         (pytest.approx(50.0, abs=1e-8), 100.0, 2)]
+    modes2 = figures.unstable_modes(2)
+    assert [m[2] for m in modes2] == [0, 1, 2] and 92.0 < modes2[2][0] < 92.3
+    for case, k, n in [(1, 60.0, 2), (1, 99.0, 2), (2, 70.0, 1), (2, 95.0, 2), (4, 80.0, 1)]:
+        assert int(np.sum(gs.eigenvalues(paper.example_grasp(case, k)) < 0)) == n
+
+
+def test_constant_branches_are_the_sideways_shift_and_the_common_turn():
+    """Their eigenvectors are e_1 (the shift) and e_3 (the turn) exactly, their values the closed forms:
+    4 (k cos^2 phi + k_y^fs sin^2 phi) = 500/19 with sliding fingers, 4 k with rolling ones."""
+    cases = {1: {3: "sideways shift"}, 4: {1: "common turn", 3: "sideways shift"}, 3: {4: "sideways shift"},
+             5: {1: "common turn"}, 6: {2: "common turn", 3: "sideways shift"}}
+    value = {"sideways shift": {1: 500.0 / 19, 4: 500.0 / 19, 3: 2000.0, 6: 2000.0}}
+    for case, named in cases.items():
+        b, names = figures.branches(case), figures.branch_motions(case)
+        for m, name in named.items():
+            assert names[m - 1] == name
+            e = np.zeros(b.vectors.shape[1])
+            e[0 if name == "sideways shift" else 2] = 1.0
+            assert np.all(np.abs(np.abs(b.vectors[:, :, m - 1] @ e) - 1.0) < 1e-9)
+            assert np.ptp(b.values[:, m - 1]) < 1e-9 * abs(b.values[0, m - 1])
+            if name in value:
+                assert b.values[0, m - 1] == pytest.approx(value[name][case], rel=1e-12)
+    assert figures.branch_motions(1)[0] == "common turn, then sliding"
+
+
+def test_motion_shares_of_pure_motions_and_of_a_mix():
+    from graspstab.paper import modes
+
+    M = paper.kinetic_metric(paper.example_grasp(1, 30.0, inertia=True))
+    pure = np.array([[1.0, 0, 0, 0, 0], [0, 0, 1, 0, 0], [0, 0, 0, 1, -1], [0, 0, 0, 1, 1]]).T
+    shares = modes.motion_shares(pure, M)
+    np.testing.assert_allclose(shares[[0, 2, 3, 4], [0, 1, 2, 3]], 1.0, atol=1e-15)
+    assert [modes.mode_name(shares[:, k]) for k in range(4)] == ["sideways shift", "common turn", "rolling",
+                                                                 "sliding"]
+    # alpha_4 alone is half rolling, half sliding: the two parts weigh the same in M
+    half = modes.motion_shares(np.array([[0.0], [0], [0], [1], [0]]), M)[:, 0]
+    np.testing.assert_allclose(half[3:], [0.5, 0.5], atol=1e-12)
+    assert modes.mode_name(half) == "rolling + sliding"
 
 
 def test_follow_branches_keeps_a_branch_through_a_crossing():
@@ -285,3 +389,81 @@ def test_batches_of_any_rank_broadcast_like_a_loop(case):
     two = gs.hessian(paper.example_grasp(case, kappa[None, :], f_x=fx[:, None]))
     loop = [[gs.hessian(paper.example_grasp(case, k, f_x=f)) for k in kappa] for f in fx]
     assert two.shape == (2, 4) + two.shape[-2:] and np.allclose(two, loop, rtol=1e-12, atol=1e-12)
+
+
+# -- section 5's comparison in one metric ----------------------------------------------------------
+def test_kinetic_metric_is_the_dynamics_mass_matrix():
+    """Two routes to M0: the paper's E_coi (graspstab.paper.example) and the dynamics' own Jacobians."""
+    from graspstab import dynamics
+
+    for case in paper.CASES:
+        for kw in ({}, {"r": 0.03, "phi": 1.2}):
+            g = paper.example_grasp(case, KAPPA[::40], inertia=True, **kw)
+            np.testing.assert_allclose(paper.kinetic_metric(g), dynamics.mass_matrix(g), rtol=1e-13, atol=1e-18)
+    with pytest.raises(gs_errors.GraspError, match="inertia"):
+        paper.kinetic_metric(paper.example_grasp(1, 30.0))
+
+
+def test_rolling_never_lowers_the_smallest_generalized_eigenvalue_in_any_one_metric_on_random_grasps():
+    """Courant-Fischer, checked with scipy.linalg.eigh(H, M): for random grasps and random metrics M,
+    w_min(A H A^T, A M A^T) >= w_min(H, M), while the paper's comparison (lambda_min of H^or against H^os)
+    goes either way."""
+    import scipy.linalg
+
+    from graspstab.core import hessians
+    from graspstab.core.model import Grasp
+    from graspstab.verification.random_grasps import random_grasps
+
+    rng = np.random.default_rng(7)
+    A = hessians.A
+    reversed_ = 0
+    for g in random_grasps(200, seed=5):
+        H = gs.hessian(Grasp(g.objects, False))
+        X = rng.normal(size=(5, 5))
+        M = X @ X.T + 0.1 * np.eye(5)
+        w_os = scipy.linalg.eigh(H, M, eigvals_only=True)[0]
+        w_or = scipy.linalg.eigh(A @ H @ A.T, A @ M @ A.T, eigvals_only=True)[0]
+        assert w_or >= w_os - 1e-9 * np.max(np.abs(scipy.linalg.eigh(H, M, eigvals_only=True)))
+        reversed_ += bool(np.linalg.eigvalsh(A @ H @ A.T)[0] < np.linalg.eigvalsh(H)[0] - 1e-9)
+    assert reversed_ >= 5  # in the coordinates themselves the order does turn
+
+
+@pytest.mark.parametrize("without, with_", claims.PAIRS)
+def test_same_metric_comparison_is_scipys_generalized_eigenvalue_and_equal_where_the_softest_mode_rolls(
+        without, with_):
+    import scipy.linalg
+
+    c = claims.same_metric_comparison(without, with_)
+    assert c.restricted < 1e-15 and np.all(c.at_least)
+    for t in (0, 120, 250, 398):
+        g_os, g_or = (paper.example_grasp(x, float(c.kappa[t]), inertia=True) for x in (without, with_))
+        H_os, H_or = gs.hessian(g_os), gs.hessian(g_or)
+        M = paper.kinetic_metric(g_os)
+        assert c.w_without[t] == pytest.approx(scipy.linalg.eigh(H_os, M, eigvals_only=True)[0], rel=1e-9, abs=1e-9)
+        assert c.w_with[t] == pytest.approx(scipy.linalg.eigh(H_or, paper.kinetic_metric(g_or),
+                                                              eigvals_only=True)[0], rel=1e-9, abs=1e-9)
+    simple = ~c.multiple
+    assert np.all(c.outside[c.equal & simple] < 1e-9)  # equal: the softest mode is a rolling motion
+    assert np.all(c.outside[~c.equal] > 1e-3)  # larger: it is not
+
+
+def test_in_the_kinetic_metric_the_pairs_are_equal_where_the_issue_says():
+    """Cases 1/4 equal where case 1's softest mode is the sideways shift (up to 47.75 1/m, and at 50 where it is
+    double); cases 2/5 equal up to 98.5 1/m; cases 3/6 nowhere."""
+    runs = {p: claims.runs(claims.same_metric_comparison(*p).equal, KAPPA) for p in claims.PAIRS}
+    assert runs[(1, 4)] == [(0.5, 47.75), (50.0, 50.0)]
+    assert runs[(2, 5)] == [(0.5, 98.5)]
+    assert runs[(3, 6)] == []
+    # past the critical kappa_co the kinetic metric does not reverse the order the coordinates reverse
+    c, p = claims.same_metric_comparison(1, 4, kappa_co=[75.0]), claims.compare_pair(1, 4, [70.0, 75.0])
+    assert p.lam_with[1] < p.lam_without[1] and c.w_with[0] > c.w_without[0]
+
+
+def test_table1_display_typesets_the_hessian_column_and_keeps_the_dataframe():
+    shown = paper.table1_display()
+    md = shown._repr_markdown_()
+    rows = md.splitlines()
+    assert len(rows) == 8 and rows[0].startswith("| Case | between two objects")
+    assert "$A(H^{fr}_{11} + H^{fs}_{12} + H^{fs}_{23} + H^{fr}_{24})A^T$" in rows[6]
+    assert "^fs" not in md and "H11" not in md
+    assert shown.frame.equals(paper.table1())  # the DataFrame API, ASCII, unchanged
