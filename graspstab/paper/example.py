@@ -389,15 +389,18 @@ FIGURE_SAMPLES = (0.5, 5.0, 25.0, 45.0, 55.0, 75.0, 95.0)
 
 
 def figure_numbers(case: int, kappa_co=FIGURE_SAMPLES, **overrides) -> str:
-    """The numbers behind the case's figure, as text: its branches at a few kappa_co, the critical one.
+    """The numbers behind the case's figure, as text: its branches' motions and values at a few kappa_co,
+    their zero crossings, the number of unstable modes where, the critical kappa_co.
 
     Each column is one branch of the figure (a colour: an eigenvalue followed by its
-    eigenvector, :func:`graspstab.paper.figures.branches`), numbered ascending at the
-    figure's first kappa_co; five significant digits; rounding noise (below 1e-10 of the
-    largest eigenvalue at that kappa_co) prints as 0.  The samples must be points of
-    :data:`KAPPA_CO`.
+    eigenvector, :func:`graspstab.paper.figures.branches`, named by its motion), numbered
+    ascending at the figure's first kappa_co; five significant digits; rounding noise (below
+    1e-10 of the largest eigenvalue at that kappa_co) prints as 0.  The samples must be
+    points of :data:`KAPPA_CO`.
 
-    >>> print(figure_numbers(6, kappa_co=(30.0,)).splitlines()[2])
+    >>> lines = figure_numbers(6, kappa_co=(30.0,)).splitlines()
+    >>> print(lines[3]); print(lines[6])
+    branch 3: sideways shift
              30.00     433.66      2.088       2000     2025.5
     """
     from .figures import branch_numbers
