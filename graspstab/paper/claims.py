@@ -359,12 +359,15 @@ def section5_claims(kappa_co=None) -> list[Claim]:
         caveat=fragility_verdict(edges)))
 
     stays = [3, 6]
+    past3 = paper.critical_curvature(3, lo, 2 * hi)
     claims.append(Claim(
         f"(implied) Cases 3 and 6 (every finger with friction) stay stable for kappa_co in [{lo:g}, {hi:g}] 1/m",
         all(crit[c] is None for c in stays),
         ", ".join(f"case {c}: smallest eigenvalue at least {number(np.min(lam[c]), 4)}" for c in stays)
-        + "; case 3 loses stability just past the range, at "
-        + f"{paper.critical_curvature(3, lo, 2 * hi):.2f} 1/m"))
+        + ("" if past3 is None else f"; case 3 loses stability just past the range, at {past3:.2f} 1/m")
+        + ". The paper states no range of kappa_co (its figures are lost): this axis is the book's"
+        + ("" if past3 is None else f", and on one reaching {past3:.2f} 1/m the verdict would be FAILS"),
+        caveat="" if past3 is None else f"only on this book's axis: case 3 loses stability at {past3:.2f} 1/m"))
 
     pairs = [PairComparison(a, b, kappa, lam[a], lam[b], crit[a]) for a, b in PAIRS]  # compare_pair's, computed above
     everywhere = all(bool(np.all(p.higher)) for p in pairs)

@@ -29,7 +29,8 @@ from ..errors import GraspError, UsageError, describe
 #: The parameter values of eq (35) (SI units).
 PARAMETERS = {"r": 0.02, "phi": np.pi / 3, "kappa_f": 200.0, "k": 500.0, "f_x": 3.0}
 #: The kappa_co axis of Figures 5-10, 1/m: from 0.5 (low enough to show the branch that falls to
-#: zero with kappa_co) to 100 (where the paper's curves end), in steps of 0.25.
+#: zero with kappa_co) to 100, in steps of 0.25.  This book's choice: the paper's figures are lost and
+#: its text gives no range of kappa_co (only "around kappa_co > 50").
 KAPPA_CO = np.linspace(0.5, 100.0, 399)
 #: The overrides example_grasp accepts besides kappa_co (eq 35, and the objects' curvature at the fingers).
 OVERRIDES = ("r", "phi", "kappa_f", "k", "f_x", "kappa_c")
