@@ -244,7 +244,8 @@ def test_eigenvalue_figure_has_a_linear_and_a_signed_log_panel_named_branches_an
     names = figures.branch_motions(case)
     assert [ln.get_label() for ln in lines] == [f"{m + 1}: {name}" for m, name in enumerate(names)]
     assert not any("branch" in ln.get_label() for ln in lines)
-    assert "kappa" in a.get_xlabel() and "1/m" in a.get_xlabel() and "N/m" in a.get_ylabel()
+    assert "kappa" in b.get_xlabel() and "1/m" in b.get_xlabel() and "N/m" in a.get_ylabel() and "N/m" in b.get_ylabel()
+    assert fig.get_size_inches()[0] <= 8.0  # readable at the width of a page (about 8 in at 78 px/in)
     assert fig.legends and a.get_xlim()[0] <= 0.5 <= KAPPA[0]
     assert a.get_yscale() == "linear" and b.get_yscale() == "symlog"
     assert b.get_yaxis().get_transform().linthresh == figures.LINTHRESH

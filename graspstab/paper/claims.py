@@ -160,7 +160,8 @@ def alpha_metric(grasp) -> np.ndarray:
     """The Euclidean metric of alpha (eq 16) as a metric of the motion: I_5, or A A^T once the objects roll.
 
     Not a physical metric (it adds metres to radians), but one metric for both parameterisations:
-    eps^or = A alpha on the motions alpha = A^T eps^or that rolling leaves, and |A^T eps^or|^2 = eps^T A A^T eps.
+    eps^or = A alpha on the motions alpha = A^T eps^or that rolling leaves, and the squared length of
+    A^T eps^or is eps^T A A^T eps.
     """
     n = grasp.n_coordinates
     one = np.eye(5) if n == 5 else hessians.A @ hessians.A.T

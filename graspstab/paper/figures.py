@@ -216,7 +216,8 @@ def eigenvalue_figure(case: int, kappa_co=None, reading: str = "branches", **ove
     crossings = zero_crossings(case, kappa, found, **overrides)
     lo, hi = float(kappa[0]), float(kappa[-1])
     critical = paper.critical_curvature(case, lo, hi, **overrides)
-    fig, axes = plt.subplots(1, 2, figsize=(11.0, 4.6), facecolor="white", layout="constrained")
+    # the panels one above the other, so that the figure reads at the width of a page
+    fig, axes = plt.subplots(2, 1, figsize=(8.0, 8.6), facecolor="white", layout="constrained", sharex=True)
     for ax, panel in zip(axes, "ab", strict=True):
         ax.set_facecolor("white")
         if panel == "b":
@@ -235,7 +236,8 @@ def eigenvalue_figure(case: int, kappa_co=None, reading: str = "branches", **ove
             where = ", ".join(f"{c.kappa:.2f} (branch {c.branch})" for c in crossings)
             ax.plot([c.kappa for c in crossings], [0.0] * len(crossings), "o", ms=7, mfc="none", mec="black",
                     mew=1.4, ls="none", label=f"zero crossings at {where} 1/m", gid="zero-crossings")
-        ax.set_xlabel(r"$\kappa_{co}$, curvature of the objects at their contact (1/m)")
+        if panel == "b":
+            ax.set_xlabel(r"$\kappa_{co}$, curvature of the objects at their contact (1/m)")
         ax.set_ylabel(EIGENVALUE_LABEL)
         ax.set_xlim(0.0, kappa[-1])
         ax.set_title("(a) all eigenvalues, linear scale" if panel == "a"
@@ -251,7 +253,7 @@ def eigenvalue_figure(case: int, kappa_co=None, reading: str = "branches", **ove
         axes[1].text(0.02, 0.04, note, transform=axes[1].transAxes, fontsize=8, va="bottom",
                      bbox={"facecolor": "white", "edgecolor": "0.7", "alpha": 0.9})
     handles, labels = axes[1].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside lower center", ncols=2, fontsize=8.5, frameon=False)
+    fig.legend(handles, labels, loc="outside lower center", ncols=2, fontsize=9, frameon=False)
     spec = paper.CASES[case]
     fig.suptitle(f"Figure {spec.figure}: case {case}, {hessian_mathtext(case)}")
     return fig
@@ -281,11 +283,10 @@ def branch_numbers(case: int, kappa_co, **overrides) -> str:
         scale = float(np.max(np.abs(row)))
         lines.append(f"{k:14.2f}  " + "  ".join(f"{number(x, 5, scale):>9}" for x in row))
     crossings = zero_crossings(case, KAPPA_CO, found, **overrides)
-    lines.append("zero crossings: " + ("; ".join(
-        f"branch {c.branch} {'falls below' if c.down else 'rises above'} 0 at {c.kappa:.4f} 1/m"
-        for c in crossings) if crossings else f"none on [{KAPPA_CO[0]:g}, {KAPPA_CO[-1]:g}] 1/m"))
-    lines.append("negative branches (unstable modes): " + "; ".join(
-        f"{count} on [{lo:.4f}, {hi:.4f}]" for lo, hi, count in unstable_modes(case, KAPPA_CO, found, **overrides)))
+    lines += [f"zero crossing: branch {c.branch} {'falls below' if c.down else 'rises above'} 0 at {c.kappa:.4f} 1/m"
+              for c in crossings] or [f"zero crossings: none on [{KAPPA_CO[0]:g}, {KAPPA_CO[-1]:g}] 1/m"]
+    lines += [f"negative branches (unstable modes) on [{lo:.4f}, {hi:.4f}] 1/m: {count}"
+              for lo, hi, count in unstable_modes(case, KAPPA_CO, found, **overrides)]
     return "\n".join(lines)
 
 
