@@ -73,10 +73,14 @@ def test_table_1_is_in_the_pdf_with_the_hessian_of_every_case(pages):
 
     page = next(p for p in pages if re.search(r"^\s*[0-9.]+\s+Table 1$", p, re.M))
     table = paper.table1()
-    hessians = table[next(c for c in table.columns if c.lower().startswith("hessian"))]
-    text = "\n".join(pages)
-    assert "Table 1" in page
-    assert all(h in text for h in hessians) and len(hessians) == 6
+    assert "Table 1" in page and len(table) == 6
+    # the Hessian column is typeset (H^{fs}_{11} + ...): pdftotext sets each row's subscripts on its line
+    # (a long row wraps its last term) and the superscripts fs / fr on the line above
+    for case in table["Case"]:
+        row = next(line for line in page.splitlines() if re.match(rf"^\s*{case}\s+w/", line))
+        assert "H11" in row and "H12" in row, row
+    assert len(re.findall(r"\bf[sr]\b", page)) >= 4 * len(table)
+    assert page.count("A(H11") == 3
 
 
 def _images_by_page(pdf) -> dict[int, int]:
@@ -149,7 +153,7 @@ def test_two_pages_render_for_a_person_to_look_at(pdf, pages):
     shots.mkdir(parents=True, exist_ok=True)
     images = _images_by_page(pdf)
     heading = next(k + 1 for k, p in enumerate(pages) if re.search(r"Figure 5: case 1\b", p))
-    wanted = {"table1": next(k + 1 for k, p in enumerate(pages) if "A(H11^fs + H12^fs + H23^fs + H24^fs)A^T" in p),
+    wanted = {"table1": next(k + 1 for k, p in enumerate(pages) if re.search(r"^\s*[0-9.]+\s+Table 1$", p, re.M)),
               "figure5": next(k for k in (heading, heading + 1) if images.get(k))}
     for name, number in wanted.items():
         stem = shots / f"pdf-{name}"
