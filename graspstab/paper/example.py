@@ -29,7 +29,8 @@ from ..errors import GraspError, UsageError, describe
 #: The parameter values of eq (35) (SI units).
 PARAMETERS = {"r": 0.02, "phi": np.pi / 3, "kappa_f": 200.0, "k": 500.0, "f_x": 3.0}
 #: The kappa_co axis of Figures 5-10, 1/m: from 0.5 (low enough to show the branch that falls to
-#: zero with kappa_co) to 100 (where the paper's curves end), in steps of 0.25.
+#: zero with kappa_co) to 100, in steps of 0.25.  This book's choice: the paper's figures are lost and
+#: its text gives no range of kappa_co (only "around kappa_co > 50").
 KAPPA_CO = np.linspace(0.5, 100.0, 399)
 #: The overrides example_grasp accepts besides kappa_co (eq 35, and the objects' curvature at the fingers).
 OVERRIDES = ("r", "phi", "kappa_f", "k", "f_x", "kappa_c")
@@ -202,6 +203,18 @@ def example_grasp(case: int, kappa_co, *, inertia: bool = False, **overrides) ->
     return Grasp(tuple(objects), object_friction=spec.objects)
 
 
+def hessian_latex(case: int) -> str:
+    """The 'Hessian of the grasp' entry of Table 1 typeset, as LaTeX (also matplotlib's mathtext).
+
+    >>> hessian_latex(5)
+    'A(H^{fr}_{11} + H^{fs}_{12} + H^{fs}_{23} + H^{fr}_{24})A^T'
+    """
+    spec = _case(case)
+    terms = " + ".join(f"H^{{{'fr' if fr else 'fs'}}}_{{{name}}}"
+                       for (_, name, _), fr in zip(FINGERS, spec.fingers, strict=True))
+    return f"A({terms})A^T" if spec.objects else terms
+
+
 def hessian_expression(case: int) -> str:
     """The 'Hessian of the grasp' entry of Table 1, from the case's friction pattern.
 
@@ -235,6 +248,80 @@ def table1() -> pd.DataFrame:
         row["Figure No."] = spec.figure
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+class Table1Display:
+    """Table 1 as the book shows it: a Markdown table whose Hessian column is typeset ($H^{fs}_{11} + ...$).
+
+    Jupyter shows it through ``_repr_markdown_`` (the book's notebooks render that Markdown as MyST,
+    so the math is typeset in the HTML and in the PDF); ``str`` gives the same Markdown.
+    ``frame`` is :func:`table1`, the DataFrame, unchanged (its Hessian column in ASCII).
+    """
+
+    def __init__(self):
+        self.frame = table1()
+
+    def _repr_markdown_(self) -> str:
+        t = self.frame
+        head = "| " + " | ".join(t.columns) + " |"
+        rule = "|" + "|".join(":---:" if c != "Hessian of the grasp" else ":---" for c in t.columns) + "|"
+        rows = []
+        for _, row in t.iterrows():
+            cells = [f"${hessian_latex(int(row['Case']))}$" if c == "Hessian of the grasp" else str(row[c])
+                     for c in t.columns]
+            rows.append("| " + " | ".join(cells) + " |")
+        return "\n".join([head, rule, *rows])
+
+    __str__ = _repr_markdown_
+
+    def __repr__(self) -> str:
+        return self.frame.to_string(index=False)
+
+
+def table1_display() -> Table1Display:
+    """Table 1 for display, its Hessian column typeset (see :class:`Table1Display`).
+
+    >>> print(str(table1_display()).splitlines()[2])
+    | 1 | w/o | w/o | w/o | w/o | w/o | $H^{fs}_{11} + H^{fs}_{12} + H^{fs}_{23} + H^{fs}_{24}$ | 5 |
+    """
+    return Table1Display()
+
+
+def kinetic_metric(grasp: Grasp) -> np.ndarray:
+    """The objects' kinetic energy as a metric of the motion: M0 of T = 1/2 eps_dot^T M0 eps_dot, (..., n, n).
+
+    Needs the objects' inertia (``example_grasp(..., inertia=True)``).  To first order object i
+    moves by E_coi^T alpha = [delta x_coi; delta zeta_coi] (eq 6, Sigma_coi's axes), so its centre
+    of mass g_i (at the arm a_i from Sigma_coi's origin) moves by delta x_coi + delta zeta_coi J a_i,
+    J the quarter turn; M0 = sum_i E_coi B_i^T diag(m_i, m_i, I_i) B_i E_coi^T with B_i that map,
+    and A M0 A^T when the objects roll (eq 29: the same kinetic energy on the motions left).
+    Units kg (two lengths), kg m (a length and alpha_3), kg m^2 (alpha_3 twice).  One metric for
+    both parameterisations: with it, eigenvalues of H v = w M0 v do not depend on the coordinates.
+
+    >>> M0 = kinetic_metric(example_grasp(1, 30.0, inertia=True))
+    >>> print(f"{M0[0, 0]:.3f} kg")  # alpha_1 shifts both objects: m_1 + m_2
+    0.100 kg
+    """
+    from ..core.frames import grasp_frames
+    from ..core.hessians import A, E_co
+
+    if any(o.inertia is None for o in grasp.objects):
+        raise GraspError("inertia", "the objects carry no mass properties: build the grasp with inertia=True")
+    batch = grasp.batch_shape
+    M = np.zeros(batch + (5, 5))
+    for frame, obj in zip(grasp_frames(grasp).objects, grasp.objects, strict=True):
+        R_T = np.swapaxes(frame.o_R_co, -1, -2)
+        arm = np.einsum("...ij,...j->...i", R_T, np.asarray(obj.inertia.centre, float) - frame.o_p_co)
+        B = np.zeros(batch + (3, 3))  # rows: the centre's two velocity components, the turn
+        B[..., 0, 0] = B[..., 1, 1] = B[..., 2, 2] = 1.0
+        B[..., 0, 2], B[..., 1, 2] = -arm[..., 1], arm[..., 0]
+        m = np.broadcast_to(obj.inertia.mass, batch)
+        D = np.zeros(batch + (3, 3))
+        D[..., 0, 0] = D[..., 1, 1] = m
+        D[..., 2, 2] = np.broadcast_to(obj.inertia.moment, batch)
+        EB = E_co(frame) @ np.swapaxes(B, -1, -2)  # (5, 3): alpha -> (velocity of g_i, turn)
+        M = M + EB @ D @ np.swapaxes(EB, -1, -2)
+    return A @ M @ A.T if grasp.object_friction else M
 
 
 def sweep(case: int, kappa_co, **overrides) -> np.ndarray:
@@ -319,15 +406,18 @@ FIGURE_SAMPLES = (0.5, 5.0, 25.0, 45.0, 55.0, 75.0, 95.0)
 
 
 def figure_numbers(case: int, kappa_co=FIGURE_SAMPLES, **overrides) -> str:
-    """The numbers behind the case's figure, as text: its branches at a few kappa_co, the critical one.
+    """The numbers behind the case's figure, as text: its branches' motions and values at a few kappa_co,
+    their zero crossings, the number of unstable modes where, the critical kappa_co.
 
     Each column is one branch of the figure (a colour: an eigenvalue followed by its
-    eigenvector, :func:`graspstab.paper.figures.branches`), numbered ascending at the
-    figure's first kappa_co; five significant digits; rounding noise (below 1e-10 of the
-    largest eigenvalue at that kappa_co) prints as 0.  The samples must be points of
-    :data:`KAPPA_CO`.
+    eigenvector, :func:`graspstab.paper.figures.branches`, named by its motion), numbered
+    ascending at the figure's first kappa_co; five significant digits; rounding noise (below
+    1e-10 of the largest eigenvalue at that kappa_co) prints as 0.  The samples must be
+    points of :data:`KAPPA_CO`.
 
-    >>> print(figure_numbers(6, kappa_co=(30.0,)).splitlines()[2])
+    >>> lines = figure_numbers(6, kappa_co=(30.0,)).splitlines()
+    >>> print(lines[3]); print(lines[6])
+    branch 3: sideways shift
              30.00     433.66      2.088       2000     2025.5
     """
     from .figures import branch_numbers
