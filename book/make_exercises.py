@@ -98,6 +98,32 @@ def by_chapter():
     return chapters
 
 
+def _power(x: float) -> str:
+    """A tolerance as TeX: 5e-4 -> $5 \\cdot 10^{-4}$, 1e-9 -> $10^{-9}$."""
+    mantissa, exponent = f"{x:.0e}".split("e")
+    factor = "" if mantissa == "1" else mantissa + r" \cdot "
+    return f"${factor}10^{{{int(exponent)}}}$"
+
+
+def precision_paragraph() -> str:
+    """What precision an answer needs and how the checkers' tolerance works (its numbers from the checkers)."""
+    from graspstab.book import exercises as ex
+
+    return (
+        "**What precision an answer needs.** A checker judges a number at the precision it is given with: it\n"
+        "must be right to within half a unit of its last significant figure. A float keeps no trailing zeros,\n"
+        "so its figures are read from its shortest form (`3.125` has four, `2700` two). Two bounds frame this.\n"
+        f"The tolerance is never looser than a relative {_power(ex.REQUIRED)}, so four significant\n"
+        "figures, correctly rounded, always pass and three may not; an exercise that names a precision\n"
+        "($10^{-6}$ 1/m for a bisection, a relative $10^{-4}$ for a finite difference) holds to that instead.\n"
+        "And it is never tighter than the computation itself can reach (a relative\n"
+        f"{_power(ex.ACCURACY)} for a closed form, the stated precision for a bisection), so the full float\n"
+        f"of a right computation always passes. An answer within {ex.CLOSE:.0%} that misses is told it is\n"
+        "close and how many figures to give; an answer that is right in another unit (mm for m, degrees for\n"
+        "radians, mJ for J, rad/s for Hz, ...) is told which unit slipped; only an answer farther off gets a\n"
+        "hint about the concept. A list or an array where one number is asked for is refused, in one line.")
+
+
 def book_chapter():
     md, code = nbformat.v4.new_markdown_cell, nbformat.v4.new_code_cell
     chapters = by_chapter()
@@ -108,6 +134,7 @@ def book_chapter():
         "answer has a checker: `check(\"exercise-id\", answer)` says `correct`, or `not correct:` with a hint\n"
         "that points at the mistake without giving the answer away. The solutions are folded: open one on\n"
         "purpose, after trying. {doc}`instructors` explains how to hand out a student edition without them.\n\n"
+        + precision_paragraph() + "\n\n"
         "A notebook per chapter with the statements and an empty cell for each exercise, to download and fill\n"
         "in:\n\n" + downloads), code(SETUP)]
     for chapter, items in chapters.items():

@@ -13,13 +13,29 @@ hint that points at the mistake without giving the answer away:
 not correct: at kappa_co = 60 1/m the smallest eigenvalue is already ...
 >>> print(check("critical-kappa-case2", 53.497942387))  # = brute force
 correct
+
+A number is judged at the precision it is given with: right to half a unit of its last
+significant figure, never looser than a relative ``REQUIRED`` (four significant figures,
+correctly rounded, always pass) or the precision the exercise asks for, never tighter than the
+computation can reach (``ACCURACY``, or the exercise's own). An answer within ``CLOSE`` is told
+it is close; one that is right in another unit is told which unit slipped:
+
+>>> print(check("hfd-eigenvalue", 701.4283))  # as the book prints it
+correct
+>>> print(check("hfd-eigenvalue", 701.4291))
+not correct: close, but not within the precision you gave (7 significant figures): look for ...
+>>> print(check("energy-at-alpha", 40.417588))
+not correct: the number is right but in mJ: give it in J
 """
 
 from __future__ import annotations
 
+import functools
 import itertools
+import math
 import numbers
 import os
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -79,7 +95,24 @@ def _real_array(answer) -> np.ndarray | None:
         return None
 
 
+#: The loosest an answer is ever judged: it must lie within this (relative) of the right value, unless
+#: the exercise asks for more. Four significant figures, correctly rounded, always pass.
+REQUIRED = 5e-4
+#: The tightest by default (relative): the accuracy to which the model's float64 value and a student's
+#: own computation of it agree (they sum in another order); an exercise whose method is less accurate
+#: (a finite difference, a bisection) sets its own.
+ACCURACY = 1e-9
+#: An answer within this (relative) of the right one that is not right is *close*: its hint is about
+#: the precision, never about a concept.
+CLOSE = 1e-2
+
+
 def _number(answer, name="the answer") -> float:
+    if isinstance(answer, list | tuple) or (isinstance(answer, np.ndarray) and answer.ndim > 0):
+        what = "an array" if isinstance(answer, np.ndarray) else f"a {type(answer).__name__}"
+        size = answer.size if isinstance(answer, np.ndarray) else len(answer)
+        raise UsageError("answer", f"{name} must be one number, not {what} (got {describe(answer)})"
+                         + (": give the number itself, without the brackets" if size == 1 else ""))
     arr = _real_array(answer)
     if isinstance(answer, numbers.Integral) and not isinstance(answer, bool) and abs(answer) > 1.7e308:
         raise UsageError("answer", f"{name} must be a finite number (got {describe(answer)}, beyond the float range)")
@@ -91,27 +124,145 @@ def _number(answer, name="the answer") -> float:
     return value
 
 
-def _close(answer, reference, rtol, wrong_hint) -> CheckResult:
-    value = _number(answer)
-    if abs(value - reference) <= rtol * abs(reference):
+def _typed(x) -> tuple[int, float]:
+    """(significant figures, half a unit of the last one) of a number as it was given.
+
+    A float keeps no trailing zeros: its figures are those of its shortest form, the fewest that
+    give the number back to a few units of its last bit (so -2.75156 * 1e-3, which prints with 17
+    figures, has 6). A numpy float32 counts at its own precision. An integer's trailing zeros do not
+    count. Zero has no figures to go by: (0, inf).
+
+    >>> _typed(701.4283)
+    (7, 5e-05)
+    >>> _typed(-2.75156 * 1e-3)[0]
+    6
+    >>> _typed(2700)
+    (2, 50.0)
+    """
+    if isinstance(x, np.ndarray):
+        x = x[()]
+    if isinstance(x, numbers.Integral):
+        text = str(abs(int(x)))
+        kept = text.rstrip("0")
+        return (len(kept), 0.5 * 10.0 ** (len(text) - len(kept))) if kept else (0, math.inf)
+    value = float(x)
+    if value == 0 or not math.isfinite(value):
+        return 0, math.inf
+    eps = float(np.finfo(x.dtype).eps) if isinstance(x, np.floating) else sys.float_info.epsilon
+    for figures in range(1, 18):
+        text = f"{value:.{figures - 1}e}"
+        if abs(float(text) - value) <= 4 * eps * abs(value):
+            break
+    return figures, 0.5 * 10.0 ** (int(text.split("e")[1]) - figures + 1)
+
+
+def _tolerance(x, required: float, accuracy: float) -> float:
+    """How far from the right value ``x`` may be: half a unit of its last figure, kept within [accuracy, required]."""
+    return min(required, max(_typed(x)[1], accuracy))
+
+
+def _figures_needed(reference: float, required: float) -> int:
+    """The fewest significant figures whose rounding stays within ``required`` for a value like ``reference``."""
+    lead = math.floor(math.log10(abs(reference)))
+    return max(1, math.ceil(lead + 1 - math.log10(2.0 * required) - 1e-9))
+
+
+def _shown(value: float) -> str:
+    """A number a hint echoes, with the figures it was given with (up to 12): 3.125002 stays 3.125002, 45.0 is 45."""
+    return f"{value:.12g}"
+
+
+def _close_hint(typed, reference: float, required: float, asked: str) -> str:
+    figures, half = typed
+    if half > required:
+        return (f"close, but {figures} significant figure{'s' if figures != 1 else ''} cannot show it{asked}: "
+                f"give at least {_figures_needed(reference, required)}, correctly rounded")
+    return (f"close, but not within the precision you gave ({figures} significant figures): look for a small "
+            "slip (a value rounded too early, a step too coarse, a constant with too few digits)")
+
+
+def _judge(answer, reference: float, *, name: str = "the answer", required: float | None = None,
+           accuracy: float | None = None, asked: str = "", slips=(), mistakes=(), concept=None,
+           direction=None) -> CheckResult:
+    """The verdict on a number: right to the precision it was given with, a unit slip named, close, or wrong.
+
+    The tolerance is half a unit of the answer's last significant figure (:func:`_typed`), never
+    looser than ``required`` nor tighter than ``accuracy`` (absolute; by default :data:`REQUIRED`
+    and :data:`ACCURACY` times the right value). An answer within :data:`CLOSE` of the right one
+    gets a hint about its precision. Then ``slips``, ``(convert, message)``: the answer is right
+    once ``convert`` undoes a unit slip (mm for m, degrees for rad, ...), and ``message`` names it;
+    ``mistakes``, ``(wrong_value, message)``: the answer is what a known mistake gives (to the figures
+    it was given with, between :data:`REQUIRED` and :data:`CLOSE` of that value). Otherwise
+    ``direction(value)`` says which way to look, or ``concept(value)`` what was missed.
+    """
+    value = _number(answer, name)
+    scale = abs(reference)
+    required = REQUIRED * scale if required is None else required
+    accuracy = ACCURACY * scale if accuracy is None else accuracy
+    off = abs(value - reference)
+    if off <= _tolerance(answer, required, accuracy):
         return CheckResult(True)
-    return CheckResult(False, wrong_hint(value))
+    if off <= CLOSE * scale:
+        hint = _close_hint(_typed(answer), reference, required, asked)
+        return CheckResult(False, hint + (f"; {direction(value)}" if direction else ""))
+    with np.errstate(all="ignore"):
+        for convert, message in slips:
+            other = float(convert(np.float64(value)))
+            if np.isfinite(other) and abs(other - reference) <= CLOSE * scale:
+                return CheckResult(False, message)
+    for wrong, message in mistakes:  # to the figures given, between REQUIRED and CLOSE of the wrong value
+        if abs(value - wrong) <= min(CLOSE * abs(wrong), max(_typed(answer)[1], REQUIRED * abs(wrong))):
+            return CheckResult(False, message)
+    return CheckResult(False, direction(value) if direction else concept(value))
+
+
+def _components(answer) -> list | None:
+    """The components of a vector answer as they were given (numpy scalars keep their precision)."""
+    if isinstance(answer, np.ndarray):
+        return list(answer.reshape(-1))
+    if isinstance(answer, list | tuple):
+        flat = np.asarray(answer, dtype=object).reshape(-1) if _real_array(answer) is not None else None
+        return None if flat is None else list(flat)
+    return None
+
+
+def _judge_vector(answer, reference: np.ndarray, *, wrong_kind: str, slips=(), concept=None) -> CheckResult:
+    """:func:`_judge` for a vector: each component to the precision it was given with (the scale is the vector's length)."""
+    arr = _real_array(answer)
+    parts = _components(answer) if arr is not None else None
+    if parts is None or arr.size != reference.size or not np.all(np.isfinite(arr)):
+        return CheckResult(False, wrong_kind)
+    value = arr.reshape(-1)
+    scale = float(np.linalg.norm(reference))
+    required, accuracy = REQUIRED * scale, ACCURACY * scale
+    off = np.abs(value - reference)
+    tolerance = np.array([_tolerance(p, required, accuracy) for p in parts])
+    if np.all(off <= tolerance):
+        return CheckResult(True)
+    if np.linalg.norm(value - reference) <= CLOSE * scale:
+        worst = max((k for k in range(value.size) if off[k] > tolerance[k]), key=lambda k: _typed(parts[k])[1])
+        return CheckResult(False, _close_hint(_typed(parts[worst]), scale, required, ""))
+    with np.errstate(all="ignore"):
+        for convert, message in slips:
+            other = convert(value)
+            if np.all(np.isfinite(other)) and np.linalg.norm(other - reference) <= CLOSE * scale:
+                return CheckResult(False, message)
+    return CheckResult(False, concept(value))
 
 
 # -- the checkers ----------------------------------------------------------------------------------
+_DEGREE = math.pi / 180.0
+_MM = np.array([1e-3, 1e-3, 1.0, 1e-3, 1e-3])  # the lengths of alpha_1 .. alpha_5 in mm: H -> D H D
+
+
 def _fingertip_distance(answer) -> CheckResult:
     from ..core.frames import kappa_tilde
 
-    ref = 1.0 / kappa_tilde(50.0, 200.0)
-
-    def hint(v):
-        if abs(v - 1.0 / ref) < 1e-6 * (1.0 / ref):
-            return "that is kappa~ itself (1/m); the question asks for the distance (m)"
-        if abs(v * 1e-3 - ref) < 1e-9:
-            return "the number is right but in mm: give it in m"
-        return "the two centres are apart by the sum of the two radii of curvature (eq 2)"
-
-    return _close(answer, ref, 1e-9, hint)
+    return _judge(answer, 1.0 / kappa_tilde(50.0, 200.0), slips=[
+        (lambda v: 1.0 / v, "that is kappa~ itself (1/m); the question asks for the distance (m)"),
+        (lambda v: v * 1e-3, "the number is right but in mm: give it in m"),
+        (lambda v: v * 1e-2, "the number is right but in cm: give it in m")],
+        concept=lambda v: "the two centres are apart by the sum of the two radii of curvature (eq 2)")
 
 
 def _eq11a(answer) -> CheckResult:
@@ -120,31 +271,43 @@ def _eq11a(answer) -> CheckResult:
 
     g = paper.example_grasp(2, 30.0)
     ref, _ = finger_contact_displacement(ALPHA, finger_frame(g, 0, g.objects[0].fingers[0]))
-    v = _real_array(answer)
-    v = None if v is None else v.reshape(-1)
-    if v is None or v.shape != (2,) or not np.all(np.isfinite(v)):
-        return CheckResult(False, "delta x_c11 is a vector of two numbers, in m, in the initial Sigma_c11")
-    if np.allclose(v, ref, rtol=0, atol=1e-12):
-        return CheckResult(True)
-    if np.allclose(np.linalg.norm(v), np.linalg.norm(ref), rtol=1e-9):
-        return CheckResult(False, "the length is right but not the direction: express it in Sigma_c11 "
-                                  "(the R^T of eq 11.a)")
-    return CheckResult(False, "multiply the three matrices of eq (10) and read the translation column")
+
+    def concept(v):
+        if abs(np.linalg.norm(v) - np.linalg.norm(ref)) <= CLOSE * np.linalg.norm(ref):
+            return "the length is right but not the direction: express it in Sigma_c11 (the R^T of eq 11.a)"
+        return "multiply the three matrices of eq (10) and read the translation column"
+
+    return _judge_vector(answer, ref, wrong_kind="delta x_c11 is a vector of two numbers, in m, in the initial "
+                                                 "Sigma_c11",
+                         slips=[(lambda v: v * 1e-3, "the vector is right but in mm: give it in m"),
+                                (lambda v: -v, "the length and the line are right but it points the opposite way: "
+                                               "check the sign of each term of (11.a)")], concept=concept)
 
 
 def _centre_distance(answer) -> CheckResult:
-    ref = 1.0 / 30.0 + 1.0 / 45.0
-    return _close(answer, ref, 1e-9,
-                  lambda v: "the distance must not depend on alpha; compute both centres with (6.a) and (7)")
+    return _judge(answer, 1.0 / 30.0 + 1.0 / 45.0, slips=[
+        (lambda v: v * 1e-3, "the number is right but in mm: give it in m"),
+        (lambda v: v * 1e-2, "the number is right but in cm: give it in m")], mistakes=[
+        (1.0 / 30.0 - 1.0 / 45.0, "that is the difference of the radii: the circles touch from outside, each centre "
+                                  "on its own side of the contact"),
+        (30.0 + 45.0, "that is the sum of the curvatures (1/m): a distance adds the radii, 1/kappa, in m")],
+        concept=lambda v: "the distance must not depend on alpha; compute both centres with (6.a) and (7)")
 
 
 def _energy_at_alpha(answer) -> CheckResult:
     from ..exact.energy import potential_energy
 
-    ref = float(potential_energy(paper.example_grasp(3, 30.0), np.array([2e-3, 0.0, 0.02, 0.0, 0.0])))
-    return _close(answer, ref, 1e-9, lambda v: (
-        "below the energy at rest (0.036 J)? The springs are compressed further by this motion" if v < 0.036
-        else "sum (15) over all four fingers, each with its beta from (21), in J"))
+    g = paper.example_grasp(3, 30.0)
+    ref = float(potential_energy(g, np.array([2e-3, 0.0, 0.02, 0.0, 0.0])))
+    rest = float(potential_energy(g, np.zeros(5)))
+    in_degrees = float(potential_energy(g, np.array([2e-3, 0.0, 0.02 * _DEGREE, 0.0, 0.0])))
+    return _judge(answer, ref, slips=[
+        (lambda v: v * 1e-3, "the number is right but in mJ: give it in J"),
+        (lambda v: v + rest, "that is the change from the energy at rest: the question asks for the energy itself")],
+        mistakes=[(in_degrees, "that is the energy after a turn of 0.02 degrees: alpha_3 = 0.02 is in rad")],
+        concept=lambda v: (f"below the energy at rest ({rest:.3f} J)? This motion raises the total (two springs "
+                           "lose energy, two gain more): sum (15) over all four fingers"
+                           if v < rest else "sum (15) over all four fingers, each with its beta from (21), in J"))
 
 
 def _hfd_eigenvalue(answer) -> CheckResult:
@@ -152,29 +315,43 @@ def _hfd_eigenvalue(answer) -> CheckResult:
     from ..core.hessians import H_fd
 
     g = paper.example_grasp(2, 30.0)
-    lam = np.linalg.eigvalsh(H_fd(finger_frame(g, 0, g.objects[0].fingers[1])))
-    ref = float(lam[-1])
-    return _close(answer, ref, 1e-9, lambda v: (
-        "H^fd has rank one: its only non-zero eigenvalue is the weight of (25) times |E w^fd|^2"
-        if v > 0 else "eq (25) is positive semi-definite: its non-zero eigenvalue cannot be negative"))
+    H = H_fd(finger_frame(g, 0, g.objects[0].fingers[1]))
+    ref = float(np.linalg.eigvalsh(H)[-1])
+    in_mm = float(np.linalg.eigvalsh(H * _MM[:, None] * _MM[None, :])[-1])
+    return _judge(answer, ref, mistakes=[
+        (in_mm, "that is with the lengths of epsilon in mm: give it in SI units (lengths in m, alpha_3 in rad)")],
+        concept=lambda v: ("H^fd has rank one: its only non-zero eigenvalue is the weight of (25) times |E w^fd|^2"
+                           if v > 0 else "eq (25) is positive semi-definite: its non-zero eigenvalue cannot be "
+                                         "negative"))
 
 
 def _critical_case2(answer) -> CheckResult:
     from ..core.stability import eigenvalues
 
-    value = _number(answer, "kappa_co")
-    ref = paper.critical_curvature(2)
-    if abs(value - ref) <= 1e-6:
-        return CheckResult(True)
-    if not 0 < value:
-        return CheckResult(False, "kappa_co is a positive curvature, in 1/m")
     lo, hi = paper.example.RANGES["kappa_co"][:2]
-    if not lo <= value <= hi:
-        return CheckResult(False, f"kappa_co = {value:g} 1/m is outside what the model takes ({lo:g} to {hi:g} "
-                                  f"1/m): look {'lower' if value > hi else 'higher'}")
-    lam = float(eigenvalues(paper.example_grasp(2, value))[0])
-    where = "already negative: look lower" if lam < 0 else "still positive: look higher"
-    return CheckResult(False, f"at kappa_co = {value:g} 1/m the smallest eigenvalue is {where}")
+
+    def direction(value):
+        if not 0 < value:
+            return "kappa_co is a positive curvature, in 1/m"
+        if not lo <= value <= hi:
+            return (f"kappa_co = {_shown(value)} 1/m is outside what the model takes ({lo:g} to {hi:g} "
+                    f"1/m): look {'lower' if value > hi else 'higher'}")
+        lam = float(eigenvalues(paper.example_grasp(2, value))[0])
+        where = "already negative: look lower" if not lam > 0 else "still positive: look higher"
+        return f"at kappa_co = {_shown(value)} 1/m the smallest eigenvalue is {where}"
+
+    # the exercise asks for 1e-6 1/m, and a bisection to 1e-6 is no more accurate than that
+    return _judge(answer, paper.critical_curvature(2), name="kappa_co", required=1e-6, accuracy=1e-6,
+                  asked=" to 1e-6 1/m as asked", direction=direction, slips=[
+                      (lambda v: v * 1e3, "that is in 1/mm: give kappa_co in 1/m"),
+                      (lambda v: 1.0 / v, "that is a radius of curvature (m), 1/kappa_co: give the curvature, 1/m"),
+                      (lambda v: 1e3 / v, "that is a radius of curvature in mm: give the curvature, in 1/m")])
+
+
+@functools.lru_cache(maxsize=4)
+def _losing_stability(phi: float) -> frozenset:
+    """The cases of Table 1 that lose stability for some kappa_co in [1, 100] 1/m with the fingers at ``phi`` (rad)."""
+    return frozenset(c for c in paper.CASES if paper.critical_curvature(c, phi=phi) is not None)
 
 
 def _unstable_cases(answer) -> CheckResult:
@@ -193,9 +370,12 @@ def _unstable_cases(answer) -> CheckResult:
     cases = {int(c) for c in items}
     if not cases <= set(paper.CASES):
         return CheckResult(False, f"Table 1 has cases 1 to 6 (got {describe(min(cases - set(paper.CASES)))})")
-    ref = {c for c in paper.CASES if paper.critical_curvature(c, phi=0.8) is not None}
+
+    ref = _losing_stability(0.8)
     if cases == ref:
         return CheckResult(True)
+    if cases == _losing_stability(0.8 * _DEGREE):
+        return CheckResult(False, "that is the set for phi = 0.8 degrees: phi = 0.8 is in rad")
     missing, extra = ref - cases, cases - ref
     parts = []
     if missing:
@@ -206,20 +386,40 @@ def _unstable_cases(answer) -> CheckResult:
 
 
 def _largest_fx(answer) -> CheckResult:
-    from ..core.stability import eigenvalues, first_zero
+    from ..core.stability import analyze, first_zero
 
-    value = _number(answer, "f_x")
+    top = paper.example.RANGES["f_x"][1]
+
+    def direction(value):
+        if value <= 0:
+            return "f_x is a pressing force, > 0 N"
+        if value > top:
+            return f"f_x = {_shown(value)} N is more than the model takes ({top:g} N): look lower"
+        grasp = paper.example_grasp(1, 30.0, f_x=value)
+        if not bool(analyze(grasp).sliding_ok):
+            return (f"at f_x = {_shown(value)} N the sliding fingers break condition (20), so case 1 is unstable "
+                    "there: look lower")
+        where = "still stable there: look higher" if bool(analyze(grasp).stable) else "unstable there: look lower"
+        return f"case 1 at f_x = {_shown(value)} N is {where}"
+
     ref = first_zero(lambda f: paper.example_grasp(1, 30.0, f_x=f), 0.01, 12.0)
-    if abs(value - ref) <= 1e-6:
-        return CheckResult(True)
-    if value <= 0:
-        return CheckResult(False, "f_x is a pressing force, > 0 N")
-    if value > paper.example.RANGES["f_x"][1]:
-        return CheckResult(False, f"f_x = {value:g} N is more than the model takes "
-                                  f"({paper.example.RANGES['f_x'][1]:g} N): look lower")
-    lam = float(eigenvalues(paper.example_grasp(1, 30.0, f_x=value))[0])
-    where = "unstable there: look lower" if lam < 0 else "still stable there: look higher"
-    return CheckResult(False, f"case 1 at f_x = {value:g} N is {where}")
+    return _judge(answer, ref, name="f_x", required=1e-6, accuracy=1e-6, asked=" to 1e-6 N as asked",
+                  direction=direction, slips=[(lambda v: v * 1e-3, "that is in mN: give f_x in N"),
+                                              (lambda v: v * 1e3, "that is in kN: give f_x in N")])
+
+
+def _grasp_in_other_units(doc, scale: dict):
+    """A grasp-file dict with its positions, curvatures and stiffnesses multiplied as ``scale`` says."""
+    import copy
+
+    doc = copy.deepcopy(doc)
+    for obj in doc.get("objects", []):
+        surfaces = [obj.get("contact", {})] + list(obj.get("fingers", []))
+        for s in surfaces:
+            for key, factor in scale.items():
+                if key in s:
+                    s[key] = [x * factor for x in s[key]] if isinstance(s[key], list) else s[key] * factor
+    return doc
 
 
 def _one_sliding_finger(answer) -> CheckResult:
@@ -239,16 +439,33 @@ def _one_sliding_finger(answer) -> CheckResult:
     if sliding != [1, 1]:
         return CheckResult(False, f"each object needs exactly one frictionless finger (yours have {sliding})")
     a = analyze(grasp)
-    if not a.stable:
-        return CheckResult(False, f"the grasp is not stable: {a.reason}")
-    return CheckResult(True)
+    if a.stable:
+        return CheckResult(True)
+    if isinstance(answer, dict):  # right once read in the units of a grasp file? Then say which unit slipped
+        for scale, slip in [({"position": 1e-3}, "the positions look like mm"),
+                            ({"stiffness": 1e3}, "the stiffnesses look like N/mm"),
+                            ({"position": 1e-3, "stiffness": 1e3}, "the positions and stiffnesses look like mm and "
+                                                                   "N/mm")]:
+            try:
+                if analyze(load_grasp(_grasp_in_other_units(answer, scale))).stable:
+                    return CheckResult(False, f"the grasp is not stable as given: {slip}; a grasp file is in SI "
+                                              "units (m, 1/m, N/m, N)")
+            except (GraspstabError, TypeError, ValueError):
+                pass
+    return CheckResult(False, f"the grasp is not stable: {a.reason}")
+
+
+#: Slips in a second derivative in alpha_3 (J/rad^2): per degree, or the energy in mJ.
+_SECOND_DERIVATIVE_SLIPS = [
+    (lambda v: v / _DEGREE ** 2, "that is per degree squared: alpha_3 is in rad"),
+    (lambda v: v * 1e-3, "the number is right but in mJ (N mm) per rad^2: give it in J per rad^2")]
 
 
 def _case6_mode(answer) -> CheckResult:
     from ..core.stability import analyze
 
     ref = float(analyze(paper.example_grasp(6, 30.0)).hessian[2, 2])
-    return _close(answer, ref, 1e-9, lambda v: (
+    return _judge(answer, ref, slips=_SECOND_DERIVATIVE_SLIPS, concept=lambda v: (
         "sum the alpha_3 entries of the four H^fr_ij of (22): the s_a and s_b terms and the springs'"))
 
 
@@ -256,8 +473,10 @@ def _fd_hessian(answer) -> CheckResult:
     from ..core.hessians import hessian
 
     ref = float(hessian(paper.example_grasp(3, 30.0))[2, 2])
-    return _close(answer, ref, 1e-4, lambda v: (
-        "too far off for rounding: check the step (about 1e-4 rad for alpha_3) and the central formula"))
+    # asked to a relative 1e-4, which is also what a central difference reaches
+    return _judge(answer, ref, required=1e-4 * abs(ref), accuracy=1e-4 * abs(ref), asked=" to a relative 1e-4 "
+                  "as asked", slips=_SECOND_DERIVATIVE_SLIPS, concept=lambda v: (
+                      "too far off for rounding: check the step (about 1e-4 rad for alpha_3) and the central formula"))
 
 
 def _eigenvalue_mm(answer) -> CheckResult:
@@ -266,10 +485,46 @@ def _eigenvalue_mm(answer) -> CheckResult:
     grasp = paper.example_grasp(2, 30.0)
     ref = float(np.linalg.eigvalsh(hessian_in_units(grasp, 1e-3))[0])
     si = float(np.linalg.eigvalsh(hessian_in_units(grasp, 1.0))[0])  # the same eigenvalue with lengths in m
-    return _close(answer, ref, 1e-6, lambda v: (
-        "that is the value in SI units: scale the length rows and columns of H by 1e-3"
-        if abs(v - si) <= 1e-6 * abs(si)
-        else "scale H as D H D with D = diag(1e-3, 1e-3, 1, 1e-3, 1e-3) before taking eigenvalues"))
+    # D H D spans eight orders of magnitude: its smallest eigenvalue is good to about 1e-8 of itself
+    return _judge(answer, ref, accuracy=1e-8 * abs(ref), mistakes=[
+        (si, "that is the value in SI units: scale the length rows and columns of H by 1e-3")],
+        concept=lambda v: "scale H as D H D with D = diag(1e-3, 1e-3, 1, 1e-3, 1e-3) before taking eigenvalues")
+
+
+def _line_contact_limit(answer) -> CheckResult:
+    import graspstab
+
+    def largest(kappa):
+        H = graspstab.hessian(paper.example_grasp(3, 30.0, kappa_c=kappa, kappa_f=kappa))
+        return kappa * float(np.max(np.abs(H)))
+
+    h = 1e-4  # kappa * max|H| = L + a kappa + O(kappa^2): Richardson's extrapolation leaves O(h^2)
+    ref = 2.0 * largest(h) - largest(2.0 * h)
+    per_finger = ref / 2.0  # two fingers hold each object
+    turn = h * float(graspstab.hessian(paper.example_grasp(3, 30.0, kappa_c=h, kappa_f=h))[2, 2])
+    return _judge(answer, ref, name="the limit", slips=[
+        (lambda v: v * 1e3, "the number is right for kappa in 1/mm: take kappa in 1/m (the limit is in N/m^2)")],
+        mistakes=[(per_finger, "that is one finger's share: both fingers of the object contribute"),
+                  (turn, "that is the limit of the common turn alpha_3's entry; another entry grows faster")],
+        concept=lambda v: ("the largest entry is the spin of one object, alpha_4 (or alpha_5): each of its fingers "
+                           "adds s^fr_a times (kappa_co)^2, and s^fr_a holds f_x / (kappa_c + kappa_f)"))
+
+
+def _lowest_frequency(answer) -> CheckResult:
+    from ..core.stability import eigenvalues
+    from ..dynamics import omega_squared
+
+    g = paper.example_grasp(2, 45.0, inertia=True)
+    omega2 = float(omega_squared(g)[0])
+    ref = math.sqrt(omega2) / (2.0 * math.pi)
+    alone = math.sqrt(float(eigenvalues(g)[0])) / (2.0 * math.pi)  # H's eigenvalue as if it were omega^2
+    return _judge(answer, ref, name="the frequency", slips=[
+        (lambda v: v / (2.0 * math.pi), "that is omega in rad/s: the frequency in Hz is omega / (2 pi)"),
+        (lambda v: np.sqrt(v) / (2.0 * math.pi), "that is omega^2 (s^-2): the frequency in Hz is sqrt(omega^2) / (2 pi)"),
+        (lambda v: v * math.sqrt(1e3), "that is with the masses in g: the mass matrix is in kg (kg m, kg m^2)")],
+        mistakes=[(alone, "that is from the eigenvalue of H alone: the masses enter, H v = omega^2 M_0 v")],
+        concept=lambda v: ("solve H v = omega^2 M_0 v (M_0 = dynamics.mass_matrix at rest) and take the smallest "
+                           "omega^2; the frequency is sqrt(omega^2) / (2 pi), in Hz"))
 
 
 # -- the exercises ---------------------------------------------------------------------------------
@@ -345,7 +600,7 @@ EXERCISES = {e.id: e for e in [
         "hfd-eigenvalue", "frictionless_objects", "Eq. (25) is positive semi-definite",
         "Show from {ref}`(25) <eq-25>` that $H^{fd}_{ij}$ is positive semi-definite of rank one whenever "
         "{ref}`(20) <eq-20>` holds. For finger 12 of case 2 at $\\kappa_{co} = 30$ 1/m, give its non-zero "
-        "eigenvalue.",
+        "eigenvalue in SI units (the lengths of $\\boldsymbol\\varepsilon$ in m, $\\alpha_3$ in rad).",
         "eigenvalue = ...\ncheck(\"hfd-eigenvalue\", eigenvalue)",
         "(25) is $w\\,\\mathbf{u}\\mathbf{u}^T$ with $\\mathbf{u} = E\\mathbf{w}^{fd}$ and the weight "
         "$w = k_y^2/(k_y - \\tilde\\kappa f_x) > 0$ under (20): for any $\\mathbf{v}$, "
@@ -359,7 +614,8 @@ EXERCISES = {e.id: e for e in [
         _hfd_eigenvalue, "number"),
     Exercise(
         "case6-mode", "friction_objects", "Why case 6 does not care about kappa_co",
-        "In case 6 the smallest eigenvalue is the same at every $\\kappa_{co}$ below 100 1/m (Figure 10). "
+        "In case 6 one eigenvalue is the same at every $\\kappa_{co}$, and from $\\kappa_{co} = 1$ to 100 1/m it is "
+        "the smallest (Figure 10; at the figure's first point, 0.5 1/m, another mode is softer). "
         "Find its eigenvector, say which motion it is and why that motion does not feel $\\kappa_{co}$, and "
         "give the entry $H_{33}$ of $H^{or}$ at $\\kappa_{co} = 30$ 1/m.",
         "H33 = ...\ncheck(\"case6-mode\", H33)",
@@ -446,6 +702,65 @@ EXERCISES = {e.id: e for e in [
         "from graspstab import paper\n\ngrasp = paper.example_grasp(2, 30.0)\n"
         "print(check(\"one-sliding-finger\", grasp))",
         _one_sliding_finger, "grasp", points=2),
+    Exercise(
+        "line-contact-limit", "flat_contacts", "How fast a line contact's Hessian grows",
+        "A flat fingertip on a flat face is a line contact, outside the model. The chapter lets both curvatures "
+        "at every finger tend to zero together, $\\kappa_{cij} = \\kappa_{fij} = \\kappa \\to 0$ (case 3 at "
+        "$\\kappa_{co} = 30$ 1/m), and the largest entry of $H$ grows like $1/\\kappa$. Which entry is it, and "
+        "which motion does it belong to? From the contact-point form of $s^{fr}_a$, derive "
+        "$\\lim_{\\kappa \\to 0} \\kappa \\max_{ij} |H_{ij}|$ in terms of the example's $f_x$ and $\\kappa_{co}$, "
+        "and give its value in N/m$^2$. Confirm it numerically (the model takes $\\kappa_c + \\kappa_f$ down to "
+        "$10^{-6}$ 1/m, so extrapolate).",
+        "limit = ...  # N/m^2\ncheck(\"line-contact-limit\", limit)",
+        "The largest entries are $H_{44}$ and $H_{55}$: $\\alpha_4$ spins object 1 about the centre of its circle "
+        "at the objects' contact, turning it, and with it both its fingertips' contact frames, by "
+        "$\\kappa_{co}\\alpha_4$ ({ref}`(6.b) <eq-6b>`). Each of the two fingers then adds "
+        "$s^{fr}_a\\kappa_{co}^2$ to $H_{44}$, plus terms that stay finite. With $\\kappa_c = \\kappa_f = \\kappa$, "
+        "$s^{fr}_a = f_x/(2\\kappa) - \\mathbf{c}\\cdot\\mathbf{f}$, so "
+        "$\\kappa H_{44} \\to 2\\cdot\\tfrac{f_x}{2}\\kappa_{co}^2 = f_x\\kappa_{co}^2$. The common turn $\\alpha_3$ "
+        "turns every fingertip by 1 per unit, not by $\\kappa_{co}$: its entry grows only like "
+        "$4\\cdot f_x/(2\\kappa)$. Numerically, $\\kappa\\max|H|$ is linear in $\\kappa$ near zero, so two values "
+        "extrapolate to the limit (Richardson: $2F(h) - F(2h)$).",
+        "import numpy as np\n\nimport graspstab as gs\nfrom graspstab import paper\n\n\n"
+        "def scaled_largest(kappa):\n"
+        "    g = paper.example_grasp(3, 30.0, kappa_c=kappa, kappa_f=kappa)\n"
+        "    H = gs.hessian(g)\n"
+        "    where = np.unravel_index(np.argmax(np.abs(H)), H.shape)\n"
+        "    return kappa * np.max(np.abs(H)), where\n\n\n"
+        "for kappa in (1e-2, 1e-3, 1e-4):\n"
+        "    value, (i, j) = scaled_largest(kappa)\n"
+        "    print(f\"kappa = {kappa:.0e} 1/m: kappa max|H| = {value:.6f} N/m^2\",\n"
+        "          f\"at H_{i + 1}{j + 1}\")\n"
+        "h = 1e-4\n"
+        "limit = 2 * scaled_largest(h)[0] - scaled_largest(2 * h)[0]  # linear term cancels\n"
+        "f_x = paper.example_grasp(3, 30.0).objects[0].fingers[0].force[0]\n"
+        "print(f\"limit = {limit:.4f} N/m^2; f_x kappa_co^2 = {f_x * 30.0**2:.4f} N/m^2\")\n"
+        "print(check(\"line-contact-limit\", limit))",
+        _line_contact_limit, "number", points=2),
+    Exercise(
+        "lowest-frequency", "dynamics", "The lowest natural frequency",
+        "Give the objects of case 2 the chapter's mass (`paper.example_grasp(2, 45.0, inertia=True)`: uniform "
+        "disks of 0.05 kg) and find the grasp's lowest natural frequency at $\\kappa_{co} = 45$ 1/m, in Hz. Build "
+        "$M_0$ with `dynamics.mass_matrix` and $H$ with `graspstab.hessian`, and solve $H\\mathbf{v} = "
+        "\\omega^2 M_0\\mathbf{v}$ yourself (for example with `scipy.linalg.eigh`). Compare it with the frequency "
+        "at 30 1/m: why does it fall as $\\kappa_{co}$ approaches case 2's critical curvature?",
+        "frequency = ...  # Hz\ncheck(\"lowest-frequency\", frequency)",
+        "$M_0$ is symmetric positive definite, so `scipy.linalg.eigh(H, M0)` returns the real $\\omega^2$ in "
+        "increasing order, and the lowest frequency is $\\sqrt{\\omega^2_{min}}/(2\\pi)$ (Hz; $\\omega$ itself is "
+        "in rad/s). By Sylvester's law of inertia $\\omega^2_{min}$ has the sign of the smallest eigenvalue of "
+        "$H$: as that eigenvalue falls towards zero at the critical curvature, so does the frequency, and past it "
+        "the mode no longer oscillates but grows.",
+        "import numpy as np\nimport scipy.linalg\n\nimport graspstab as gs\nfrom graspstab import dynamics, paper\n\n\n"
+        "def lowest_frequency(kappa_co):\n"
+        "    g = paper.example_grasp(2, kappa_co, inertia=True)\n"
+        "    omega2 = scipy.linalg.eigh(gs.hessian(g), dynamics.mass_matrix(g),\n"
+        "                               eigvals_only=True)\n"
+        "    return np.sqrt(omega2[0]) / (2 * np.pi)\n\n\n"
+        "frequency = lowest_frequency(45.0)\n"
+        "print(f\"45 1/m: {frequency:.4f} Hz; 30 1/m: {lowest_frequency(30.0):.4f} Hz\")\n"
+        "print(f\"omega^2_min reaches 0 at kappa_co = {paper.critical_curvature(2):.4f} 1/m\")\n"
+        "print(check(\"lowest-frequency\", frequency))",
+        _lowest_frequency, "number"),
 ]}
 
 
