@@ -388,3 +388,9 @@ def test_case_6s_constant_eigenvalue_is_the_smallest_from_1_to_100_but_not_at_0_
     for kappa, smallest in ((1.0, True), (30.0, True), (100.0, True), (0.5, False)):
         a = gs.analyze(paper.example_grasp(6, kappa))
         assert bool(np.isclose(a.eigenvalues[0], a.hessian[2, 2], rtol=1e-12, atol=0)) == smallest, kappa
+
+
+def test_the_eigenvalue_of_the_grasp_rewritten_in_mm_is_named_a_unit_slip():
+    # the eigenvalues chapter prints the grasp rewritten in mm (energy in N mm): its smallest eigenvalue
+    shown = _found(_printed("eigenvalues"), r"^paper's eigenvalues, mm: \[\s*(\S+)")[0]
+    assert "energy in N mm" in check("eigenvalue-mm", shown).hint

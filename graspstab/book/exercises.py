@@ -486,7 +486,9 @@ def _eigenvalue_mm(answer) -> CheckResult:
     ref = float(np.linalg.eigvalsh(hessian_in_units(grasp, 1e-3))[0])
     si = float(np.linalg.eigvalsh(hessian_in_units(grasp, 1.0))[0])  # the same eigenvalue with lengths in m
     # D H D spans eight orders of magnitude: its smallest eigenvalue is good to about 1e-8 of itself
-    return _judge(answer, ref, accuracy=1e-8 * abs(ref), mistakes=[
+    return _judge(answer, ref, accuracy=1e-8 * abs(ref), slips=[
+        (lambda v: v * 1e-3, "that is with the energy in N mm too (the whole grasp in mm, stiffnesses in N/mm, as "
+                             "margin.in_units writes it): keep the energy in J, only the lengths in mm")], mistakes=[
         (si, "that is the value in SI units: scale the length rows and columns of H by 1e-3")],
         concept=lambda v: "scale H as D H D with D = diag(1e-3, 1e-3, 1, 1e-3, 1e-3) before taking eigenvalues")
 
@@ -671,7 +673,7 @@ EXERCISES = {e.id: e for e in [
     Exercise(
         "eigenvalue-mm", "eigenvalues", "The smallest eigenvalue in millimetres",
         "Give the smallest eigenvalue of case 2's Hessian at $\\kappa_{co} = 30$ 1/m with every length of "
-        "$\\boldsymbol\\varepsilon$ measured in millimetres. Does the verdict change?",
+        "$\\boldsymbol\\varepsilon$ measured in millimetres, the energy still in J. Does the verdict change?",
         "eigenvalue = ...\ncheck(\"eigenvalue-mm\", eigenvalue)",
         "With lengths in mm, $H$ becomes $DHD$, $D = \\mathrm{diag}(10^{-3}, 10^{-3}, 1, 10^{-3}, 10^{-3})$. The "
         "eigenvalues change, not by one factor; their signs do not (Sylvester's law of inertia), so the verdict "
