@@ -132,7 +132,7 @@ def book_chapter():
         "# Exercises\n\n"
         "Exercises for each chapter, from derivations to design. Every exercise with a numeric (or set, or grasp)\n"
         "answer has a checker: `check(\"exercise-id\", answer)` says `correct`, or `not correct:` with a hint\n"
-        "that points at the mistake without giving the answer away. The solutions are folded: open one on\n"
+        "about where to look, without giving the answer away (a unit slip is named as such). The solutions are folded: open one on\n"
         "purpose, after trying. {doc}`instructors` explains how to hand out a student edition without them.\n\n"
         + precision_paragraph() + "\n\n"
         "A notebook per chapter with the statements and an empty cell for each exercise, to download and fill\n"

@@ -235,7 +235,7 @@ SLIPS = {
     "critical-kappa-case2": (lambda x: x * 1e-3, "in 1/mm"),
     "unstable-cases-phi": (_set_with_phi_in_degrees, "degrees"),
     "fd-hessian": (lambda x: x * PER_DEGREE, "per degree"),
-    "eigenvalue-mm": (lambda x: float(gs.eigenvalues(paper.example_grasp(2, 30.0))[0]), "SI units"),
+    "eigenvalue-mm": (lambda x: float(gs.eigenvalues(paper.example_grasp(2, 30.0))[0]), "lengths in m"),
     "largest-fx-case1": (lambda x: x * 1e3, "in mN"),
     "one-sliding-finger": (lambda x: _grasp_in_mm(), "look like mm"),
     "line-contact-limit": (lambda x: x * 1e-3, "1/mm"),
@@ -394,3 +394,35 @@ def test_the_eigenvalue_of_the_grasp_rewritten_in_mm_is_named_a_unit_slip():
     # the eigenvalues chapter prints the grasp rewritten in mm (energy in N mm): its smallest eigenvalue
     shown = _found(_printed("eigenvalues"), r"^paper's eigenvalues, mm: \[\s*(\S+)")[0]
     assert "energy in N mm" in check("eigenvalue-mm", shown).hint
+
+
+def test_the_wrong_way_scaling_and_the_si_value_are_told_apart_where_the_figures_allow():
+    from graspstab.design import margin
+
+    g = paper.example_grasp(2, 30.0)
+    si = float(np.linalg.eigvalsh(gs.hessian(g))[0])
+    D = np.diag([1e3, 1e3, 1.0, 1e3, 1e3])  # the lengths' rows and columns multiplied instead of divided
+    wrong_way = float(np.linalg.eigvalsh(D @ gs.hessian(g) @ D)[0])
+    assert "scaled the wrong way" in check("eigenvalue-mm", wrong_way).hint
+    assert "lengths in m:" in check("eigenvalue-mm", si).hint
+    assert "or with H scaled the wrong way" in check("eigenvalue-mm", _significant(si, 5)).hint
+    assert margin  # the module the checker uses is not the one this test computes with
+
+
+def test_a_sign_or_a_factor_of_2_in_a_second_derivative_is_named():
+    for exercise_id in ("case6-mode", "fd-hessian"):
+        right = _answers_printed_by_the_book(exercise_id)[0]
+        assert "sign is wrong" in check(exercise_id, -right).hint
+        assert "factor of 2 too large" in check(exercise_id, 2 * right).hint
+        assert "factor of 2 too small" in check(exercise_id, right / 2).hint
+
+
+def test_answers_of_other_forms_that_are_right_are_accepted_or_told_what_to_give():
+    from decimal import Decimal
+
+    assert check("fingertip-distance", Decimal("0.0250")) and check("fingertip-distance", np.float32(0.025))
+    with pytest.raises(UsageError, match="finite number"):
+        check("fingertip-distance", Decimal("NaN"))
+    assert check("unstable-cases-phi", [1, 2, 3, 4, 1, 2, 3])  # repeats are fine
+    text = dumps(paper.example_grasp(2, 30.0))
+    assert "text of a grasp file" in check("one-sliding-finger", text).hint

@@ -30,6 +30,7 @@ not correct: the number is right but in mJ: give it in J
 
 from __future__ import annotations
 
+import decimal
 import functools
 import itertools
 import math
@@ -108,6 +109,11 @@ CLOSE = 1e-2
 
 
 def _number(answer, name="the answer") -> float:
+    if isinstance(answer, decimal.Decimal):
+        value = float(answer) if not answer.is_snan() else math.nan
+        if not math.isfinite(value):
+            raise UsageError("answer", f"{name} must be a finite number (got {describe(answer)})")
+        return value
     if isinstance(answer, list | tuple) or (isinstance(answer, np.ndarray) and answer.ndim > 0):
         what = "an array" if isinstance(answer, np.ndarray) else f"a {type(answer).__name__}"
         size = answer.size if isinstance(answer, np.ndarray) else len(answer)
@@ -130,7 +136,7 @@ def _typed(x) -> tuple[int, float]:
     A float keeps no trailing zeros: its figures are those of its shortest form, the fewest that
     give the number back to a few units of its last bit (so -2.75156 * 1e-3, which prints with 17
     figures, has 6). A numpy float32 counts at its own precision. An integer's trailing zeros do not
-    count. Zero has no figures to go by: (0, inf).
+    count; a Decimal's do. Zero has no figures to go by: (0, inf).
 
     >>> _typed(701.4283)
     (7, 5e-05)
@@ -141,6 +147,10 @@ def _typed(x) -> tuple[int, float]:
     """
     if isinstance(x, np.ndarray):
         x = x[()]
+    if isinstance(x, decimal.Decimal):  # a Decimal keeps the figures it was typed with, trailing zeros too
+        sign, digits, exponent = x.as_tuple()
+        figures = len("".join(map(str, digits)).lstrip("0"))
+        return (figures, 0.5 * 10.0 ** exponent) if figures else (0, math.inf)
     if isinstance(x, numbers.Integral):
         text = str(abs(int(x)))
         kept = text.rstrip("0")
@@ -348,6 +358,10 @@ def _critical_case2(answer) -> CheckResult:
                       (lambda v: 1e3 / v, "that is a radius of curvature in mm: give the curvature, in 1/m")])
 
 
+#: The most items of a set-of-cases answer that are read (a list may repeat cases; a range of 10^12 is refused).
+_MOST_ITEMS = 100
+
+
 @functools.lru_cache(maxsize=4)
 def _losing_stability(phi: float) -> frozenset:
     """The cases of Table 1 that lose stability for some kappa_co in [1, 100] 1/m with the fingers at ``phi`` (rad)."""
@@ -362,8 +376,8 @@ def _unstable_cases(answer) -> CheckResult:
     try:
         if isinstance(answer, str | bytes | dict):
             raise TypeError
-        items = list(itertools.islice(iter(answer), len(paper.CASES) + 1))
-        if len(items) > len(paper.CASES) or not all(integral(c) for c in items):
+        items = list(itertools.islice(iter(answer), _MOST_ITEMS + 1))  # a set, or a list with repeats
+        if len(items) > _MOST_ITEMS or not all(integral(c) for c in items):
             raise TypeError
     except TypeError:
         raise UsageError("answer", f"give a set of case numbers, e.g. {{1, 2}} (got {describe(answer)})") from None
@@ -429,6 +443,8 @@ def _one_sliding_finger(answer) -> CheckResult:
 
     if not isinstance(answer, Grasp | dict | str | os.PathLike):
         return CheckResult(False, f"give a graspstab.Grasp or a grasp-file dict (got {describe(answer)})")
+    if isinstance(answer, str) and answer.lstrip().startswith(("{", "[")):
+        return CheckResult(False, "that is the text of a grasp file: give json.loads(text) (a dict), or the file's path")
     try:
         grasp = answer if isinstance(answer, Grasp) else load_grasp(answer)
     except GraspstabError as exc:
@@ -461,12 +477,19 @@ _SECOND_DERIVATIVE_SLIPS = [
     (lambda v: v * 1e-3, "the number is right but in mJ (N mm) per rad^2: give it in J per rad^2")]
 
 
+def _factor_mistakes(ref: float) -> list:
+    """A second derivative with its sign flipped, or off by a factor of 2 (the 1/2 of a quadratic form)."""
+    return [(-ref, "the sign is wrong: the energy rises both ways from this minimum, so H_33 > 0"),
+            (2.0 * ref, "a factor of 2 too large: H_33 is the second derivative itself, not twice it (U = H_33 a^2 / 2)"),
+            (0.5 * ref, "a factor of 2 too small: H_33 is the second derivative, U = H_33 a^2 / 2 near the minimum")]
+
+
 def _case6_mode(answer) -> CheckResult:
     from ..core.stability import analyze
 
     ref = float(analyze(paper.example_grasp(6, 30.0)).hessian[2, 2])
-    return _judge(answer, ref, slips=_SECOND_DERIVATIVE_SLIPS, concept=lambda v: (
-        "sum the alpha_3 entries of the four H^fr_ij of (22): the s_a and s_b terms and the springs'"))
+    return _judge(answer, ref, slips=_SECOND_DERIVATIVE_SLIPS, mistakes=_factor_mistakes(ref), concept=lambda v: (
+        "sum the alpha_3 entries of the four H^fr_ij of (22): the s_a and s_b terms and the springs' stiffness terms"))
 
 
 def _fd_hessian(answer) -> CheckResult:
@@ -475,8 +498,9 @@ def _fd_hessian(answer) -> CheckResult:
     ref = float(hessian(paper.example_grasp(3, 30.0))[2, 2])
     # asked to a relative 1e-4, which is also what a central difference reaches
     return _judge(answer, ref, required=1e-4 * abs(ref), accuracy=1e-4 * abs(ref), asked=" to a relative 1e-4 "
-                  "as asked", slips=_SECOND_DERIVATIVE_SLIPS, concept=lambda v: (
-                      "too far off for rounding: check the step (about 1e-4 rad for alpha_3) and the central formula"))
+                  "as asked", slips=_SECOND_DERIVATIVE_SLIPS, mistakes=_factor_mistakes(ref), concept=lambda v: (
+                      "too far off for any step: check the second difference (three energies, divided by the step "
+                      "squared) and that alpha_3 is in rad"))
 
 
 def _eigenvalue_mm(answer) -> CheckResult:
@@ -486,24 +510,41 @@ def _eigenvalue_mm(answer) -> CheckResult:
     ref = float(np.linalg.eigvalsh(hessian_in_units(grasp, 1e-3))[0])
     si = float(np.linalg.eigvalsh(hessian_in_units(grasp, 1.0))[0])  # the same eigenvalue with lengths in m
     # D H D spans eight orders of magnitude: its smallest eigenvalue is good to about 1e-8 of itself
+    wrong_way = float(np.linalg.eigvalsh(hessian_in_units(grasp, 1e3))[0])  # lengths' rows and columns times 1e3
+
+    def concept(v):  # called once the answer is known to be one number
+        half = _typed(answer)[1]
+        near = [(abs(v - w), name) for w, name in ((si, "si"), (wrong_way, "wrong way"))
+                if abs(v - w) <= min(CLOSE * abs(w), max(half, REQUIRED * abs(w)))]
+        if len(near) == 2 and half < abs(si - wrong_way) / 2:  # the figures given tell the two apart
+            near = [min(near)]
+        near = {name for _, name in near}
+        if near == {"si", "wrong way"}:  # they differ in the seventh figure
+            return ("that is the value with the lengths in m, or with H scaled the wrong way (the two agree to six "
+                    "figures): a length of x m is 1000 x mm, so each length row and column of H is divided by 1000")
+        if near == {"si"}:
+            return "that is the value with the lengths in m: each length row and column of H changes with the unit"
+        if near == {"wrong way"}:
+            return "H is scaled the wrong way: a length of x m is 1000 x mm, so its rows and columns are divided by 1000"
+        return "measure the lengths of epsilon in mm: how does each entry of H change with its two coordinates' units?"
+
     return _judge(answer, ref, accuracy=1e-8 * abs(ref), slips=[
         (lambda v: v * 1e-3, "that is with the energy in N mm too (the whole grasp in mm, stiffnesses in N/mm, as "
-                             "margin.in_units writes it): keep the energy in J, only the lengths in mm")], mistakes=[
-        (si, "that is the value in SI units: scale the length rows and columns of H by 1e-3")],
-        concept=lambda v: "scale H as D H D with D = diag(1e-3, 1e-3, 1, 1e-3, 1e-3) before taking eigenvalues")
+                             "margin.in_units writes it): keep the energy in J, only the lengths in mm")],
+        concept=concept)
 
 
 def _line_contact_limit(answer) -> CheckResult:
-    import graspstab
+    from ..core.hessians import hessian
 
     def largest(kappa):
-        H = graspstab.hessian(paper.example_grasp(3, 30.0, kappa_c=kappa, kappa_f=kappa))
+        H = hessian(paper.example_grasp(3, 30.0, kappa_c=kappa, kappa_f=kappa))
         return kappa * float(np.max(np.abs(H)))
 
     h = 1e-4  # kappa * max|H| = L + a kappa + O(kappa^2): Richardson's extrapolation leaves O(h^2)
     ref = 2.0 * largest(h) - largest(2.0 * h)
     per_finger = ref / 2.0  # two fingers hold each object
-    turn = h * float(graspstab.hessian(paper.example_grasp(3, 30.0, kappa_c=h, kappa_f=h))[2, 2])
+    turn = h * float(hessian(paper.example_grasp(3, 30.0, kappa_c=h, kappa_f=h))[2, 2])
     return _judge(answer, ref, name="the limit", slips=[
         (lambda v: v * 1e3, "the number is right for kappa in 1/mm: take kappa in 1/m (the limit is in N/m^2)")],
         mistakes=[(per_finger, "that is one finger's share: both fingers of the object contribute"),
@@ -649,7 +690,7 @@ EXERCISES = {e.id: e for e in [
         "unstable-cases-phi", "examples", "A different finger placement",
         "Move the fingers to $\\phi = 0.8$ rad (the paper has $\\pi/3 \\approx 1.047$). First predict which cases "
         "of Table 1 lose stability for some $\\kappa_{co}$ in $[1, 100]$ 1/m; then check with "
-        "`paper.critical_curvature(case, phi=0.8)`.",
+        "`graspstab.paper.critical_curvature(case, phi=0.8)`.",
         "cases = {...}  # the case numbers that lose stability\ncheck(\"unstable-cases-phi\", cases)",
         "Case 3 now loses stability and case 5 no longer does: a smaller $\\phi$ moves the fingers away from the "
         "objects' contact (finger 11 from $x$ = -30 mm to -33.9 mm in $\\Sigma_c$); case 3, whose objects slide, "
@@ -660,7 +701,8 @@ EXERCISES = {e.id: e for e in [
         _unstable_cases, "set of cases"),
     Exercise(
         "fd-hessian", "verification", "A finite-difference Hessian of your own",
-        "Write a central finite-difference second derivative of the energy `energy.potential_energy` of case 3 "
+        "Write a central finite-difference second derivative of the energy `graspstab.exact.energy.potential_energy` "
+        "of case 3 "
         "at $\\kappa_{co} = 30$ 1/m with respect to $\\alpha_3$, and give $H_{33}$ to a relative $10^{-4}$.",
         "H33 = ...\ncheck(\"fd-hessian\", H33)",
         "$H_{33} \\approx (U(h e_3) - 2U(0) + U(-h e_3))/h^2$ with a step $h$ of about $10^{-4}$ rad: small enough "
@@ -741,9 +783,9 @@ EXERCISES = {e.id: e for e in [
         _line_contact_limit, "number", points=2),
     Exercise(
         "lowest-frequency", "dynamics", "The lowest natural frequency",
-        "Give the objects of case 2 the chapter's mass (`paper.example_grasp(2, 45.0, inertia=True)`: uniform "
+        "Give the objects of case 2 the chapter's mass (`graspstab.paper.example_grasp(2, 45.0, inertia=True)`: uniform "
         "disks of 0.05 kg) and find the grasp's lowest natural frequency at $\\kappa_{co} = 45$ 1/m, in Hz. Build "
-        "$M_0$ with `dynamics.mass_matrix` and $H$ with `graspstab.hessian`, and solve $H\\mathbf{v} = "
+        "$M_0$ with `graspstab.dynamics.mass_matrix` and $H$ with `graspstab.hessian`, and solve $H\\mathbf{v} = "
         "\\omega^2 M_0\\mathbf{v}$ yourself (for example with `scipy.linalg.eigh`). Compare it with the frequency "
         "at 30 1/m: why does it fall as $\\kappa_{co}$ approaches case 2's critical curvature?",
         "frequency = ...  # Hz\ncheck(\"lowest-frequency\", frequency)",
