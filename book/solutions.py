@@ -226,6 +226,66 @@ from graspstab import paper
 
 grasp = paper.example_grasp(2, 30.0)
 print(check("one-sliding-finger", grasp))'''),
+    "line-contact-limit": Solution(
+        text=(
+            r"The largest entries are $H_{44}$ and $H_{55}$: $\alpha_4$ spins object 1 about the centre of its "
+            r"circle at the objects' contact, turning it, and with it both its fingertips' contact frames, by "
+            r"$\kappa_{co}\alpha_4$ ({ref}`(6.b) <eq-6b>`). Each of the two fingers then adds "
+            r"$s^{fr}_a\kappa_{co}^2$ to $H_{44}$, plus terms that stay finite. With $\kappa_c = \kappa_f = "
+            r"\kappa$, $s^{fr}_a = f_x/(2\kappa) - \mathbf{c}\cdot\mathbf{f}$, so $\kappa H_{44} \to "
+            r"2\cdot\tfrac{f_x}{2}\kappa_{co}^2 = f_x\kappa_{co}^2$. The common turn $\alpha_3$ turns every "
+            r"fingertip by 1 per unit, not by $\kappa_{co}$: its entry grows only like $4\cdot f_x/(2\kappa)$. "
+            r"Numerically, $\kappa\max|H|$ is linear in $\kappa$ near zero, so two values extrapolate to the limit"
+            r" (Richardson: $2F(h) - F(2h)$)."),
+        code='''\
+import numpy as np
+
+import graspstab as gs
+from graspstab import paper
+
+
+def scaled_largest(kappa):
+    g = paper.example_grasp(3, 30.0, kappa_c=kappa, kappa_f=kappa)
+    H = gs.hessian(g)
+    where = np.unravel_index(np.argmax(np.abs(H)), H.shape)
+    return kappa * np.max(np.abs(H)), where
+
+
+for kappa in (1e-2, 1e-3, 1e-4):
+    value, (i, j) = scaled_largest(kappa)
+    print(f"kappa = {kappa:.0e} 1/m: kappa max|H| = {value:.6f} N/m^2",
+          f"at H_{i + 1}{j + 1}")
+h = 1e-4
+limit = 2 * scaled_largest(h)[0] - scaled_largest(2 * h)[0]  # linear term cancels
+f_x = paper.example_grasp(3, 30.0).objects[0].fingers[0].force[0]
+print(f"limit = {limit:.4f} N/m^2; f_x kappa_co^2 = {f_x * 30.0**2:.4f} N/m^2")
+print(check("line-contact-limit", limit))'''),
+    "lowest-frequency": Solution(
+        text=(
+            r"$M_0$ is symmetric positive definite, so `scipy.linalg.eigh(H, M0)` returns the real $\omega^2$ in "
+            r"increasing order, and the lowest frequency is $\sqrt{\omega^2_{min}}/(2\pi)$ (Hz; $\omega$ itself is"
+            r" in rad/s). By Sylvester's law of inertia $\omega^2_{min}$ has the sign of the smallest eigenvalue "
+            r"of $H$: as that eigenvalue falls towards zero at the critical curvature, so does the frequency, and "
+            r"past it the mode no longer oscillates but grows."),
+        code='''\
+import numpy as np
+import scipy.linalg
+
+import graspstab as gs
+from graspstab import dynamics, paper
+
+
+def lowest_frequency(kappa_co):
+    g = paper.example_grasp(2, kappa_co, inertia=True)
+    omega2 = scipy.linalg.eigh(gs.hessian(g), dynamics.mass_matrix(g),
+                               eigvals_only=True)
+    return np.sqrt(omega2[0]) / (2 * np.pi)
+
+
+frequency = lowest_frequency(45.0)
+print(f"45 1/m: {frequency:.4f} Hz; 30 1/m: {lowest_frequency(30.0):.4f} Hz")
+print(f"omega^2_min reaches 0 at kappa_co = {paper.critical_curvature(2):.4f} 1/m")
+print(check("lowest-frequency", frequency))'''),
 }
 
 
