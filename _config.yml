@@ -58,6 +58,7 @@ sphinx:
     - sphinx.ext.autodoc
     - sphinx.ext.viewcode
     - sphinx_exercise
+    - graspstab.book.explore  # copies BokehJS into _static/bokeh/ (the explorable figures; no CDN)
   config:
     latex_engine: xelatex  # the PDF edition (see latex: above); its index needs Debian's xindy
     hide_solutions: false  # book/student_edition.py builds the edition without solutions

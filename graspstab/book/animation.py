@@ -20,6 +20,7 @@ from __future__ import annotations
 import io
 import re
 import tempfile
+from html import escape
 from pathlib import Path
 from typing import NamedTuple
 
@@ -215,10 +216,15 @@ def _image_figure(first: np.ndarray, dpi: int):
     return fig, ax.imshow(first, interpolation="none", aspect="auto")
 
 
-def as_html(frames: Frames, name: str = "nudge", frame_format: str = "jpeg") -> AnimationHTML:
+#: What a screen reader says of an animation's image (its ``alt`` text) unless the caller says more.
+ANIMATION_ALT = "Animation of the grasp after a nudge, drawn frame by frame; the buttons below it play it"
+
+
+def as_html(frames: Frames, name: str = "nudge", frame_format: str = "jpeg", alt: str = ANIMATION_ALT) -> AnimationHTML:
     """The animation as matplotlib's JavaScript HTML (``HTMLWriter``, frames embedded), with a fixed element id.
 
-    matplotlib names the elements with a random uuid; it is replaced by ``name`` so that running
+    ``alt`` is the image's alt text (what a screen reader reads out).  matplotlib names the
+    elements with a random uuid; it is replaced by ``name`` so that running
     the notebook twice gives the same bytes.  Its link to Font Awesome on a CDN (for the buttons'
     icons) is left out: the book's theme brings Font Awesome, and the page asks no other server.
     """
@@ -239,6 +245,7 @@ def as_html(frames: Frames, name: str = "nudge", frame_format: str = "jpeg") -> 
     found = re.search(r"_anim_img([0-9a-f]{32})", html)
     if found:
         html = html.replace(found.group(1), name)
+    html = html.replace(f'<img id="_anim_img{name}">', f'<img id="_anim_img{name}" alt="{escape(alt)}">')
     # matplotlib links Font Awesome 4 from a CDN for its buttons' icons; the book's theme has its own,
     # and a page that works offline asks no other server
     html = re.sub(r'<link rel="stylesheet"\s+href="https://[^"]*font-awesome[^"]*">\n?', "", html)
