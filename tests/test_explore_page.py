@@ -112,6 +112,8 @@ def test_each_companion_moved_by_keyboard_shows_the_packages_eigenvalues_and_ver
     explorer.scroll_into_view_if_needed()
     handle = explorer.locator("[role=slider]")
     assert handle.count() == 1 and handle.get_attribute("tabindex") == "0"
+    page.wait_for_function("(el) => !!el.getAttribute('aria-label')", arg=handle.element_handle(), timeout=5000)
+    assert handle.get_attribute("aria-label").startswith("kappa_co"), "the slider has an accessible name"
     assert float(handle.get_attribute("aria-valuenow")) == START
     kappa, values, verdict = _parse(_readout(explorer))
     assert kappa == START

@@ -205,6 +205,7 @@ class Explorer(NamedTuple):
     label: str
     readout: tuple  # the text printed for each position of the slider (or empty)
     kappa_co: np.ndarray  # the slider's positions, 1/m (or empty)
+    slider_label: str = ""  # the accessible name of its slider's handle (none: no slider)
 
 
 def verdict_text(stable) -> str:
@@ -282,7 +283,7 @@ def eigen_explorer(case: int, kappa_co: float = 45.0, amplitude: float = MODE_AM
     plots = []
     for panel, lo_hi in (("a", None), ("b", (-zoom, zoom))):
         title = "(a) all eigenvalues" if panel == "a" else f"(b) magnified: {-zoom:g} to {zoom:g}"
-        p = figure(width=420, height=260, title=title, x_axis_label="kappa_co (1/m)",
+        p = figure(width=330, height=220, title=title, x_axis_label="kappa_co (1/m)",
                    y_axis_label="eigenvalue of H", tools="", toolbar_location=None,
                    **({"y_range": lo_hi} if lo_hi else {}))
         for m in range(n):
@@ -330,7 +331,7 @@ def eigen_explorer(case: int, kappa_co: float = 45.0, amplitude: float = MODE_AM
     obj_lines = [list(o.values()) for o in parts.objects]
     base = {"objects": [lines(o) for o in obj_lines], "tips": lines(list(parts.tips)),
             "springs": lines(list(parts.springs))}
-    rest = figure(width=420, height=420, match_aspect=True, tools="", toolbar_location=None,
+    rest = figure(width=360, height=440, match_aspect=True, tools="", toolbar_location=None,
                   x_axis_label="x in Sigma_c (mm)", y_axis_label="y in Sigma_c (mm)", title="")
     ghost = lines([*obj_lines[0], *obj_lines[1], *parts.tips, *parts.springs])
     rest.multi_line("xs", "ys", source=ColumnDataSource(ghost), color="#bbbbbb", line_width=1.0,
@@ -348,10 +349,10 @@ def eigen_explorer(case: int, kappa_co: float = 45.0, amplitude: float = MODE_AM
     rest.legend.location = "top_left"
     rest.legend.label_text_font_size = "8pt"
     rest.legend.background_fill_alpha = 0.6
-    readout = Div(text="", width=860, styles={"font-family": "monospace", "font-size": "12px"})
-    caption = Div(text="", width=860, styles={"font-size": "13px"})
+    readout = Div(text="", width=690, styles={"font-family": "monospace", "font-size": "12px"})
+    caption = Div(text="", width=690, styles={"font-size": "13px"})
     slider = Slider(start=float(kappa[0]), end=float(kappa[-1]), step=step, value=float(kappa[t0]),
-                    title="kappa_co (1/m)", width=860, format="0[.]00")
+                    title="kappa_co (1/m)", width=690, format="0[.]00")
     payload = {"k0": float(kappa[0]), "step": step, "values": np.round(values, 6).tolist(),
                "stable": [bool(s) for s in stable], "rigid": rigid, "tips": tips, "arcs": arcs, "base": base,
                "readout": list(data["readout"]),
@@ -408,7 +409,8 @@ caption.text = 'The grasp at kappa_co = ' + k.toFixed(2) + ' 1/m is <b>' + (d.st
     label = (f"Explorable companion of Figure {spec.figure} (case {case}): a kappa_co slider from "
              f"{kappa[0]:g} to {kappa[-1]:g} 1/m moves a marker along each eigenvalue branch, prints the "
              f"eigenvalues and the verdict, and draws the grasp displaced along the mode of the smallest eigenvalue")
-    return Explorer(layout, f"explore-case{case}", label, data["readout"], kappa)
+    return Explorer(layout, f"explore-case{case}", label, data["readout"], kappa,
+                    f"kappa_co, the curvature of the objects at their contact, 1/m (Figure {spec.figure})")
 
 
 def explorer_numbers(case: int, kappa_co=(45.0, 50.0, 52.0)) -> str:
@@ -445,7 +447,7 @@ def map_readout(case: int = 2, x=MAP_X, y=MAP_Y, **overrides) -> Explorer:
     src = ColumnDataSource({"x": X.ravel(), "y": Y.ravel(), "lam": text, "verdict": verdict.ravel(),
                             "colour": colour.ravel()})
     dx, dy = float(data.xs[1] - data.xs[0]), float(data.ys[1] - data.ys[0])
-    p = figure(width=760, height=440, title=f"Case {case}: where it is stable (point at a cell for its values)",
+    p = figure(width=690, height=420, title=f"Case {case}: where it is stable (point at a cell for its values)",
                x_axis_label=f"{data.x} ({ux})", y_axis_label=f"{data.y} ({uy})", tools="", toolbar_location=None,
                x_range=(float(data.xs[0]) - dx / 2, float(data.xs[-1]) + dx / 2),
                y_range=(float(data.ys[0]) - dy / 2, float(data.ys[-1]) + dy / 2))
@@ -485,7 +487,17 @@ LOADER = """(function () {
   }
   window.graspstabBokeh.then(function () {
     var item = JSON.parse(document.getElementById('%s-data').textContent);
-    Bokeh.embed.embed_item(item, '%s-plot');
+    return Bokeh.embed.embed_item(item, '%s-plot');
+  }).then(function () {  // name each slider handle (noUiSlider gives it a role and a value, not a name)
+    var name = %s, tries = 0;
+    (function label() {
+      var found = [], walk = function (n) { if (n.shadowRoot) walk(n.shadowRoot);
+        for (var c = n.firstElementChild; c; c = c.nextElementSibling) {
+          if (c.getAttribute('role') === 'slider') found.push(c); walk(c); } };
+      walk(document.getElementById('%s'));
+      found.forEach(function (h) { h.setAttribute('aria-label', name); });
+      if (!found.length && name && tries++ < 50) setTimeout(label, 100);
+    })();
   });
 })();"""
 
@@ -496,10 +508,12 @@ def page_html(explorer: Explorer) -> str:
 
     item = json_item(explorer.layout, f"{explorer.name}-plot")
     text = json.dumps(item, separators=(",", ":")).replace("</", "<\\/")
+    loader = LOADER % (json.dumps(list(BOKEH_FILES)), explorer.name, explorer.name, json.dumps(explorer.slider_label),
+                       explorer.name)
     return (f'<div class="graspstab-explorer" id="{explorer.name}" role="figure" '
             f'aria-label="{html.escape(explorer.label)}">\n<div id="{explorer.name}-plot"></div>\n'
             f'<script type="application/json" id="{explorer.name}-data">{text}</script>\n'
-            f"<script>{LOADER % (json.dumps(list(BOKEH_FILES)), explorer.name, explorer.name)}</script>\n</div>")
+            f"<script>{loader}</script>\n</div>")
 
 
 def show(explorer: Explorer) -> None:
@@ -507,7 +521,7 @@ def show(explorer: Explorer) -> None:
     from IPython.display import display
 
     display({"text/html": page_html(explorer),
-             "text/plain": f"[{explorer.label}: in the web edition of the book]"}, raw=True)
+             "text/plain": "(an explorable figure: in the web edition of the book)"}, raw=True)
 
 
 # -- the Sphinx extension ---------------------------------------------------------------------
