@@ -60,11 +60,11 @@ def browser_page(site):
         browser.close()
 
 
-# All text under an element, open shadow roots included (Bokeh draws its widgets and tooltips in them).
-DEEP_TEXT = """(el) => { const out = []; const walk = (n) => { if (n.shadowRoot) walk(n.shadowRoot);
-  for (const c of n.childNodes) { if (c.nodeType === 3) out.push(c.textContent);
-    else if (c.nodeType === 1 && !['STYLE', 'SCRIPT'].includes(c.tagName)) walk(c); } };
-  walk(el); return out.join(' '); }"""
+# The text of Bokeh's tooltips shown on the page (BokehJS keeps them in shadow roots of its own).
+TOOLTIPS = """() => { const out = []; const walk = (x) => { if (x.shadowRoot) walk(x.shadowRoot);
+  for (let c = x.firstElementChild; c; c = c.nextElementSibling) {
+    if (c.classList && c.classList.contains('bk-tooltip-content')) out.push(c.textContent); walk(c); } };
+  walk(document.body); return out.join(' | '); }"""
 
 
 def _pixels(locator) -> np.ndarray:
@@ -88,12 +88,19 @@ def _red_share(pixels: np.ndarray) -> float:
     return float(np.mean(np.all(np.abs(pixels - np.array([0xb2, 0x18, 0x2b])) < 40, axis=-1)))
 
 
-def _wait_for_explorers(page, count: int):
-    page.wait_for_function("(n) => window.graspstabBokeh && document.querySelectorAll('.graspstab-explorer').length"
-                           " === n", arg=count, timeout=20000)
-    page.evaluate("() => window.graspstabBokeh")
-    page.wait_for_function("(n) => window.Bokeh && Bokeh.index && Object.keys(Bokeh.index).length === n", arg=count,
+# How many elements under an element match a CSS selector, open shadow roots included.
+DEEP_COUNT = """([el, sel]) => { let n = 0; const walk = (x) => { if (x.shadowRoot) walk(x.shadowRoot);
+  for (let c = x.firstElementChild; c; c = c.nextElementSibling) { if (c.matches(sel)) n++; walk(c); } };
+  walk(el); return n; }"""
+
+
+def _wait_for_explorers(page, count: int, selector: str = "canvas"):
+    """Until each of the page's ``count`` companions has been drawn by BokehJS (a canvas in its shadow DOM)."""
+    page.wait_for_function("(n) => document.querySelectorAll('.graspstab-explorer').length === n", arg=count,
                            timeout=20000)
+    for k in range(count):
+        el = page.locator(".graspstab-explorer").nth(k).element_handle()
+        page.wait_for_function(f"([el, sel]) => ({DEEP_COUNT})([el, sel]) > 0", arg=[el, selector], timeout=30000)
 
 
 @pytest.mark.parametrize("case", [1, 2, 3, 4, 5, 6])
@@ -196,10 +203,9 @@ def test_pointing_at_a_cell_of_the_design_map_shows_its_values(browser_page, sit
     box = canvas.bounding_box()
     shown = []
     for fx, fy in ((0.3, 0.5), (0.8, 0.4)):
-        page.mouse.move(box["x"] + fx * box["width"], box["y"] + fy * box["height"])
-        page.wait_for_function(f"(el) => ({DEEP_TEXT})(el).includes('smallest eigenvalue')",
-                               arg=readout.element_handle(), timeout=5000)
-        text = readout.evaluate(DEEP_TEXT)
+        page.mouse.move(box["x"] + fx * box["width"], box["y"] + fy * box["height"], steps=4)
+        page.wait_for_function(f"() => ({TOOLTIPS})().includes('smallest eigenvalue')", timeout=5000)
+        text = page.evaluate(TOOLTIPS)
         shown.append(text)
         kappa = float(re.search(r"kappa_co:\s*([0-9.]+)", text).group(1))
         phi = float(re.search(r"phi:\s*([0-9.]+)", text).group(1))
