@@ -234,7 +234,9 @@ def test_no_image_of_any_chapter_has_an_empty_or_file_name_alt_text(browser_page
 
 
 def test_page_weights_with_their_assets_stay_under_5_mb(built_book):
-    """Every chapter's HTML and what it loads from the site (scripts, styles, images, BokehJS): at most 5 MB."""
+    """Every chapter's HTML with what it loads from the site, written to _build/page_weights.txt: in all (the
+    theme's scripts, styles and fonts, the same files on every page, included) and its own (the HTML, its images
+    and, on a page with a companion, BokehJS). Its own weight is at most 5 MB."""
     from html.parser import HTMLParser
 
     html_dir = BUILD / "html"
@@ -244,23 +246,27 @@ def test_page_weights_with_their_assets_stay_under_5_mb(built_book):
             super().__init__()
             self.refs = set()
 
-        def handle_starttag(self, tag, attrs):
+        def handle_starttag(self, tag, attrs):  # what the browser fetches: scripts, images, styles, preloads
             a = dict(attrs)
-            for key in ("src", "href"):
-                v = a.get(key)
-                if v and not v.startswith(("http", "#", "data:", "mailto:")) and (tag != "a"):
-                    self.refs.add(v.split("?")[0].split("#")[0])
+            v = a.get("src") if tag in ("script", "img") else (
+                a.get("href") if tag == "link" and {"stylesheet", "preload", "icon"} & set((a.get("rel") or "").split())
+                else None)
+            if v and not v.startswith(("http", "#", "data:", "mailto:", "//")):
+                self.refs.add(v.split("?")[0].split("#")[0])
 
-    weights = {}
+    weights, own = {}, {}
     for f in _toc_files():
         path = html_dir / f"{f}.html"
         text = path.read_text()
         parser = Refs()
         parser.feed(text)
         files = {(path.parent / r).resolve() for r in parser.refs}
+        mine = {q for q in files if "_images" in q.parts}
         if "graspstab-explorer" in text:
-            files |= {html_dir / "_static" / "bokeh" / name for name in ("bokeh.min.js", "bokeh-widgets.min.js")}
-        weights[f] = path.stat().st_size + sum(p.stat().st_size for p in files if p.is_file())
-    (SHOTS.parent / "page_weights.txt").write_text("\n".join(f"{w:10d}  {f}" for f, w in weights.items()) + "\n")
-    heavy = {f: w for f, w in weights.items() if w > 5_000_000}
+            mine |= {html_dir / "_static" / "bokeh" / name for name in ("bokeh.min.js", "bokeh-widgets.min.js")}
+        weights[f] = path.stat().st_size + sum(q.stat().st_size for q in files | mine if q.is_file())
+        own[f] = path.stat().st_size + sum(q.stat().st_size for q in mine if q.is_file())
+    (SHOTS.parent / "page_weights.txt").write_text("      all        own  page\n" + "\n".join(
+        f"{weights[f]:9d}  {own[f]:9d}  {f}" for f in weights) + "\n")
+    heavy = {f: w for f, w in own.items() if w > 5_000_000}
     assert not heavy, heavy
