@@ -7,6 +7,7 @@ import pytest
 import graspstab as gs
 from graspstab import design, paper
 from graspstab.design.margin import unit_free_margin
+from graspstab.paper.figures import hessian_mathtext
 
 matplotlib.use("Agg")
 
@@ -229,6 +230,62 @@ def test_most_stable_bad_input(bounds, overrides, field):
     assert str(info.value).startswith(field + ":")
 
 
+# -- every edge of the stable region ---------------------------------------------------------------
+def _crossings(edges, axis: int, at: float) -> np.ndarray:
+    """Where the drawn polylines cross the line {coordinate ``axis`` == at}: the other coordinate, sorted."""
+    out = []
+    for e in edges:
+        a = e[:, axis] - at
+        for k in np.flatnonzero((a[:-1] < 0) != (a[1:] < 0)):
+            t = a[k] / (a[k] - a[k + 1])
+            out.append(e[k, 1 - axis] + t * (e[k + 1, 1 - axis] - e[k, 1 - axis]))
+    return np.sort(out)
+
+
+def _sign_changes_along_phi(case, kappa_co, phis):
+    """The placements phi where the case turns stable <-> unstable at this kappa_co, from a dense loop of grasps
+    bracketed and refined by scipy's brentq on the smallest eigenvalue (no use of the map)."""
+    from scipy.optimize import brentq
+
+    lam = gs.eigenvalues(paper.example_grasp(case, kappa_co, phi=phis))[:, 0]
+    k = np.flatnonzero(np.sign(lam[:-1]) != np.sign(lam[1:]))
+    f = lambda p: gs.eigenvalues(paper.example_grasp(case, kappa_co, phi=p))[0]  # noqa: E731
+    return np.array([brentq(f, phis[i], phis[i + 1], xtol=1e-12) for i in k])
+
+
+@pytest.mark.parametrize("case, kappa_co", [(1, 30.0), (4, 30.0), (2, 70.0), (6, 97.0)])
+def test_edges_cross_a_column_of_the_map_once_per_change_of_stability_along_it(case, kappa_co):
+    """Case 1's stable band (phi from 0.70 to 1.06 rad at 30 1/m) has two edges along kappa_co, which the
+    first-loss boundary of each row (along kappa_co) never draws; every one must be drawn."""
+    d = design.map_data(case, ("kappa_co", np.linspace(0.0, 100.0, 41)), ("phi", np.linspace(0.3, 1.5, 49)))
+    expected = _sign_changes_along_phi(case, kappa_co, np.linspace(0.3, 1.5, 1201))
+    found = _crossings(d.edges, 0, kappa_co)
+    assert found.size == expected.size >= 1
+    np.testing.assert_allclose(found, expected, atol=2e-3)  # between refined vertices 2.5 1/m apart
+
+
+@pytest.mark.parametrize("case, y", [(1, "phi"), (1, "k"), (2, "phi"), (3, "f_x"), (5, "kappa_f"), (6, "phi")])
+def test_every_change_of_sign_between_grid_neighbours_holds_a_point_of_an_edge(case, y):
+    """Counted on the grid: every pair of neighbouring grid points (along either axis) on opposite sides
+    of zero has an edge point between them, and every edge point is a zero of the smallest eigenvalue."""
+    lo, hi = design.DEFAULT_RANGES[y]
+    xs, ys = np.linspace(0.0, 100.0, 26), np.linspace(lo, hi, 21)
+    d = design.map_data(case, ("kappa_co", xs), (y, ys))
+    Z, points = d.values, np.concatenate(d.edges)
+    changes = 0
+    for axis in (0, 1):  # axis 0: along x within a row; axis 1: along y within a column
+        A = Z if axis == 0 else Z.T
+        fixed, grid = (ys, xs) if axis == 0 else (xs, ys)
+        for r, c in zip(*np.nonzero(np.sign(A[:, :-1]) * np.sign(A[:, 1:]) < 0), strict=True):
+            changes += 1
+            on = points[(np.abs(points[:, 1 - axis] - fixed[r]) < 1e-12 * np.ptp(fixed))
+                        & (points[:, axis] > grid[c]) & (points[:, axis] < grid[c + 1])]
+            assert on.shape[0] == 1, (axis, fixed[r], grid[c], grid[c + 1])
+    assert changes >= 3 and points.shape[0] >= changes
+    lam = gs.eigenvalues(paper.example_grasp(case, points[:, 0], **{y: points[:, 1]}))[:, 0]
+    assert np.max(np.abs(lam)) < 1e-6 * np.nanmax(np.abs(Z))
+
+
 # -- the figure ---------------------------------------------------------------------------------
 def test_map_figure_has_every_part():
     import matplotlib.colors as mcolors
@@ -252,7 +309,10 @@ def test_map_figure_has_every_part():
     assert any("condition (20)" in t for t in labels) and any("kappa_{co} = 0" in t for t in labels)
     assert any(t.startswith("boundary") for t in labels) and any(t.startswith("most stable") for t in labels)
     assert fig.get_facecolor()[:3] == (1.0, 1.0, 1.0) and ax.get_facecolor()[:3] == (1.0, 1.0, 1.0)
-    assert paper.hessian_expression(2) in ax.get_title() and "Case 2" in ax.get_title()
+    assert hessian_mathtext(2) in ax.get_title() and "Case 2" in ax.get_title()
+    edges = [ln for ln in ax.get_lines() if ln.get_color() == "black" and ln.get_linewidth() == 1.3]
+    assert len(edges) == len(d.edges) >= 1
+    assert any(t.startswith("every edge of the stable region") for t in labels)
     plt.close(fig)
 
 
@@ -262,9 +322,9 @@ def test_map_figure_without_blanks_says_nothing_about_them():
     fig = design.map_figure(6, ("kappa_co", np.linspace(1.0, 100.0, 11)), ("f_x", np.linspace(0.5, 5.0, 7)),
                             measure="unit-free")
     labels = [t.get_text() for t in fig.legends[0].get_texts()]
-    assert not any(t.startswith("blank") for t in labels) and labels[-1].startswith("boundary: none")
+    assert not any(t.startswith("blank") for t in labels) and any(t.startswith("boundary: none") for t in labels)
     assert "unit-free" in fig.axes[1].get_ylabel()
-    assert paper.hessian_expression(6) in fig.axes[0].get_title()
+    assert hessian_mathtext(6) in fig.axes[0].get_title()
     plt.close(fig)
 
 

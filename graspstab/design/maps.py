@@ -302,6 +302,23 @@ class StabilityMap(NamedTuple):
     boundary: np.ndarray | None  # first x of each row where the smallest eigenvalue reaches zero, (ny,), or None
     crossed: np.ndarray | None  # the row's boundary is a change of sign after a stable start (bool, (ny,))
     fixed: dict  # every other parameter and its value, SI units
+    edges: list | None = None  # every edge of the stable region in the plotted range: polylines, each (k, 2) of (x, y)
+
+    def edge_crossings(self, x: float | None = None, y: float | None = None) -> np.ndarray:
+        """Where the edges of the stable region cross the line x = ``x`` (their y) or y = ``y`` (their x), sorted.
+
+        Linear between the refined points of each edge; empty when the map has no edge there.
+        """
+        if (x is None) == (y is None):
+            raise GraspError("x, y", "give one of them: the line x = value or the line y = value")
+        axis, at = (0, float(x)) if x is not None else (1, float(y))
+        out = []
+        for e in self.edges or ():
+            a = e[:, axis] - at
+            k = np.flatnonzero((a[:-1] < 0) != (a[1:] < 0))
+            t = a[k] / (a[k] - a[k + 1])
+            out += list(e[k, 1 - axis] + t * (e[k + 1, 1 - axis] - e[k, 1 - axis]))
+        return np.sort(np.asarray(out, float))
 
     @property
     def blank(self) -> int:
@@ -309,12 +326,72 @@ class StabilityMap(NamedTuple):
         return int(np.count_nonzero(self.flat | self.violates_20))
 
 
+def _edge_lines(xs: np.ndarray, ys: np.ndarray, Z: np.ndarray, f) -> list:
+    """Every zero line of Z on the grid (rows ys, columns xs), each vertex refined by root finding.
+
+    The zero lines of the map are traced on the grid (``contourpy``, the contour routine of
+    matplotlib): every grid segment, along x or along y, whose two ends have opposite signs
+    holds one vertex.  Each vertex is then moved to the zero of ``f(x, y)`` (arrays of points)
+    on its own segment by Chandrupatla's method (``scipy.optimize.elementwise.find_root``, every
+    vertex at once) to :data:`BOUNDARY_XTOL`.  So every edge of the stable region that the grid
+    resolves is drawn, whichever way it runs (across the rows, along them, closed), each of its
+    points an exact zero.  NaN points (outside the model) end a line.
+    """
+    import contourpy
+    from scipy.optimize.elementwise import find_root
+
+    Zm = np.ma.masked_invalid(np.asarray(Z, float))
+    if Zm.count() == 0 or not (np.ma.max(Zm) > 0 and np.ma.min(Zm) < 0):
+        return []
+    lines = [ln for ln in contourpy.contour_generator(xs, ys, Zm).lines(0.0) if len(ln) >= 2]
+    if not lines:
+        return []
+    pts = np.concatenate(lines)
+    # which grid segment each vertex lies on: a row (y on the grid, x between two columns) or a column
+    r = np.clip(np.searchsorted(ys, pts[:, 1]), 0, ys.size - 1)
+    r = np.where((r > 0) & (np.abs(ys[r - 1] - pts[:, 1]) < np.abs(ys[r] - pts[:, 1])), r - 1, r)
+    c = np.clip(np.searchsorted(xs, pts[:, 0]), 0, xs.size - 1)
+    c = np.where((c > 0) & (np.abs(xs[c - 1] - pts[:, 0]) < np.abs(xs[c] - pts[:, 0])), c - 1, c)
+    dy = np.abs(ys[r] - pts[:, 1]) / (np.ptp(ys) or 1.0)
+    dx = np.abs(xs[c] - pts[:, 0]) / (np.ptp(xs) or 1.0)
+    on_row = dy <= dx  # on a grid row: x varies between two columns
+    out = pts.copy()
+    for along_x in (True, False):
+        sel = np.flatnonzero(on_row == along_x)
+        if not sel.size:
+            continue
+        grid, fixed_at = (xs, ys[r[sel]]) if along_x else (ys, xs[c[sel]])
+        v = pts[sel, 0] if along_x else pts[sel, 1]
+        i = np.clip(np.searchsorted(grid, v, side="right") - 1, 0, grid.size - 2)
+        lo, hi = grid[i], grid[i + 1]
+
+        def g(t, which, fixed_at=fixed_at, along_x=along_x):
+            a = fixed_at[which]
+            return f(t, a, which) if along_x else f(a, t, which)
+
+        which = np.arange(sel.size)
+        # vertices exactly on a grid point (a zero of the map there) stay where they are
+        inside = (v > lo) & (v < hi)
+        if inside.any():
+            res = find_root(lambda t, w: g(t, w), (lo[inside], hi[inside]), args=(which[inside],),
+                            tolerances={"xatol": BOUNDARY_XTOL, "xrtol": 0.0, "fatol": 0.0, "frtol": 0.0})
+            ok = res.success
+            v = v.copy()
+            v[np.flatnonzero(inside)[ok]] = res.x[ok]
+        out[sel, 0 if along_x else 1] = v
+    ends = np.cumsum([len(ln) for ln in lines])[:-1]
+    return np.split(out, ends)
+
+
 def map_data(case: int, x="kappa_co", y="phi", measure: str = "eigenvalue", with_boundary: bool = True,
              **overrides) -> StabilityMap:
-    """The map of :func:`stability_map` with its :func:`boundary` and the reasons for blank points, in one go.
+    """The map of :func:`stability_map` with its :func:`boundary`, its edges and the reasons for blank points.
 
     The boundary is bracketed on the verdict of the same grid (computed
     once, with the measure) and refined on the scaled smallest eigenvalue.
+    ``edges`` holds every edge of the stable region in the plotted range
+    (:func:`_edge_lines`: the zero lines of the map, each point refined on the
+    scaled smallest eigenvalue); the boundary is one part of them.
     """
     case, measure = _check_case(case), _measure(measure)
     xname, xs, yname, ys = _two_axes(x, y)
@@ -327,5 +404,13 @@ def map_data(case: int, x="kappa_co", y="phi", measure: str = "eigenvalue", with
 
         c = first_crossings(xs, ev.decision, f)
         bnd = c.value, c.crossed
+
+        def at(xv, yv, which):
+            return _scaled_smallest(case, {**fixed, xname: xv, yname: yv})
+
+        sign = ev.values if measure != "verdict" else ev.decision
+        edges = _edge_lines(xs, ys, sign, at)
+    else:
+        edges = None
     return StabilityMap(case, xname, xs, yname, ys, measure, ev.values, ev.flat, ev.violates_20, *bnd,
-                        fixed_values(fixed, (xname, yname)))
+                        fixed_values(fixed, (xname, yname)), edges)

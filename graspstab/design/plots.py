@@ -1,4 +1,4 @@
-"""Figures of the design maps: one case's map with its boundary, and the six cases side by side."""
+"""Figures of the design maps: one case's map with every edge of its stable region, and the six cases side by side."""
 
 from __future__ import annotations
 
@@ -6,6 +6,7 @@ import numpy as np
 
 from .. import paper
 from ..errors import GraspError
+from ..paper.figures import hessian_mathtext
 from .maps import DEFAULT_RANGES, MEASURE_LABELS, SYMBOLS, UNITS, StabilityMap, label, map_data
 from .search import Design
 
@@ -75,16 +76,19 @@ def figure_from(data: StabilityMap, optimum: Design | None = None):
     bar.set_label(MEASURE_LABELS[data.measure] + "\n< 0: unstable (red), > 0: stable (blue)")
     ticks = np.unique(np.concatenate([levels[levels < 0][::-2], [0.0], levels[levels > 0][1::2]]))
     bar.set_ticks(ticks, labels=[f"{t:.4g}" for t in ticks])
-    if np.any(Z[np.isfinite(Z)] > 0) and np.any(Z[np.isfinite(Z)] < 0):
-        ax.contour(xs, ys, Z, levels=[0.0], colors="0.25", linewidths=0.8, linestyles=":", zorder=2)
-        handles.append(Line2D([], [], color="0.25", lw=0.8, ls=":", label="zero of the map on the grid"))
     if data.boundary is not None:
         # rows unstable from their first point (or after a blank gap) have no crossing to draw
         drawn = np.where(data.crossed, data.boundary, np.nan)
         text = (f"boundary: first {SYMBOLS[data.x]} where the smallest eigenvalue reaches 0" if np.any(data.crossed)
                 else f"boundary: none (no change of sign from stable to unstable along {SYMBOLS[data.x]})")
-        (line,) = ax.plot(drawn, ys, color="black", lw=2.0, zorder=3, label=text)
+        (line,) = ax.plot(drawn, ys, color="#f1a340", lw=5.0, alpha=0.8, solid_capstyle="butt", zorder=2.5,
+                          label=text)
         handles.append(line)
+    if data.edges:
+        for edge in data.edges:
+            ax.plot(edge[:, 0], edge[:, 1], color="black", lw=1.3, zorder=3)
+        handles.append(Line2D([], [], color="black", lw=1.3,
+                              label="every edge of the stable region: smallest eigenvalue 0 (root-found)"))
     if optimum is not None:
         px, py = optimum.parameters[data.x], optimum.parameters[data.y]
         text = f"most stable: smallest eigenvalue {_fmt(optimum.smallest_eigenvalue)}"
@@ -99,7 +103,7 @@ def figure_from(data: StabilityMap, optimum: Design | None = None):
     fixed = ", ".join(f"{SYMBOLS[n]} = {_fmt(v)} {UNITS[n]}" for n, v in data.fixed.items())
     if "kappa_c" not in data.fixed and "kappa_c" not in (data.x, data.y):
         fixed += ", $\\kappa_c = 1/r$"
-    ax.set_title(f"Case {data.case} of Table 1: H = {paper.hessian_expression(data.case)}\n{fixed}", fontsize=10)
+    ax.set_title(f"Case {data.case} of Table 1: $H$ = {hessian_mathtext(data.case)}\n{fixed}", fontsize=10)
     return fig
 
 
@@ -109,8 +113,9 @@ def map_figure(case: int, x="kappa_co", y="phi", measure: str = "eigenvalue", op
 
     Red is unstable (smallest eigenvalue < 0), blue stable, white near zero
     (a diverging colormap with ``matplotlib.colors.TwoSlopeNorm`` at
-    0); the :func:`~graspstab.design.maps.boundary` is the black line, the grid's zero contour a
-    dotted one; points outside the model are hatched grey, with a legend
+    0); every edge of the stable region (``StabilityMap.edges``: the zero lines of the map, root-found)
+    is a black line, the :func:`~graspstab.design.maps.boundary` (the first loss along x, one part
+    of them) an orange band beneath; points outside the model are hatched grey, with a legend
     entry saying why.  ``optimum`` (a :class:`~graspstab.design.search.Design`) is marked with a star.
     """
     return figure_from(map_data(case, x, y, measure, **overrides), optimum)
@@ -121,7 +126,8 @@ def overview_figure(x="kappa_co", y="phi", points: int = 101, **overrides):
 
     Each panel colours the grid by the sign of the smallest eigenvalue (blue
     stable, red unstable, grey where the model does not apply) and draws the
-    computed :func:`~graspstab.design.maps.boundary`; axes as :func:`map_figure`.  ``points`` per axis.
+    edges of the stable region (``StabilityMap.edges``, every one in the plotted range, each point
+    root-found); axes as :func:`map_figure`.  ``points`` per axis.
     """
     import matplotlib.pyplot as plt
     from matplotlib.colors import ListedColormap
@@ -141,9 +147,9 @@ def overview_figure(x="kappa_co", y="phi", points: int = 101, **overrides):
         ax.set_facecolor("0.85")  # blank points show the background
         ax.pcolormesh(xs, ys, np.where(np.isfinite(data.values), data.values > 0, np.nan), cmap=colours,
                       vmin=0, vmax=1, shading="nearest", rasterized=True)
-        if data.boundary is not None and np.any(data.crossed):
-            ax.plot(np.where(data.crossed, data.boundary, np.nan), ys, color="black", lw=1.6)
-        ax.set_title(f"case {case}: {paper.hessian_expression(case)}", fontsize=8)
+        for edge in data.edges or ():
+            ax.plot(edge[:, 0], edge[:, 1], color="black", lw=1.6)
+        ax.set_title(f"case {case}: {hessian_mathtext(case)}", fontsize=8)
         ax.set_xlim(xs[0], xs[-1])
         ax.set_ylim(ys[0], ys[-1])
     for ax in axes[-1]:
@@ -152,6 +158,7 @@ def overview_figure(x="kappa_co", y="phi", points: int = 101, **overrides):
         ax.set_ylabel(label(yname))
     fig.legend(handles=[Patch(color="#4393c3", label="stable"), Patch(color="#d6604d", label="unstable"),
                         Patch(color="0.85", label="outside the model (condition (20), or kappa_co = 0)"),
-                        plt.Line2D([], [], color="black", lw=1.6, label="computed boundary")],
+                        plt.Line2D([], [], color="black", lw=1.6,
+                                   label="every edge of the stable region (root-found)")],
                loc="outside lower center", ncol=4, fontsize=8, frameon=False)
     return fig
