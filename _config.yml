@@ -60,6 +60,15 @@ sphinx:
     - sphinx_exercise
   config:
     latex_engine: xelatex  # the PDF edition (see latex: above); its index needs Debian's xindy
+    latex_elements:
+      # Glyphs that Sphinx's fonts lack (FreeMono has no U+274C, which Otter's grader prints on the
+      # instructors' page, nor U+2705): typeset from FreeSerif, Sphinx's main font, which has them.
+      # tests/test_pdf.py checks that xelatex's log has no "Missing character".
+      preamble: |
+        \usepackage{newunicodechar}
+        \newfontfamily\graspstabsymbols{FreeSerif}[Extension=.otf]
+        \newunicodechar{❌}{{\graspstabsymbols ❌}}
+        \newunicodechar{✅}{{\graspstabsymbols ✅}}
     hide_solutions: false  # book/student_edition.py builds the edition without solutions
     html_context:
       default_mode: light

@@ -173,6 +173,26 @@ VISIBLE_TEXT_JS = """() => {
   return copy.innerText;
 }"""
 
+#: TeX left as text: the delimiters, and any control word (\alpha, \mathbf, \frac, ...). A formula that
+#: markdown broke apart (a line of inline math that starts with "+ " reads as a list item) shows its
+#: pieces this way, outside MathJax's output.
+RAW_TEX = re.compile(r"\$\$|\\[A-Za-z]+")
+
+
+def raw_tex(text: str) -> list[str]:
+    """The pieces of TeX in a page's visible text (typeset math, code and outputs already removed),
+    each with a little context, e.g. ['raw TeX \\delta in "+ I_i \\delta\\zeta_i^2$ is"'].
+
+    >>> raw_tex("the energy $U$ of eq (14)")
+    []
+    """
+    found = []
+    for m in RAW_TEX.finditer(text):
+        around = " ".join(text[max(m.start() - 20, 0):m.end() + 20].split())
+        found.append(f"raw TeX {m.group()} in {around!r}")
+    return found
+
+
 # Every formula MathJax found on the page, asked of MathJax itself: its TeX source, whether its
 # typeset output holds an error node (and the error's text), and the equation labels (\tag) that
 # MathJax typeset for it, read from its internal MathML (<mtd id="mjx-eqn:6.a">).
@@ -287,10 +307,7 @@ def rendered(site):
                                 ".filter(e => !e.querySelector('mjx-container')).length")
             if raw:
                 current["problems"].append(f"{raw} equations not typeset by MathJax")
-            text = page.evaluate(VISIBLE_TEXT_JS)
-            for token in ("$$", "\\begin", "\\tag"):
-                if token in text:
-                    current["problems"].append(f"raw {token!r} in the visible text")
+            current["problems"] += raw_tex(page.evaluate(VISIBLE_TEXT_JS))
             broken = page.evaluate("() => [...document.images].filter(i => !(i.complete && i.naturalWidth > 0))"
                                    ".map(i => i.src)")
             current["problems"] += [f"image does not load: {src}" for src in broken]
@@ -305,6 +322,71 @@ def rendered(site):
         browser.close()
     pages["served"] = served
     return pages
+
+
+# A page as the book's builder would write a formula that markdown broke apart (book/dynamics.ipynb once
+# had one: "... $\sum_i m_i |\delta x|^2" and, on the next line, "+ I_i \delta\zeta_i^2$ ..."), and the
+# same page written right.
+BROKEN_PAGE = r"""<main><p>Its size is (for rigid bodies $\sum_i m_i |\delta\mathbf{x}_{gi}|^2</p>
+<ul><li><p>I_i \delta\zeta_i^2$ is the integral of <span class="math">\(|\delta x|^2\)</span>
+over their mass)</p></li></ul></main>"""
+CLEAN_PAGE = r"""<main><p>Its size is
+<mjx-container>\sum_i m_i |\delta\mathbf{x}_{gi}|^2 + I_i \delta\zeta_i^2</mjx-container>,
+computed by <code>dynamics.nudge_size</code>; <pre>print(r"\alpha")</pre></p></main>"""
+
+
+def test_the_raw_tex_check_fails_on_a_formula_broken_into_a_list_item():
+    """The check of every page, run in Chromium on a page with raw TeX in its text and on one without."""
+    from playwright.sync_api import sync_playwright
+
+    assert Path(CHROMIUM).exists(), "Debian's chromium (apt-get install -y chromium, see .ci/run)"
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+        page = browser.new_page()
+        page.set_content(BROKEN_PAGE)
+        broken = raw_tex(page.evaluate(VISIBLE_TEXT_JS))
+        page.set_content(CLEAN_PAGE)
+        clean = raw_tex(page.evaluate(VISIBLE_TEXT_JS))
+        browser.close()
+    assert [f.split(" in ")[0] for f in broken] == ["raw TeX \\sum", "raw TeX \\delta", "raw TeX \\mathbf",
+                                                   "raw TeX \\delta", "raw TeX \\zeta", "raw TeX \\delta"]
+    assert clean == []
+
+
+def test_no_formula_of_any_notebook_has_a_line_that_markdown_reads_as_a_list_item():
+    """A line inside $...$ or a $$ block that starts with "+ ", "- ", "* " or "1. " ends the paragraph
+    and opens a list: the formula falls apart into raw TeX (in the HTML and the PDF)."""
+    found = [f"{where}: {line!r}" for where, text in _markdown_sources() for line in list_lines_in_math(text)]
+    assert found == []
+
+
+def test_a_list_line_inside_a_formula_would_be_found():
+    text = "size $\\sum_i m_i x^2\n+ I_i z^2$ is\n\n$$\na\n- b\n$$\n\n- a real list item $x$\n* and $y$"
+    assert list_lines_in_math(text) == ["+ I_i z^2$ is", "- b"]
+
+
+LIST_ITEM = re.compile(r"^\s{0,3}(?:[-+*]|[0-9]+[.)])(?:\s|$)")
+
+
+def list_lines_in_math(text: str) -> list[str]:
+    """The lines of a markdown text that start like a list item inside an open $...$ span or $$ block."""
+    out, display, inline = [], False, False
+    for line in text.splitlines():
+        if (display or inline) and LIST_ITEM.match(line):
+            out.append(line)
+        if not line.strip():
+            inline = False  # a blank line ends a paragraph, and an inline span with it
+        k = 0
+        while k < len(line):
+            if line.startswith("\\$", k):
+                k += 2
+            elif line.startswith("$$", k):
+                display, k = not display, k + 2
+            else:
+                if line[k] == "$" and not display:
+                    inline = not inline
+                k += 1
+    return out
 
 
 def _pages(rendered) -> dict:

@@ -304,6 +304,56 @@ def test_survivable_nudge_is_none_along_an_unstable_mode_and_millimetres_along_s
     assert dynamics.OUTCOMES[s.failure[1, 0]] == "grew"
 
 
+def test_followed_modes_are_the_generalized_eigenpairs_at_every_kappa_co():
+    """Each branch's omega^2 and shape solve H v = omega^2 M0 v (checked by the residual, with scipy's
+    eigenvalues as the set), and `order` says where each branch stands among the ascending omega^2."""
+    kappa = np.linspace(20.0, 95.0, 61)
+    g = example(2, kappa)
+    b = dynamics.follow_modes(g)
+    H, M = gs.hessian(g), dynamics.mass_matrix(g)
+    for t in (0, 30, 60):
+        np.testing.assert_allclose(np.sort(b.omega_squared[t]), scipy.linalg.eigh(H[t], M[t], eigvals_only=True),
+                                   rtol=1e-10, atol=1e-8)
+        residual = H[t] @ b.vectors[t] - M[t] @ b.vectors[t] * b.omega_squared[t]
+        assert np.max(np.abs(residual)) < 1e-9 * np.max(np.abs(H[t]))
+        np.testing.assert_allclose(b.vectors[t].T @ M[t] @ b.vectors[t], 0.1 * np.eye(5), atol=1e-12)
+        np.testing.assert_array_equal(np.sort(b.omega_squared[t])[b.order[t]], b.omega_squared[t])
+
+
+def test_a_followed_mode_keeps_its_motion_where_sorted_modes_swap():
+    """Case 4: the shift of both objects along the normal (alpha_1 alone) has omega^2 = 26.316 N/m / 0.1 kg
+    at every kappa_co; the rolling of the objects on each other falls through it near 45 1/m and below zero
+    after 50.  Sorted, the lowest mode swaps from the one to the other; followed, each keeps its motion."""
+    kappa = np.linspace(20.0, 95.0, 151)
+    g = example(4, kappa)
+    b = dynamics.follow_modes(g)
+    shift = b.names.index("shift along the normal")
+    roll = b.names.index("objects roll on each other")
+    H = gs.hessian(g)
+    np.testing.assert_allclose(b.omega_squared[:, shift], H[:, 0, 0] / 0.1, rtol=1e-10)  # alpha_1: H_11 / (m1 + m2)
+    assert np.ptp(b.omega_squared[:, shift]) < 1e-9 * b.omega_squared[0, shift]
+    along = np.abs(b.vectors[:, :, shift]) / np.linalg.norm(b.vectors[:, :, shift], axis=1, keepdims=True)
+    assert along[:, 0].min() > 1 - 1e-9  # its shape stays alpha_1 throughout
+    assert b.order[0, shift] == 0 and b.order[-1, shift] == 1 and b.order[-1, roll] == 0
+    sorted_lowest = dynamics.omega_squared(g)[:, 0]
+    assert np.ptp(sorted_lowest) > 1000.0  # joined by their order, the "lowest mode" is no one motion
+
+
+def test_survival_is_reordered_by_branch_not_changed():
+    from graspstab.book import animation
+
+    grid = np.array([30.0, 45.0, 55.0])
+    s = dynamics.survivable_nudge(example(4, grid), t_end=0.05, sizes=2, refine=0)
+    kappa, size, fine, w2, names = animation.survival_branches({4: (grid, s)})[4]
+    np.testing.assert_array_equal(np.sort(size, 1), np.sort(s.size, 1))
+    shift = names.index("shift along the normal")
+    at = np.searchsorted(fine, grid)
+    np.testing.assert_allclose(w2[at, shift], 263.1578947, rtol=1e-8)
+    # the same branch in the survival table and in omega^2: its column's omega^2 is the branch's
+    col = [int(np.argmin(np.abs(s.omega_squared[t] - w2[at[t], shift]))) for t in range(grid.size)]
+    np.testing.assert_array_equal(size[:, shift], s.size[np.arange(grid.size), col])
+
+
 def test_moved_grasp_puts_the_objects_and_fingertips_where_the_motion_does():
     g = example(2)
     eps = np.array([1e-3, -2e-3, 0.1, 3e-3, -1e-3])

@@ -140,6 +140,31 @@ def test_each_chapter_of_the_book_is_one_chapter_of_the_pdf_in_its_part(pdf):
     assert [(kind, norm(title)) for kind, title in found] == [(kind, norm(title)) for kind, title in expected]
 
 
+def test_xelatex_typesets_every_character_no_missing_glyph(pdf):
+    """xelatex writes "Missing character: There is no X (U+...) in font ..." to its log for a glyph the
+    font lacks, and leaves a blank in the PDF (U+274C, printed by Otter's grader on the instructors'
+    page, was one: FreeMono has none; _config.yml's latex_elements take it from FreeSerif)."""
+    log = (pdf.parent / "graspstab.log").read_text(errors="replace")
+    assert "Output written on graspstab.pdf" in log  # the log of the run that made the PDF
+    missing = sorted({line.strip() for line in log.splitlines() if line.startswith("Missing character")})
+    assert missing == []
+
+
+def test_no_line_of_the_pdf_runs_far_into_the_margin(pdf):
+    """No overfull box wider than 10 pt (the widest left is 8.6 pt, a long word of a chapter): a formula
+    read as a list item (raw TeX) once made a line 510 pt too wide."""
+    log = (pdf.parent / "graspstab.log").read_text(errors="replace")
+    widths = [float(w) for w in re.findall(r"^Overfull \\hbox \(([0-9.]+)pt too wide\)", log, re.M)]
+    assert widths and max(widths) < 10.0, sorted(widths)[-5:]
+
+
+def test_the_table_of_contents_is_headed_contents(pages):
+    """Not "The paper" (Sphinx's default: the first toctree's caption)."""
+    toc = next(k for k, p in enumerate(pages) if re.search(r"^\s*1\.1\s+What the paper studies\s*\.", p, re.M))
+    first = next(line.strip() for line in pages[toc].splitlines() if line.strip())
+    assert first.lower() == "contents", first
+
+
 def test_two_pages_render_for_a_person_to_look_at(pdf, pages):
     """The page with Table 1's Hessians and the one with Figure 5's plot, as PNG under
     _build/screenshots/ (pdf-table1.png, pdf-figure5.png), and not blank."""

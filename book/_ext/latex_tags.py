@@ -94,8 +94,11 @@ class BookStructure(SphinxPostTransform):
                 sof.parent.insert(sof.parent.index(sof), nodes.raw("", f"\\part{{{text}}}\n", format="latex"))
 
 
-# 3. Sphinx names the table of contents after the first toctree's caption ("The paper").
-CONTENTS = "\\addto\\captionsenglish{\\renewcommand{\\contentsname}{Contents}}\\sphinxtableofcontents"
+# 3. Sphinx names the table of contents after the first toctree's caption ("The paper"), by adding
+# \renewcommand{\contentsname}{The paper} to polyglossia's \captionsenglish, which runs at
+# \begin{document}.  The table of contents comes after that: renaming it right there wins (adding to
+# \captionsenglish there, as before, changed nothing: the hook had already run).
+CONTENTS = "\\renewcommand{\\contentsname}{Contents}\\sphinxtableofcontents"
 # 4. thebibliography opens with \chapter*{\bibname}: swallow that one call inside the environment.
 BIBLIOGRAPHY = ("\\renewenvironment{sphinxthebibliography}[1]"
                 "{\\def\\chapter*##1{}\\begin{thebibliography}{#1}}{\\end{thebibliography}}\n")

@@ -330,21 +330,45 @@ def forces_figure(motion, title: str = ""):
     return fig
 
 
-def survival_figure(results: dict, kappa_fine=None, title: str = ""):
-    """The survivable nudge against kappa_co beside the smallest omega^2, one column per case.
+def survival_branches(results: dict, kappa_fine=None) -> dict:
+    """Each case's survivable nudges per mode *branch*, the modes followed across kappa_co by their shapes.
 
-    ``results`` maps a case of Table 1 to (kappa_co, :class:`graspstab.dynamics.motion.Survival`).  Top:
-    the largest surviving nudge along each mode (mm, log scale; the smallest over the modes in
-    black; a cross at the bottom where none survives, a triangle at the top where the largest
-    size tried survived).  Bottom: the smallest omega^2 of H v = omega^2 M0 v (s^-2), the grasp
-    unstable where it is below zero (shaded).
+    ``results`` maps a case to (kappa_co, :class:`graspstab.dynamics.motion.Survival`), whose columns
+    are the modes in ascending omega^2 at each kappa_co.  The modes are followed on a fine sweep
+    holding those kappa_co (:func:`graspstab.dynamics.linear.follow_modes`, by eigenvector continuity
+    as Figures 5-10 follow the eigenvalues), so that column m of the result is one motion at every
+    kappa_co.  Returns {case: (kappa_co, size (K, n) m per branch, fine kappa_co, omega^2 (F, n) per
+    branch, the branches' names)}.
+    """
+    out = {}
+    for case, (kappa, s) in results.items():
+        kappa = np.asarray(kappa, float)
+        fine = np.linspace(kappa.min(), kappa.max(), 400) if kappa_fine is None else np.asarray(kappa_fine, float)
+        fine = np.union1d(fine, kappa)
+        b = dynamics.follow_modes(example_grasp(case, fine, inertia=True))
+        at = np.searchsorted(fine, kappa)
+        size = np.take_along_axis(s.size, b.order[at], axis=1)  # size[t, m]: branch m's column at kappa[t]
+        out[case] = kappa, size, fine, b.omega_squared, b.names
+    return out
+
+
+def survival_figure(results: dict, kappa_fine=None, title: str = ""):
+    """The survivable nudge against kappa_co beside each mode's omega^2, one column per case.
+
+    ``results`` maps a case of Table 1 to (kappa_co, :class:`graspstab.dynamics.motion.Survival`).  A colour
+    is one mode *branch*, followed across kappa_co by its shape (:func:`survival_branches`) and named
+    by its motion in the legend under its case.  Top: the largest surviving nudge along each mode
+    (mm, log scale; the smallest over the modes in black; a cross at the bottom where none
+    survives, a triangle at the top where the largest size tried survived).  Bottom: each branch's
+    omega^2 of H v = omega^2 M0 v (s^-2, symmetric log scale, linear within +-100), the grasp
+    unstable where the smallest is below zero (shaded).
     """
     cases = list(results)
     cols = min(3, len(cases))
     blocks = int(np.ceil(len(cases) / cols))
-    fig, grid = plt.subplots(2 * blocks, cols, figsize=(10.0, 4.2 * blocks + 0.6), facecolor="white",
+    fig, grid = plt.subplots(2 * blocks, cols, figsize=(10.0, 5.6 * blocks + 0.6), facecolor="white",
                              layout="constrained", squeeze=False,
-                             gridspec_kw={"height_ratios": (1.6, 1.0) * blocks})
+                             gridspec_kw={"height_ratios": (1.5, 1.0) * blocks})
     axes = np.empty((2, len(cases)), dtype=object)
     for c in range(len(cases)):
         axes[0, c], axes[1, c] = grid[2 * (c // cols), c % cols], grid[2 * (c // cols) + 1, c % cols]
@@ -353,44 +377,50 @@ def survival_figure(results: dict, kappa_fine=None, title: str = ""):
     for ax in grid.flat:
         if ax not in used:
             ax.axis("off")
-    colours = plt.get_cmap("viridis")(np.linspace(0.0, 0.85, 5))
+    colours = plt.get_cmap("tab10")(np.arange(5))
+    tracked = survival_branches(results, kappa_fine)
     for c, case in enumerate(cases):
-        kappa, s = results[case]
+        _, s = results[case]
+        kappa, size, fine, w2, names = tracked[case]
         top, bottom = axes[0, c], axes[1, c]
         low, high = s.low * MM, s.high * MM
         floor = low / 3
-        size = s.size * MM
-        for k in range(size.shape[1]):
-            shown = np.where(size[:, k] > 0, size[:, k], np.nan)
-            top.plot(kappa, shown, "-o", color=colours[k], ms=2.5, lw=0.8, label=f"mode {k + 1}")
+        size = size * MM
+        for m in range(size.shape[1]):
+            shown = np.where(size[:, m] > 0, size[:, m], np.nan)
+            top.plot(kappa, shown, "-o", color=colours[m], ms=2.5, lw=0.8)
+            bottom.plot(fine, w2[:, m], color=colours[m], lw=1.1, label=f"{m + 1}: {names[m]}")
         weakest = size.min(1)
         top.plot(kappa, np.where(weakest > 0, weakest, np.nan), "-", color="black", lw=1.8, label="weakest mode")
         none = weakest == 0
-        top.plot(kappa[none], np.full(np.count_nonzero(none), floor), "x", color=UNSTABLE_COLOUR, ms=6, mew=1.5,
-                 label="no nudge survives")
+        if none.any():
+            top.plot(kappa[none], np.full(np.count_nonzero(none), floor), "x", color=UNSTABLE_COLOUR, ms=6,
+                     mew=1.5, label="no nudge survives along the weakest mode")
         capped = size.max(1) >= high
-        top.plot(kappa[capped], np.full(np.count_nonzero(capped), high * 1.6), "^", color="0.4", ms=4,
-                 label=f"{high:g} mm survived")
+        if capped.any():
+            top.plot(kappa[capped], np.full(np.count_nonzero(capped), high * 1.6), "^", color="0.4", ms=4,
+                     label=f"{high:g} mm survived")
         top.set_yscale("log")
         top.set_ylim(floor / 2, high * 3)
         top.set_title(f"case {case}", fontsize=9)
-        fine = np.linspace(kappa.min(), kappa.max(), 400) if kappa_fine is None else kappa_fine
-        w2 = dynamics.omega_squared(example_grasp(case, fine, inertia=True))[:, 0]
-        bottom.plot(fine, w2, color="black", lw=1.2)
-        bottom.axhline(0.0, color="0.5", lw=0.8)
-        bottom.fill_between(fine, np.minimum(w2, 0.0), 0.0, color=UNSTABLE_COLOUR, alpha=0.25, lw=0)
+        smallest = w2.min(1)
+        bottom.axhline(0.0, color="0.3", lw=0.8)
+        bottom.fill_between(fine, np.minimum(smallest, 0.0), 0.0, color=UNSTABLE_COLOUR, alpha=0.25, lw=0)
+        bottom.set_yscale("symlog", linthresh=100.0)
         bottom.set_xlabel(r"$\kappa_{co}$ (1/m)", fontsize=8)
+        bottom.legend(loc="upper center", bbox_to_anchor=(0.5, -0.32), fontsize=6.5, frameon=False,
+                      title="mode (colour) and its motion", title_fontsize=7)
         for ax in (top, bottom):
             ax.tick_params(labelsize=7)
             ax.grid(True, lw=0.3, alpha=0.5)
         if c % cols == 0:
             top.set_ylabel("largest surviving\nnudge (mm)", fontsize=8)
-            bottom.set_ylabel(r"smallest $\omega^2$ (s$^{-2}$)", fontsize=8)
+            bottom.set_ylabel(r"$\omega^2$ of each mode (s$^{-2}$)", fontsize=8)
     seen = {}
     for ax in axes[0]:
         for handle, label in zip(*ax.get_legend_handles_labels(), strict=True):
             seen.setdefault(label, handle)
-    fig.legend(list(seen.values()), list(seen), loc="outside lower center", ncols=4, fontsize=8, frameon=False)
+    fig.legend(list(seen.values()), list(seen), loc="outside lower center", ncols=3, fontsize=8, frameon=False)
     if title:
         fig.suptitle(title, fontsize=10)
     return fig

@@ -390,8 +390,9 @@ def map_data(case: int, x="kappa_co", y="phi", measure: str = "eigenvalue", with
     The boundary is bracketed on the verdict of the same grid (computed
     once, with the measure) and refined on the scaled smallest eigenvalue.
     ``edges`` holds every edge of the stable region in the plotted range
-    (:func:`_edge_lines`: the zero lines of the map, each point refined on the
-    scaled smallest eigenvalue); the boundary is one part of them.
+    (the zero lines of the map traced on the grid, each point then refined on
+    the scaled smallest eigenvalue within its grid segment); the boundary is
+    one part of them.
     """
     case, measure = _check_case(case), _measure(measure)
     xname, xs, yname, ys = _two_axes(x, y)

@@ -7,7 +7,8 @@ objects' kinetic energy T = 1/2 eps_dot^T M(eps) eps_dot (massless fingertips, n
 damping, as in the paper).
 
 * :mod:`.mechanics` - U(eps) - U(0), its exact gradient, M(eps), the accelerations and the contact forces;
-* :mod:`.linear` - M0 eps_ddot + H eps = 0: ``omega_squared``, ``modes``, ``nudge_size``, and the
+* :mod:`.linear` - M0 eps_ddot + H eps = 0: ``omega_squared``, ``modes``, ``follow_modes`` (the modes
+  followed through a sweep by their shapes, named by their motion), ``nudge_size``, and the
   relation to the unit-free margin of :mod:`graspstab.design.margin`;
 * :mod:`.motion` - ``simulate`` a nudge (scipy's DOP853), ``simulate_many`` at once, and the
   ``survivable_nudge`` along each mode;
@@ -22,13 +23,23 @@ damping, as in the paper).
 """
 
 from .grasps import balanced, moved_grasp, with_inertia
-from .linear import mass_matrix, modes, nudge_size, omega_squared, omega_squared_bounds
+from .linear import (
+    MOTIONS,
+    ModeBranches,
+    follow_modes,
+    mass_matrix,
+    modes,
+    nudge_size,
+    omega_squared,
+    omega_squared_bounds,
+)
 from .mechanics import System
 from .motion import OUTCOMES, Motion, Outcome, Survival, Violation, simulate, simulate_many, survivable_nudge
 from .spectra import growth_rate, modal_coordinates, peak_frequency, random_direction, spectrum, stays_small
 
 __all__ = [
-    "OUTCOMES", "Motion", "Outcome", "Survival", "System", "Violation", "balanced", "growth_rate", "mass_matrix",
+    "MOTIONS", "OUTCOMES", "ModeBranches", "Motion", "Outcome", "Survival", "System", "Violation", "balanced",
+    "follow_modes", "growth_rate", "mass_matrix",
     "modal_coordinates", "modes", "moved_grasp", "nudge_size", "omega_squared", "omega_squared_bounds",
     "peak_frequency", "random_direction", "simulate", "simulate_many", "spectrum", "stays_small", "survivable_nudge",
     "with_inertia",

@@ -15,12 +15,16 @@ Ostrowski bounds: the Rayleigh quotients multiply), :func:`omega_squared_bounds`
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from ..core.hessians import hessian
 from ..core.model import Grasp
 from ..core.stability import generalized_eigh, sign_fixed
 from ..design.margin import motion_metric, stiffness_scale, unit_free_eigenvalues
+from ..errors import UsageError
+from ..paper.figures import follow_branches
 from .mechanics import System
 
 
@@ -109,3 +113,68 @@ def omega_squared_bounds(grasp: Grasp) -> np.ndarray:
     mu = generalized_eigh(motion_metric(grasp), mass_matrix(grasp))
     lo, hi = mu[..., :1] * lam, mu[..., -1:] * lam
     return np.stack([np.minimum(lo, hi), np.maximum(lo, hi)], -1)
+
+
+#: The motions a mode is named by (Figure 2 of the paper): Sigma_c's x axis is the normal at the contact
+#: between the objects, alpha_3 turns both about Sigma_c, alpha_4 and alpha_5 are the arcs through which
+#: each object turns on the other.  alpha_4 = -alpha_5 turns them oppositely, as they turn when they roll
+#: (eq 27); alpha_4 = alpha_5 turns them alike, their surfaces sliding on each other.
+MOTIONS = ("shift along the normal", "sideways shift", "common turn", "objects roll on each other",
+           "objects slide on each other")
+
+
+class ModeBranches(NamedTuple):
+    """The linear modes followed through a sweep (:func:`follow_modes`), one column a branch."""
+
+    omega_squared: np.ndarray  # (N, n) s^-2: branch m at sample t; branches numbered ascending at the first sample
+    vectors: np.ndarray  # (N, n, n): vectors[t, :, m] branch m's shape at sample t, scaled as :func:`modes`
+    order: np.ndarray  # (N, n) int: where branch m stands among the ascending omega^2 at t (the column of modes())
+    names: tuple  # (n,) str: each branch's motion, from its kinetic energy's share per coordinate
+
+
+def follow_modes(grasp: Grasp) -> ModeBranches:
+    """The modes of H v = omega^2 M0 v followed through a sweep by their shapes, not their order.
+
+    ``grasp`` is a 1-D batch (a sweep over kappa_co, say), fine enough that a shape turns little
+    between neighbouring samples.  With M0 = L L^T (Cholesky), the modes are the eigenvectors
+    u = L^T v of the symmetric L^-1 H L^-T, followed as Figures 5-10 follow the eigenvalues of H
+    (:func:`graspstab.paper.figures.follow_branches`: the largest total overlap between the shapes
+    at neighbouring samples, which is the M0 inner product of the v).  So a colour that is a
+    branch keeps its motion where two omega^2 cross, instead of swapping with the other.
+
+    Each branch is named by the motions it carries most (:data:`MOTIONS`): their shares of its
+    kinetic energy, w_i (T M0 v)_i / v^T M0 v with w = T v in the coordinates alpha_1, alpha_2,
+    alpha_3, (alpha_4 - alpha_5) / sqrt 2 (the roll), (alpha_4 + alpha_5) / sqrt 2 (the slide),
+    averaged over the sweep; the name gives the one or two with at least a quarter, largest first.
+
+    >>> import numpy as np
+    >>> from graspstab import paper
+    >>> b = follow_modes(paper.example_grasp(4, np.linspace(20.0, 95.0, 31), inertia=True))
+    >>> b.names[0]
+    'shift along the normal'
+    >>> b.order[[0, -1], 0].tolist()  # the lowest mode at 20 1/m, the second lowest at 95
+    [0, 1]
+    """
+    shape = grasp.batch_shape
+    if len(shape) != 1 or shape[0] < 2:
+        raise UsageError("grasp", f"follow_modes needs a 1-D sweep of 2 or more grasps (got batch shape {shape})")
+    H, M = hessian(grasp), mass_matrix(grasp)
+    L = np.linalg.cholesky(M)
+    eye = np.broadcast_to(np.eye(M.shape[-1]), M.shape)
+    Li = np.linalg.solve(L, eye)  # L^-1
+    A = Li @ H @ np.swapaxes(Li, -1, -2)
+    b = follow_branches(0.5 * (A + np.swapaxes(A, -1, -2)))
+    total = _total_mass(grasp)
+    V = np.swapaxes(Li, -1, -2) @ b.vectors * np.sqrt(total)[:, None, None]  # v = L^-T u, v^T M0 v = m1 + m2
+    order = np.argsort(np.argsort(b.values, axis=-1, kind="stable"), axis=-1)
+    n = M.shape[-1]
+    T = np.eye(n)  # coordinates alpha_1..3, then the roll (and the slide) of the objects on each other
+    if n == 5:
+        T[3:, 3:] = np.array([[1.0, -1.0], [1.0, 1.0]]) / np.sqrt(2.0)
+    share = (T @ V) * (T @ M @ V) / total[:, None, None]  # (N, motion, branch): each column sums to 1
+    mean = share.mean(0)  # (motions, branches)
+    names = []
+    for m in range(n):
+        big = [k for k in np.argsort(-mean[:, m], kind="stable")[:2] if mean[k, m] >= 0.25]
+        names.append(" + ".join(MOTIONS[k] for k in big) if big else "mixed")
+    return ModeBranches(b.values, V, order, tuple(names))
