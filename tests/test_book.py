@@ -169,7 +169,8 @@ BENIGN = {
 VISIBLE_TEXT_JS = """() => {
   const main = document.querySelector('main') || document.body;
   const copy = main.cloneNode(true);
-  copy.querySelectorAll('pre, code, mjx-container, script, style, .cell_input').forEach(e => e.remove());
+  // not prose: code, typeset math, and the API page's signatures (a constant's value, shown as its repr)
+  copy.querySelectorAll('pre, code, mjx-container, script, style, .cell_input, dt.sig').forEach(e => e.remove());
   return copy.innerText;
 }"""
 
@@ -330,7 +331,7 @@ def rendered(site):
 BROKEN_PAGE = r"""<main><p>Its size is (for rigid bodies $\sum_i m_i |\delta\mathbf{x}_{gi}|^2</p>
 <ul><li><p>I_i \delta\zeta_i^2$ is the integral of <span class="math">\(|\delta x|^2\)</span>
 over their mass)</p></li></ul></main>"""
-CLEAN_PAGE = r"""<main><p>Its size is
+CLEAN_PAGE = r"""<main><dl><dt class="sig sig-object py">SYMBOLS = {'phi': '$\\phi$'}</dt></dl><p>Its size is
 <mjx-container>\sum_i m_i |\delta\mathbf{x}_{gi}|^2 + I_i \delta\zeta_i^2</mjx-container>,
 computed by <code>dynamics.nudge_size</code>; <pre>print(r"\alpha")</pre></p></main>"""
 
