@@ -149,7 +149,8 @@ def follow_modes(grasp: Grasp) -> ModeBranches:
 
     >>> import numpy as np
     >>> from graspstab import paper
-    >>> b = follow_modes(paper.example_grasp(4, np.linspace(20.0, 95.0, 31), inertia=True))
+    >>> sweep = paper.example_grasp(4, np.linspace(20.0, 95.0, 31), inertia=True)
+    >>> b = follow_modes(sweep)
     >>> b.names[0]
     'shift along the normal'
     >>> b.order[[0, -1], 0].tolist()  # the lowest mode at 20 1/m, the second lowest at 95
