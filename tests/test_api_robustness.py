@@ -58,28 +58,7 @@ API = [item for p in PACKAGES for item in public_callables(p)]
 #: critical_curvature), which still let a TypeError or AttributeError out: reported to the lead, each
 #: expected to fail here until its module checks its arguments (not strict: whether a leak is reached within
 #: the time budget can depend on the machine's speed; run with API_ROBUSTNESS_ALL=1 to see them all fail).
-NOT_YET = {
-    "graspstab.book.animation.as_html", "graspstab.book.animation.forces_figure",
-    "graspstab.book.animation.nudge_animation", "graspstab.book.animation.render",
-    "graspstab.book.animation.save_gif", "graspstab.book.animation.survival_figure",
-    "graspstab.book.drawing.draw_grasp", "graspstab.book.drawing.finger_geometry",
-    "graspstab.book.drawing.finger_name", "graspstab.book.drawing.hand_geometry",
-    "graspstab.book.drawing.object_pose", "graspstab.book.drawing.spring_ends",
-    "graspstab.book.drawing.turn_about_finger_centre", "graspstab.book.grading.answer_variable",
-    "graspstab.book.grading.assign", "graspstab.book.grading.grade_folder",
-    "graspstab.book.grading.hidden_test", "graspstab.book.grading.master_notebook",
-    "graspstab.book.grading.master_questions", "graspstab.book.grading.model_answer",
-    "graspstab.book.grading.public_test", "graspstab.book.grading.question_names",
-    "graspstab.book.grading.scores_csv", "graspstab.book.grading.scores_table",
-    "graspstab.book.grading.student_feedback", "graspstab.book.report.fingers_table",
-    "graspstab.design.figure_from", "graspstab.design.fixed_values", "graspstab.design.label",
-    "graspstab.dynamics.System", "graspstab.dynamics.balanced", "graspstab.dynamics.growth_rate",
-    "graspstab.dynamics.mass_matrix", "graspstab.dynamics.modal_coordinates", "graspstab.dynamics.moved_grasp",
-    "graspstab.dynamics.nudge_size", "graspstab.dynamics.peak_frequency",
-    "graspstab.dynamics.random_direction", "graspstab.dynamics.simulate_many", "graspstab.dynamics.spectrum",
-    "graspstab.dynamics.stays_small", "graspstab.dynamics.survivable_nudge", "graspstab.dynamics.with_inertia",
-    "graspstab.paper.smallest_eigenvalue", "graspstab.paper.sweep",
-}
+NOT_YET: set[str] = set()  # every public function is checked (graspstab.core.args.check_module)
 
 GRASP = paper.example_grasp(1, 30.0)
 #: Values of the wrong type, shape or range for nearly any argument.

@@ -431,3 +431,8 @@ def survival_figure(results: dict, kappa_fine=None, title: str = ""):
     if title:
         fig.suptitle(title, fontsize=10)
     return fig
+
+
+from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

@@ -622,3 +622,8 @@ def box_drawing(case: int = 2, **overrides):
                           f" at the round tips {'w/' if spec.round_tips else 'w/o'},"
                           f" at the flat tips {'w/' if spec.flat_tips else 'w/o'}", fontsize=10)
     return fig
+
+
+from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

@@ -75,6 +75,9 @@ class GraspParts(NamedTuple):
     friction: tuple  # per finger: rolling (True) or sliding (False)
 
 
+#: Panel (b)'s window (a linear one: Bokeh has no signed log scale); the readout prints every value.
+ZOOM = 15.0
+
 def contact_arc(pose, reach: float) -> np.ndarray:
     """Object ``pose``'s circle of curvature at the contact between the objects, as draw_grasp draws it (m)."""
     radius = abs(1.0 / float(pose.kappa_co))
@@ -261,7 +264,8 @@ def _nearest(kappa: np.ndarray, value: float) -> int:
 def eigen_explorer(case: int, kappa_co: float = 45.0, amplitude: float = MODE_AMPLITUDE) -> Explorer:
     """The explorable companion of a case's Figure 5-10, starting at ``kappa_co`` (1/m).
 
-    Left: the branches of the figure (panel a all eigenvalues, panel b from -ZOOM to ZOOM),
+    Left: the branches of the figure (panel a all eigenvalues, panel b from -ZOOM to ZOOM, linear:
+    the printed values below show the sign near zero),
     a marker on each at the slider's kappa_co; right: the grasp at rest (grey) and displaced
     along the eigenvector of the smallest eigenvalue, its farthest point by ``amplitude`` m,
     blue when stable and red when not; below, the slider and the printed values.
@@ -279,7 +283,8 @@ def eigen_explorer(case: int, kappa_co: float = 45.0, amplitude: float = MODE_AM
     n = values.shape[1]
     spec = paper.CASES[case]
     palette = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd")
-    zoom = figures.ZOOM
+    zoom = ZOOM
+    names = figures.branch_motions(case, kappa)
     plots = []
     for panel, lo_hi in (("a", None), ("b", (-zoom, zoom))):
         title = "(a) all eigenvalues" if panel == "a" else f"(b) magnified: {-zoom:g} to {zoom:g}"
@@ -287,7 +292,7 @@ def eigen_explorer(case: int, kappa_co: float = 45.0, amplitude: float = MODE_AM
                    y_axis_label="eigenvalue of H", tools="", toolbar_location=None,
                    **({"y_range": lo_hi} if lo_hi else {}))
         for m in range(n):
-            p.line(kappa, values[:, m], color=palette[m], line_width=1.6, legend_label=f"branch {m + 1}")
+            p.line(kappa, values[:, m], color=palette[m], line_width=1.6, legend_label=f"{m + 1}: {names[m]}")
         p.add_layout(Span(location=0.0, dimension="width", line_color="black", line_width=0.8))
         p.legend.label_text_font_size = "8pt"
         p.legend.location = "top_left" if panel == "a" else "bottom_left"
@@ -543,3 +548,8 @@ def setup(app):
     """Sphinx: copy BokehJS (:data:`BOKEH_FILES`) of the installed bokeh into the HTML build's _static/bokeh/."""
     app.connect("build-finished", _copy_bokeh)
     return {"parallel_read_safe": True, "parallel_write_safe": True}
+
+
+from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

@@ -44,7 +44,7 @@ from pathlib import Path
 import nbformat
 import yaml
 
-from ..errors import UsageError, check_writable_folder
+from ..errors import UsageError, check_writable_folder, describe
 from . import sandbox
 from .exercises import Exercise
 
@@ -378,6 +378,13 @@ def scores_table(rows: list[dict], questions):
     (what happened, when anything did); a pandas DataFrame indexed by submission."""
     import pandas as pd
 
+    if not isinstance(rows, list | tuple) or not all(isinstance(r, dict) for r in rows):
+        raise UsageError("rows", f"must be a list of dicts, one a submission (got {describe(rows)})")
+    if isinstance(questions, str) or not isinstance(questions, Iterable) or not all(
+            isinstance(q, str) for q in questions):
+        raise UsageError("questions", "must be the question names, a list or a dict by name "
+                         f"(got {describe(questions)})")
+    questions = list(questions)
     rows = [{"status": "graded", "notes": "", **row, "total": sum(row[q] for q in questions)} for row in rows]
     return pd.DataFrame(rows, columns=["submission", *questions, "total", "status", "notes"]).set_index("submission")
 
@@ -492,3 +499,8 @@ def grade_folder(folder: Path | str, out: Path | str | None = None, masters: Pat
         except OSError as exc:
             raise UsageError("--out", f"cannot write {out} ({exc.strerror or exc})") from None
     return table
+
+
+from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

@@ -29,3 +29,8 @@ def fingers_table(grasp):
             "f_x (N)": float(f.force[0]), "f_y (N)": float(f.force[1]),
         })
     return pd.DataFrame(rows).set_index("finger").T  # one column a finger: the table fits a page
+
+
+from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

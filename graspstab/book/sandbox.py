@@ -464,7 +464,7 @@ def _end_descendants() -> int:
     return len(children)
 
 
-def main(argv: list[str]) -> int:
+def _main(argv: list[str]) -> int:
     """The runner: ``python -m graspstab.book.sandbox SCRATCH FILENAME CELL_TIMEOUT MEMORY``."""
     scratch, filename, cell_timeout, memory = Path(argv[0]), argv[1], float(argv[2]), int(argv[3])
     report = os.fdopen(os.dup(1), "w")  # not inherited by the kernel: only the runner reports
@@ -487,5 +487,10 @@ def main(argv: list[str]) -> int:
         report.flush()
 
 
+from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())
+
+
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    sys.exit(_main(sys.argv[1:]))

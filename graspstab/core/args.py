@@ -31,7 +31,7 @@ from ..errors import GraspstabError, UsageError, describe, one_line
 
 #: What a call with arguments the function cannot use raises deep inside (converted to UsageError).
 FOREIGN = (TypeError, ValueError, IndexError, AttributeError, KeyError, np.linalg.LinAlgError, OverflowError,
-           ZeroDivisionError, RecursionError)
+           ZeroDivisionError, RecursionError, OSError)
 
 
 def as_grasp(value, name: str = "grasp"):

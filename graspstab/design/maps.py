@@ -415,3 +415,8 @@ def map_data(case: int, x="kappa_co", y="phi", measure: str = "eigenvalue", with
         edges = None
     return StabilityMap(case, xname, xs, yname, ys, measure, ev.values, ev.flat, ev.violates_20, *bnd,
                         fixed_values(fixed, (xname, yname)), edges)
+
+
+from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

@@ -162,3 +162,8 @@ def overview_figure(x="kappa_co", y="phi", points: int = 101, **overrides):
                                    label="every edge of the stable region (root-found)")],
                loc="outside lower center", ncol=4, fontsize=8, frameon=False)
     return fig
+
+
+from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

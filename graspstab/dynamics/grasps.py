@@ -175,3 +175,8 @@ def moved_grasp(grasp: Grasp, eps):
                                    normal=_rotate(f.normal, turn)))
         objects.append(GraspedObject(contact, tuple(fingers), obj.inertia))
     return Grasp(tuple(objects), grasp.object_friction), np.stack(np.broadcast_arrays(alpha[0], alpha[1]), -1), alpha[2]
+
+
+from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

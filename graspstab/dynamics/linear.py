@@ -179,3 +179,8 @@ def follow_modes(grasp: Grasp) -> ModeBranches:
         big = [k for k in np.argsort(-mean[:, m], kind="stable")[:2] if mean[k, m] >= 0.25]
         names.append(" + ".join(MOTIONS[k] for k in big) if big else "mixed")
     return ModeBranches(b.values, V, order, tuple(names))
+
+
+from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

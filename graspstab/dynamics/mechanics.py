@@ -620,3 +620,8 @@ def _as_vector(v: list) -> np.ndarray:
     for k, x in enumerate(v):
         out[..., k] = x
     return out
+
+
+from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

@@ -554,3 +554,8 @@ def survivable_nudge(grasp: Grasp, directions=None, *, t_end: float = 0.5, low: 
     return Survival(size=size.reshape(out_shape), next_size=next_size.reshape(out_shape),
                     failure=failure.reshape(out_shape), low=low, high=high, omega_squared=w2,
                     directions=V.reshape(shape + (n, D)))
+
+
+from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

@@ -110,3 +110,8 @@ def stays_small(grasp: Grasp, size: float = 1e-6, t_end: float = 1.0, *, seed: i
     system = System(grasp)
     out = simulate_many(system, size * direction.reshape(-1, grasp.n_coordinates), t_end, growth=growth, rtol=rtol)
     return (out.code == 0).reshape(grasp.batch_shape)
+
+
+from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

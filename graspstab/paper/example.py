@@ -430,3 +430,8 @@ def figure_numbers(case: int, kappa_co=FIGURE_SAMPLES, **overrides) -> str:
         branch_numbers(case, kappa_co, **overrides),
         f"critical kappa_co in [{lo:g}, {hi:g}] 1/m: "
         + (f"{crit:.6f} 1/m" if crit is not None else "none (stable throughout)")])
+
+
+from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())

@@ -69,7 +69,7 @@ def _finger_hessian_variant(frame, friction: bool, variant: str) -> np.ndarray:
 #: The readings compared by :func:`reading_alternatives`, with what each changes.
 ALTERNATIVES = {
     "as read here": "the reading notes of graspstab.core.hessians",
-    "fs is friction": 'eq (18) for rolling and eq (22) for sliding fingers (the words after eq (20))',
+    "fs is friction": 'eq (18) for rolling and eq (22) for sliding fingers (the words after eq (19))',
     "v_bi is v_ai": "v_bi of eq (22) read as v_ai, the vector of the s_a term",
     "R u1 . f unrotated": "{R u1}{f} of eq (23) with f_ij left in the finger frame",
     "no force terms": "s_a and s_b dropped: the springs' stiffness alone, without the initial forces",
