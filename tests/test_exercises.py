@@ -123,7 +123,7 @@ def _printed(notebook: str) -> str:
 def _solution_printed(exercise_id: str) -> str:
     """What the exercise's folded solution printed in the stored exercises chapter."""
     nb = nbformat.read(BOOK / "exercises.ipynb", as_version=4)
-    cell = next(c for c in nb.cells if c.cell_type == "code" and c.source == EXERCISES[exercise_id].solution_code)
+    cell = next(c for c in nb.cells if c.cell_type == "code" and c.source == SOLUTIONS[exercise_id].code)
     return "\n".join(o.get("text", "") for o in cell.outputs)
 
 
@@ -215,7 +215,7 @@ def _hfd_eigenvalue_in_mm(_):
     """H^fd = w u u^T (eq 25): with lengths in mm, u's length rows scale by 1e-3 (built here from the solution's u)."""
     ns = {"check": check, "exercises": exercises}
     with contextlib.redirect_stdout(io.StringIO()):
-        exec(EXERCISES["hfd-eigenvalue"].solution_code, ns)  # noqa: S102
+        exec(SOLUTIONS["hfd-eigenvalue"].code, ns)  # noqa: S102
     u = ns["u"] * np.array([1e-3, 1e-3, 1.0, 1e-3, 1e-3])
     return float(ns["fr"].K[1] ** 2 / hessians.sliding_margin(ns["fr"]) * (u @ u))
 

@@ -21,6 +21,7 @@ from pathlib import Path
 
 import nbformat
 import pytest
+from test_grading import SOLUTIONS  # book/solutions.py: the worked solutions
 
 from graspstab.book import grading, sandbox
 from graspstab.exercises import EXERCISES
@@ -30,7 +31,7 @@ MASTER = ROOT / "book" / "assignments" / "the_paper.ipynb"
 QUESTIONS = {q: EXERCISES[i] for q, (i, _) in grading.master_questions(MASTER).items()}
 POINTS = {q: e.points for q, e in QUESTIONS.items()}
 FULL = sum(POINTS.values())
-MODEL = {q: e.solution_code for q, e in QUESTIONS.items()}
+MODEL = {q: SOLUTIONS[e.id].code for q, e in QUESTIONS.items()}
 CELL_TIMEOUT = 30  # s: well above an honest cell on a loaded 2-core machine, and what the endless loop costs
 FORKS = 20  # the forked processes' own bound
 SLEEP = "4321.5"  # the forked processes sleep this long: their command line marks them
