@@ -14,7 +14,6 @@ import pytest
 
 import graspstab as gs
 from graspstab import exercises, paper
-from graspstab.book import grading
 from graspstab.core import hessians
 from graspstab.core.grasp_file import dumps
 from graspstab.errors import UsageError
@@ -145,7 +144,7 @@ def _significant(x: float, figures: int) -> float:
 def _answers_printed_by_the_book(exercise_id: str) -> list:
     """Every value the book prints as this exercise's answer, read from the stored notebooks (not the checkers)."""
     solution = _solution_printed(exercise_id)
-    model = grading.model_answer(EXERCISES[exercise_id])
+    model = solutions.model_answer(exercise_id)
     return {
         "fingertip-distance": lambda: _found(solution, r"^(\S+) m$")
         + [sum(_found(_printed("formulation"), r"1/kappa_c11 \+ 1/kappa_f11 = (\S+) mm \+ (\S+) mm", _mm)[0])],
@@ -161,7 +160,7 @@ def _answers_printed_by_the_book(exercise_id: str) -> list:
         "unstable-cases-phi": lambda: _found(solution, r"^\[(.*)\]$", lambda x: {int(c) for c in x.split(",")}),
         "fd-hessian": lambda: _found(solution, r"^([-+.\de]+)$"),
         "eigenvalue-mm": lambda: _found(solution, r"^([-+.\de]+)$")
-        + _found(_printed("eigenvalues"), r"lengths in mm:\n\s+\[\s*(\S+)"),
+        + _found(_printed("eigenvalues"), r"lengths in mm, energy in J \(in J/mm\^2, J/mm, J\):\n\s+\[\s*(\S+)"),
         "largest-fx-case1": lambda: _found(solution, r"^(\S+) N$"),
         "one-sliding-finger": lambda: [model],  # a grasp: the solution's own
         "line-contact-limit": lambda: _found(solution, r"^limit = (\S+) N/m\^2;"),
@@ -182,7 +181,7 @@ def test_the_answer_the_book_prints_is_accepted_at_its_printed_precision(exercis
 
 @pytest.mark.parametrize("exercise_id", [k for k, e in EXERCISES.items() if e.kind in ("number", "vector")])
 def test_a_relative_error_of_1e_3_is_rejected_as_close_not_as_a_concept(exercise_id):
-    for right in _answers_printed_by_the_book(exercise_id) + [grading.model_answer(EXERCISES[exercise_id])]:
+    for right in _answers_printed_by_the_book(exercise_id) + [solutions.model_answer(exercise_id)]:
         right = np.asarray(right, float)
         size = float(np.linalg.norm(right))
         for sign in (1.0, -1.0):
@@ -272,7 +271,7 @@ def test_a_list_given_for_a_number_is_refused_with_a_clear_message(exercise_id):
 
 @pytest.mark.parametrize("exercise_id", [k for k, e in EXERCISES.items() if e.kind == "number"])
 def test_the_tolerance_follows_the_figures_given(exercise_id):
-    right = float(grading.model_answer(EXERCISES[exercise_id]))
+    right = float(solutions.model_answer(exercise_id))
     stated = re.search(r"(?<!down )to (?:a relative )?\$10\^\{-(\d)\}\$", EXERCISES[exercise_id].statement)
     if stated is None:
         # four figures, correctly rounded, always pass; claiming seven and missing the seventh does not
@@ -384,7 +383,7 @@ def test_case_6s_constant_eigenvalue_is_the_smallest_from_1_to_100_but_not_at_0_
 
 def test_the_eigenvalue_of_the_grasp_rewritten_in_mm_is_named_a_unit_slip():
     # the eigenvalues chapter prints the grasp rewritten in mm (energy in N mm): its smallest eigenvalue
-    shown = _found(_printed("eigenvalues"), r"^paper's eigenvalues, mm: \[\s*(\S+)")[0]
+    shown = _found(_printed("eigenvalues"), r"^paper's eigenvalues, mm, mJ: \[\s*(\S+)")[0]
     assert "energy in N mm" in check("eigenvalue-mm", shown).hint
 
 

@@ -75,7 +75,7 @@ def parse_memory(text: str) -> int:
 
 
 def check_limits(timeout: float, cell_timeout: float, memory: int, isolation: str) -> None:
-    """Bad limits raise :class:`UsageError` naming the option."""
+    """Bad limits raise :class:`~graspstab.errors.UsageError` naming the option."""
     for name, value in (("--timeout", timeout), ("--cell-timeout", cell_timeout)):
         if not (isinstance(value, int | float) and value == value and 0 < value < float("inf")):
             raise UsageError(name, f"must be a number of seconds > 0 (got {value})")
