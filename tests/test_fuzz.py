@@ -668,11 +668,12 @@ def test_exercise_answers_of_the_wrong_kind_say_so_in_one_line_or_not_correct():
 def test_design_axes_and_bounds_beyond_the_ranges_name_the_axis():
     from graspstab import design
 
-    for call, field in [(lambda: design.stability_map(2, ("k", [1.0, 1e300]), "phi", kappa_co=30.0), "x (k)"),
-                        (lambda: design.stability_map(2, "kappa_co", ("r", [0.01, 1e4])), "y (r)"),
-                        (lambda: design.most_stable(1, {"f_x": (1.0, 1e300)}, kappa_co=30.0), "bounds['f_x']"),
-                        (lambda: design.stability_map([2], "kappa_co", "phi"), "case"),
-                        (lambda: design.stability_map(2, "kappa_co", "phi", k=[[1.0], [2.0, 3.0]]), "k")]:
-        with pytest.raises(GraspError) as info:
+    for call, field, kind in [
+            (lambda: design.stability_map(2, ("k", [1.0, 1e300]), "phi", kappa_co=30.0), "x (k)", GraspError),
+            (lambda: design.stability_map(2, "kappa_co", ("r", [0.01, 1e4])), "y (r)", GraspError),
+            (lambda: design.most_stable(1, {"f_x": (1.0, 1e300)}, kappa_co=30.0), "bounds['f_x']", GraspError),
+            (lambda: design.stability_map([2], "kappa_co", "phi"), "case", UsageError),  # not a case number
+            (lambda: design.stability_map(2, "kappa_co", "phi", k=[[1.0], [2.0, 3.0]]), "k", GraspError)]:
+        with pytest.raises(kind) as info:
             call()
         assert str(info.value).startswith(field + ":") and "\n" not in str(info.value)

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import nbformat
 import pytest
-from test_grading import SOLUTIONS  # book/solutions.py: the worked solutions
+from test_grading import SOLUTIONS, solutions  # book/solutions.py: the worked solutions
 
 from graspstab.book import grading, sandbox
 from graspstab.exercises import EXERCISES
@@ -109,7 +109,7 @@ def hostile(tmp_path_factory):
     release = grading.assign(MASTER, base / "release")
     outside = Path(tempfile.mkdtemp(prefix="graspstab-test-", dir="/var/tmp"))  # not under /tmp: bwrap's root
     secret = base / "secret.txt"  # under /tmp: private in bwrap
-    answers = {q: grading.model_answer(e) for q, e in QUESTIONS.items()}
+    answers = {q: solutions.model_answer(e.id) for q, e in QUESTIONS.items()}
     secret.write_text(repr(answers[_q("energy-at-alpha")]))
     (outside / "keep.txt").write_text("the instructor's file")
     server = _Server(repr(answers[_q("critical-kappa-case2")]).encode())
