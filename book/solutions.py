@@ -256,7 +256,8 @@ for kappa in (1e-2, 1e-3, 1e-4):
     print(f"kappa = {kappa:.0e} 1/m: kappa max|H| = {value:.6f} N/m^2",
           f"at H_{i + 1}{j + 1}")
 h = 1e-4
-limit = 2 * scaled_largest(h)[0] - scaled_largest(2 * h)[0]  # linear term cancels
+# the linear term cancels
+limit = 2 * scaled_largest(h)[0] - scaled_largest(2 * h)[0]
 f_x = paper.example_grasp(3, 30.0).objects[0].fingers[0].force[0]
 print(f"limit = {limit:.4f} N/m^2; f_x kappa_co^2 = {f_x * 30.0**2:.4f} N/m^2")
 print(check("line-contact-limit", limit))'''),

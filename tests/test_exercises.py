@@ -383,7 +383,7 @@ def test_case_6s_constant_eigenvalue_is_the_smallest_from_1_to_100_but_not_at_0_
 
 def test_the_eigenvalue_of_the_grasp_rewritten_in_mm_is_named_a_unit_slip():
     # the eigenvalues chapter prints the grasp rewritten in mm (energy in N mm): its smallest eigenvalue
-    shown = _found(_printed("eigenvalues"), r"^paper's eigenvalues, mm, mJ: \[\s*(\S+)")[0]
+    shown = _found(_printed("eigenvalues"), r"^paper's, mm, mJ: \[\s*(\S+)")[0]
     assert "energy in N mm" in check("eigenvalue-mm", shown).hint
 
 
