@@ -253,13 +253,14 @@ def scaled_largest(kappa):
 
 for kappa in (1e-2, 1e-3, 1e-4):
     value, (i, j) = scaled_largest(kappa)
-    print(f"kappa = {kappa:.0e} 1/m: kappa max|H| = {value:.6f} N/m^2",
-          f"at H_{i + 1}{j + 1}")
+    print(f"kappa = {kappa:.0e} 1/m: kappa max|H| =",
+          f"{value:.6f} N/m^2 at H_{i + 1}{j + 1}")
 h = 1e-4
 # the linear term cancels
 limit = 2 * scaled_largest(h)[0] - scaled_largest(2 * h)[0]
 f_x = paper.example_grasp(3, 30.0).objects[0].fingers[0].force[0]
-print(f"limit = {limit:.4f} N/m^2; f_x kappa_co^2 = {f_x * 30.0**2:.4f} N/m^2")
+print(f"limit = {limit:.4f} N/m^2;",
+      f"f_x kappa_co^2 = {f_x * 30.0**2:.4f} N/m^2")
 print(check("line-contact-limit", limit))'''),
     "lowest-frequency": Solution(
         text=(
@@ -278,14 +279,16 @@ from graspstab import dynamics, paper
 
 def lowest_frequency(kappa_co):
     g = paper.example_grasp(2, kappa_co, inertia=True)
-    omega2 = scipy.linalg.eigh(gs.hessian(g), dynamics.mass_matrix(g),
-                               eigvals_only=True)
+    H, M = gs.hessian(g), dynamics.mass_matrix(g)
+    omega2 = scipy.linalg.eigh(H, M, eigvals_only=True)
     return np.sqrt(omega2[0]) / (2 * np.pi)
 
 
 frequency = lowest_frequency(45.0)
-print(f"45 1/m: {frequency:.4f} Hz; 30 1/m: {lowest_frequency(30.0):.4f} Hz")
-print(f"omega^2_min reaches 0 at kappa_co = {paper.critical_curvature(2):.4f} 1/m")
+print(f"45 1/m: {frequency:.4f} Hz;",
+      f"30 1/m: {lowest_frequency(30.0):.4f} Hz")
+critical = paper.critical_curvature(2)
+print(f"omega^2_min reaches 0 at kappa_co = {critical:.4f} 1/m")
 print(check("lowest-frequency", frequency))'''),
 }
 

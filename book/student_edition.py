@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
+import re
 import shutil
 import subprocess
 import sys
@@ -67,6 +68,18 @@ def without_solutions(nb, note: tuple[str, str] | None = None):
     return nb
 
 
+def without_links(text: str, left_out: tuple[str, ...] = LEFT_OUT) -> str:
+    """``text`` with the listed links to left-out pages taken out (``, {doc}`instructors```, as in the
+    introduction's table); any other link to one of them is an error (a new sentence needs its own wording)."""
+    for page in left_out:
+        name = page.rsplit("/", 1)[-1]
+        text = text.replace(f", {{doc}}`{name}`", "")
+        if re.search(r"\{doc\}`(?:[^`]*<)?" + re.escape(name) + r">?`", text):
+            raise ValueError(f"a page links to {name!r}, which the student edition leaves out: reword it in "
+                             f"student_edition.without_links")
+    return text
+
+
 def student_config() -> dict:
     config = yaml.safe_load((ROOT / "_config.yml").read_text())
     config["title"] = f"{config['title']} (student edition)"
@@ -100,6 +113,10 @@ def main(argv: list[str] | None = None) -> int:
     gen = _make_exercises()
     nb = without_solutions(nbformat.read(chapter, as_version=4), (gen.SOLUTIONS_NOTE, gen.STUDENT_NOTE))
     nbformat.write(nb, chapter)
+    for page in sorted((source / "book").rglob("*.ipynb")):
+        text = page.read_text()
+        if "{doc}" in text:
+            page.write_text(without_links(text))
     build = [sys.executable, "-c", "import sys; from jupyter_book.cli.main import main; sys.exit(main())",
              "build", str(source), "--path-output", str(out), "-W", "-n", "--keep-going"]
     result = subprocess.run(build, cwd=source)

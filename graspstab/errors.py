@@ -49,7 +49,8 @@ class UndecidedError(GraspstabError):
     """float64 cannot decide what was asked: the verdict's sign lies within its rounding (see
     :mod:`graspstab.core.stability`), so no answer is given rather than a guess.
 
-    >>> str(UndecidedError("kappa_co", "float64 cannot decide [1, 100] 1/m"))
+    >>> why = "float64 cannot decide [1, 100] 1/m"
+    >>> str(UndecidedError("kappa_co", why))
     'kappa_co: float64 cannot decide [1, 100] 1/m'
     """
 

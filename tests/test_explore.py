@@ -92,7 +92,7 @@ def test_the_mode_is_drawn_with_the_stated_amplitude():
 def test_map_readout_numbers_are_the_smallest_eigenvalue_of_the_example_at_that_cell():
     for line, (kappa, phi) in zip(explore.map_numbers(2).splitlines(), ((30.0, 0.9), (70.0, 0.9)), strict=True):
         lam = np.linalg.eigvalsh(hessian(paper.example_grasp(2, kappa, phi=phi)))[0]
-        value = float(line.split("smallest eigenvalue ")[1].split(",")[0])
+        value = float(line.split("lambda_min ")[1].split(",")[0])
         assert_allclose(value, lam, rtol=1e-4)
         assert line.endswith("unstable" if lam < 0 else "stable")
 

@@ -465,6 +465,6 @@ def test_table1_display_typesets_the_hessian_column_and_keeps_the_dataframe():
     md = shown._repr_markdown_()
     rows = md.splitlines()
     assert len(rows) == 8 and rows[0].startswith("| Case | between two objects")
-    assert "$A(H^{fr}_{11} + H^{fs}_{12} + H^{fs}_{23} + H^{fr}_{24})A^T$" in rows[6]
+    assert "$A(H^{fr}_{11} + H^{fs}_{12}$ ${} + H^{fs}_{23} + H^{fr}_{24})A^T$" in rows[6]  # breakable
     assert "^fs" not in md and "H11" not in md
     assert shown.frame.equals(paper.table1())  # the DataFrame API, ASCII, unchanged

@@ -483,6 +483,8 @@ def test_an_installed_course_package_releases_and_grades_outside_the_checkout(di
     with open(work / "scores.csv", newline="") as f:
         rows = {row[0]: row[1:] for row in csv.reader(f)}
     points = [float(e.points) for e in exercises]
-    assert rows["submission"] == [*qs, "total"]
-    assert [float(x) for x in rows["model.ipynb"]] == [*points, sum(points)]
-    assert [float(x) for x in rows["blank.ipynb"]] == [0.0] * (len(points) + 1)
+    assert rows["submission"] == [*qs, "total", "status", "notes"]
+    n = len(points) + 1
+    assert [float(x) for x in rows["model.ipynb"][:n]] == [*points, sum(points)]
+    assert [float(x) for x in rows["blank.ipynb"][:n]] == [0.0] * n
+    assert rows["model.ipynb"][n] == rows["blank.ipynb"][n] == "graded"

@@ -156,9 +156,12 @@ def test_model_answer_submissions_released_so_get_full_marks_and_blank_ones_none
         assert r.returncode == 0, r.stderr
         rows = {row[0]: row[1:] for row in csv.reader((tmp_path / f"{name}.csv").open())}
         points = [float(e.points) for e in qs.values()]
-        assert rows["submission"] == [*qs, "total"]
-        assert [float(x) for x in rows["model.ipynb"]] == [*points, sum(points)]
-        assert [float(x) for x in rows["blank.ipynb"]] == [0.0] * (len(points) + 1)
+        assert rows["submission"] == [*qs, "total", "status", "notes"]
+        n = len(points) + 1
+        assert [float(x) for x in rows["model.ipynb"][:n]] == [*points, sum(points)]
+        assert rows["model.ipynb"][n:] == ["graded", ""]
+        assert [float(x) for x in rows["blank.ipynb"][:n]] == [0.0] * n
+        assert rows["blank.ipynb"][n] == "graded"
 
 
 @pytest.mark.parametrize("argv, message", [

@@ -14,7 +14,8 @@ hint that points at the mistake without giving the answer away:
 
 >>> print(check("critical-kappa-case2", 60.0))
 not correct: at kappa_co = 60 1/m the smallest eigenvalue is already ...
->>> print(check("critical-kappa-case2", paper.critical_curvature(2)))  # the model's own value
+>>> model = paper.critical_curvature(2)  # the model's own value
+>>> print(check("critical-kappa-case2", model))
 correct
 
 A number is judged at the precision it is given with: right to half a unit of its last
@@ -26,7 +27,7 @@ it is close; one that is right in another unit is told which unit slipped:
 >>> print(check("hfd-eigenvalue", 701.4283))  # as the book prints it
 correct
 >>> print(check("hfd-eigenvalue", 701.4291))
-not correct: close, but not within the precision you gave (7 significant figures): look for ...
+not correct: close, but not within the precision you gave (7 ...
 >>> print(check("energy-at-alpha", 40.417588))
 not correct: the number is right but in mJ: give it in J
 """

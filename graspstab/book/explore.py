@@ -474,7 +474,7 @@ def map_numbers(case: int = 2, points=((30.0, 0.9), (70.0, 0.9)), **overrides) -
     for kx, py in points:
         c, r = _nearest(data.xs, kx), _nearest(data.ys, py)
         v = data.values[r, c]
-        out.append(f"kappa_co = {data.xs[c]:.2f} 1/m, phi = {data.ys[r]:.3f} rad: smallest eigenvalue "
+        out.append(f"kappa_co = {data.xs[c]:.2f} 1/m, phi = {data.ys[r]:.3f} rad: lambda_min "
                    f"{number(v, 5)}, {verdict_text(v > 0)}")
     return "\n".join(out)
 

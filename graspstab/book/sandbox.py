@@ -62,8 +62,10 @@ _NO_NETWORK = ("ConnectionRefusedError", "Network is unreachable", "Temporary fa
 def parse_memory(text: str) -> int:
     """A memory size: bytes, or a number with K, M, G (powers of 1024), e.g. ``2G``, ``1536M``.
 
-    >>> parse_memory("2G"), parse_memory("1536M"), parse_memory("1073741824")
-    (2147483648, 1610612736, 1073741824)
+    >>> parse_memory("2G"), parse_memory("1536M")
+    (2147483648, 1610612736)
+    >>> parse_memory("1073741824")
+    1073741824
     """
     m = re.fullmatch(r"\s*(\d+(?:\.\d+)?)\s*([KMG]?)i?B?\s*", str(text), re.I)
     if m is None:

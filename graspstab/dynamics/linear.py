@@ -149,11 +149,12 @@ def follow_modes(grasp: Grasp) -> ModeBranches:
 
     >>> import numpy as np
     >>> from graspstab import paper
-    >>> sweep = paper.example_grasp(4, np.linspace(20.0, 95.0, 31), inertia=True)
+    >>> kappa = np.linspace(20.0, 95.0, 31)
+    >>> sweep = paper.example_grasp(4, kappa, inertia=True)
     >>> b = follow_modes(sweep)
     >>> b.names[0]
     'shift along the normal'
-    >>> b.order[[0, -1], 0].tolist()  # the lowest mode at 20 1/m, the second lowest at 95
+    >>> b.order[[0, -1], 0].tolist()  # lowest at 20 1/m, 2nd at 95
     [0, 1]
     """
     shape = grasp.batch_shape

@@ -250,8 +250,16 @@ def table1() -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def _two_lines(latex: str) -> str:
+    """``latex`` as two pieces of inline math split after its second term, so that a narrow page can
+    break the line there (one piece of math never breaks): ``$a + b$ ${} + c + d$``."""
+    terms = latex.split(" + ")
+    return f"${' + '.join(terms[:2])}$ ${{}} + {' + '.join(terms[2:])}$"
+
+
 class Table1Display:
-    """Table 1 as the book shows it: a Markdown table whose Hessian column is typeset ($H^{fs}_{11} + ...$).
+    """Table 1 as the book shows it: a Markdown table whose Hessian column is typeset ($H^{fs}_{11} + ...$),
+    in two pieces of math that a narrow page can put on two lines.
 
     Jupyter shows it through ``_repr_markdown_`` (the book's notebooks render that Markdown as MyST,
     so the math is typeset in the HTML and in the PDF); ``str`` gives the same Markdown.
@@ -267,7 +275,7 @@ class Table1Display:
         rule = "|" + "|".join(":---:" if c != "Hessian of the grasp" else ":---" for c in t.columns) + "|"
         rows = []
         for _, row in t.iterrows():
-            cells = [f"${hessian_latex(int(row['Case']))}$" if c == "Hessian of the grasp" else str(row[c])
+            cells = [_two_lines(hessian_latex(int(row['Case']))) if c == "Hessian of the grasp" else str(row[c])
                      for c in t.columns]
             rows.append("| " + " | ".join(cells) + " |")
         return "\n".join([head, rule, *rows])
@@ -281,8 +289,11 @@ class Table1Display:
 def table1_display() -> Table1Display:
     """Table 1 for display, its Hessian column typeset (see :class:`Table1Display`).
 
-    >>> print(str(table1_display()).splitlines()[2])
-    | 1 | w/o | w/o | w/o | w/o | w/o | $H^{fs}_{11} + H^{fs}_{12} + H^{fs}_{23} + H^{fs}_{24}$ | 5 |
+    >>> row = str(table1_display()).splitlines()[2].split(" | ")
+    >>> row[:6]
+    ['| 1', 'w/o', 'w/o', 'w/o', 'w/o', 'w/o']
+    >>> row[6:]
+    ['$H^{fs}_{11} + H^{fs}_{12}$ ${} + H^{fs}_{23} + H^{fs}_{24}$', '5 |']
     """
     return Table1Display()
 
@@ -299,7 +310,7 @@ def kinetic_metric(grasp: Grasp) -> np.ndarray:
     both parameterisations: with it, eigenvalues of H v = w M0 v do not depend on the coordinates.
 
     >>> M0 = kinetic_metric(example_grasp(1, 30.0, inertia=True))
-    >>> print(f"{M0[0, 0]:.3f} kg")  # alpha_1 shifts both objects: m_1 + m_2
+    >>> print(f"{M0[0, 0]:.3f} kg")  # alpha_1 moves both: m_1 + m_2
     0.100 kg
     """
     from ..core.frames import grasp_frames

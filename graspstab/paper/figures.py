@@ -125,8 +125,12 @@ def branch_motions(case: int, kappa_co=None, found: Branches | None = None, **ov
     objects' kinetic metric (:func:`graspstab.paper.example.kinetic_metric`).  ``found``: the
     :func:`branches` of the same sweep, when already computed.
 
-    >>> branch_motions(4)
-    ['common turn', 'vertical shift + rolling, then rolling', 'sideways shift', 'vertical shift + rolling']
+    >>> for name in branch_motions(4):
+    ...     print(name)
+    common turn
+    vertical shift + rolling, then rolling
+    sideways shift
+    vertical shift + rolling
     """
     kappa = KAPPA_CO if kappa_co is None else np.asarray(kappa_co, float)
     found = branches(case, kappa, **overrides) if found is None else found
