@@ -60,7 +60,7 @@ def student_setup(url: str, requirement: str | None = None) -> str:
     Where graspstab is installed it only imports. While no repository address is set there is
     nothing to install from, and the cell says so in one line.
     """
-    requirement = requirement or (f"graspstab @ git+{url}" if url else None)
+    requirement = requirement or (f"graspstab[book] @ git+{url}" if url else None)  # the extras the chapters import
     if requirement:
         missing = f'    %pip install --quiet "{requirement}"\n'
     else:

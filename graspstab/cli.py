@@ -1,9 +1,14 @@
-"""The command line: ``python -m graspstab COMMAND ...``.
+"""The command line: ``python -m graspstab COMMAND ...`` (or ``graspstab COMMAND ...``).
 
 Commands: ``analyze`` a grasp file, print the paper's ``example`` as a grasp
 file, ``table1``, the ``critical`` kappa_co of each case, write the
-``figures`` 5-10, draw a stability ``map`` over two parameters, ``release`` a
-course assignment and ``grade`` a folder of its submissions.  Bad input ends with exit status 2
+``figures`` 5-10, draw a stability ``map`` over two parameters, ``simulate``
+a grasp's motion after a nudge, ``release`` a course assignment and
+``grade`` a folder of its submissions.  ``analyze``, ``example``,
+``critical`` and ``simulate`` need the core alone; ``table1`` needs the
+``tables`` extra (pandas), ``figures``, ``map`` and ``simulate --out`` the
+``plot`` extra (matplotlib), ``release`` and ``grade`` the ``course`` extra.
+Bad input, or a command whose extra is not installed, ends with exit status 2
 and one line on stderr, never a traceback.
 """
 
@@ -20,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from . import paper
+from .book import sandbox
 from .core import grasp_file
 from .core.stability import analyze
 from .errors import GraspError, GraspstabError, UsageError, check_writable_folder, one_line
@@ -50,7 +56,7 @@ def _name_value(names):
 
 
 def _design_parameters():
-    from . import design
+    from . import design  # design draws with matplotlib: imported only by `map`
 
     return design.PARAMETERS
 
@@ -80,8 +86,6 @@ def _positive(text: str) -> float:
 
 
 def _memory(text: str) -> int:
-    from .book import sandbox
-
     try:
         return sandbox.parse_memory(text)
     except UsageError as exc:
@@ -94,7 +98,7 @@ MAP_POINTS = 2000
 
 def _map_axis(text: str):
     """NAME:LO:HI:N (or NAME alone, for its default range and 400 points) -> (name, values)."""
-    from . import design
+    from . import design  # matplotlib only for `map`
 
     name, *rest = text.split(":")
     if name not in design.PARAMETERS:
@@ -348,7 +352,7 @@ def cmd_critical(args) -> int:
 
 
 def cmd_figures(args) -> int:
-    from .paper.figures import eigenvalue_figure
+    from .paper.figures import eigenvalue_figure  # matplotlib only when a figure is asked for
 
     out = Path(args.out)
     try:
@@ -372,7 +376,7 @@ def cmd_figures(args) -> int:
 
 def _boundary_summary(data) -> str:
     """One phrase: where the map's boundary lies."""
-    from . import design
+    from . import design  # matplotlib only for `map`
 
     unit, n = design.UNITS[data.x], data.boundary.size
     crossed = data.crossed
@@ -386,7 +390,7 @@ def _boundary_summary(data) -> str:
 
 def _save(fig, path: Path) -> None:
     """The figure written to ``path`` (white, 150 dpi) and closed; UsageError when it cannot be written."""
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # matplotlib only when a figure is asked for
 
     try:
         fig.savefig(path, dpi=150, facecolor="white")
@@ -397,11 +401,11 @@ def _save(fig, path: Path) -> None:
 
 
 def cmd_map(args) -> int:
-    import matplotlib
+    import matplotlib  # matplotlib only when a figure is asked for
 
     matplotlib.use("Agg")
 
-    from . import design
+    from . import design  # after the backend is chosen: design draws with matplotlib
 
     out = Path(args.out)
     if out.suffix.lower() not in (".png", ".svg", ".pdf"):
@@ -429,7 +433,7 @@ def cmd_release(args) -> int:
     try:
         import otter  # noqa: F401 - what release runs; only in graspstab[course]
 
-        from .book import grading
+        from .book import grading  # the course tools (nbformat, yaml, otter): only for release and grade
     except ModuleNotFoundError as exc:
         raise UsageError("release", f"needs the course tools, which are not installed (no module {exc.name!r}): "
                          "pip install \"graspstab[course]\"") from None
@@ -448,7 +452,7 @@ def cmd_release(args) -> int:
 
 
 def cmd_grade(args) -> int:
-    from .book import grading
+    from .book import grading  # the course tools (nbformat, yaml, otter): only for release and grade
 
     table = grading.grade_folder(args.submissions, args.out, progress=lambda line: print(line, flush=True),
                                  note=lambda line: sys.stderr.write(f"{PROG} grade: note: {line}\n"),
@@ -461,7 +465,7 @@ def cmd_grade(args) -> int:
 
 
 def cmd_simulate(args) -> int:
-    from . import dynamics
+    from . import dynamics  # scipy.integrate only for `simulate`
 
     out = Path(args.out) if args.out else None
     if out is not None:
@@ -475,7 +479,7 @@ def cmd_simulate(args) -> int:
         field = {"nudge": "--nudge", "t_end": "--time"}.get(exc.field, exc.field)
         raise type(exc)(field, exc.problem, args.grasp) from None
     if out is not None:
-        import matplotlib
+        import matplotlib  # matplotlib only when an animation is asked for
 
         matplotlib.use("Agg")
         from .book import animation
@@ -507,7 +511,10 @@ def main(argv=None) -> int:
     numpy's floating-point warnings never reach stderr: every result printed is
     checked to be finite instead.  ``GRASPSTAB_TRACEBACK=1`` shows a bug's traceback.
     """
-    args = build_parser().parse_args(argv)
+    try:
+        args = build_parser().parse_args(argv)
+    except ModuleNotFoundError as exc:  # an option's values come from a part that is not installed (map)
+        return _missing_part(PROG, exc)
     try:
         with np.errstate(all="ignore"), warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
@@ -526,8 +533,29 @@ def main(argv=None) -> int:
         sys.stderr.write(f"{PROG} {args.command}: error: cannot write the output: "
                          f"{exc.strerror or type(exc).__name__}\n")
         return 2
+    except ModuleNotFoundError as exc:
+        return _missing_part(f"{PROG} {args.command}", exc, args)
     except Exception as exc:  # noqa: BLE001 - a bug in graspstab, not bad input: one line all the same
         return _internal_error(args, exc)
+
+
+#: The extra of pyproject.toml that installs a module the commands import late (tests/test_dependencies.py
+#: checks these against pyproject.toml): ``pip install "graspstab[EXTRA]"``.
+EXTRA_OF = {"matplotlib": "plot", "PIL": "plot", "contourpy": "plot", "pandas": "tables",
+            "otter": "course", "nbformat": "course", "nbclient": "course", "nbconvert": "course",
+            "traitlets": "course", "yaml": "course", "psutil": "course"}
+
+
+def _missing_part(who: str, exc: ModuleNotFoundError, args=None) -> int:
+    """A command that needs an optional part which is not installed: one line naming the extra to install."""
+    extra = EXTRA_OF.get((exc.name or "").partition(".")[0])
+    if extra is None:  # not an optional part: graspstab itself is broken
+        if args is None:
+            raise exc
+        return _internal_error(args, exc)
+    sys.stderr.write(f"{who}: error: needs {exc.name}, which is not installed: "
+                     f"pip install \"graspstab[{extra}]\"\n")
+    return 2
 
 
 #: errno values of a write that failed for the user's reasons: a full disk or quota, a closed pipe, a

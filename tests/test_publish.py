@@ -226,7 +226,7 @@ def test_the_student_setup_cell_installs_only_what_is_missing():
     unset = make_exercises.student_setup("")
     assert unset.startswith("try:\n    import graspstab\nexcept ModuleNotFoundError:") and "%pip" not in unset
     set_ = make_exercises.student_setup(EXAMPLE_URL)
-    assert f'    %pip install --quiet "graspstab @ git+{EXAMPLE_URL}"\n' in set_
+    assert f'    %pip install --quiet "graspstab[book] @ git+{EXAMPLE_URL}"\n' in set_
     assert set_.endswith(make_exercises.SETUP)
 
 
@@ -401,7 +401,7 @@ def test_the_wheel_installs_and_works_in_a_fresh_venv_outside_the_checkout(dist,
     stored = nbformat.read(ROOT / "book" / "student" / "examples.ipynb", as_version=4)
     nb = nbformat.read(ROOT / "book" / "student" / "examples.ipynb", as_version=4)
     first = next(c for c in nb.cells if c.cell_type == "code")
-    first.source = make_exercises.student_setup(repo.configured(ROOT), requirement=str(wheel))
+    first.source = make_exercises.student_setup(repo.configured(ROOT), requirement=f"{wheel}[book]")
     nb.cells.append(nbformat.v4.new_code_cell("import sys, graspstab\nprint(graspstab.__file__)\nprint(sys.prefix)"))
     nbformat.write(nb, work / "in.ipynb")
     run("-c", RUN_NOTEBOOK, "in.ipynb", "out.ipynb")

@@ -34,6 +34,7 @@ not correct: the number is right but in mJ: give it in J
 
 from __future__ import annotations
 
+import copy
 import decimal
 import functools
 import itertools
@@ -47,7 +48,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import paper
+from ..core.frames import finger_frame, kappa_tilde
+from ..core.grasp_file import load_grasp
+from ..core.hessians import H_fd, hessian
+from ..core.model import Grasp
+from ..core.stability import analyze, eigenvalues, first_zero
+from ..design.margin import hessian_in_units
+from ..dynamics import omega_squared
 from ..errors import GraspstabError, UsageError, describe
+from ..exact.displacement import finger_contact_displacement
+from ..exact.energy import potential_energy
 
 #: The motion used by several exercises: alpha_1 .. alpha_5 in m, m, rad, m, m.
 ALPHA = np.array([1e-3, -2e-3, 0.05, 1e-3, 2e-3])
@@ -271,8 +281,6 @@ _MM = np.array([1e-3, 1e-3, 1.0, 1e-3, 1e-3])  # the lengths of alpha_1 .. alpha
 
 
 def _fingertip_distance(answer) -> CheckResult:
-    from ..core.frames import kappa_tilde
-
     return _judge(answer, 1.0 / kappa_tilde(50.0, 200.0), slips=[
         (lambda v: 1.0 / v, "that is kappa~ itself (1/m); the question asks for the distance (m)"),
         (lambda v: v * 1e-3, "the number is right but in mm: give it in m"),
@@ -281,9 +289,6 @@ def _fingertip_distance(answer) -> CheckResult:
 
 
 def _eq11a(answer) -> CheckResult:
-    from ..core.frames import finger_frame
-    from ..exact.displacement import finger_contact_displacement
-
     g = paper.example_grasp(2, 30.0)
     ref, _ = finger_contact_displacement(ALPHA, finger_frame(g, 0, g.objects[0].fingers[0]))
 
@@ -310,8 +315,6 @@ def _centre_distance(answer) -> CheckResult:
 
 
 def _energy_at_alpha(answer) -> CheckResult:
-    from ..exact.energy import potential_energy
-
     g = paper.example_grasp(3, 30.0)
     ref = float(potential_energy(g, np.array([2e-3, 0.0, 0.02, 0.0, 0.0])))
     rest = float(potential_energy(g, np.zeros(5)))
@@ -326,9 +329,6 @@ def _energy_at_alpha(answer) -> CheckResult:
 
 
 def _hfd_eigenvalue(answer) -> CheckResult:
-    from ..core.frames import finger_frame
-    from ..core.hessians import H_fd
-
     g = paper.example_grasp(2, 30.0)
     H = H_fd(finger_frame(g, 0, g.objects[0].fingers[1]))
     ref = float(np.linalg.eigvalsh(H)[-1])
@@ -341,8 +341,6 @@ def _hfd_eigenvalue(answer) -> CheckResult:
 
 
 def _critical_case2(answer) -> CheckResult:
-    from ..core.stability import eigenvalues
-
     lo, hi = paper.example.RANGES["kappa_co"][:2]
 
     def direction(value):
@@ -405,8 +403,6 @@ def _unstable_cases(answer) -> CheckResult:
 
 
 def _largest_fx(answer) -> CheckResult:
-    from ..core.stability import analyze, first_zero
-
     top = paper.example.RANGES["f_x"][1]
 
     def direction(value):
@@ -429,8 +425,6 @@ def _largest_fx(answer) -> CheckResult:
 
 def _grasp_in_other_units(doc, scale: dict):
     """A grasp-file dict with its positions, curvatures and stiffnesses multiplied as ``scale`` says."""
-    import copy
-
     doc = copy.deepcopy(doc)
     for obj in doc.get("objects", []):
         surfaces = [obj.get("contact", {})] + list(obj.get("fingers", []))
@@ -442,10 +436,6 @@ def _grasp_in_other_units(doc, scale: dict):
 
 
 def _one_sliding_finger(answer) -> CheckResult:
-    from ..core.grasp_file import load_grasp
-    from ..core.model import Grasp
-    from ..core.stability import analyze
-
     if not isinstance(answer, Grasp | dict | str | os.PathLike):
         return CheckResult(False, f"give a graspstab.Grasp or a grasp-file dict (got {describe(answer)})")
     if isinstance(answer, str) and answer.lstrip().startswith(("{", "[")):
@@ -492,16 +482,12 @@ def _factor_mistakes(ref: float) -> list:
 
 
 def _case6_mode(answer) -> CheckResult:
-    from ..core.stability import analyze
-
     ref = float(analyze(paper.example_grasp(6, 30.0)).hessian[2, 2])
     return _judge(answer, ref, slips=_SECOND_DERIVATIVE_SLIPS, mistakes=_factor_mistakes(ref), concept=lambda v: (
         "sum the alpha_3 entries of the four H^fr_ij of (22): the s_a and s_b terms and the springs' stiffness terms"))
 
 
 def _fd_hessian(answer) -> CheckResult:
-    from ..core.hessians import hessian
-
     ref = float(hessian(paper.example_grasp(3, 30.0))[2, 2])
     # asked to a relative 1e-4, which is also what a central difference reaches
     return _judge(answer, ref, required=1e-4 * abs(ref), accuracy=1e-4 * abs(ref), asked=" to a relative 1e-4 "
@@ -511,8 +497,6 @@ def _fd_hessian(answer) -> CheckResult:
 
 
 def _eigenvalue_mm(answer) -> CheckResult:
-    from ..design.margin import hessian_in_units
-
     grasp = paper.example_grasp(2, 30.0)
     ref = float(np.linalg.eigvalsh(hessian_in_units(grasp, 1e-3))[0])
     si = float(np.linalg.eigvalsh(hessian_in_units(grasp, 1.0))[0])  # the same eigenvalue with lengths in m
@@ -543,8 +527,6 @@ def _eigenvalue_mm(answer) -> CheckResult:
 
 
 def _line_contact_limit(answer) -> CheckResult:
-    from ..core.hessians import hessian
-
     def largest(kappa):
         H = hessian(paper.example_grasp(3, 30.0, kappa_c=kappa, kappa_f=kappa))
         return kappa * float(np.max(np.abs(H)))
@@ -562,9 +544,6 @@ def _line_contact_limit(answer) -> CheckResult:
 
 
 def _lowest_frequency(answer) -> CheckResult:
-    from ..core.stability import eigenvalues
-    from ..dynamics import omega_squared
-
     g = paper.example_grasp(2, 45.0, inertia=True)
     omega2 = float(omega_squared(g)[0])
     ref = math.sqrt(omega2) / (2.0 * math.pi)

@@ -31,6 +31,7 @@ from __future__ import annotations
 import functools
 import html
 import json
+import shutil
 from pathlib import Path
 from typing import NamedTuple
 
@@ -40,6 +41,7 @@ from .. import paper
 from ..core.frames import finger_frame, object_frame
 from ..core.stability import is_stable
 from ..core.text import number
+from ..design import maps
 from ..errors import UsageError
 from ..exact import displacement, energy
 from ..paper import figures
@@ -270,7 +272,7 @@ def eigen_explorer(case: int, kappa_co: float = 45.0, amplitude: float = MODE_AM
     along the eigenvector of the smallest eigenvalue, its farthest point by ``amplitude`` m,
     blue when stable and red when not; below, the slider and the printed values.
     """
-    from bokeh.layouts import column, row
+    from bokeh.layouts import column, row  # bokeh takes seconds to import: only when an explorer is drawn
     from bokeh.models import ColumnDataSource, CustomJS, Div, Slider, Span
     from bokeh.plotting import figure
 
@@ -435,10 +437,8 @@ MAP_X, MAP_Y = ("kappa_co", np.linspace(0.0, 100.0, 101)), ("phi", np.linspace(0
 def map_readout(case: int = 2, x=MAP_X, y=MAP_Y, **overrides) -> Explorer:
     """The stability map of a case with a readout: pointing at a cell shows its parameters, smallest eigenvalue
     and verdict (a Bokeh HoverTool on the values of :func:`graspstab.design.maps.map_data`)."""
-    from bokeh.models import ColumnDataSource, HoverTool
+    from bokeh.models import ColumnDataSource, HoverTool  # bokeh only when an explorer is drawn
     from bokeh.plotting import figure
-
-    from ..design import maps
 
     data = maps.map_data(case, x, y, with_boundary=False, **overrides)
     X, Y = np.meshgrid(data.xs, data.ys)
@@ -467,8 +467,6 @@ def map_readout(case: int = 2, x=MAP_X, y=MAP_Y, **overrides) -> Explorer:
 
 def map_numbers(case: int = 2, points=((30.0, 0.9), (70.0, 0.9)), **overrides) -> str:
     """What the readout shows at a few cells (kappa_co, phi) of :func:`map_readout`'s default grid."""
-    from ..design import maps
-
     data = maps.map_data(case, MAP_X, MAP_Y, with_boundary=False, **overrides)
     out = []
     for kx, py in points:
@@ -509,7 +507,7 @@ LOADER = """(function () {
 
 def page_html(explorer: Explorer) -> str:
     """The HTML of a companion: a labelled figure element, its precomputed document, and the loader of BokehJS."""
-    from bokeh.embed import json_item
+    from bokeh.embed import json_item  # bokeh only when an explorer is drawn
 
     item = json_item(explorer.layout, f"{explorer.name}-plot")
     text = json.dumps(item, separators=(",", ":")).replace("</", "<\\/")
@@ -523,7 +521,7 @@ def page_html(explorer: Explorer) -> str:
 
 def show(explorer: Explorer) -> None:
     """Display a companion in the notebook: HTML for the web edition, one plain line for the PDF edition."""
-    from IPython.display import display
+    from IPython.display import display  # IPython only in a notebook
 
     display({"text/html": page_html(explorer),
              "text/plain": "(an explorable figure: in the web edition of the book)"}, raw=True)
@@ -533,9 +531,7 @@ def show(explorer: Explorer) -> None:
 def _copy_bokeh(app, exception) -> None:
     if exception is not None or app.builder.format != "html":
         return
-    import shutil
-
-    import bokeh
+    import bokeh  # bokeh only when the HTML book is built
 
     source = Path(bokeh.__file__).parent / "server" / "static" / "js"
     target = Path(app.outdir) / "_static" / "bokeh"

@@ -37,11 +37,13 @@ import os
 import re
 import sys
 import tempfile
+import zipfile
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
 import nbformat
+import pandas as pd
 import yaml
 
 from ..errors import UsageError, check_writable_folder, describe
@@ -237,7 +239,7 @@ def assign(master: Path | str, out: Path | str, run_tests: bool = False) -> Rele
 
     ``run_tests`` has Otter run every test on the solutions first (a few seconds more).
     """
-    from otter.assign import main as otter_assign
+    from otter.assign import main as otter_assign  # otter takes seconds to import: only when assigning
 
     master, out = Path(master).resolve(), Path(out).resolve()
     if not master.is_file():
@@ -273,8 +275,6 @@ ZIP_TIME = (1980, 1, 1, 0, 0, 0)
 
 def _copy_zip(source: Path, target: Path) -> None:
     """``source`` rewritten to ``target`` with its files in name order and one fixed time stamp."""
-    import zipfile
-
     with zipfile.ZipFile(source) as z, zipfile.ZipFile(target, "x", zipfile.ZIP_DEFLATED) as out:
         for info in sorted(z.infolist(), key=lambda i: i.filename):
             fixed = zipfile.ZipInfo(info.filename, ZIP_TIME)
@@ -321,7 +321,7 @@ def student_feedback(student: Path | str, question: str, **answers) -> str:
     Runs the question's public tests, as the student's notebook does (in a scratch folder, where
     Otter writes its log).
     """
-    import otter
+    import otter  # otter takes seconds to import: only when a check is run
 
     student = Path(student).resolve()
     with tempfile.TemporaryDirectory(prefix="graspstab-check-") as tmp, contextlib.chdir(tmp), _quiet():
@@ -376,8 +376,6 @@ def scores_table(rows: list[dict], questions):
     optionally ``status`` and ``notes``), one column per question in the given order, ``total``, then
     ``status`` (``graded`` unless given: see :data:`graspstab.book.sandbox.STATUSES`) and ``notes``
     (what happened, when anything did); a pandas DataFrame indexed by submission."""
-    import pandas as pd
-
     if not isinstance(rows, list | tuple) or not all(isinstance(r, dict) for r in rows):
         raise UsageError("rows", f"must be a list of dicts, one a submission (got {describe(rows)})")
     if isinstance(questions, str) or not isinstance(questions, Iterable) or not all(

@@ -5,6 +5,8 @@ Numbers as text are :mod:`graspstab.core.text`.
 
 from __future__ import annotations
 
+import pandas as pd
+
 from ..core.text import clean
 
 
@@ -15,8 +17,6 @@ def fingers_table(grasp):
     >>> fingers_table(example_grasp(2, 30.0)).loc["friction"].tolist()
     ['rolls', 'slides', 'slides', 'rolls']
     """
-    import pandas as pd
-
     rows = []
     for i, j, f in grasp.fingers:
         rows.append({

@@ -27,8 +27,10 @@ what it earned before.
 
 from __future__ import annotations
 
+import ctypes
 import json
 import os
+import pickle
 import re
 import shutil
 import signal
@@ -306,7 +308,7 @@ class _Runner:
 
     def prepare(self, nb):
         """Mark each cell with its question, and add after each check a cell that saves the scores so far."""
-        import nbformat
+        import nbformat  # the course tools only in the runner: the command line imports this module to parse --memory
 
         owner = question_of_cells(nb)
         cells = []
@@ -329,9 +331,7 @@ class _Runner:
 
     def grade_notebook(self, submission_path, **kwargs):
         """Otter 7.0.0's ``otter.execute.grade_notebook``, its executor given the per-cell timeout and our hooks."""
-        import pickle
-
-        import nbformat
+        import nbformat  # the course tools only in the runner (see prepare)
         from nbconvert.preprocessors import ExecutePreprocessor
         from otter.execute.logging import start_server
         from otter.execute.preprocessor import GradingPreprocessor
@@ -411,7 +411,7 @@ class _Runner:
             os.remove(results_file)
 
     def run(self) -> int:
-        from nbclient.exceptions import DeadKernelError
+        from nbclient.exceptions import DeadKernelError  # the course tools only in the runner (see prepare)
         from otter.api import grade_submission
         from otter.run.run_autograder.runners import python_runner
 
@@ -431,7 +431,7 @@ class _Runner:
 
 
 def _limit(memory: int) -> None:
-    import resource
+    import resource  # Unix only: here, not at the top, so that the command line starts everywhere
 
     for what, value in ((resource.RLIMIT_AS, memory), (resource.RLIMIT_CORE, 0), (resource.RLIMIT_FSIZE, FILE_LIMIT)):
         soft, hard = resource.getrlimit(what)
@@ -442,8 +442,6 @@ def _limit(memory: int) -> None:
 def _subreaper() -> None:
     """Become the parent of every orphaned descendant (Linux), so that the runner can end them all."""
     try:
-        import ctypes
-
         ctypes.CDLL(None, use_errno=True).prctl(36, 1, 0, 0, 0)  # PR_SET_CHILD_SUBREAPER
     except (OSError, AttributeError):
         pass
@@ -451,7 +449,7 @@ def _subreaper() -> None:
 
 def _end_descendants() -> int:
     """Kill every process the runner started and is still running (orphans included: it is their subreaper)."""
-    import psutil
+    import psutil  # graspstab[course]: only in the runner (see _Runner.prepare)
 
     try:
         children = psutil.Process().children(recursive=True)

@@ -22,8 +22,23 @@ from .maps import (
     map_data,
     stability_map,
 )
-from .plots import figure_from, map_figure, overview_figure
 from .search import Design, most_stable
+
+#: The figures of ``plots``, imported on first use: matplotlib only when a figure is asked for (the
+#: dynamics import :mod:`graspstab.design.margin`, which runs this file).
+_PLOTS = ("figure_from", "map_figure", "overview_figure")
+
+
+def __getattr__(name):
+    if name in _PLOTS:
+        from . import plots
+
+        return getattr(plots, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted([*globals(), *_PLOTS])
 
 __all__ = [
     "DEFAULT_POINTS", "DEFAULT_RANGES", "MEASURES", "MEASURE_LABELS", "PARAMETERS", "SYMBOLS", "UNITS", "Design",

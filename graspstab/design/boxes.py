@@ -24,8 +24,11 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
+import pandas as pd
 
 from ..core.model import Contact, Finger, Grasp, GraspedObject
+from ..core.stability import analyze, first_zero
+from ..core.text import number
 from ..errors import GraspError
 
 #: The boxes' values (SI): half-width a, half-height b, corner radius, the crowned faces' curvature,
@@ -90,11 +93,6 @@ def box_pair(case: int, **overrides) -> Grasp:
 
 def box_table(**overrides):
     """Every friction case of the box grasp: its verdict and its eigenvalues (a pandas DataFrame)."""
-    import pandas as pd
-
-    from ..core.stability import analyze
-    from ..core.text import number
-
     rows = []
     for case, spec in BOX_CASES.items():
         a = analyze(box_pair(case, **overrides))
@@ -113,8 +111,6 @@ def box_table(**overrides):
 
 def critical_crown(case: int, lo: float = 1.0, hi: float = 200.0, **overrides) -> float | None:
     """The crown curvature kappa_co (1/m) in [lo, hi] at which the box grasp first loses stability."""
-    from ..core.stability import first_zero
-
     return first_zero(lambda k: box_pair(case, **{**overrides, "kappa_co": k}), lo, hi)
 
 

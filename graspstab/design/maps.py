@@ -50,12 +50,14 @@ import re
 from typing import NamedTuple
 
 import numpy as np
+from scipy.optimize.elementwise import find_root
 
 from .. import paper
 from ..core.hessians import chunked
 from ..core.stability import decide, eigenvalues, first_crossings, smallest_scaled_eigenvalue
 from ..errors import GraspError, describe
 from ..paper.example import check_parameter
+from .margin import unit_free_margin
 
 #: The parameters a map, a boundary or a design may vary (eq 35, kappa_co and the objects' curvature kappa_c).
 PARAMETERS = ("kappa_co", "phi", "f_x", "kappa_f", "k", "r", "kappa_c")
@@ -227,8 +229,6 @@ def _evaluate(case: int, params: dict, measure: str = "eigenvalue") -> _Evaluati
     if measure == "eigenvalue":
         values = eigenvalues(grasp)[..., 0]
     elif measure == "unit-free":
-        from .margin import unit_free_margin
-
         values = unit_free_margin(grasp)
     else:  # "verdict": the sign-only route alone
         values = decision
@@ -337,8 +337,7 @@ def _edge_lines(xs: np.ndarray, ys: np.ndarray, Z: np.ndarray, f) -> list:
     resolves is drawn, whichever way it runs (across the rows, along them, closed), each of its
     points an exact zero.  NaN points (outside the model) end a line.
     """
-    import contourpy
-    from scipy.optimize.elementwise import find_root
+    import contourpy  # contourpy (graspstab[plot], with matplotlib) only when a boundary is drawn
 
     Zm = np.ma.masked_invalid(np.asarray(Z, float))
     if Zm.count() == 0 or not (np.ma.max(Zm) > 0 and np.ma.min(Zm) < 0):

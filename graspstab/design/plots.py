@@ -2,7 +2,12 @@
 
 from __future__ import annotations
 
+import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.colors import ListedColormap, TwoSlopeNorm
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch, Rectangle
+from matplotlib.ticker import MaxNLocator
 
 from .. import paper
 from ..errors import GraspError
@@ -13,9 +18,6 @@ from .search import Design
 
 def _levels(values: np.ndarray):
     """Contour levels at round numbers on both sides of zero, the norm centred at zero, the colorbar's extension."""
-    from matplotlib.colors import TwoSlopeNorm
-    from matplotlib.ticker import MaxNLocator
-
     finite = values[np.isfinite(values)]
     zmin, zmax = (float(finite.min()), float(finite.max())) if finite.size else (-1.0, 1.0)
     scale = max(abs(zmin), abs(zmax)) or 1.0
@@ -45,10 +47,6 @@ def _fmt(value: float) -> str:
 
 def figure_from(data: StabilityMap, optimum: Design | None = None):
     """Draw a computed :class:`~graspstab.design.maps.StabilityMap`: :func:`map_figure` after the numbers."""
-    import matplotlib.pyplot as plt
-    from matplotlib.lines import Line2D
-    from matplotlib.patches import Patch, Rectangle
-
     if data.xs.size < 2 or data.ys.size < 2:
         raise GraspError("x, y", f"a map figure needs 2 or more values on each axis (got {data.xs.size} x "
                          f"{data.ys.size})")
@@ -129,10 +127,6 @@ def overview_figure(x="kappa_co", y="phi", points: int = 101, **overrides):
     edges of the stable region (``StabilityMap.edges``, every one in the plotted range, each point
     root-found); axes as :func:`map_figure`.  ``points`` per axis.
     """
-    import matplotlib.pyplot as plt
-    from matplotlib.colors import ListedColormap
-    from matplotlib.patches import Patch
-
     def axis(a):
         name = a if isinstance(a, str) else a[0]
         values = np.linspace(*DEFAULT_RANGES[name], points) if isinstance(a, str) else a[1]

@@ -5,8 +5,10 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
+from scipy.optimize import minimize
 
 from .. import paper
+from ..core.stability import eigenvalues, is_stable
 from ..errors import GraspError, describe
 from .maps import (
     DESIGN_GRID,
@@ -19,6 +21,7 @@ from .maps import (
     _fixed,
     _measure,
 )
+from .margin import unit_free_margin
 
 
 def _param_property(name: str):
@@ -79,11 +82,6 @@ def most_stable(case: int, bounds: dict, measure: str = "eigenvalue", **override
     (``scipy.optimize.minimize``, in coordinates scaled to [0, 1]) refines
     each, and the best point seen is returned: never worse than the grid.
     """
-    from scipy.optimize import minimize
-
-    from ..core.stability import eigenvalues, is_stable
-    from .margin import unit_free_margin
-
     case, measure = _check_case(case), _measure(measure)
     bounds = _bounds(bounds)
     names = tuple(bounds)

@@ -17,10 +17,18 @@ import textwrap
 from typing import NamedTuple
 
 import numpy as np
+import pandas as pd
 
 from ..core import hessians
 from ..core.frames import grasp_frames
-from ..core.stability import analyze
+from ..core.stability import (
+    analyze,
+    decision_of,
+    first_crossings,
+    first_zero,
+    generalized_eigh,
+    smallest_scaled_eigenvalue,
+)
 from ..core.text import number
 from . import example as paper
 
@@ -117,10 +125,6 @@ def finger_curvature_sweep(kappa_c=None, kappa_co=None):
     the axis's first value when the grasp is unstable there; NaN when no
     point of the axis is decided unstable.  One batched computation per case.
     """
-    import pandas as pd
-
-    from ..core.stability import decision_of, first_crossings, smallest_scaled_eigenvalue
-
     kc = KAPPA_C_SWEEP if kappa_c is None else np.asarray(kappa_c, float)
     k = paper.KAPPA_CO if kappa_co is None else np.asarray(kappa_co, float)
     table = {}
@@ -207,8 +211,6 @@ def same_metric_comparison(without: int, with_: int, metric=None, kappa_co=None)
     of A^T), and 0 where the smallest w is ``multiple`` (to 1e-9 of the spectrum's scale): then its
     modes span a plane or more, which always meets the rolling motions (a hyperplane).
     """
-    from ..core.stability import generalized_eigh
-
     kappa = paper.KAPPA_CO if kappa_co is None else np.asarray(kappa_co, float)
     metric = paper.kinetic_metric if metric is None else metric
     g_os, g_or = (paper.example_grasp(c, kappa, inertia=True) for c in (without, with_))
@@ -257,10 +259,6 @@ def parameter_edges(case: int, kappa_co: float = 30.0, search=EDGE_SEARCH):
     nearer one's change relative to eq (35), and the share of the sideways shift alpha_1 in the
     mode that goes soft there (the eigenvector of the smallest eigenvalue at the edge).
     """
-    import pandas as pd
-
-    from ..core.stability import first_zero
-
     rows = {}
     for name, unit, lo, hi in search:
         p0 = float(paper.PARAMETERS[name])
@@ -451,8 +449,6 @@ def finger_curvature_readings(kappa_c=(45.0, 50.0, 55.0), lo: float = 0.5, hi: f
     :func:`graspstab.paper.example.critical_curvature`), 'stable' when there
     is none in [lo, hi], or 'unstable at lo' when the grasp is unstable from the start.
     """
-    import pandas as pd
-
     rows = {}
     for kc in kappa_c:
         row = {}

@@ -17,14 +17,19 @@ eigenvalue (tests/test_paper.py, and the book's chapter 7).
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
-import pandas as pd
 
 from ..core import model
+from ..core.frames import grasp_frames
+from ..core.hessians import A, E_co
 from ..core.model import Contact, Finger, Grasp, GraspedObject
-from ..errors import GraspError, UsageError, describe
+from ..core.stability import Crossing, analyze, crossing, eigenvalues
+from ..errors import GraspError, UndecidedError, UsageError, describe
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 #: The parameter values of eq (35) (SI units).
 PARAMETERS = {"r": 0.02, "phi": np.pi / 3, "kappa_f": 200.0, "k": 500.0, "f_x": 3.0}
@@ -237,6 +242,8 @@ def table1() -> pd.DataFrame:
     >>> table1().loc[1, "Hessian of the grasp"]
     'H11^fr + H12^fs + H23^fs + H24^fr'
     """
+    import pandas as pd  # pandas only when a table is asked for: `python -m graspstab analyze` starts without it
+
     def w(flag):
         return "w/" if flag else "w/o"
 
@@ -313,9 +320,6 @@ def kinetic_metric(grasp: Grasp) -> np.ndarray:
     >>> print(f"{M0[0, 0]:.3f} kg")  # alpha_1 moves both: m_1 + m_2
     0.100 kg
     """
-    from ..core.frames import grasp_frames
-    from ..core.hessians import A, E_co
-
     if any(o.inertia is None for o in grasp.objects):
         raise GraspError("inertia", "the objects carry no mass properties: build the grasp with inertia=True")
     batch = grasp.batch_shape
@@ -341,8 +345,6 @@ def sweep(case: int, kappa_co, **overrides) -> np.ndarray:
     Returns shape kappa_co.shape + (n,), ascending along the last axis
     (n = 5 for cases 1-3, 4 for cases 4-6).
     """
-    from ..core.stability import eigenvalues
-
     return eigenvalues(example_grasp(case, np.asarray(kappa_co, float), **overrides))
 
 
@@ -374,8 +376,6 @@ def critical_curvature(case: int, lo: float = 1.0, hi: float = 100.0, samples: i
     >>> round(critical_curvature(1), 3) > 40.0
     True
     """
-    from ..errors import UndecidedError
-
     c = critical_crossing(case, lo, hi, samples, **overrides)
     before = [r for r in c.undecided if c.value is None or r[0] < c.value]
     if before:
@@ -393,8 +393,6 @@ def critical_crossing(case: int, lo: float = 1.0, hi: float = 100.0, samples: in
     A :class:`graspstab.core.stability.Crossing`: ``value`` (as critical_curvature returns it) and
     ``undecided``, the (from, to) ranges of kappa_co, 1/m, where the sampled verdict is undecided.
     """
-    from ..core.stability import Crossing, analyze, crossing
-
     k_lo, k_hi = RANGES["kappa_co"][:2]
     try:
         lo, hi = float(lo), float(hi)
@@ -431,7 +429,7 @@ def figure_numbers(case: int, kappa_co=FIGURE_SAMPLES, **overrides) -> str:
     branch 3: sideways shift
              30.00     433.66      2.088       2000     2025.5
     """
-    from .figures import branch_numbers
+    from .figures import branch_numbers  # figures imports this module, and matplotlib: only when asked for
 
     spec = _case(case)
     lo, hi = float(KAPPA_CO[0]), float(KAPPA_CO[-1])

@@ -19,9 +19,10 @@ from typing import NamedTuple
 
 import matplotlib.pyplot as plt
 import numpy as np
-from scipy.optimize import linear_sum_assignment
+from scipy.optimize import brentq, linear_sum_assignment
 
 from ..core.hessians import hessian
+from ..core.text import number
 from ..errors import UsageError
 from . import example as paper
 from . import modes
@@ -159,8 +160,6 @@ def zero_crossings(case: int, kappa_co=None, found: Branches | None = None, **ov
     >>> [f"{c.kappa:.4f}" for c in zero_crossings(4)]
     ['50.0000']
     """
-    from scipy.optimize import brentq
-
     kappa = KAPPA_CO if kappa_co is None else np.asarray(kappa_co, float)
     found = branches(case, kappa, **overrides) if found is None else found
     noise = 1e-12 * np.max(np.abs(found.values), axis=1, keepdims=True)
@@ -271,8 +270,6 @@ def branch_numbers(case: int, kappa_co, **overrides) -> str:
     1e-10 of the largest eigenvalue at that kappa_co) prints as 0; then the zero crossings and
     how many branches are negative where (:func:`unstable_modes`), kappa_co to 4 decimals.
     """
-    from ..core.text import number
-
     kappa = np.asarray(kappa_co, float)
     index = [int(np.argmin(np.abs(KAPPA_CO - k))) for k in kappa]
     if not np.allclose(KAPPA_CO[index], kappa, rtol=0, atol=1e-12):
