@@ -1,8 +1,10 @@
 """Re-execute every notebook of the book in place, top to bottom, in a fresh kernel each.
 
-    python book/execute.py              # every chapter, and the student notebooks
-    python book/execute.py examples     # only book/examples.ipynb
-    python book/execute.py assignments/the_paper   # one Otter master notebook
+    python -m book.execute              # every chapter, and the student notebooks
+    python -m book.execute examples     # only book/examples.ipynb
+    python -m book.execute assignments/the_paper   # one Otter master notebook
+
+(``python book/execute.py ...`` is the same: this script imports nothing of the book.)
 
 The outputs are what nbval (in the tests) compares and what the book
 publishes (execute_notebooks: "off" in _config.yml).  Running it twice in a
@@ -17,6 +19,7 @@ from pathlib import Path
 
 import nbformat
 from nbclient import NotebookClient
+from nbval.plugin import coalesce_streams
 
 BOOK = Path(__file__).resolve().parent
 
@@ -29,8 +32,6 @@ def merge_streams(outputs: list) -> list:
     into the first, so the stored outputs take the same form and the tests can
     rebuild this file from nbval's own run (conftest.py).
     """
-    from nbval.plugin import coalesce_streams
-
     return coalesce_streams(outputs)
 
 

@@ -1,13 +1,13 @@
 """Write the Otter master notebooks of the course assignments from the exercises and their solutions.
 
-    python book/make_assignments.py
+    python -m book.make_assignments
 
 One assignment per part of the book (the captions of _toc.yml) that has exercises, e.g.
 the_paper, with one question per exercise of that part, in the book's order
 (graspstab.book.grading.master_notebook says what a question holds), written twice:
 
 - book/assignments/<part>.ipynb, with the solutions of book/solutions.py, stored executed
-  (book/execute.py), so that nbval shows every test cell passing on the model answers;
+  (book.execute), so that nbval shows every test cell passing on the model answers;
 - graspstab/book/assignments/<part>.ipynb, the package's copy without any solution (each
   answer cell is the starter), from which an installed graspstab releases the assignment
   (`python -m graspstab release the_paper DIR`: the student notebook and the autograder zip)
@@ -20,37 +20,25 @@ An exercise without a solution in book/solutions.py stops it with an error namin
 
 from __future__ import annotations
 
-import importlib.util
 import re
 import sys
 from pathlib import Path
 
 import nbformat
+import yaml
+
+from book import make_exercises, solutions
+from book.execute import execute
+from graspstab.book import grading
+from graspstab.exercises import EXERCISES
 
 BOOK = Path(__file__).resolve().parent
 ASSIGNMENTS = BOOK / "assignments"
 SHIPPED = BOOK.parent / "graspstab" / "book" / "assignments"  # the package's copies, without solutions
-sys.path.insert(0, str(BOOK.parent))
-
-from graspstab.book import grading  # noqa: E402
-from graspstab.exercises import EXERCISES  # noqa: E402
-
-
-def _book_module(name: str):
-    """book/<name>.py as a module (the book's scripts are not a package)."""
-    spec = importlib.util.spec_from_file_location(name, BOOK / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-solutions = _book_module("solutions")
 
 
 def parts() -> dict[str, tuple[str, list[str]]]:
     """``{name: (caption, chapters)}`` for each part of _toc.yml, the name a file stem of the caption."""
-    import yaml
-
     toc = yaml.safe_load((BOOK.parent / "_toc.yml").read_text())
     return {re.sub(r"\W+", "_", part["caption"].lower()).strip("_"):
             (part["caption"], [c["file"].removeprefix("book/") for c in part["chapters"]])
@@ -59,7 +47,7 @@ def parts() -> dict[str, tuple[str, list[str]]]:
 
 def assignments() -> dict[str, tuple[str, list]]:
     """``{name: (title, exercises)}``: the parts of the book that have exercises, each exercise in book order."""
-    order = _book_module("make_exercises").toc_order()
+    order = make_exercises.toc_order()
     found = {}
     for name, (caption, chapters) in parts().items():
         items = sorted((e for e in EXERCISES.values() if e.chapter in chapters), key=lambda e: order.index(e.chapter))
@@ -70,9 +58,9 @@ def assignments() -> dict[str, tuple[str, list]]:
 
 def masters(with_solutions: bool = True) -> dict[str, nbformat.NotebookNode]:
     """The master notebook of each assignment, by name: the book's, with the solutions, or the package's, without."""
-    gen = _book_module("make_exercises")
     given = solutions.checked(EXERCISES) if with_solutions else None
-    return {name: grading.master_notebook(name, title, items, prose=gen.plain, chapters=gen.chapter_title,
+    return {name: grading.master_notebook(name, title, items, prose=make_exercises.plain,
+                                          chapters=make_exercises.chapter_title,
                                           solutions=given)
             for name, (title, items) in assignments().items()}
 
@@ -93,7 +81,6 @@ def main() -> int:
     for folder in (ASSIGNMENTS, SHIPPED):
         folder.mkdir(exist_ok=True)
         _remove_stale(folder, written)
-    execute = _book_module("execute").execute
     for name, nb in written.items():
         nbformat.write(nb, ASSIGNMENTS / f"{name}.ipynb")
         execute(ASSIGNMENTS / f"{name}.ipynb")  # with its solutions: every test cell passes (nbval keeps it so)

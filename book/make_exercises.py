@@ -1,13 +1,13 @@
 """Write the exercises chapter and the student notebooks from the exercises and their solutions.
 
-    python book/make_exercises.py && python book/execute.py
+    python -m book.make_exercises && python -m book.execute
 
 The exercises (statement, starter, checker, points) are graspstab.book.exercises.EXERCISES
 (re-exported as graspstab.exercises); their worked solutions are book/solutions.py, outside
 the package.  book/exercises.ipynb is the book's chapter: every exercise with its solution,
 folded (sphinx-exercise); book/student/<chapter>.ipynb has, for each chapter
 with exercises, the statements and an empty cell per exercise to fill in and
-check.  Both are then executed by book/execute.py (the student notebooks run
+check.  Both are then executed by ``python -m book.execute`` (the student notebooks run
 as they are, each empty cell answering "no answer yet") and verified by
 nbval.  Nothing here is edited by hand: change graspstab/book/exercises.py or
 book/solutions.py and run this again (tests/test_exercises.py fails when they are out of
@@ -16,24 +16,20 @@ step).  An exercise without a solution in book/solutions.py stops it with an err
 
 from __future__ import annotations
 
-import importlib.util
 import re
 import sys
 from pathlib import Path
 
 import nbformat
+import yaml
+
+from graspstab.book import exercises as ex
+from graspstab.exercises import EXERCISES
 
 BOOK = Path(__file__).resolve().parent
 STUDENT = BOOK / "student"
-sys.path.insert(0, str(BOOK.parent))
 
-from graspstab.exercises import EXERCISES  # noqa: E402
-
-_spec = importlib.util.spec_from_file_location("solutions", BOOK / "solutions.py")
-solutions = importlib.util.module_from_spec(_spec)  # book/solutions.py (the book's scripts are not a package)
-_spec.loader.exec_module(solutions)
-
-#: The exercises chapter's sentence on its solutions; the student edition (book/student_edition.py) puts
+#: The exercises chapter's sentence on its solutions; the student edition (book.student_edition) puts
 #: STUDENT_NOTE in its place.
 SOLUTIONS_NOTE = ("Each worked solution is folded below its exercise: open it after trying. {doc}`instructors` "
                   "explains how to build a student edition without them.")
@@ -46,8 +42,6 @@ KERNEL = {"kernelspec": {"display_name": "Python 3", "language": "python", "name
 
 def repository_url() -> str:
     """The repository's address, set in one place: ``repository.url`` in _config.yml ("" while unset)."""
-    import yaml
-
     config = yaml.safe_load((BOOK.parent / "_config.yml").read_text())
     return (config.get("repository") or {}).get("url") or ""
 
@@ -97,8 +91,6 @@ def _notebook(cells, stem: str):
 
 def toc_order() -> list[str]:
     """The chapters' file names in the order of _toc.yml."""
-    import yaml
-
     toc = yaml.safe_load((BOOK.parent / "_toc.yml").read_text())
     return [c["file"].removeprefix("book/") for part in toc["parts"] for c in part["chapters"]]
 
@@ -121,8 +113,6 @@ def _power(x: float) -> str:
 
 def precision_paragraph() -> str:
     """What precision an answer needs and how the checkers' tolerance works (its numbers from the checkers)."""
-    from graspstab.book import exercises as ex
-
     return (
         "**What precision an answer needs.** A checker judges a number at the precision it is given with: it\n"
         "must be right to within half a unit of its last significant figure. A float keeps no trailing zeros,\n"
@@ -139,6 +129,10 @@ def precision_paragraph() -> str:
 
 
 def book_chapter():
+    # the solutions here, not at the top: .ci/set_repository.py loads this file alone, for repository_url and
+    # student_setup, from a copy of the checkout where `book` is not importable
+    from book import solutions
+
     md, code = nbformat.v4.new_markdown_cell, nbformat.v4.new_code_cell
     given = solutions.checked(EXERCISES)
     chapters = by_chapter()
@@ -185,6 +179,8 @@ def write(nb, path: Path) -> None:
 
 
 def main() -> int:
+    from book import solutions  # as in book_chapter
+
     try:
         chapter = book_chapter()
     except solutions.MissingSolution as exc:

@@ -7,7 +7,7 @@ built from, so that neither the installed package nor the student edition holds 
 ``code``, which ends by printing ``check(id, answer)`` and runs with ``check`` and
 ``exercises`` (graspstab.exercises) defined, as the chapter's setup cell defines them.
 
-Read by book/make_exercises.py (the chapter), book/make_assignments.py (the Otter master
+Read by book.make_exercises (the chapter), book.make_assignments (the Otter master
 notebooks), book/instructors.ipynb and the tests.  :func:`checked` fails, naming them, when an
 exercise has no solution here or a solution names no exercise.
 """

@@ -1,7 +1,7 @@
 """Build the student edition of the book: the same book with every solution left out.
 
-    python book/student_edition.py              # writes _build/student/_build/html
-    python book/student_edition.py --out DIR    # writes DIR/_build/html
+    python -m book.student_edition              # writes _build/student/_build/html
+    python -m book.student_edition --out DIR    # writes DIR/_build/html
 
 It copies the book's sources into _build/student/source (DIR/source), without the files
 that hold solutions (book/solutions.py, the master notebooks of book/assignments/) and
@@ -20,7 +20,6 @@ every line and sentence of every solution.
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import re
 import shutil
 import subprocess
@@ -30,6 +29,8 @@ from pathlib import Path
 import nbformat
 import yaml
 
+from book import make_exercises
+
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "_build" / "student"
 SOURCES = ("_config.yml", "_toc.yml", "references.bib", "book")
@@ -37,13 +38,6 @@ SOURCES = ("_config.yml", "_toc.yml", "references.bib", "book")
 WITH_SOLUTIONS = ("solutions.py", "assignments", "instructors.ipynb", "__pycache__", ".ipynb_checkpoints")
 #: The pages the student edition leaves out (their files are among WITH_SOLUTIONS).
 LEFT_OUT = ("book/instructors",)
-
-
-def _make_exercises():
-    spec = importlib.util.spec_from_file_location("make_exercises", ROOT / "book" / "make_exercises.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 def without_solutions(nb, note: tuple[str, str] | None = None):
@@ -110,8 +104,8 @@ def main(argv: list[str] | None = None) -> int:
     (source / "_config.yml").write_text(yaml.safe_dump(student_config(), sort_keys=False))
     (source / "_toc.yml").write_text(yaml.safe_dump(student_toc(), sort_keys=False))
     chapter = source / "book" / "exercises.ipynb"
-    gen = _make_exercises()
-    nb = without_solutions(nbformat.read(chapter, as_version=4), (gen.SOLUTIONS_NOTE, gen.STUDENT_NOTE))
+    nb = without_solutions(nbformat.read(chapter, as_version=4),
+                           (make_exercises.SOLUTIONS_NOTE, make_exercises.STUDENT_NOTE))
     nbformat.write(nb, chapter)
     for page in sorted((source / "book").rglob("*.ipynb")):
         text = page.read_text()

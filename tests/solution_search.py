@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import functools
 import html
-import importlib.util
+import importlib
 import inspect
 import io
 import json
@@ -40,11 +40,8 @@ BOOK = ROOT / "book"
 
 
 def book_module(name: str):
-    """book/<name>.py as a module (the book's scripts are not a package)."""
-    spec = importlib.util.spec_from_file_location(name, BOOK / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    """The module ``book.<name>`` (book/<name>.py: the book's scripts are a package, run with python -m)."""
+    return importlib.import_module(f"book.{name}")
 
 
 solutions = book_module("solutions")

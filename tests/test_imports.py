@@ -53,6 +53,21 @@ def test_analyze_command_loads_neither_pandas_nor_matplotlib(tmp_path, grasp_fil
     assert not loaded & set(HEAVY), sorted(loaded & set(HEAVY))
 
 
+def test_simulate_command_loads_neither_pandas_nor_matplotlib(tmp_path):
+    """The dynamics follow eigenvalue branches with the figures' function, not with their drawing."""
+    moving = tmp_path / "moving.json"
+    r = subprocess.run([sys.executable, "-m", "graspstab", "example", "--case", "2", "--kappa-co", "70", "--inertia"],
+                       capture_output=True, text=True, cwd=ROOT, check=True)
+    moving.write_text(r.stdout)
+    code = (f"import sys, runpy\nsys.argv = ['graspstab', 'simulate', {str(moving)!r}, '--nudge', '1e-5,0,0,0,0',"
+            " '--time', '0.01', '--json']\n"
+            "try:\n    runpy.run_module('graspstab', run_name='__main__')\n"
+            "except SystemExit as exc:\n    assert exc.code == 0, exc.code\n")
+    loaded = _loaded(code, tmp_path)
+    assert "scipy" in loaded  # the motion was integrated
+    assert not loaded & set(HEAVY), sorted(loaded & set(HEAVY))
+
+
 def test_table1_command_does_load_pandas_so_the_probe_can_see_it(tmp_path):
     """The counter-check: the same probe on a command that needs pandas finds it."""
     code = ("import sys, runpy\nsys.argv = ['graspstab', 'table1', '--format', 'csv']\n"

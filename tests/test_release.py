@@ -67,14 +67,14 @@ def test_the_shipped_masters_are_written_from_the_one_source_and_hold_no_solutio
 
 
 def test_an_exercise_without_a_solution_stops_the_generators_naming_it(monkeypatch, capsys):
-    gen = book_module("make_assignments")
-    monkeypatch.delitem(gen.solutions.SOLUTIONS, "eq11a")
-    assert gen.main() == 2
+    with monkeypatch.context() as m:  # both generators read the one module book.solutions
+        m.delitem(solutions.SOLUTIONS, "eq11a")
+        assert book_module("make_assignments").main() == 2
     err = capsys.readouterr().err
     assert err == "make_assignments.py: error: no solution in book/solutions.py for exercise(s) eq11a\n"
     ex = book_module("make_exercises")
-    monkeypatch.delitem(ex.solutions.SOLUTIONS, "fd-hessian")
-    monkeypatch.setitem(ex.solutions.SOLUTIONS, "no-such-exercise", ex.solutions.SOLUTIONS["eq11a"])
+    monkeypatch.delitem(solutions.SOLUTIONS, "fd-hessian")
+    monkeypatch.setitem(solutions.SOLUTIONS, "no-such-exercise", solutions.SOLUTIONS["eq11a"])
     assert ex.main() == 2
     assert capsys.readouterr().err == (
         "make_exercises.py: error: no solution in book/solutions.py for exercise(s) fd-hessian; "

@@ -72,9 +72,9 @@ def test_the_search_reads_html_json_and_the_search_index(tmp_path):
 # -- the editions -----------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def student_site(built_book, tmp_path_factory):
-    """``python book/student_edition.py --out DIR``, after the full edition (built_book clears _build)."""
+    """``python -m book.student_edition --out DIR``, after the full edition (built_book clears _build)."""
     out = tmp_path_factory.mktemp("student")
-    r = subprocess.run([sys.executable, str(BOOK / "student_edition.py"), "--out", str(out)],
+    r = subprocess.run([sys.executable, "-m", "book.student_edition", "--out", str(out)],
                        capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 0, (r.stdout + r.stderr)[-3000:]
     assert "WARNING" not in r.stdout + r.stderr

@@ -1,8 +1,9 @@
 """The paper's numerical example, section 5: eqs (31)-(35), Table 1, Figures 5-10, its claims.
 
 ``example`` builds the example grasp and Table 1; ``figures`` draws Figures
-5-10 (imported on its own: it needs matplotlib); ``modes`` names the motion
-of an eigenvector; ``claims`` checks every statement of section 5 on the example.
+5-10 (imported on its own; matplotlib only when a figure is drawn: its eigenvalue branches need
+numpy alone); ``modes`` names the motion of an eigenvector; ``claims`` checks every statement of
+section 5 on the example (its tables are pandas DataFrames: ``graspstab[tables]``).
 """
 
 from .example import (

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-import matplotlib.pyplot as plt
 import numpy as np
 from scipy.optimize import brentq, linear_sum_assignment
 
@@ -220,6 +219,8 @@ def eigenvalue_figure(case: int, kappa_co=None, reading: str = "branches", **ove
     lo, hi = float(kappa[0]), float(kappa[-1])
     critical = paper.critical_curvature(case, lo, hi, **overrides)
     # the panels one above the other, so that the figure reads at the width of a page
+    import matplotlib.pyplot as plt  # matplotlib only when a figure is drawn: the branches need numpy alone
+
     fig, axes = plt.subplots(2, 1, figsize=(8.0, 8.6), facecolor="white", layout="constrained", sharex=True)
     for ax, panel in zip(axes, "ab", strict=True):
         ax.set_facecolor("white")
@@ -297,6 +298,8 @@ def finger_curvature_figure(sweep, bands=()):
     ``sweep`` is a :func:`graspstab.paper.claims.finger_curvature_sweep`; each of
     ``bands`` is (lo, hi, label), a range of kappa_c shaded.  Returns the Figure.
     """
+    import matplotlib.pyplot as plt  # as in eigenvalue_figure
+
     fig, ax = plt.subplots(figsize=(9.0, 4.2), facecolor="white", layout="constrained")
     ax.set_facecolor("white")
     for (lo, hi, label), shade in zip(bands, ("0.85", "0.7"), strict=False):
