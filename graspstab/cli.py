@@ -548,12 +548,13 @@ EXTRA_OF = {"matplotlib": "plot", "PIL": "plot", "contourpy": "plot", "pandas": 
 
 def _missing_part(who: str, exc: ModuleNotFoundError, args=None) -> int:
     """A command that needs an optional part which is not installed: one line naming the extra to install."""
-    extra = EXTRA_OF.get((exc.name or "").partition(".")[0])
+    module = (exc.name or "").partition(".")[0]
+    extra = EXTRA_OF.get(module)
     if extra is None:  # not an optional part: graspstab itself is broken
         if args is None:
             raise exc
         return _internal_error(args, exc)
-    sys.stderr.write(f"{who}: error: needs {exc.name}, which is not installed: "
+    sys.stderr.write(f"{who}: error: needs {module}, which is not installed: "
                      f"pip install \"graspstab[{extra}]\"\n")
     return 2
 

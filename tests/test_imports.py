@@ -74,3 +74,19 @@ def test_table1_command_does_load_pandas_so_the_probe_can_see_it(tmp_path):
             "try:\n    runpy.run_module('graspstab', run_name='__main__')\n"
             "except SystemExit as exc:\n    assert exc.code == 0, exc.code\n")
     assert "pandas" in _loaded(code, tmp_path)
+
+
+@pytest.mark.parametrize(("blocked", "args", "extra"), [
+    ("pandas", ["table1"], "tables"),
+    ("matplotlib", ["figures", "--out", "FIGURES"], "plot"),
+])
+def test_a_command_whose_extra_is_missing_says_in_one_line_which_extra_to_install(tmp_path, blocked, args, extra):
+    """An install without the extra, imitated by blocking its module (None in sys.modules)."""
+    args = [str(tmp_path / "figures") if a == "FIGURES" else a for a in args]
+    code = (f"import sys\nsys.modules[{blocked!r}] = None\nsys.argv = ['graspstab', *{args!r}]\n"
+            "from graspstab.cli import main\nsys.exit(main())\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path,
+                       env={**os.environ, "PYTHONPATH": str(ROOT)}, timeout=300)
+    assert r.returncode == 2 and r.stdout == ""
+    assert r.stderr == (f"graspstab {args[0]}: error: needs {blocked}, which is not installed: "
+                        f'pip install "graspstab[{extra}]"\n')

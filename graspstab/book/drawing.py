@@ -613,7 +613,7 @@ def finger_shift_drawing(kappa_co: float = 30.0, zeta: float = 0.5):
 
 def box_drawing(case: int = 2, **overrides):
     """The box grasp drawn to scale with the boxes' outlines (graspstab.book.drawing.draw_grasp)."""
-    from ..design.boxes import BOX_CASES, box_outline, box_pair
+    from ..design.boxes import BOX_CASES, box_outline, box_pair  # boxes imports pandas: only for this drawing
 
     outline = box_outline(**overrides)
     fig = draw_grasp(box_pair(case, **overrides), outlines={0: outline, 1: outline})
