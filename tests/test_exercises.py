@@ -1,7 +1,6 @@
 """Exercises: every checker with a right and a wrong answer; the chapter and student notebooks in step."""
 
 import contextlib
-import importlib.util
 import io
 import json
 import math
@@ -13,6 +12,7 @@ import numpy as np
 import pytest
 
 import graspstab as gs
+from book import make_exercises, solutions  # the worked solutions, with the book (not in the package)
 from graspstab import exercises, paper
 from graspstab.core import hessians
 from graspstab.core.grasp_file import dumps
@@ -21,9 +21,6 @@ from graspstab.exercises import EXERCISES, check
 
 ROOT = Path(__file__).resolve().parents[1]
 BOOK = ROOT / "book"
-_spec = importlib.util.spec_from_file_location("solutions", BOOK / "solutions.py")
-solutions = importlib.util.module_from_spec(_spec)  # the worked solutions, with the book (not in the package)
-_spec.loader.exec_module(solutions)
 SOLUTIONS = solutions.SOLUTIONS
 
 # A wrong answer for each exercise, of the right kind (typed here, not taken from the code).
@@ -310,10 +307,7 @@ def test_the_books_fewer_figures_of_an_exercise_that_asks_for_more_are_told_how_
 
 
 def _generator():
-    spec = importlib.util.spec_from_file_location("make_exercises", BOOK / "make_exercises.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return make_exercises
 
 
 def _sources(nb):
@@ -323,7 +317,7 @@ def _sources(nb):
 def test_the_chapter_and_the_student_notebooks_are_written_from_the_one_source():
     gen = _generator()
     committed = nbformat.read(BOOK / "exercises.ipynb", as_version=4)
-    assert _sources(committed) == _sources(gen.book_chapter()), "run python book/make_exercises.py"
+    assert _sources(committed) == _sources(gen.book_chapter()), "run python -m book.make_exercises"
     chapters = gen.by_chapter()
     assert sorted(p.stem for p in (BOOK / "student").glob("*.ipynb")) == sorted(chapters)
     for chapter, items in chapters.items():

@@ -6,7 +6,7 @@ scores are derived from the exercises' points, never copied from a run.
 """
 
 import csv
-import importlib.util
+import importlib
 import json
 import os
 import re
@@ -30,10 +30,7 @@ MASTERS = BOOK / "assignments"
 
 
 def _book_module(name):
-    spec = importlib.util.spec_from_file_location(name, BOOK / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return importlib.import_module(f"book.{name}")
 
 
 def _generator():
@@ -64,7 +61,7 @@ def _model_answers():
 def test_master_notebooks_are_written_from_the_one_source():
     gen = _generator()
     written = gen.masters()
-    assert sorted(p.stem for p in MASTERS.glob("*.ipynb")) == sorted(written), "run python book/make_assignments.py"
+    assert sorted(p.stem for p in MASTERS.glob("*.ipynb")) == sorted(written), "run python -m book.make_assignments"
     for name, nb in written.items():
         stored = nbformat.read(MASTERS / f"{name}.ipynb", as_version=4)
         assert [(c.cell_type, c.source) for c in stored.cells] == [(c.cell_type, c.source) for c in nb.cells], name

@@ -53,7 +53,7 @@ def model_submission(student: Path, name: str, path: Path) -> None:
 def test_the_shipped_masters_are_written_from_the_one_source_and_hold_no_solution():
     written = make_assignments.masters(with_solutions=False)
     assert grading.shipped() == sorted(written) == ["beyond_the_paper", "the_paper"], \
-        "run python book/make_assignments.py"
+        "run python -m book.make_assignments"
     for name, nb in written.items():
         stored = nbformat.read(grading.MASTERS / f"{name}.ipynb", as_version=4)
         assert [(c.cell_type, c.source) for c in stored.cells] == [(c.cell_type, c.source) for c in nb.cells], name
