@@ -482,7 +482,7 @@ def cmd_simulate(args) -> int:
         import matplotlib  # matplotlib only when an animation is asked for
 
         matplotlib.use("Agg")
-        from .book import animation
+        from .book import animation  # after the backend is chosen: it draws with matplotlib
 
         size = float(np.max(motion.size))
         magnify = max(1.0, float(np.round(2e-3 / size))) if size > 0 else 1.0
