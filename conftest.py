@@ -1,6 +1,7 @@
-"""Shared by the tests: the built book (a session fixture), and one execution of each notebook for two checks.
+"""One execution of each notebook (book/*.ipynb) for two checks.
 
-The book is built once per session (``built_book``) and served locally (``site``) for every browser test.
+(The built book, a session fixture for the browser tests, is in tests/conftest.py; what the tests
+share besides fixtures is in tests/helpers.py.)
 
 One execution of each notebook serves two checks: nbval's, and "re-executing changes no byte".
 nbval runs every notebook top to bottom in a fresh kernel and compares each cell's outputs with the
@@ -16,55 +17,10 @@ rather than from a second execution.
 
 from __future__ import annotations
 
-import functools
-import http.server
-import shutil
-import subprocess
-import sys
-import threading
 from pathlib import Path
 
 import nbformat
 import pytest
-
-ROOT = Path(__file__).resolve().parent
-BUILD = ROOT / "_build"
-HTML = BUILD / "html"
-JUPYTER_BOOK = [sys.executable, "-c", "import sys; from jupyter_book.cli.main import main; sys.exit(main())"]
-#: The paper's 40 equation labels: (1)-(37) with 6.a/b, 11.a/b and 17.a/b in place of 6, 11, 17.
-PAPER_LABELS = sorted([str(n) for n in range(1, 38) if n not in (6, 11, 17)]
-                      + ["6.a", "6.b", "11.a", "11.b", "17.a", "17.b"])
-#: Debian's chromium (.ci/run installs it), driven by playwright, and how the browser tests start it.
-CHROMIUM = "/usr/bin/chromium"
-CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync"]
-
-
-# -- the built book, once per test session (tests/test_book.py, tests/test_dynamics_page.py) ------------------
-@pytest.fixture(scope="session")
-def built_book():
-    """A clean `jupyter-book build . -W -n --keep-going`, once per test session."""
-    shutil.rmtree(BUILD, ignore_errors=True)
-    r = subprocess.run(JUPYTER_BOOK + ["build", ".", "-W", "-n", "--keep-going"], capture_output=True,
-                       text=True, cwd=ROOT)
-    return r
-
-
-class _Quiet(http.server.SimpleHTTPRequestHandler):
-    def log_message(self, *args):
-        pass
-
-
-@pytest.fixture(scope="session")
-def site(built_book):
-    assert built_book.returncode == 0
-    handler = functools.partial(_Quiet, directory=str(HTML))
-    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
-    thread = threading.Thread(target=server.serve_forever, daemon=True)
-    thread.start()
-    yield f"http://127.0.0.1:{server.server_address[1]}"
-    server.shutdown()
-
 
 # -- one execution of each notebook, two checks ---------------------------------------------------------
 

@@ -19,8 +19,7 @@ from urllib.parse import urlparse
 
 import nbformat
 import pytest
-
-from conftest import CHROMIUM, CHROMIUM_ARGS, PAPER_LABELS
+from helpers import CHROMIUM, CHROMIUM_ARGS, PAPER_LABELS
 
 ROOT = Path(__file__).resolve().parents[1]
 BOOK = ROOT / "book"

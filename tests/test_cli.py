@@ -9,18 +9,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from helpers import run
+from numpy.testing import assert_allclose
 
 import graspstab as gs
 from graspstab import cli, paper
-
-
-def run(capsys, *argv):
-    try:
-        code = cli.main(list(argv))
-    except SystemExit as exc:  # argparse's usage errors
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def test_example_then_analyze_json_agrees_with_the_api(tmp_path, capsys):
@@ -32,8 +25,8 @@ def test_example_then_analyze_json_agrees_with_the_api(tmp_path, capsys):
     result = json.loads(out)
     assert code == 0 and set(result) == {"hessian", "eigenvalues", "gradient", "stable", "reason"}
     g = paper.example_grasp(2, 30.0)
-    assert np.allclose(result["hessian"], gs.hessian(g), rtol=1e-12, atol=1e-12)
-    assert np.allclose(result["eigenvalues"], gs.eigenvalues(g), rtol=1e-12)
+    assert_allclose(result["hessian"], gs.hessian(g), rtol=1e-12, atol=1e-12)
+    assert_allclose(result["eigenvalues"], gs.eigenvalues(g), rtol=1e-12, atol=1e-8)
     assert len(result["gradient"]) == 5 and result["stable"] is True
     assert result["reason"].startswith("stable")
 

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from numpy.testing import assert_allclose
 
 import graspstab as gs
 from graspstab import paper
@@ -227,7 +228,7 @@ def test_rolling_objects_hessian_is_A_H_A_T(random_set):
         sliding = Grasp(g.objects, object_friction=False)
         rolling = Grasp(g.objects, object_friction=True)
         expected = hessians.A @ gs.hessian(sliding) @ hessians.A.T
-        assert np.allclose(gs.hessian(rolling), expected, rtol=1e-12, atol=1e-12 * np.abs(expected).max())
+        assert_allclose(gs.hessian(rolling), expected, rtol=1e-12, atol=1e-12 * np.abs(expected).max())
 
 
 def test_one_finger_grasp_matches_brute_force():

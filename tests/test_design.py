@@ -3,6 +3,7 @@
 import matplotlib
 import numpy as np
 import pytest
+from numpy.testing import assert_allclose
 
 import graspstab as gs
 from graspstab import design, paper
@@ -42,7 +43,7 @@ def looped(case, xname, xs, yname, ys, fn=None, **fixed):
 def test_map_equals_the_eigenvalues_of_each_grasp(case):
     Z = design.stability_map(case, ("kappa_co", KAPPA), ("phi", PHI))
     assert Z.shape == (PHI.size, KAPPA.size)
-    assert np.allclose(Z, looped(case, "kappa_co", KAPPA, "phi", PHI), rtol=1e-10, atol=1e-10, equal_nan=True)
+    assert_allclose(Z, looped(case, "kappa_co", KAPPA, "phi", PHI), rtol=1e-10, atol=1e-10, equal_nan=True)
 
 
 @pytest.mark.parametrize("xname, yname, fixed", [
@@ -55,8 +56,7 @@ def test_any_two_parameters_make_a_map(xname, yname, fixed):
     ys = np.linspace(max(lo, 1.0) if yname == "kappa_co" else lo, hi, 3)
     for case in (2, 4):
         Z = design.stability_map(case, (xname, xs), (yname, ys), **fixed)
-        assert np.allclose(Z, looped(case, xname, xs, yname, ys, **fixed), rtol=1e-10, atol=1e-10,
-                           equal_nan=True)
+        assert_allclose(Z, looped(case, xname, xs, yname, ys, **fixed), rtol=1e-10, atol=1e-10, equal_nan=True)
 
 
 def test_rows_are_y_and_columns_x():
@@ -82,7 +82,7 @@ def test_nan_exactly_where_kappa_co_is_zero_or_condition_20_fails():
         expected = (kappa[:, None] == 0) | condition_20_fails(case, k[None, :], 3.0)
         assert np.array_equal(np.isnan(Z), expected), case
         ok = ~expected
-        assert np.allclose(Z[ok], looped(case, "k", k, "kappa_co", kappa)[ok], rtol=1e-10)
+        assert_allclose(Z[ok], looped(case, "k", k, "kappa_co", kappa)[ok], rtol=1e-10, atol=1e-8)
 
 
 def test_the_edge_of_condition_20_is_blank_not_an_error():
@@ -98,8 +98,8 @@ def test_the_edge_of_condition_20_is_blank_not_an_error():
 
 def test_unit_free_measure_is_the_margin_with_the_same_sign_and_blanks():
     Z = design.stability_map(2, ("kappa_co", KAPPA), ("phi", PHI), measure="unit-free")
-    assert np.allclose(Z, looped(2, "kappa_co", KAPPA, "phi", PHI, fn=unit_free_margin), rtol=1e-9,
-                       atol=1e-12, equal_nan=True)
+    assert_allclose(Z, looped(2, "kappa_co", KAPPA, "phi", PHI, fn=unit_free_margin), rtol=1e-9, atol=1e-12,
+                    equal_nan=True)
     lam = design.stability_map(2, ("kappa_co", KAPPA), ("phi", PHI))
     assert np.array_equal(np.isnan(Z), np.isnan(lam))
     assert np.array_equal(np.sign(Z[~np.isnan(Z)]), np.sign(lam[~np.isnan(lam)]))
@@ -140,7 +140,7 @@ def test_boundary_along_kappa_co_is_critical_curvature_for_each_phi(case):
     phis = np.array([0.5, 0.8, np.pi / 3, 1.2])
     b = design.boundary(case, ("kappa_co", np.linspace(1.0, 100.0, 2001)), ("phi", phis))
     expected = [paper.critical_curvature(case, 1.0, 100.0, phi=p) for p in phis]
-    assert np.allclose(b, [np.nan if e is None else e for e in expected], rtol=0, atol=1e-8, equal_nan=True)
+    assert_allclose(b, [np.nan if e is None else e for e in expected], rtol=0, atol=1e-8, equal_nan=True)
 
 
 @pytest.mark.parametrize("case", [1, 2, 5])
@@ -148,7 +148,7 @@ def test_boundary_along_kappa_co_is_critical_curvature_for_each_f_x(case):
     fx = np.array([1.0, 2.0, 3.0, 4.0])
     b = design.boundary(case, ("kappa_co", np.linspace(1.0, 100.0, 2001)), ("f_x", fx))
     expected = [paper.critical_curvature(case, 1.0, 100.0, f_x=f) for f in fx]
-    assert np.allclose(b, [np.nan if e is None else e for e in expected], rtol=0, atol=1e-8, equal_nan=True)
+    assert_allclose(b, [np.nan if e is None else e for e in expected], rtol=0, atol=1e-8, equal_nan=True)
     assert np.count_nonzero(np.isfinite(b)) >= 2
 
 

@@ -10,6 +10,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 from matplotlib.colors import to_rgba
+from numpy.testing import assert_allclose
 
 from graspstab import paper
 from graspstab.book import drawing
@@ -81,10 +82,10 @@ def test_each_fingertip_touches_the_object_arc_at_the_contact(grasp, figures):
         # and where the paper's frames put it: Sigma_cij at coi p_cij - coi c_coi, contact 1/kc along n
         frame = finger_frame(grasp, i, finger)
         sigma_c = (frame.co_p_c - frame.obj.co_c_co) * MM
-        assert np.allclose(arc_centre, sigma_c, atol=1e-9 * MM)
-        assert np.allclose(contact, sigma_c + frame.co_R_c[:, 0] * MM / kc, atol=1e-9 * MM)
-        assert np.allclose(drawn[f"frame:c{name}:x"][0], sigma_c, atol=1e-9)
-        assert np.allclose(drawn[f"frame:f{name}:x"][0], sigma_c + frame.co_R_c @ frame.c_p_f * MM, atol=1e-9)
+        assert_allclose(arc_centre, sigma_c, rtol=1e-5, atol=1e-9 * MM)
+        assert_allclose(contact, sigma_c + frame.co_R_c[:, 0] * MM / kc, rtol=1e-5, atol=1e-9 * MM)
+        assert_allclose(drawn[f"frame:c{name}:x"][0], sigma_c, rtol=1e-5, atol=1e-9)
+        assert_allclose(drawn[f"frame:f{name}:x"][0], sigma_c + frame.co_R_c @ frame.c_p_f * MM, rtol=1e-5, atol=1e-9)
         # the spring starts at the fingertip (its centre when convex) and runs out along the normal
         spring = drawn[f"spring:{name}"]
         out = spring[np.isfinite(spring[:, 0])] - contact
@@ -99,12 +100,14 @@ def test_the_objects_touch_at_the_origin_of_sigma_c(grasp, figures):
     k1, k2 = (float(o.contact.curvature) for o in grasp.objects)
     (c1, r1), (c2, r2) = fit_circle(drawn["object_arc:1"]), fit_circle(drawn["object_arc:2"])
     assert r1 == pytest.approx(MM / abs(k1), rel=1e-9) and r2 == pytest.approx(MM / abs(k2), rel=1e-9)
-    assert np.allclose(c1, [-MM / k1, 0.0], atol=1e-9) and np.allclose(c2, [MM / k2, 0.0], atol=1e-9)
+    assert_allclose(c1, [-MM / k1, 0.0], rtol=1e-5, atol=1e-9)
+    assert_allclose(c2, [MM / k2, 0.0], rtol=1e-5, atol=1e-9)
     for arc in (drawn["object_arc:1"], drawn["object_arc:2"]):
         assert np.min(np.hypot(*arc.T)) < 1e-9  # both arcs pass through the origin
-    assert np.allclose(drawn["contact:objects"], 0.0)
-    assert np.allclose(drawn["frame:c:x"], [[0.0, 0.0], [MM * drawing._scene_size(grasp), 0.0]])
-    assert np.allclose(drawn["frame:co1:x"][0], c1) and np.allclose(drawn["frame:co2:x"][0], c2)
+    assert_allclose(drawn["contact:objects"], 0.0, rtol=1e-5, atol=1e-8)
+    assert_allclose(drawn["frame:c:x"], [[0.0, 0.0], [MM * drawing._scene_size(grasp), 0.0]], rtol=1e-5, atol=1e-8)
+    assert_allclose(drawn["frame:co1:x"][0], c1, rtol=1e-5, atol=1e-8)
+    assert_allclose(drawn["frame:co2:x"][0], c2, rtol=1e-5, atol=1e-8)
 
 
 @pytest.mark.parametrize("grasp", GRASPS)
@@ -123,8 +126,8 @@ def test_sigma_oi_keeps_its_distances_to_the_object_contacts(grasp, figures):
         # written with the drawn axes of Sigma_oi, the object's normal at the contact between the
         # objects points along +x (object 1) or -x (object 2): Sigma_c's x axis runs from 1 to 2, eq (2)
         axes = np.column_stack([x_tip - origin, y_tip - origin]) / np.hypot(*(x_tip - origin))
-        assert np.allclose(axes.T @ axes, np.eye(2), atol=1e-9)
-        assert np.allclose(axes @ obj.contact.normal, [1.0 if i == 0 else -1.0, 0.0], atol=1e-9)
+        assert_allclose(axes.T @ axes, np.eye(2), rtol=1e-5, atol=1e-9)
+        assert_allclose(axes @ obj.contact.normal, [1.0 if i == 0 else -1.0, 0.0], rtol=1e-5, atol=1e-9)
 
 
 def test_example_frames_and_virtual_circles_are_those_of_eqs_31_to_33(figures):
@@ -132,14 +135,18 @@ def test_example_frames_and_virtual_circles_are_those_of_eqs_31_to_33(figures):
     figures.append(fig)
     ax = fig.axes[0]
     drawn = by_gid(ax)
-    assert np.allclose(drawn["frame:o1:x"][0], [-20.0, 0.0]) and np.allclose(drawn["frame:o2:x"][0], [20.0, 0.0])
-    assert np.allclose(drawn["frame:co1:x"][0], [-MM / 30, 0.0]) and np.allclose(drawn["frame:co2:x"][0], [MM / 30, 0])
+    assert_allclose(drawn["frame:o1:x"][0], [-20.0, 0.0], rtol=1e-5, atol=1e-8)
+    assert_allclose(drawn["frame:o2:x"][0], [20.0, 0.0], rtol=1e-5, atol=1e-8)
+    assert_allclose(drawn["frame:co1:x"][0], [-MM / 30, 0.0], rtol=1e-5, atol=1e-8)
+    assert_allclose(drawn["frame:co2:x"][0], [MM / 30, 0], rtol=1e-5, atol=1e-8)
     for i, names in ((1, ("11", "12")), (2, ("23", "24"))):
         centre, radius = fit_circle(drawn[f"virtual_circle:{i}"])
-        assert np.allclose(centre, drawn[f"frame:o{i}:x"][0]) and radius == pytest.approx(20.0)
+        assert_allclose(centre, drawn[f"frame:o{i}:x"][0], rtol=1e-5, atol=1e-8)
+        assert radius == pytest.approx(20.0)
         for name in names:
             assert np.hypot(*(drawn[f"contact:{name}"][0] - centre)) == pytest.approx(20.0)
-    assert np.allclose(drawn["contact:11"][0], [-20.0 + 20 * np.cos(2 * np.pi / 3), 20 * np.sin(2 * np.pi / 3)])
+    assert_allclose(drawn["contact:11"][0], [-20.0 + 20 * np.cos(2 * np.pi / 3), 20 * np.sin(2 * np.pi / 3)],
+                    rtol=1e-5, atol=1e-8)
     labels = {t.get_text() for t in ax.texts}
     expected = {"c", "co1", "co2", "o1", "o2"} | {f"{k}{n}" for k in "cf" for n in ("11", "12", "23", "24")}
     assert {rf"$\Sigma_{{{name}}}$" for name in expected} <= labels
@@ -184,14 +191,14 @@ def test_alpha_1_and_2_shift_every_point_of_both_objects(k, shift, figures):
     fig = drawing.motions_drawing()
     figures.append(fig)
     for before, after in before_after(fig.axes[k]).values():
-        assert np.allclose(after - before, shift, atol=1e-9)
+        assert_allclose(after - before, np.broadcast_to(shift, before.shape), rtol=1e-5, atol=1e-9)
 
 
 def test_alpha_3_turns_both_objects_about_sigma_c(figures):
     fig = drawing.motions_drawing()
     figures.append(fig)
     for before, after in before_after(fig.axes[2]).values():
-        assert np.allclose(after, before @ rot(0.3).T, atol=1e-9)
+        assert_allclose(after, before @ rot(0.3).T, rtol=1e-5, atol=1e-9)
 
 
 @pytest.mark.parametrize("k", [3, 4])
@@ -202,14 +209,14 @@ def test_alpha_4_and_5_turn_one_object_about_its_contact_circle_centre(k, figure
     shapes = before_after(fig.axes[k])
     for name, (before, after) in shapes.items():
         if name.startswith(f"{still}:"):
-            assert np.allclose(after, before)  # the other object did not move
+            assert_allclose(after, before, rtol=1e-5, atol=1e-8)  # the other object did not move
     centre = shapes[f"{moving}:centre"][0][0]
-    assert np.allclose(shapes[f"{moving}:centre"][1], centre)  # Sigma_coi stays
-    assert np.allclose(centre, [(-1 if moving == 1 else 1) * MM / 30.0, 0.0])
+    assert_allclose(shapes[f"{moving}:centre"][1][0], centre, rtol=1e-5, atol=1e-8)  # Sigma_coi stays
+    assert_allclose(centre, [(-1 if moving == 1 else 1) * MM / 30.0, 0.0], rtol=1e-5, atol=1e-8)
     turn = 30.0 * 0.008  # delta zeta = kappa_co alpha_4 (6.b)
     for name, (before, after) in shapes.items():
         if name.startswith(f"{moving}:"):
-            assert np.allclose(after - centre, (before - centre) @ rot(turn).T, atol=1e-9)
+            assert_allclose(after - centre, (before - centre) @ rot(turn).T, rtol=1e-5, atol=1e-9)
     marker_before, marker_after = shapes[f"{moving}:marker"]
     assert not np.allclose(marker_before, marker_after)  # the turn is visible
 
@@ -218,7 +225,7 @@ def test_motions_take_other_amounts_and_refuse_a_wrong_count(figures):
     fig = drawing.motions_drawing(amounts=[0.001, 0.0, 0.0, 0.0, 0.0])
     figures.append(fig)
     for before, after in before_after(fig.axes[0]).values():
-        assert np.allclose(after - before, (1.0, 0.0))
+        assert_allclose(after - before, np.broadcast_to((1.0, 0.0), before.shape), rtol=1e-5, atol=1e-8)
     assert "1 mm" in fig.axes[0].get_title()
     with pytest.raises(UsageError, match="alpha_1"):
         drawing.motions_drawing(amounts=[0.001, 0.0])
@@ -243,7 +250,8 @@ def test_finger_shift_draws_the_beta_of_eq_21_and_of_eq_17a(kappa_co, zeta, figu
         drawn = by_gid(ax)
         centre = drawn["sigma_c11"][0]
         tip0, tip1 = drawn["before:tip_centre"][0], drawn["after:tip_centre"][0]
-        assert np.allclose(centre, fit_circle(drawn["before:object_circle"])[0])  # Sigma_c11 did not move
+        # Sigma_c11 did not move
+        assert_allclose(centre, fit_circle(drawn["before:object_circle"])[0], rtol=1e-5, atol=1e-8)
         beta = angle_between(tip0 - centre, tip1 - centre)
         assert beta == pytest.approx(float(expected), abs=1e-9)
         assert np.hypot(*(tip1 - centre)) == pytest.approx(MM / float(frame.kappa_t))  # eq (13): 1/kappa~
@@ -260,7 +268,7 @@ def test_finger_shift_draws_the_beta_of_eq_21_and_of_eq_17a(kappa_co, zeta, figu
     assert path_length(drawn["arc:object"]) == pytest.approx(path_length(drawn["arc:fingertip"]), rel=1e-3)
     # sliding: the turn about Sigma_c11 leaves the frictionless fingertip where it was (beta = 0)
     drawn = by_gid(sliding_ax)
-    assert np.allclose(drawn["before:tip_centre"], drawn["after:tip_centre"], atol=1e-9)
+    assert_allclose(drawn["before:tip_centre"], drawn["after:tip_centre"], rtol=1e-5, atol=1e-9)
 
 
 @pytest.mark.parametrize("grasp", random_grasps(4, seed=5))
@@ -268,7 +276,8 @@ def test_turn_about_finger_centre_keeps_sigma_cij_and_turns_by_zeta(grasp):
     for i, _, finger in grasp.fingers:
         frame = finger_frame(grasp, i, finger)
         dx, dzeta = displacement.finger_contact_displacement(drawing.turn_about_finger_centre(0.4, frame), frame)
-        assert np.allclose(dx, 0.0, atol=1e-15) and dzeta == pytest.approx(0.4)
+        assert_allclose(dx, 0.0, rtol=1e-5, atol=1e-15)
+        assert dzeta == pytest.approx(0.4)
 
 
 # -- all drawings: the look --------------------------------------------------------------
@@ -322,7 +331,7 @@ def test_the_hands_fingers_hold_the_springs_and_stay_clear_of_the_objects(case, 
         chain = drawn[f"finger_links:{name}"]  # palm -> knuckle -> the spring's far end
         spring = drawn[f"spring:{name}"]
         coil_end = spring[np.nonzero(np.isnan(spring[:, 0]))[0][0] - 1]
-        assert np.allclose(chain[-1], coil_end, atol=1e-9)
+        assert_allclose(chain[-1], coil_end, rtol=1e-5, atol=1e-9)
         assert chain[0][1] == pytest.approx(top) and palm[:, 0].min() < chain[0][0] < palm[:, 0].max()
         first, second = np.hypot(*(chain[1] - chain[0])), np.hypot(*(chain[2] - chain[1]))
         assert first == pytest.approx(second, rel=1e-9) and chain[1][1] > top  # equal links, knuckle above the palm

@@ -12,9 +12,8 @@ from __future__ import annotations
 
 from urllib.parse import urlparse
 
+from helpers import CHROMIUM, CHROMIUM_ARGS
 from test_book import BENIGN, BUILD
-
-from conftest import CHROMIUM, CHROMIUM_ARGS
 
 
 def test_the_animation_is_on_the_page_and_its_frame_changes_when_played(site):

@@ -9,6 +9,7 @@ Finite differences of the second agree with the first.
 
 import numpy as np
 import pytest
+from numpy.testing import assert_allclose
 
 import graspstab as gs
 from graspstab import paper
@@ -72,8 +73,8 @@ def test_eq_11_is_eq_10_multiplied_out(frames):
         alpha = rng.normal(size=5) * [0.01, 0.01, 0.5, 0.01, 0.01]
         T = dp.finger_contact_transform(alpha, fr)
         dx, dzeta = dp.finger_contact_displacement(alpha, fr)
-        assert np.allclose(T[:2, 2], dx, rtol=0, atol=1e-14)
-        assert np.allclose(T[:2, :2], rot(dzeta), rtol=0, atol=1e-14)
+        assert_allclose(T[:2, 2], dx, rtol=0, atol=1e-14)
+        assert_allclose(T[:2, :2], rot(dzeta), rtol=0, atol=1e-14)
 
 
 def test_eq_6_keeps_the_two_circles_in_contact_for_finite_alpha():
@@ -85,7 +86,7 @@ def test_eq_6_keeps_the_two_circles_in_contact_for_finite_alpha():
     # centres in Sigma_c: object 1's at -1/kappa u1, object 2's at +1/kappa u1, both Sigma_coi parallel
     c1 = -f1.obj.co_c_co + dp.object_contact_displacement(alpha, f1.obj)[0]
     c2 = -f2.obj.co_c_co + dp.object_contact_displacement(alpha, f2.obj)[0]
-    assert np.allclose(np.linalg.norm(c2 - c1, axis=-1), 2 / 37.0, rtol=0, atol=1e-15)
+    assert_allclose(np.linalg.norm(c2 - c1, axis=-1), 2 / 37.0, rtol=0, atol=1e-15)
 
 
 def test_rolling_beta_rolls_without_slipping(frames):

@@ -20,10 +20,9 @@ from urllib.parse import urlparse
 
 import numpy as np
 import pytest
+from helpers import CHROMIUM, CHROMIUM_ARGS
 from numpy.testing import assert_allclose
 from test_book import BENIGN, BUILD, _mathjax_es5, _toc_files
-
-from conftest import CHROMIUM, CHROMIUM_ARGS
 
 pytestmark = pytest.mark.slow
 

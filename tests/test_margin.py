@@ -5,6 +5,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 import scipy.linalg
+from numpy.testing import assert_allclose
 
 import graspstab as gs
 from graspstab import paper
@@ -41,7 +42,7 @@ def test_eigenvalues_change_with_the_unit_of_length_but_the_verdict_does_not(cas
 def test_the_whole_grasp_in_millimetres_has_the_same_unit_free_eigenvalues():
     for g in [paper.example_grasp(2, 30.0), paper.example_grasp(5, 70.0)] + random_grasps(10, seed=6):
         a, b = margin.unit_free_eigenvalues(g), margin.unit_free_eigenvalues(_in_other_units(g, 1000.0))
-        assert np.allclose(a, b, rtol=1e-9, atol=1e-12 * np.max(np.abs(a)))
+        assert_allclose(a, b, rtol=1e-9, atol=1e-12 * np.max(np.abs(a)))
         # while the paper's eigenvalues do change
         assert not np.allclose(gs.eigenvalues(g), gs.eigenvalues(_in_other_units(g, 1000.0)), rtol=1e-3)
 
@@ -50,7 +51,7 @@ def test_unit_free_eigenvalues_solve_the_generalized_problem():
     for g in [paper.example_grasp(c, 30.0) for c in paper.CASES] + random_grasps(10, seed=8):
         H, M = gs.hessian(g), margin.motion_metric(g)
         expected = scipy.linalg.eigh(H, M, eigvals_only=True) / margin.stiffness_scale(g)
-        assert np.allclose(margin.unit_free_eigenvalues(g), expected, rtol=1e-9, atol=1e-12)
+        assert_allclose(margin.unit_free_eigenvalues(g), expected, rtol=1e-9, atol=1e-12)
 
 
 def test_unit_free_eigenvalues_have_the_signs_of_the_hessian():
@@ -81,5 +82,6 @@ def test_as_kappa_co_tends_to_zero_the_parameterisation_degenerates_not_the_gras
 def test_in_units_rewrites_every_length():
     g = random_grasps(1, seed=12)[0]
     mine, theirs = _in_other_units(g, 1000.0), margin.in_units(g, 1e-3)
-    assert mine.to_dict() == theirs.to_dict() or np.allclose(gs.hessian(mine), gs.hessian(theirs), rtol=1e-12)
-    assert np.allclose(margin.unit_free_eigenvalues(theirs), margin.unit_free_eigenvalues(g), rtol=1e-9)
+    if mine.to_dict() != theirs.to_dict():
+        assert_allclose(gs.hessian(mine), gs.hessian(theirs), rtol=1e-12, atol=1e-8)
+    assert_allclose(margin.unit_free_eigenvalues(theirs), margin.unit_free_eigenvalues(g), rtol=1e-9, atol=1e-8)

@@ -3,6 +3,7 @@
 import matplotlib
 import numpy as np
 import pytest
+from numpy.testing import assert_allclose
 
 import graspstab as gs
 from graspstab import errors as gs_errors
@@ -37,7 +38,7 @@ def test_example_geometry_is_eqs_31_to_35():
     assert o1.contact.position.tolist() == [0.02, 0.0] and o2.contact.position.tolist() == [-0.02, 0.0]
     phis = [np.pi - np.pi / 3, np.pi + np.pi / 3, np.pi / 3, -np.pi / 3]
     for (_, _, f), phi in zip(g.fingers, phis, strict=True):
-        assert np.allclose(f.position, 0.02 * np.array([np.cos(phi), np.sin(phi)]), atol=1e-16)
+        assert_allclose(f.position, 0.02 * np.array([np.cos(phi), np.sin(phi)]), rtol=1e-5, atol=1e-16)
         assert f.finger_curvature == 200.0 and f.stiffness.tolist() == [500.0, 500.0]
         assert f.force.tolist() == [3.0, 0.0]
         assert f.curvature == pytest.approx(50.0)  # the reading of the lost Figure 4: the circle r
@@ -222,14 +223,14 @@ def test_overrides_change_the_example():
 def test_sweep_is_one_batched_call_equal_to_a_loop():
     batched = paper.sweep(2, KAPPA[::40])
     looped = np.array([gs.eigenvalues(paper.example_grasp(2, k)) for k in KAPPA[::40]])
-    assert np.allclose(batched, looped, rtol=1e-12, atol=1e-12)
+    assert_allclose(batched, looped, rtol=1e-12, atol=1e-12)
 
 
 def test_batches_of_two_parameters_broadcast():
     g = paper.example_grasp(5, KAPPA[:, None], phi=np.linspace(0.3, 1.5, 7), f_x=2.5)
     assert gs.eigenvalues(g).shape == (KAPPA.size, 7, 4)
     one = g.item((10, 3))
-    assert np.allclose(gs.eigenvalues(one), gs.eigenvalues(g)[10, 3])
+    assert_allclose(gs.eigenvalues(one), gs.eigenvalues(g)[10, 3], rtol=1e-5, atol=1e-8)
 
 
 @pytest.mark.parametrize("case", sorted(paper.CASES))
@@ -253,7 +254,8 @@ def test_eigenvalue_figure_has_a_linear_and_a_signed_log_panel_named_branches_an
     crossings = figures.zero_crossings(case)
     marks = [ln for ln in b.get_lines() if ln.get_gid() == "zero-crossings"]
     if crossings:
-        assert len(marks) == 1 and np.allclose(marks[0].get_xdata(), [c.kappa for c in crossings])
+        assert len(marks) == 1
+        assert_allclose(marks[0].get_xdata(), [c.kappa for c in crossings], rtol=1e-5, atol=1e-8)
     else:
         assert not marks
     assert fig.get_facecolor()[:3] == (1.0, 1.0, 1.0) and a.get_facecolor()[:3] == (1.0, 1.0, 1.0)
@@ -351,8 +353,8 @@ def test_follow_branches_keeps_a_branch_through_a_crossing():
     q, _ = np.linalg.qr(np.random.default_rng(1).normal(size=(3, 3)))
     H = np.einsum("ij,tj,kj->tik", q, np.stack([t, 1.0 - t, np.full_like(t, 5.0)], -1), q)
     found = figures.follow_branches(H)
-    assert np.allclose(found.values, np.stack([t, 1.0 - t, np.full_like(t, 5.0)], -1), atol=1e-12)
-    assert np.allclose(np.sort(found.values, axis=1), found.sorted, atol=0)
+    assert_allclose(found.values, np.stack([t, 1.0 - t, np.full_like(t, 5.0)], -1), rtol=1e-5, atol=1e-12)
+    assert_allclose(np.sort(found.values, axis=1), found.sorted, rtol=1e-5, atol=0)
     assert not np.allclose(found.sorted[:, 0], t)  # the sorted reading turns at the crossing
 
 
@@ -375,7 +377,7 @@ def test_the_sorted_reading_stays_available():
 
     fig = figures.eigenvalue_figure(4, reading="sorted")
     lines = [ln for ln in fig.axes[0].get_lines() if (ln.get_gid() or "").startswith("sorted:")]
-    assert np.allclose(lines[0].get_ydata(), paper.smallest_eigenvalue(4, KAPPA), rtol=1e-12, atol=1e-12)
+    assert_allclose(lines[0].get_ydata(), paper.smallest_eigenvalue(4, KAPPA), rtol=1e-12, atol=1e-12)
     plt.close(fig)
     with pytest.raises(gs_errors.UsageError, match="reading"):
         figures.eigenvalue_figure(4, reading="colours")
@@ -386,10 +388,11 @@ def test_batches_of_any_rank_broadcast_like_a_loop(case):
     """A scalar kappa_co with an array phi, and arrays on different axes, give what a loop gives."""
     phi, kappa, fx = np.linspace(1.0, 1.2, 3), np.linspace(10.0, 90.0, 4), np.linspace(1.0, 5.0, 2)
     one = gs.eigenvalues(paper.example_grasp(case, 30.0, phi=phi))
-    assert np.allclose(one, [gs.eigenvalues(paper.example_grasp(case, 30.0, phi=p)) for p in phi], rtol=1e-12)
+    assert_allclose(one, [gs.eigenvalues(paper.example_grasp(case, 30.0, phi=p)) for p in phi], rtol=1e-12, atol=1e-8)
     two = gs.hessian(paper.example_grasp(case, kappa[None, :], f_x=fx[:, None]))
     loop = [[gs.hessian(paper.example_grasp(case, k, f_x=f)) for k in kappa] for f in fx]
-    assert two.shape == (2, 4) + two.shape[-2:] and np.allclose(two, loop, rtol=1e-12, atol=1e-12)
+    assert two.shape == (2, 4) + two.shape[-2:]
+    assert_allclose(two, loop, rtol=1e-12, atol=1e-12)
 
 
 # -- section 5's comparison in one metric ----------------------------------------------------------

@@ -19,8 +19,7 @@ from pathlib import Path
 import nbformat
 import pytest
 import yaml
-
-from conftest import JUPYTER_BOOK, PAPER_LABELS
+from helpers import JUPYTER_BOOK, PAPER_LABELS
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -26,8 +26,8 @@ import nbformat
 import pytest
 import solution_search
 import yaml
+from helpers import JUPYTER_BOOK
 
-from conftest import JUPYTER_BOOK
 from graspstab.book import grading
 
 ROOT = Path(__file__).resolve().parents[1]

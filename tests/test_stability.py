@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from numpy.testing import assert_allclose
 
 import graspstab as gs
 from graspstab import paper
@@ -59,7 +60,7 @@ def test_non_positive_eigenvalue_gives_its_eigenvector():
     assert a.in_equilibrium and a.sliding_ok and not a.positive_definite
     assert a.reason.startswith("Hessian not positive definite: eigenvalue 1 of 5 is -")
     v = a.eigenvectors[:, 0]
-    assert np.allclose(a.hessian @ v, a.eigenvalues[0] * v, atol=1e-9)
+    assert_allclose(a.hessian @ v, a.eigenvalues[0] * v, rtol=1e-5, atol=1e-9)
     assert f"{v[0]:.4f}"[:5] in a.reason or f"{v[1]:.4f}"[:5] in a.reason
 
 

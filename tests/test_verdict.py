@@ -11,6 +11,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from numpy.testing import assert_allclose
 
 import graspstab as gs
 from graspstab import paper
@@ -143,7 +144,7 @@ def test_an_element_that_cannot_be_analysed_leaves_the_rest_of_the_batch_alone()
     lam = gs.eigenvalues(g)
     assert np.all(np.isnan(lam[1])) and np.all(np.isfinite(lam[[0, 2]]))
     for k in (0, 2):
-        assert np.allclose(lam[k], gs.eigenvalues(paper.example_grasp(1, 30.0, f_x=f_x[k])), rtol=1e-12)
+        assert_allclose(lam[k], gs.eigenvalues(paper.example_grasp(1, 30.0, f_x=f_x[k])), rtol=1e-12, atol=1e-8)
     a = gs.analyze(g)
     assert a.stable.tolist() == [True, False, True]
     assert "condition (20)" in a.reason[1]

@@ -29,6 +29,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import stat
 import sys
 from functools import lru_cache
@@ -36,6 +37,7 @@ from importlib import resources
 from pathlib import Path
 
 import jsonschema
+import numpy as np
 
 from ..errors import GraspError, UsageError, describe
 from .model import Contact, Finger, Grasp, GraspedObject, Inertia
@@ -44,6 +46,10 @@ from .model import Contact, Finger, Grasp, GraspedObject, Inertia
 MAX_FILE_BYTES = 1_000_000
 #: The deepest nesting of lists and objects in a grasp file (a grasp file needs 6: objects[0].fingers[0].position).
 MAX_DEPTH = 16
+#: Text nested deeper than this is refused before the JSON reader sees it, naming no field: how deep that
+#: reader goes differs between Python versions (3.11's stops near 1000 levels, 3.13's goes on), so that the
+#: message for a deep file is the same on each.  Up to this depth the check of the document names the field.
+MAX_TEXT_DEPTH = 100
 #: The most values (numbers, strings, lists, objects ...) in one grasp document.
 MAX_VALUES = 100_000
 #: Schema keywords that state a range: checked (and worded) by the model, see :func:`grasp_from_dict`.
@@ -114,6 +120,17 @@ def _pairs(pairs) -> dict:
             seen.add(key)
         out.duplicates = tuple(twice)
     return out
+
+
+_JSON_STRING = re.compile(r'"[^"\\]*(?:\\.[^"\\]*)*"')
+_NOT_A_BRACKET = re.compile(r"[^][{}]+")
+
+
+def _text_depth(text: str) -> int:
+    """How deep the lists and objects of a JSON text nest (the brackets outside its strings)."""
+    brackets = np.frombuffer(_NOT_A_BRACKET.sub("", _JSON_STRING.sub("", text)).encode(), dtype=np.uint8)
+    steps = np.where((brackets == ord("[")) | (brackets == ord("{")), 1, -1)
+    return int(np.cumsum(steps).max(initial=0))
 
 
 def _check_document(doc) -> None:
@@ -288,6 +305,8 @@ def load_grasp(path_or_dict) -> Grasp:
     text = _read(path)
     if not text.strip():
         raise GraspError("", "is empty (a grasp file is a JSON object)", source)
+    if _text_depth(text) > MAX_TEXT_DEPTH:
+        raise GraspError("", f"nested more than {MAX_DEPTH} levels deep (a grasp file needs 6)", source)
     try:
         doc = json.loads(text, parse_float=_parse_float, parse_int=_parse_int, object_pairs_hook=_pairs)
     except json.JSONDecodeError as exc:
