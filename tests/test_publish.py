@@ -144,7 +144,9 @@ def test_workflow_publishes_the_site_with_the_pdf_from_main_only():
         "cp _build/latex/graspstab.pdf _build/html/graspstab.pdf")
     upload = next(s for s in build["steps"] if s.get("uses", "").startswith("actions/upload-pages-artifact@"))
     on_main = "github.event_name != 'pull_request' && github.ref == 'refs/heads/main'"
-    assert upload["with"]["path"] == "_build/html" and upload["if"] == on_main and deploy["if"] == on_main
+    assert build["strategy"]["matrix"]["python"] == ["3.11", "3.12", "3.13"]  # SPEC 0; the site from one of them
+    assert upload["with"]["path"] == "_build/html" and deploy["if"] == on_main
+    assert upload["if"] == f"{on_main} && matrix.python == '3.11'"
     assert deploy["needs"] == "build" and deploy["environment"]["name"] == "github-pages"
     assert [s["uses"].split("@")[0] for s in deploy["steps"]] == ["actions/deploy-pages"]
 

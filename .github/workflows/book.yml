@@ -5,6 +5,8 @@
 # The commands are the README's, run verbatim (tests/test_publish.py checks that): the tests through
 # the same script the project's CI runs, .ci/run, so the two cannot drift apart.
 # Actions are pinned by commit (the tag in the comment), each read at that commit before pinning.
+# The tests, the book and the PDF run on each Python that scientific Python supports today (SPEC 0:
+# 3.11, 3.12, 3.13); the site is published from the 3.11 run alone.
 name: book
 
 on:
@@ -22,9 +24,13 @@ concurrency:
 
 jobs:
   build:
-    name: tests, book and PDF
+    name: tests, book and PDF (Python ${{ matrix.python }})
     runs-on: ubuntu-24.04
     timeout-minutes: 60
+    strategy:
+      fail-fast: false  # a failure on one Python does not hide how the others fare
+      matrix:
+        python: ["3.11", "3.12", "3.13"]
     permissions:
       contents: read  # to check out the repository
     steps:
@@ -33,10 +39,10 @@ jobs:
         with:
           persist-credentials: false
 
-      - name: Python 3.11
+      - name: Python ${{ matrix.python }}
         uses: actions/setup-python@5fda3b95a4ea91299a34e894583c3862153e4b97  # v7.0.0
         with:
-          python-version: "3.11"
+          python-version: ${{ matrix.python }}
           cache: pip  # keyed on requirements.txt
 
       - name: Install and run every test (the README's test command)
@@ -51,7 +57,7 @@ jobs:
           cp _build/latex/graspstab.pdf _build/html/graspstab.pdf
 
       - name: Upload the site
-        if: github.event_name != 'pull_request' && github.ref == 'refs/heads/main'
+        if: github.event_name != 'pull_request' && github.ref == 'refs/heads/main' && matrix.python == '3.11'
         uses: actions/upload-pages-artifact@fc324d3547104276b827a68afc52ff2a11cc49c9  # v5.0.0
         with:
           path: _build/html
