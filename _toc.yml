@@ -2,6 +2,9 @@
 format: jb-book
 root: book/intro
 parts:
+  - caption: Reading the book
+    chapters:
+      - file: book/notation
   - caption: The paper
     chapters:
       - file: book/formulation
