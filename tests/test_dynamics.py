@@ -14,9 +14,10 @@ import json
 import numpy as np
 import pytest
 import scipy.linalg
+from helpers import run
 
 import graspstab as gs
-from graspstab import cli, dynamics, paper
+from graspstab import dynamics, paper
 from graspstab.core.frames import grasp_frames
 from graspstab.core.text import number
 from graspstab.design import boxes
@@ -388,15 +389,6 @@ def test_dynamics_needs_inertia_and_covers_round_contacts_only():
 
 
 # -- the command line -----------------------------------------------------------------------------------------
-def run(capsys, *argv):
-    try:
-        code = cli.main(list(argv))
-    except SystemExit as exc:
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
 def test_example_writes_inertia_only_when_asked(capsys):
     _, plain, _ = run(capsys, "example", "--case", "2", "--kappa-co", "30")
     assert "inertia" not in plain
