@@ -1,7 +1,7 @@
 """The tests can see a wrong coefficient: each coefficient of the closed forms, perturbed by 1e-9, is caught.
 
-Every product, quotient and added term that the fused assembly of graspstab.core.hessians
-(:func:`_object_sums`, :func:`_combine`, :func:`_add_object`, :func:`_affine`) builds H and G
+Every product, quotient and added term that the fused assembly of graspstab.core.assembly
+(:func:`_object_sums`, :func:`_combine`, :func:`_add_object`, :func:`_affine`, :func:`condition_20`) builds H and G
 from is listed below.  For each, the module's source is rewritten with that one term
 multiplied by (1 + 1e-9), executed as a module of its own, and compared with the brute force
 (graspstab.verification.brute_force) on the paper's example and on random grasps, at the
@@ -21,7 +21,7 @@ import pytest
 from test_closed_forms import GRADIENT_TOL, SCALED_TOL
 
 from graspstab import paper
-from graspstab.core import hessians
+from graspstab.core import assembly
 from graspstab.verification import brute_force as bf
 from graspstab.verification.random_grasps import random_grasps
 
@@ -37,7 +37,7 @@ TERMS = [
     ("c . n at o = 0", "qx * nfx + qy * nfy", 1),
     # rolling and sliding stiffness, eqs (19), (23)
     ("f_x / (kappa_c + kappa_f), rolling", "fx / ksum", 1),
-    ("kappa~ f_x in D, condition (20)", "kc * kf / ksum * fx", 1),
+    ("kappa~ f_x in D, condition (20)", "kc * kf / (kc + kf) * finger.force[..., 0]", 1),
     ("K^fs_y of eq (19)", "-(kc * kf / ksum) * fx * ky / D", 1),
     ("the cross term lambda f_x k_y / D", "(kf / ksum) * fx * ky / D", 1),
     ("the e3 e3 term of a sliding finger", "fx * (ky / ksum - (kf / ksum) * fx) / D", 1),
@@ -45,28 +45,28 @@ TERMS = [
     ("W f, rolling, y", "fx * ny + fy * nx", 1),
     ("W f, sliding, x", "fx * nx | (fx * nx, fx * ny)", 1),
     ("W f, sliding, y", "fx * ny | (fx * nx, fx * ny)", 1),
-    ("2 ct - f_x", "2.0 * ct - fx", 1),
+    ("2 lambda f_x k_y / D - f_x", "2.0 * cross_t - fx", 1),
     # M_ij's entries and their coefficients in o
-    ("m00", "kx * nx * nx + K * ny * ny", 1),
-    ("m01", "(kx - K) * nx * ny", 1),
-    ("m11", "kx * ny * ny + K * nx * nx", 1),
-    ("m02 at o = 0", "kx * nx * a0 - K * ny * b0 - ct * ny", 1),
-    ("m02 along o_x", "kx * nx * au - K * ny * bu", 1),
-    ("m02 along o_y", "kx * nx * av - K * ny * bv", 1),
-    ("m12 at o = 0", "kx * ny * a0 + K * nx * b0 + ct * nx", 1),
-    ("m12 along o_x", "kx * ny * au + K * nx * bu", 1),
-    ("m12 along o_y", "kx * ny * av + K * nx * bv", 1),
-    ("c x n, the arm of m22", "_affine(a0, au, av, u, v, skip_v)", 1),
-    ("c . n, the arm of m22", "_affine(b0, bu, bv, u, v, skip_v)", 1),
-    ("m22, the k_x w_x term and f_y", "a * (kx * a + la)", 1),
-    ("m22, the K w_t term and the cross term", "b * (K * b + lb)", 1),
-    ("m22, the rest of the e3 e3 term", "X0 | + lb) + X0)", 1),
-    ("m22 at o = 0, the k_x w_x term and f_y", "a0 * (kx * a0 + la)", 1),
-    ("m22 at o = 0, the K w_t term and the cross term", "b0 * (K * b0 + lb)", 1),
-    ("m22 at o = 0, the rest of the e3 e3 term", "X0 | b0 * (K * b0 + lb) + X0)", 1),
-    ("W f along e3 at o = 0", "wa * a0 + wb * b0", 1),
-    ("W f along e3, o_x", "wa * au + wb * bu", 1),
-    ("W f along e3, o_y", "wa * av + wb * bv", 1),
+    ("M_xx", "kx * nx * nx + K * ny * ny", 1),
+    ("M_xy", "(kx - K) * nx * ny", 1),
+    ("M_yy", "kx * ny * ny + K * nx * nx", 1),
+    ("M_xz at o = 0", "kx * nx * a0 - K * ny * b0 - cross_t * ny", 1),
+    ("M_xz along o_x", "kx * nx * au - K * ny * bu", 1),
+    ("M_xz along o_y", "kx * nx * av - K * ny * bv", 1),
+    ("M_yz at o = 0", "kx * ny * a0 + K * nx * b0 + cross_t * nx", 1),
+    ("M_yz along o_x", "kx * ny * au + K * nx * bu", 1),
+    ("M_yz along o_y", "kx * ny * av + K * nx * bv", 1),
+    ("c x n, the arm of M_zz", "m.cross.at(u, v, skip_v)", 1),
+    ("c . n, the arm of M_zz", "m.dot.at(u, v, skip_v)", 1),
+    ("M_zz, the k_x w_x term and f_y", "a * (m.k_x * a + m.f_y)", 1),
+    ("M_zz, the K w_t term and the cross term", "b * (m.K * b + m.l_t)", 1),
+    ("M_zz, the rest of the e3 e3 term", "m.e3 | + m.l_t) + m.e3)", 1),
+    ("M_zz at o = 0, the k_x w_x term and f_y", "a0 * (m.k_x * a0 + m.f_y)", 1),
+    ("M_zz at o = 0, the K w_t term and the cross term", "b0 * (m.K * b0 + m.l_t)", 1),
+    ("M_zz at o = 0, the rest of the e3 e3 term", "m.e3 | b0 * (m.K * b0 + m.l_t) + m.e3)", 1),
+    ("W f along e3 at o = 0", "f_n * a0 + f_t * b0", 1),
+    ("W f along e3, o_x", "f_n * au + f_t * bu", 1),
+    ("W f along e3, o_y", "f_n * av + f_t * bv", 1),
     ("s_b of eq (19)", "fx * nx - fy * ny", 2),
     # the object's numbers, eqs (2), (7)
     ("o_x = -n_x / kappa_co", "-c.normal[..., 0] / kappa_co", 1),
@@ -77,25 +77,26 @@ TERMS = [
     # E_coi M E_coi^T and E_coi W f, eqs (19), (24), (29), (37)
     ("e1 = -gamma / kappa_co of E_coi", "-gamma / kappa_co", 1),
     ("gamma kappa_co of A E_coi (eq 29)", "gamma * kappa_co", 1),
-    ("H00", "m00 | ((0, 0), m00)", 1),
-    ("H01", "m01 | ((1, 0), m01)", 1),
-    ("H11", "m11 | ((1, 1), m11)", 1),
-    ("H02, about the contact point", "p02 | ((2, 0), p02)", 1),
-    ("H12, about the contact point", "p12 | ((2, 1), p12)", 1),
-    ("row 2 of E M, about the contact point", "p22 - e1 * (p12 - sb)", 1),
-    ("s_b in row 2 of E M", "p12 - sb", 1),
-    ("H22, about the contact point", "p22 | ((2, 2), p22)", 1),
-    ("H0r", "m02 * t", 1),
-    ("H1r", "m12 * t", 1),
-    ("H2r", "q * t", 1),
-    ("Hrr", "m22 * t * t", 1),
-    ("G0", "w0 | (0, w0)", 1),
-    ("G1", "w1 | (1, w1)", 1),
-    ("G2, about the contact point", "p_w2 | (2, p_w2)", 1),
-    ("Gr", "t * w2", 1),
+    ("H00", 'M["xx"] | ((0, 0), M["xx"])', 1),
+    ("H01", 'M["xy"] | ((1, 0), M["xy"])', 1),
+    ("H11", 'M["yy"] | ((1, 1), M["yy"])', 1),
+    ("H02, about the contact point", 'at_contact["xz"] | ((2, 0), at_contact["xz"])', 1),
+    ("H12, about the contact point", 'at_contact["yz"] | ((2, 1), at_contact["yz"])', 1),
+    ("row 2 of E M, about the contact point",
+     'at_contact["zz"] - e1 * (at_contact["yz"] - at_contact["f_x_co"])', 1),
+    ("s_b in row 2 of E M", 'at_contact["yz"] - at_contact["f_x_co"]', 1),
+    ("H22, about the contact point", 'at_contact["zz"] | ((2, 2), at_contact["zz"])', 1),
+    ("H0r", 'M["xz"] * t', 1),
+    ("H1r", 'M["yz"] * t', 1),
+    ("H2r", "E_Mz * t", 1),
+    ("Hrr", 'M["zz"] * t * t', 1),
+    ("G0", "Wf_x | (0, Wf_x)", 1),
+    ("G1", "Wf_y | (1, Wf_y)", 1),
+    ("G2, about the contact point", 'at_contact["Wf_z"] | (2, at_contact["Wf_z"])', 1),
+    ("Gr", "t * Wf_z", 1),
 ]
 
-SOURCE = inspect.getsource(hessians)
+SOURCE = inspect.getsource(assembly)
 
 
 def _prose_spans(source: str) -> list[tuple[int, int]]:
@@ -148,7 +149,7 @@ def _module(source: str, name: str):
     spec = importlib.util.spec_from_loader(f"graspstab.core._mutant_{name}", loader=None)
     module = importlib.util.module_from_spec(spec)
     module.__package__ = "graspstab.core"
-    exec(compile(source, f"<hessians, {name}>", "exec"), module.__dict__)  # noqa: S102
+    exec(compile(source, f"<assembly, {name}>", "exec"), module.__dict__)  # noqa: S102
     return module
 
 

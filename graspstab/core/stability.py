@@ -43,8 +43,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..errors import UsageError
-from .hessians import _leading, assemble, chunked
+from .assembly import _leading, assemble, chunked, condition_20, hessian
 from .model import Grasp
 from .text import VECTOR_NOISE, clean
 
@@ -402,9 +401,7 @@ class Analysis:
 
     @cached_property
     def hessian(self) -> np.ndarray:
-        """H of eq (24) or (29), (..., n, n)."""
-        from .hessians import hessian
-
+        """H of eq (24) or (29), (..., n, n): :func:`graspstab.core.assembly.hessian`."""
         return hessian(self.grasp)
 
     @cached_property
@@ -461,13 +458,16 @@ class Analysis:
 
     @cached_property
     def sliding_margin(self) -> dict:
-        """(i, j) -> k_y - kappa~ f_x of each sliding finger (N/m), condition (20), each (...)."""
-        from .frames import grasp_frames
-        from .hessians import sliding_margin
+        """(i, j) -> k_y - kappa~ f_x of each sliding finger (N/m), condition (20), each of the batch shape.
 
+        The numbers :attr:`sliding_ok` is decided on: both come from
+        :func:`graspstab.core.assembly.condition_20`, the one computation of condition (20)
+        (``sliding_ok`` is ``all(margin > 0)`` over these, exactly).
+        """
         shape = self.grasp.batch_shape
-        return {(fr.obj.index, fr.j): np.broadcast_to(sliding_margin(fr), shape)
-                for fr in grasp_frames(self.grasp).fingers if not fr.finger.friction}
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return {(i, j): np.broadcast_to(condition_20(f), shape)
+                    for i, j, f in self.grasp.fingers if not f.friction}
 
     @property
     def reason(self):
@@ -537,19 +537,7 @@ def analyze(grasp: Grasp) -> Analysis:
     return Analysis(grasp)
 
 
-# -- where the verdict changes: one root finder ---------------------------------------------------
-class Crossings(NamedTuple):
-    """Per row of a grid: where the scaled smallest eigenvalue first reaches zero."""
-
-    value: np.ndarray  # the first x (per row) where the grasp is not stable, refined; NaN: none
-    crossed: np.ndarray  # a change of sign after a decided-stable point (refined), not a start or a gap
-    undecided: np.ndarray  # grid points where float64 cannot tell the sign, (rows, nx)
-
-
-#: Absolute tolerance of the root finders on a zero, in the unit of the parameter (results hold to 1e-9).
-ROOT_XTOL = 1e-10
-
-
+# -- the verdict from the scaled smallest eigenvalue ------------------------------------------
 def decision_of(Z: np.ndarray, T: np.ndarray) -> np.ndarray:
     """The verdict (POSITIVE, NOT_POSITIVE, UNDECIDED as floats; NaN where Z is NaN) from the scaled smallest
     eigenvalue Z and its tolerance T."""
@@ -558,162 +546,22 @@ def decision_of(Z: np.ndarray, T: np.ndarray) -> np.ndarray:
                                                                                     float(UNDECIDED))))
 
 
-def first_crossings(xs: np.ndarray, D: np.ndarray, f) -> Crossings:
-    """For each row of the verdict grid D (on the x grid xs), the first x where the grasp is not stable.
+# -- moved to graspstab.core.crossings, importable from here as before ------------------------
+#: The root finding over a parameter, now in :mod:`graspstab.core.crossings` (re-exported here).
+MOVED_TO_CROSSINGS = ("Crossing", "Crossings", "ROOT_XTOL", "crossing", "first_crossings", "first_zero",
+                      "refine_crossing")
 
-    D is 1 where H is positive definite (decided stable), -1 where it is not,
-    0 where float64 cannot tell, NaN where the model does not apply
-    (:func:`decide`, or :func:`decision_of`).  In each row, j is the
-    first decided-unstable point.  When a decided-stable point i precedes it
-    with no NaN between, the zero is bracketed on [xs[i], xs[j]] and refined by
-    Chandrupatla's method (``scipy.optimize.elementwise.find_root``, every row
-    at once) to :data:`ROOT_XTOL` on ``f(x, rows)`` (Z at x for those rows);
-    otherwise (unstable from the first valid point, or after an undecided
-    stretch or a NaN gap) xs[j] is returned as it is.  NaN when no point is
-    decided unstable.  ``f`` is the scaled smallest eigenvalue, continuous
-    with the sign of the verdict.
+
+def __getattr__(name: str):
+    """``graspstab.core.stability.first_crossings`` (and the other names of MOVED_TO_CROSSINGS) as before.
+
+    Read lazily: :mod:`graspstab.core.crossings` builds on this module.
     """
-    from scipy.optimize.elementwise import find_root
+    if name in MOVED_TO_CROSSINGS:
+        from . import crossings
 
-    D = np.atleast_2d(np.asarray(D, float))
-    rows = D.shape[0]
-    valid = np.isfinite(D)
-    with np.errstate(invalid="ignore"):
-        unstable, stable, undecided = valid & (D < 0), valid & (D > 0), valid & (D == 0)
-    value, crossed = np.full(rows, np.nan), np.zeros(rows, bool)
-    left, right = np.zeros(rows, int), np.zeros(rows, int)
-    for r in np.flatnonzero(unstable.any(1)):
-        j = int(np.argmax(unstable[r]))
-        before = np.flatnonzero(stable[r, :j])
-        value[r] = xs[j]
-        if before.size and np.all(valid[r, before[-1]:j]):
-            crossed[r], left[r], right[r] = True, before[-1], j
-    todo = np.flatnonzero(crossed)
-    if todo.size:
-        res = find_root(f, (xs[left[todo]], xs[right[todo]]), args=(todo,),
-                        tolerances={"xatol": ROOT_XTOL, "xrtol": 0.0, "fatol": 0.0, "frtol": 0.0})
-        value[todo] = np.where(res.success, res.x, value[todo])
-    return Crossings(value, crossed, undecided)
-
-
-def first_zero(grasps_at, lo: float, hi: float, samples: int = 2001) -> float | None:
-    """The first value in [lo, hi] of a parameter at which the grasp stops being stable (H not positive definite).
-
-    ``grasps_at(values)`` builds the batch of grasps at an array of values of
-    the parameter.  The scaled smallest eigenvalue (the sign of H's) is
-    sampled at ``samples`` points (one batched call; evenly in log when lo > 0
-    and hi / lo > 1000) and the first change
-    from decided stable to decided unstable refined (:func:`first_crossings`)
-    to 1e-9.  Returns ``lo`` when the grasp is already unstable there, the
-    first unstable sample after an undecided stretch, and None when no sample
-    is decided unstable.
-    """
-    return crossing(grasps_at, lo, hi, samples).value
-
-
-class Crossing(NamedTuple):
-    """:func:`crossing` of one parameter."""
-
-    value: float | None  # see first_zero
-    undecided: tuple  # (from, to) ranges of the parameter where float64 cannot tell the verdict
-
-
-def crossing(grasps_at, lo: float, hi: float, samples: int = 2001) -> Crossing:
-    """:func:`first_zero` with the ranges of the parameter where the verdict is undecided in float64.
-
-    A change from decided stable to decided unstable between two samples is
-    located by :func:`refine_crossing` to :data:`ROOT_XTOL`; where float64
-    cannot tell the sign over a stretch around the zero wider than that, the
-    stretch is one of the undecided ranges, and ``value`` is its end (the
-    first decided-unstable value): the zero lies in it, no closer.
-    """
-    if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
-        raise UsageError("lo, hi", f"need finite lo < hi (got lo={lo}, hi={hi})")
-    # over more than three decades the samples are spaced evenly in log: a range 1e-6 .. 1e9 still
-    # samples every decade as finely as 1 .. 100 is sampled
-    grid = np.geomspace(lo, hi, samples) if lo > 0 and hi / lo > 1e3 else np.linspace(lo, hi, samples)
-    Z, T = smallest_scaled_eigenvalue(grasps_at(grid))
-    D = decision_of(Z, T)
-
-    def f(x, rows):
-        return smallest_scaled_eigenvalue(grasps_at(np.asarray(x, float)))[0]
-
-    c = first_crossings(grid, D, f)
-    value = float(c.value[0]) if np.isfinite(c.value[0]) else None
-    ranges = _runs(grid, c.undecided[0])
-    if c.crossed[0]:
-        j = int(np.argmax(D == NOT_POSITIVE))
-        i = int(np.flatnonzero(D[:j] == POSITIVE)[-1])
-
-        def decision_at(x):
-            return decision_of(*smallest_scaled_eigenvalue(grasps_at(np.asarray(x, float))))
-
-        a, b = refine_crossing(decision_at, float(grid[i]), float(grid[j]))
-        if b - a <= ROOT_XTOL:
-            value = 0.5 * (a + b)
-        else:  # float64 cannot tell the sign between a and b: the zero lies there
-            value = b
-            ranges = sorted(ranges + [(a, b)])
-    return Crossing(value, tuple(ranges))
-
-
-def _runs(grid: np.ndarray, flags: np.ndarray) -> list:
-    """The (from, to) values of each run of True in ``flags`` along ``grid``."""
-    ranges, k = [], 0
-    while k < flags.size:
-        if flags[k]:
-            start = k
-            while k + 1 < flags.size and flags[k + 1]:
-                k += 1
-            ranges.append((float(grid[start]), float(grid[k])))
-        k += 1
-    return ranges
-
-
-def refine_crossing(decision_at, a: float, b: float, xtol: float = ROOT_XTOL, points: int = 33):
-    """Where the verdict changes between a (decided stable) and b (decided unstable): (lo, hi).
-
-    ``decision_at(xs)`` gives the verdict (:func:`decision_of`: 1, -1, 0
-    undecided, NaN) at an array of values.  Bracketing by k-section: each
-    round samples ``points`` values evenly in the bracket and keeps the
-    last decided-stable value before the first decided-unstable one.  When
-    they are neighbours the bracket shrinks; when undecided (or NaN) values
-    lie between, each edge of that stretch is located the same way.  Returns
-    lo (decided stable) and hi (decided unstable) with hi - lo <= xtol, or
-    the edges of the stretch between them where float64 cannot tell the sign
-    (each to xtol / 4).  Every value is a verdict, never an extrapolation, so the
-    result holds whatever the smoothness of the eigenvalue.
-    """
-    def edge(lo, hi, side):
-        # lo has the property (stable for side 1, unstable for side -1 seen from hi), hi lacks it; each edge
-        # to xtol / 4, so that a stretch of no width is found narrower than xtol
-        while hi - lo > xtol / 4:
-            xs = np.linspace(lo, hi, points)
-            d = decision_at(xs)
-            ok = d == side if side == POSITIVE else d != NOT_POSITIVE
-            ok[0], ok[-1] = True, False
-            k = int(np.argmin(ok))  # the first value without the property
-            new = float(xs[k - 1]), float(xs[k])
-            if new == (lo, hi):
-                break
-            lo, hi = new
-        return lo, hi
-
-    while b - a > xtol:
-        xs = np.linspace(a, b, points)
-        d = decision_at(xs)
-        d[0], d[-1] = POSITIVE, NOT_POSITIVE
-        j = int(np.argmax(d == NOT_POSITIVE))
-        i = int(np.flatnonzero(d[:j] == POSITIVE)[-1])
-        if j == i + 1:
-            if (float(xs[i]), float(xs[j])) == (a, b):
-                break
-            a, b = float(xs[i]), float(xs[j])
-            continue
-        lo = edge(float(xs[i]), float(xs[i + 1]), POSITIVE)[0]
-        hi = edge(float(xs[j - 1]), float(xs[j]), NOT_POSITIVE)[1]
-        return lo, hi
-    return a, b
+        return getattr(crossings, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 from .args import check_module  # noqa: E402 - after the definitions it wraps
