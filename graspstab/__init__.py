@@ -4,8 +4,12 @@ An executable edition of the paper *Grasp Stability Analysis of Two Objects
 with both Friction and Frictionless Contacts in Two Dimensions*.  One folder
 per part, the data flowing one way (a part imports only from those above it)::
 
-    core         the grasp (model, grasp_file) -> frames (eqs 1-2, 7, 12)
-                 -> hessians (eqs 16-30, 37) -> stability (the verdict)
+    core         the grasp (model, grasp_file), then two routes to H:
+                 - the verdict's: assembly (eqs 19-24, 29, 37 as named terms
+                   of E M E^T) -> stability (the verdict, the Appendix)
+                   -> crossings (critical values of a parameter)
+                 - the paper's form: frames (eqs 1-2, 7, 12) -> hessians
+                   (E_co, W_fs, H_fs, ... of eqs 16-30), tested against assembly
       |-- exact  the same energy at finite motions: displacement
       |    |     (eqs 3-13, 21, 27) -> energy (eqs 14-15, 17, 36)
       |    `-- verification  brute force, random grasps, differences
@@ -15,14 +19,16 @@ per part, the data flowing one way (a part imports only from those above it)::
     book         tables, drawings, animations, exercises, grading
     cli          the command line, on top of everything
 
-The closed forms (``core``) and the exact energy (``exact``) are two routes
-to the same Hessian: ``hessians`` evaluates the paper's formulas, ``energy``
-moves the frames and measures the springs, and ``verification`` checks that
-the two agree.  What ``import graspstab`` gives is the core's public API.
+``is_stable``, ``analyze``, ``eigenvalues``, ``hessian`` and ``gradient`` run
+:mod:`graspstab.core.assembly`; a formula corrected there changes the verdict.
+:mod:`graspstab.core.hessians` states the same equations one finger at a
+time as the paper prints them, and :mod:`graspstab.exact.energy` moves the
+frames and measures the springs; ``verification`` and the tests check that
+the three agree.  What ``import graspstab`` gives is the core's public API.
 """
 
+from .core.assembly import gradient, hessian
 from .core.grasp_file import load_grasp
-from .core.hessians import gradient, hessian
 from .core.model import Contact, Finger, Grasp, GraspedObject
 from .core.stability import Analysis, analyze, eigenvalues, is_stable
 from .errors import GraspError

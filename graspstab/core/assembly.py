@@ -23,15 +23,15 @@ E_coi belongs to the object, not to the finger, so eq (24) is
 and eq (29), H^or = A H^os A^T, is the same with A E_coi in place of E_coi.
 The code follows that sum:
 
-1. :func:`_object_sums` walks object i's fingers and adds up the entries of
+1. ``_object_sums`` walks object i's fingers and adds up the entries of
    ``sum_j M_ij`` (:class:`FingerTerms`: ``M_xx``, ``M_xy``, ``M_yy``, ``M_xz``,
    ``M_yz``; ``M_zz`` finger by finger, :class:`MomentTerms`), of ``sum_j W_ij f_ij``
    (``Wf_x``, ``Wf_y``, ``Wf_z``, the gradient of eq 37) and of ``s_bij``
    (``f_x_co``);
-2. :func:`_add_object` multiplies by E_coi of eq (19) on both sides (``E M E^T``,
+2. ``_add_object`` multiplies by E_coi of eq (19) on both sides (``E M E^T``,
    written out for the rows of E_coi) and adds object i's share of
    ``s_b v_b v_b^T``;
-3. :func:`_combine` does so for both objects and returns the :class:`Assembly`.
+3. ``_combine`` does so for both objects and returns the :class:`Assembly`.
 
 **The contact-point form.**  The paper puts every frame at a centre of
 curvature, so it divides by the curvatures: a flat object face or a flat
@@ -120,7 +120,7 @@ class FingerTerms(NamedTuple):
     docstring); rows and columns x, y (the translation of Sigma_coi) and z (its
     turn).  ``M_zz``, quadratic in the arms, is summed finger by finger
     (:class:`MomentTerms`).  Each field is of its finger's batch shape; summed
-    over the fingers by :func:`_plus`.
+    over the fingers by ``_plus``.
     """
 
     M_xx: np.ndarray  # [M_ij]_xx = k_x n_x^2 + K n_y^2, N/m (eqs 19, 23: W K W^T)
@@ -221,7 +221,7 @@ class Assembly(NamedTuple):
 
 
 class _Sums(NamedTuple):
-    """One object's fingers, summed: what :func:`_combine` needs of them (arrays of the fingers' own shapes)."""
+    """One object's fingers, summed: what ``_combine`` needs of them (arrays of the fingers' own shapes)."""
 
     S: FingerTerms  # sum_j of the entries of M_ij, W_ij f_ij and s_bij
     A: BoundTerms | None  # sums of absolute values, for the diagonal of H_bound
@@ -423,8 +423,8 @@ def assemble(grasp: Grasp, gradient: bool = True, bound: bool = False, symmetric
     """H, G, the scale of G and condition (20) of every sliding finger, in one pass (a small batch).
 
     Eq (24) (or 29) and eq (37) as the module docstring lays them out: the
-    finger sums of :func:`_object_sums`, then E_coi on both sides
-    (:func:`_add_object`) for each object.
+    finger sums of ``_object_sums``, then E_coi on both sides
+    (``_add_object``) for each object.
 
     Parameters
     ----------
@@ -446,8 +446,8 @@ def assemble(grasp: Grasp, gradient: bool = True, bound: bool = False, symmetric
     Returns
     -------
     Assembly
-        ``H`` (n, n, *b) with n = 5 (eq 24) or 4 (eq 29), units as in :func:`hessian`;
-        ``H_bound`` (n, *b) or None; ``G`` and ``G_scale`` (n, *b) or None, N and N m;
+        ``H`` ``(n, n, *b)`` with n = 5 (eq 24) or 4 (eq 29), units as in :func:`hessian`;
+        ``H_bound`` ``(n, *b)`` or None; ``G`` and ``G_scale`` ``(n, *b)`` or None, N and N m;
         ``sliding_margin``: :func:`condition_20` of each sliding finger (N/m, each of shape b).
     """
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -553,7 +553,7 @@ def hessian(grasp: Grasp) -> np.ndarray:
     Returns
     -------
     numpy.ndarray
-        Shape (*b, 5, 5) when the objects slide on each other, (*b, 4, 4) when they roll, in
+        Shape ``(*b, 5, 5)`` when the objects slide on each other, ``(*b, 4, 4)`` when they roll, in
         the order alpha_1 .. alpha_5 of eq (16) / (28); alpha_1, alpha_2, alpha_4, alpha_5
         are lengths (m), alpha_3 an angle (rad), so the entries are in N/m, N and N m.
 
@@ -580,7 +580,7 @@ def gradient(grasp: Grasp) -> np.ndarray:
     Returns
     -------
     numpy.ndarray
-        Shape (*b, n), n = 5 or 4; N for alpha_1, alpha_2, alpha_4, alpha_5, N m for alpha_3.
+        Shape ``(*b, n)``, n = 5 or 4; N for alpha_1, alpha_2, alpha_4, alpha_5, N m for alpha_3.
 
     >>> from graspstab.paper import example_grasp
     >>> bool(np.allclose(gradient(example_grasp(1, kappa_co=30.0)), 0.0))

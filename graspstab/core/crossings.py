@@ -43,15 +43,29 @@ def first_crossings(xs: np.ndarray, D: np.ndarray, f) -> Crossings:
 
     D is 1 where H is positive definite (decided stable), -1 where it is not,
     0 where float64 cannot tell, NaN where the model does not apply
-    (:func:`decide`, or :func:`decision_of`).  In each row, j is the
+    (:func:`~graspstab.core.stability.decide`, or :func:`~graspstab.core.stability.decision_of`).  In each row, j is the
     first decided-unstable point.  When a decided-stable point i precedes it
     with no NaN between, the zero is bracketed on [xs[i], xs[j]] and refined by
     Chandrupatla's method (``scipy.optimize.elementwise.find_root``, every row
     at once) to :data:`ROOT_XTOL` on ``f(x, rows)`` (Z at x for those rows);
     otherwise (unstable from the first valid point, or after an undecided
     stretch or a NaN gap) xs[j] is returned as it is.  NaN when no point is
-    decided unstable.  ``f`` is the scaled smallest eigenvalue, continuous
-    with the sign of the verdict.
+    decided unstable.
+
+    Parameters
+    ----------
+    xs : numpy.ndarray
+        The parameter's grid, shape (nx,), increasing, in the parameter's unit.
+    D : numpy.ndarray
+        The verdicts, shape (rows, nx) (or (nx,): one row).
+    f : callable
+        ``f(x, rows)``: the scaled smallest eigenvalue (continuous, with the sign of the
+        verdict) at the values ``x`` for the rows ``rows`` (both arrays of one shape).
+
+    Returns
+    -------
+    Crossings
+        ``value`` (rows,), in the unit of xs; ``crossed`` (rows,) bool; ``undecided`` (rows, nx) bool.
     """
     from scipy.optimize.elementwise import find_root  # here, not at the top: scipy.optimize is slow to import
 
@@ -84,9 +98,22 @@ def first_zero(grasps_at, lo: float, hi: float, samples: int = 2001) -> float | 
     sampled at ``samples`` points (one batched call; evenly in log when lo > 0
     and hi / lo > 1000) and the first change
     from decided stable to decided unstable refined (:func:`first_crossings`)
-    to 1e-9.  Returns ``lo`` when the grasp is already unstable there, the
-    first unstable sample after an undecided stretch, and None when no sample
-    is decided unstable.
+    to 1e-9.
+
+    Parameters
+    ----------
+    grasps_at : callable
+        Array of values (k,) -> the batch of k grasps at them.
+    lo, hi : float
+        The range searched, lo < hi, in the parameter's unit.
+    samples : int
+        How many values are sampled.
+
+    Returns
+    -------
+    float or None
+        The value (the parameter's unit): ``lo`` when the grasp is already unstable there, the
+        first unstable sample after an undecided stretch, and None when no sample is decided unstable.
     """
     return crossing(grasps_at, lo, hi, samples).value
 
@@ -106,6 +133,21 @@ def crossing(grasps_at, lo: float, hi: float, samples: int = 2001) -> Crossing:
     cannot tell the sign over a stretch around the zero wider than that, the
     stretch is one of the undecided ranges, and ``value`` is its end (the
     first decided-unstable value): the zero lies in it, no closer.
+
+    Parameters
+    ----------
+    grasps_at : callable
+        Array of values (k,) -> the batch of k grasps at them.
+    lo, hi : float
+        The range searched, finite, lo < hi (else UsageError), in the parameter's unit.
+    samples : int
+        How many values are sampled (evenly in log when lo > 0 and hi / lo > 1000).
+
+    Returns
+    -------
+    Crossing
+        ``value`` (float or None, as :func:`first_zero`) and ``undecided``, a tuple of
+        (from, to) ranges of the parameter.
     """
     if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
         raise UsageError("lo, hi", f"need finite lo < hi (got lo={lo}, hi={hi})")
@@ -153,7 +195,7 @@ def _runs(grid: np.ndarray, flags: np.ndarray) -> list:
 def refine_crossing(decision_at, a: float, b: float, xtol: float = ROOT_XTOL, points: int = 33):
     """Where the verdict changes between a (decided stable) and b (decided unstable): (lo, hi).
 
-    ``decision_at(xs)`` gives the verdict (:func:`decision_of`: 1, -1, 0
+    ``decision_at(xs)`` gives the verdict (:func:`~graspstab.core.stability.decision_of`: 1, -1, 0
     undecided, NaN) at an array of values.  Bracketing by k-section: each
     round samples ``points`` values evenly in the bracket and keeps the
     last decided-stable value before the first decided-unstable one.  When
@@ -163,6 +205,22 @@ def refine_crossing(decision_at, a: float, b: float, xtol: float = ROOT_XTOL, po
     the edges of the stretch between them where float64 cannot tell the sign
     (each to xtol / 4).  Every value is a verdict, never an extrapolation, so the
     result holds whatever the smoothness of the eigenvalue.
+
+    Parameters
+    ----------
+    decision_at : callable
+        Array of values (k,) -> the verdicts (k,) there.
+    a, b : float
+        A decided-stable and a decided-unstable value, a < b.
+    xtol : float
+        The width to reach, in the parameter's unit.
+    points : int
+        Values sampled per round.
+
+    Returns
+    -------
+    tuple of float
+        (lo, hi), as above.
     """
     def edge(lo, hi, side):
         # lo has the property (stable for side 1, unstable for side -1 seen from hi), hi lacks it; each edge

@@ -14,8 +14,8 @@ where * is "fs" (sliding fingertip: W^fs, K^fs, s^fs_a of eq 19) or "fr"
 (rolling fingertip: W^fr, K_ij, s^fr_a of eq 23), and the whole grasp is the
 sum of eq (24), or eq (29) with :data:`A`.
 
-**These functions are not the verdict's.**  :func:`hessian`, :func:`gradient`
-and the verdict of :mod:`graspstab.core.stability` run the engine of
+**These functions are not the verdict's.**  :func:`~graspstab.core.assembly.hessian`,
+:func:`~graspstab.core.assembly.gradient` and the verdict of :mod:`graspstab.core.stability` run the engine of
 :mod:`graspstab.core.assembly`: the same sum, written as named terms of
 E_coi M E_coi^T about each contact point (finite for flat contacts, without
 the cancellation of a far centre of curvature).  ``hessian``, ``gradient``,
@@ -178,7 +178,7 @@ def H_finger(frame: FingerFrame, friction: bool) -> np.ndarray:
     """H^fr_ij (friction) or H^fs_ij (no friction), (..., 5, 5), in the contact-point form.
 
     Equal to :func:`H_fr` / :func:`H_fs` (eqs 18, 22), and finite for a flat
-    object face or a flat fingertip: the assembly of :func:`hessian` for a
+    object face or a flat fingertip: the assembly of :func:`~graspstab.core.assembly.hessian` for a
     grasp of this finger alone.
     """
     H = _leading(_alone(frame, friction).H)

@@ -30,10 +30,15 @@ about eps norm(H), which swamps the small ones of a graded H (kappa_co 1e9:
 entries of 1e18 next to 2); where an eigenvalue falls below 1e-6 of the largest
 they are redone by Jacobi rotations (:func:`accurate_eigh`), right to the
 rounding of the same scaled matrix S (:func:`eigenvalue_error`), so that the
-smallest printed has the verdict's sign.  A critical value of a parameter
-(:func:`crossing`) is located on the verdict itself (:func:`refine_crossing`):
-to :data:`ROOT_XTOL` where float64 decides the sign on both sides, and
-otherwise as the stretch where it cannot, reported as undecided.
+smallest printed has the verdict's sign.
+
+**What it rests on.**  Every number here comes from the engine of
+:mod:`graspstab.core.assembly` (H of eq 24 or 29, G of eq 37, the bound on
+abs(H), condition 20 of each sliding finger), assembled chunk by chunk; the
+paper-form functions of :mod:`graspstab.core.hessians` are not on this path.
+Where the verdict changes along a parameter (critical values, the root
+finding) is :mod:`graspstab.core.crossings`; its names are importable from
+here too, as before.
 """
 
 from __future__ import annotations
@@ -77,7 +82,7 @@ def scaled_hessian(H: np.ndarray, H_bound: np.ndarray | None = None):
 
     Only H's lower triangle is read (and S's is the one to read).  tau =
     ROUNDING eps sum_k (H_bound_kk / abs(H_kk)), with H_bound the diagonal of
-    the assembly's bound on abs(H) (:func:`graspstab.core.hessians.assemble`,
+    the assembly's bound on abs(H) (:func:`graspstab.core.assembly.assemble`,
     default abs(H_kk)): a bound of Gram form is bounded by its diagonal, so the
     sum bounds the rounding of S in norm; where terms cancel in H, its entries
     carry more rounding than their size tells, and tau grows with it.  A zero
@@ -460,7 +465,7 @@ class Analysis:
     def sliding_margin(self) -> dict:
         """(i, j) -> k_y - kappa~ f_x of each sliding finger (N/m), condition (20), each of the batch shape.
 
-        The numbers :attr:`sliding_ok` is decided on: both come from
+        The numbers ``sliding_ok`` is decided on: both come from
         :func:`graspstab.core.assembly.condition_20`, the one computation of condition (20)
         (``sliding_ok`` is ``all(margin > 0)`` over these, exactly).
         """

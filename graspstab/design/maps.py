@@ -275,7 +275,7 @@ def boundary(case: int, x="kappa_co", y="phi", **overrides) -> np.ndarray:
     The verdict is taken on the x grid (one batched call, the sign-only
     route of :func:`graspstab.core.stability.decide`); in each row the first
     change from stable to unstable is refined on the scaled smallest
-    eigenvalue by :func:`graspstab.core.stability.first_crossings` (the one
+    eigenvalue by :func:`graspstab.core.crossings.first_crossings` (the one
     root finder of graspstab, also behind
     :func:`graspstab.paper.example.critical_curvature`) to :data:`BOUNDARY_XTOL`
     absolute, in the unit of x.  xs[j] itself when the row is unstable from

@@ -357,7 +357,7 @@ def critical_curvature(case: int, lo: float = 1.0, hi: float = 100.0, samples: i
 
     The verdict is sampled at ``samples`` points (one batched call); the
     first change from stable to not stable is refined by
-    :func:`graspstab.core.stability.first_crossings` (Chandrupatla's bracketing
+    :func:`graspstab.core.crossings.first_crossings` (Chandrupatla's bracketing
     method, scipy.optimize.elementwise.find_root) to 1e-10 1/m.  Returns ``lo`` when the
     grasp is already unstable there (also when a sliding finger violates
     condition (20), which does not depend on kappa_co: then no kappa_co is
@@ -390,7 +390,7 @@ def critical_curvature(case: int, lo: float = 1.0, hi: float = 100.0, samples: i
 def critical_crossing(case: int, lo: float = 1.0, hi: float = 100.0, samples: int = 2001, **overrides):
     """:func:`critical_curvature` with the ranges of kappa_co where float64 cannot decide the verdict.
 
-    A :class:`graspstab.core.stability.Crossing`: ``value`` (as critical_curvature returns it) and
+    A :class:`graspstab.core.crossings.Crossing`: ``value`` (as critical_curvature returns it) and
     ``undecided``, the (from, to) ranges of kappa_co, 1/m, where the sampled verdict is undecided.
     """
     from ..core.stability import Crossing, analyze, crossing

@@ -4,7 +4,7 @@ Each figure has two panels: (a) every eigenvalue of the case's Hessian against k
 linear axis, as the paper draws it, (b) the same on a signed logarithmic axis (linear within
 +-:data:`LINTHRESH` of zero), which shows the sign and the size of the eigenvalues that decide
 stability however close to zero they come.  Every zero crossing of a branch in the plotted range
-is marked.  The sweep is one batched call of :func:`graspstab.core.hessians.hessian`.
+is marked.  The sweep is one batched call of :func:`graspstab.core.assembly.hessian`.
 
 A colour is one *branch*: an eigenvalue followed through the sweep by its eigenvector
 (:func:`follow_branches`), so that two eigenvalues that cross keep their colours; the legend

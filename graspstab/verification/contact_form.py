@@ -18,7 +18,7 @@ D = k_y - kappa~ f_x (all in Sigma_coi):
 * s^fr_a = f_x / (kappa_c + kappa_f) - c.f;
 * w^fd = w_t - (lambda f_x / k_y) e_3 (eq 26).
 
-:func:`graspstab.core.hessians.H_finger` and :func:`graspstab.core.hessians.hessian`
+:func:`graspstab.core.hessians.H_finger` and :func:`graspstab.core.assembly.hessian`
 use these; each is finite for kappa_c = 0 or kappa_f = 0 (not both: that is
 a line contact, outside the model) and free of cancellation near them.
 """
