@@ -67,6 +67,10 @@ import numpy as np
 from .frames import GAMMA
 from .model import Grasp, restrict_array
 
+# restrict_array without the argument checks of its public wrapper (graspstab.core.args.checked): the chunks
+# of assembled() call it for every finger sum, where the checks would cost more than the slicing
+_restrict = getattr(restrict_array, "__wrapped__", restrict_array)
+
 #: Grasps assembled at a time (a part of a batch that stays in the processor's cache).
 CHUNK = 8192
 
@@ -501,7 +505,7 @@ def assembled(grasp: Grasp, gradient: bool = True, bound: bool = False, symmetri
             continue
 
         def part_of(x, index=index):
-            return restrict_array(x, ndim, index)
+            return _restrict(x, ndim, index)
 
         sums = [None if sm is None else _Sums(
             _each(part_of, sm.S), None if sm.A is None else _each(part_of, sm.A),
