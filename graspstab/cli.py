@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import errno
+import functools
 import json
 import os
 import sys
@@ -264,7 +265,69 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="FILE.gif", help="also write an animation of the motion (a GIF, through Pillow)")
     p.add_argument("--json", action="store_true",
                    help="print one JSON object: t, q, energy, the contact forces, friction_ratio, violation, ...")
+
+    p = sub.add_parser("robustness", help="how likely a grasp file's grasp stays stable when fields are spread",
+                       description="Draw chosen numbers of a grasp file from distributions (a stiffness, a force, "
+                       "a curvature known to a few percent) and count how many of the samples are stable "
+                       "(graspstab.design.robustness): the probability, its 95% interval, the counts. A sample "
+                       "whose verdict float64 cannot decide is counted apart (the interval holds it either way).")
+    p.add_argument("grasp", metavar="GRASP.json", help="the grasp file")
+    p.add_argument("--spread", type=_spread, action="append", required=True, metavar="FIELD=DIST",
+                   help="a field of the file and its distribution, normal:MEAN:STD or uniform:LOW:HIGH (SI "
+                   "units; repeatable), e.g. --spread 'objects[0].contact.curvature=normal:53.4:0.534'")
+    p.add_argument("--samples", type=_whole, default=100_000, metavar="N",
+                   help="how many samples (default 100000)")
+    p.add_argument("--seed", type=_whole, default=0, metavar="S",
+                   help="the seed (default 0): the same seed gives the same answer")
     return parser
+
+
+def _whole(text: str) -> int:
+    """A whole number >= 0 (--samples is also checked >= 1 by robustness)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0 (got {value})")
+    return value
+
+
+def _spread(text: str):
+    """FIELD=normal:MEAN:STD or FIELD=uniform:LOW:HIGH -> (FIELD, (kind, a, b))."""
+    field, eq, dist = text.partition("=")
+    parts = dist.split(":")
+    if not eq or not field or len(parts) != 3 or parts[0] not in ("normal", "uniform"):
+        raise argparse.ArgumentTypeError(f"write FIELD=normal:MEAN:STD or FIELD=uniform:LOW:HIGH (got {text!r})")
+    try:
+        a, b = float(parts[1]), float(parts[2])
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{parts[0]} takes two numbers (got {dist!r})") from None
+    return field, (parts[0], a, b)
+
+
+def cmd_robustness(args) -> int:
+    from .design import uncertainty as rb
+
+    grasp = grasp_file.load_grasp(args.grasp)
+    if grasp.batch_shape != ():
+        raise GraspError("", "holds a batch: robustness spreads a single grasp", args.grasp)
+    spread = dict(args.spread)
+    if len(spread) != len(args.spread):
+        raise UsageError("--spread", "a field is given twice")
+    rb.check_fields(grasp, spread)  # a field that is not a number of the grasp, named before any sample
+    try:
+        result = rb.robustness(functools.partial(rb.grasp_with, grasp), spread, samples=args.samples,
+                               seed=args.seed)
+    except UsageError as exc:
+        field = f"--{exc.field}" if exc.field in ("samples", "seed") else exc.field
+        raise UsageError(f"--spread {exc.field[8:-2]}" if exc.field.startswith("spread[") else field,
+                         exc.problem) from None
+    print(f"grasp: {args.grasp}")
+    for field, (kind, a, b) in spread.items():
+        print(f"  {field} ~ {kind}({a:g}, {b:g})")
+    print(result)
+    return 0
 
 
 def cmd_analyze(args) -> int:
@@ -498,7 +561,8 @@ def cmd_simulate(args) -> int:
 
 COMMANDS = {"analyze": cmd_analyze, "example": cmd_example, "table1": cmd_table1,
             "critical": cmd_critical, "figures": cmd_figures, "map": cmd_map,
-            "release": cmd_release, "grade": cmd_grade, "simulate": cmd_simulate}
+            "release": cmd_release, "grade": cmd_grade, "simulate": cmd_simulate,
+            "robustness": cmd_robustness}
 
 
 def main(argv=None) -> int:

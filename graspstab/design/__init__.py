@@ -4,7 +4,8 @@
 boundary), ``search`` (the most stable parameters within bounds), ``plots``
 (their figures), ``margin`` (units, Sylvester's law, a unit-free margin) and
 ``boxes`` (a grasp of two boxes with flat contacts, which the paper's own
-form cannot analyse).
+form cannot analyse) and ``uncertainty`` (:func:`robustness`: how likely a grasp
+stays stable when its parameters are spread).
 """
 
 from .maps import (
@@ -24,9 +25,10 @@ from .maps import (
 )
 from .plots import figure_from, map_figure, overview_figure
 from .search import Design, most_stable
+from .uncertainty import Robustness, robustness
 
 __all__ = [
     "DEFAULT_POINTS", "DEFAULT_RANGES", "MEASURES", "MEASURE_LABELS", "PARAMETERS", "SYMBOLS", "UNITS", "Design",
-    "StabilityMap", "boundary", "figure_from", "fixed_values", "label", "map_data", "map_figure", "most_stable",
-    "overview_figure", "stability_map",
+    "Robustness", "StabilityMap", "boundary", "figure_from", "fixed_values", "label", "map_data", "map_figure",
+    "most_stable", "overview_figure", "robustness", "stability_map",
 ]

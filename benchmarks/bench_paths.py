@@ -1,0 +1,183 @@
+"""Every path a user waits on, as a ratio to an anchor measured in the same process (issue 21's table).
+
+Each row times a graspstab path and its anchor interleaved (medians of ``--repeat`` runs), so that a
+loaded machine slows both alike; the load average is printed before and after. Rows:
+
+1. ``is_stable`` on 10^6 grasps (case 2, 1000 kappa_co x 1000 phi) against a single-threaded numba
+   L D L^T of the scaled, stacked H (H computed beforehand; the anchor is skipped without numba:
+   ``pip install numba==0.68.1``); its compile time is reported apart;
+2. ``hessian(g)`` on the same 10^6 grasps against ``numpy.linalg.eigvalsh`` of its result;
+3. ``analyze(g).eigenvalues`` against ``eigenvalues(g)`` (2 x 10^5 grasps);
+4. one grasp: ``analyze(g).stable`` against one 5 x 5 ``eigvalsh``;
+5. one grasp: ``load_grasp(file)`` against one 5 x 5 ``eigvalsh``;
+6. ``python -m graspstab analyze FILE`` as a whole process against ``python -c "import numpy,
+   scipy.linalg, jsonschema"`` (wall time of the processes);
+7. ``design.most_stable`` on the design chapter's three problems (seconds, no anchor);
+8. ``dynamics.simulate`` of 1 s of case 2: its time per right-hand side evaluated, against one 5 x 5
+   ``eigvalsh``.
+
+    python benchmarks/bench_paths.py [--repeat 5] [--n 1000]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+import graspstab as gs
+from graspstab import design, dynamics, paper
+from graspstab.core import grasp_file
+
+GOALS = {1: 2.0, 2: 0.35, 3: 1.3, 4: 15.0, 5: 65.0, 6: 1.15, 7: 0.1, 8: 5.0}
+
+
+def interleaved(fns: dict, repeat: int) -> dict:
+    """Median wall time of each function, the functions run in turn ``repeat`` times."""
+    times = {name: [] for name in fns}
+    for _ in range(repeat):
+        for name, fn in fns.items():
+            t = time.perf_counter()
+            fn()
+            times[name].append(time.perf_counter() - t)
+    return {name: float(np.median(t)) for name, t in times.items()}
+
+
+def per_call(fn, seconds: float = 0.3) -> float:
+    """Seconds per call of a fast ``fn``, from as many calls as fit in about ``seconds``."""
+    n, t0 = 0, time.perf_counter()
+    while time.perf_counter() - t0 < seconds:
+        fn()
+        n += 1
+    return (time.perf_counter() - t0) / n
+
+
+def numba_ldlt():
+    """A single-threaded numba L D L^T test of positive definiteness of each scaled H, or None without numba."""
+    try:
+        import numba
+    except ImportError:
+        return None
+
+    @numba.njit(cache=False)
+    def positive(H, out):  # H: (count, n, n), scaled to unit diagonal
+        count, n = H.shape[0], H.shape[1]
+        L = np.empty((n, n))
+        for g in range(count):
+            ok = True
+            for j in range(n):
+                d = H[g, j, j]
+                for k in range(j):
+                    d -= L[j, k] * L[j, k] * L[k, k]
+                if not d > 0.0:
+                    ok = False
+                    break
+                L[j, j] = d
+                for i in range(j + 1, n):
+                    s = H[g, i, j]
+                    for k in range(j):
+                        s -= L[i, k] * L[j, k] * L[k, k]
+                    L[i, j] = s / d
+            out[g] = ok
+        return out
+
+    return positive
+
+
+def process_seconds(argv: list, repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        subprocess.run(argv, check=True, capture_output=True)
+        times.append(time.perf_counter() - t)
+    return float(np.median(times))
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=1000, help="grid side for rows 1-2 (default 1000: 10^6 grasps)")
+    ap.add_argument("--repeat", type=int, default=5)
+    args = ap.parse_args(argv)
+    print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())} on {os.cpu_count()} cores")
+    rows = {}
+    kappa = np.linspace(1.0, 100.0, args.n)[:, None]
+    phi = np.linspace(0.3, 1.5, args.n)[None, :]
+    g = paper.example_grasp(2, kappa, phi=phi)
+    H = np.ascontiguousarray(gs.hessian(g).reshape(-1, 5, 5))
+    d = 1.0 / np.sqrt(np.abs(np.einsum("gii->gi", H)))
+    S = np.ascontiguousarray(H * d[:, :, None] * d[:, None, :])
+    kernel = numba_ldlt()
+    fns = {"is_stable": lambda: gs.is_stable(g), "hessian": lambda: gs.hessian(g),
+           "eigvalsh of H": lambda: np.linalg.eigvalsh(H)}
+    compile_s = None
+    if kernel is not None:
+        out = np.empty(len(S), np.bool_)
+        t = time.perf_counter()
+        kernel(S[:2], out[:2])
+        compile_s = time.perf_counter() - t
+        fns["numba LDL^T"] = lambda: kernel(S, out)
+    t = interleaved(fns, args.repeat)
+    if kernel is not None:
+        rows[1] = (t["is_stable"] / t["numba LDL^T"], f"is_stable {t['is_stable']:.3f} s, numba {t['numba LDL^T']:.3f} s"
+                   f" (+ {compile_s:.2f} s to compile once)")
+    else:
+        rows[1] = (None, "numba not installed: anchor skipped")
+    rows[2] = (t["hessian"] / t["eigvalsh of H"], f"hessian {t['hessian']:.3f} s, eigvalsh {t['eigvalsh of H']:.3f} s")
+
+    g3 = paper.example_grasp(2, np.linspace(1.0, 100.0, 200)[:, None], phi=np.linspace(0.3, 1.5, 1000)[None, :])
+    t = interleaved({"analyze": lambda: gs.analyze(g3).eigenvalues, "eigenvalues": lambda: gs.eigenvalues(g3)},
+                    args.repeat)
+    rows[3] = (t["analyze"] / t["eigenvalues"], f"analyze {t['analyze']:.3f} s, eigenvalues {t['eigenvalues']:.3f} s")
+
+    one = paper.example_grasp(2, 30.0)
+    H1 = gs.hessian(one)
+    eig1 = per_call(lambda: np.linalg.eigvalsh(H1))
+    a1 = per_call(lambda: bool(gs.analyze(one).stable))
+    rows[4] = (a1 / eig1, f"analyze(g).stable {a1 * 1e6:.0f} us, eigvalsh 5x5 {eig1 * 1e6:.1f} us")
+    with tempfile.TemporaryDirectory() as tmp:
+        f = Path(tmp) / "g.json"
+        f.write_text(grasp_file.dumps(one))
+        load = per_call(lambda: grasp_file.load_grasp(f))
+        rows[5] = (load / eig1, f"load_grasp {load * 1e6:.0f} us")
+        cli = process_seconds([sys.executable, "-m", "graspstab", "analyze", str(f)], args.repeat)
+        base = process_seconds([sys.executable, "-c", "import numpy, scipy.linalg, jsonschema"], args.repeat)
+        rows[6] = (cli / base, f"analyze process {cli:.3f} s, the imports alone {base:.3f} s")
+
+    problems = [({"phi": (0.3, 1.5), "f_x": (0.5, 10.0)}, 2), ({"phi": (0.3, 1.5), "f_x": (2.0, 10.0)}, 2),
+                ({"phi": (0.3, 1.5), "f_x": (2.0, 10.0)}, 5)]
+    secs = []
+    for limits, case in problems:
+        t0 = time.perf_counter()
+        design.most_stable(case, limits, kappa_co=30.0)
+        secs.append(time.perf_counter() - t0)
+    rows[7] = (max(secs), "seconds: " + ", ".join(f"{s:.3f}" for s in secs))
+
+    g8 = paper.example_grasp(2, 30.0, inertia=True)
+    nudge = np.zeros(g8.n_coordinates)
+    nudge[0] = 1e-4
+    dynamics.simulate(g8, nudge, 0.01)  # warm up
+    t0 = time.perf_counter()
+    m = dynamics.simulate(g8, nudge, 1.0)
+    sim = time.perf_counter() - t0
+    per_rhs = sim / max(m.evaluations, 1)
+    rows[8] = (per_rhs / eig1, f"simulate 1 s: {sim:.3f} s, {m.evaluations} right-hand sides, "
+               f"{per_rhs * 1e6:.0f} us each")
+
+    print(f"{'row':>3}  {'ratio':>8}  {'goal':>6}  met   details")
+    for k in sorted(rows):
+        ratio, text = rows[k]
+        met = "-" if ratio is None else ("yes" if ratio <= GOALS[k] else "no")
+        shown = "-" if ratio is None else f"{ratio:8.2f}"
+        print(f"{k:3d}  {shown:>8}  {GOALS[k]:6.2f}  {met:4s}  {text}")
+    print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
