@@ -33,8 +33,8 @@ def critical():
 def test_case2_stable_samples_are_exactly_those_below_the_critical_curvature(critical):
     n = 3 * rb.BLOCK + 17
     r = rb.robustness(case2, SPREAD, samples=n, seed=1)
-    items = rb._spread_items(SPREAD)
-    drawn = np.concatenate([rb._draw(items, 1, b, min(rb.BLOCK, n - b * rb.BLOCK))["kappa_co"] for b in range(4)])
+    drawn = rb.draw(SPREAD, n, seed=1)["kappa_co"]
+    assert drawn.shape == (n,)
     assert r.stable == np.count_nonzero(drawn < critical) and r.undecided == 0
     assert r.stable + r.unstable == r.samples == n
 

@@ -19,7 +19,7 @@ cluster; the counts are integers summed, so the result is exactly the one withou
 ...                {"kappa_co": ("normal", 53.4, 0.534)}, samples=20000)
 >>> r.samples, r.stable + r.unstable + r.undecided
 (20000, 20000)
->>> 0.55 < r.probability < 0.60  # the normal CDF gives 0.5728 (the critical kappa_co is 53.4979)
+>>> 0.55 < r.probability < 0.60  # the normal CDF at 53.4979: 0.5728
 True
 """
 
@@ -67,9 +67,9 @@ class Robustness:
 
     def __str__(self) -> str:
         low, high = self.interval
-        lines = [f"stable in {self.stable} of {self.samples} samples: probability {self.probability:.4f} "
-                 f"(95% interval {low:.4f} to {high:.4f})",
-                 f"unstable {self.unstable}, undecided in float64 {self.undecided}"]
+        lines = [f"stable in {self.stable} of {self.samples} samples: probability {self.probability:.4f}",
+                 f"95% interval {low:.4f} to {high:.4f}; unstable {self.unstable}, "
+                 f"undecided in float64 {self.undecided}"]
         if self.not_in_equilibrium or self.sliding_broken:
             lines.append(f"of the unstable: {self.not_in_equilibrium} not in equilibrium, "
                          f"{self.sliding_broken} break condition (20)")
@@ -256,7 +256,8 @@ def grasp_with(grasp: Grasp, **values) -> Grasp:
     ``functools.partial(grasp_with, grasp)``).
 
     >>> from graspstab import paper
-    >>> g = grasp_with(paper.example_grasp(2, 30.0), **{"objects[0].contact.curvature": np.array([30.0, 60.0])})
+    >>> field = {"objects[0].contact.curvature": np.array([30.0, 60.0])}
+    >>> g = grasp_with(paper.example_grasp(2, 30.0), **field)
     >>> g.batch_shape
     (2,)
     """
@@ -264,6 +265,24 @@ def grasp_with(grasp: Grasp, **values) -> Grasp:
     for path, value in values.items():
         out = _set(out, field_path(path), np.asarray(value, float), path)
     return out
+
+
+def draw(spread: dict, samples: int, seed: int = 0) -> dict:
+    """The parameter values :func:`robustness` draws for ``spread``, ``samples`` and ``seed``:
+    {name: array (samples,)}, sample j the same number as in any run with that seed.
+
+    >>> spread = {"kappa_co": ("normal", 53.4, 0.534)}
+    >>> k = draw(spread, 5, seed=0)["kappa_co"]
+    >>> k.shape
+    (5,)
+    """
+    items = _spread_items(spread)
+    if isinstance(samples, bool) or not isinstance(samples, numbers.Integral) or samples < 1:
+        raise UsageError("samples", f"must be a whole number >= 1 (got {describe(samples)})")
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
+        raise UsageError("seed", f"must be a whole number >= 0 (got {describe(seed)})")
+    blocks = [_draw(items, int(seed), b, min(BLOCK, samples - b * BLOCK)) for b in range(-(-samples // BLOCK))]
+    return {name: np.concatenate([blk[name] for blk in blocks]) for name, *_ in items}
 
 
 def check_fields(grasp: Grasp, names) -> None:
