@@ -41,8 +41,9 @@ PARTS = {
     "graspstab/verification/high_precision.py": ("verify",),
 }
 #: Declared but run rather than imported by graspstab: pandas writes Markdown with tabulate (table1);
-#: a submission is graded in an ipykernel kernel.
-RUN_NOT_IMPORTED = {"tabulate", "ipykernel"}
+#: a submission is graded in an ipykernel kernel; design.robustness runs its tasks on the dask.distributed
+#: Client a user passes (it calls the client's map and gather, and imports neither dask nor distributed).
+RUN_NOT_IMPORTED = {"tabulate", "ipykernel", "dask", "distributed"}
 
 
 def _canonical(name: str) -> str:

@@ -4,7 +4,8 @@
 boundary), ``search`` (the most stable parameters within bounds), ``plots``
 (their figures), ``margin`` (units, Sylvester's law, a unit-free margin) and
 ``boxes`` (a grasp of two boxes with flat contacts, which the paper's own
-form cannot analyse).
+form cannot analyse) and ``uncertainty`` (:func:`robustness`: how likely a grasp
+stays stable when its parameters are spread).
 """
 
 from .maps import (
@@ -23,6 +24,7 @@ from .maps import (
     stability_map,
 )
 from .search import Design, most_stable
+from .uncertainty import Robustness, robustness
 
 #: The figures of ``plots``, imported on first use: matplotlib only when a figure is asked for (the
 #: dynamics import :mod:`graspstab.design.margin`, which runs this file).
@@ -42,6 +44,6 @@ def __dir__():
 
 __all__ = [
     "DEFAULT_POINTS", "DEFAULT_RANGES", "MEASURES", "MEASURE_LABELS", "PARAMETERS", "SYMBOLS", "UNITS", "Design",
-    "StabilityMap", "boundary", "figure_from", "fixed_values", "label", "map_data", "map_figure", "most_stable",
-    "overview_figure", "stability_map",
+    "Robustness", "StabilityMap", "boundary", "figure_from", "fixed_values", "label", "map_data", "map_figure",
+    "most_stable", "overview_figure", "robustness", "stability_map",
 ]
