@@ -124,7 +124,8 @@ def main(argv=None):
         fns["numba LDL^T"] = lambda: kernel(S, out)
     t = interleaved(fns, args.repeat)
     if kernel is not None:
-        rows[1] = (t["is_stable"] / t["numba LDL^T"], f"is_stable {t['is_stable']:.3f} s, numba {t['numba LDL^T']:.3f} s"
+        rows[1] = (t["is_stable"] / t["numba LDL^T"],
+                   f"is_stable {t['is_stable']:.3f} s, numba {t['numba LDL^T']:.3f} s"
                    f" (+ {compile_s:.2f} s to compile once)")
     else:
         rows[1] = (None, "numba not installed: anchor skipped")
