@@ -144,4 +144,4 @@ def test_requirements_txt_pins_every_declared_distribution_exactly_and_installs_
         if "==" in req:  # an exact pin in pyproject.toml is the one of requirements.txt
             assert pins[_name(req)] == req.split("==")[1].split(";")[0].strip(), req
     editable = [line for line in lines if line.startswith("-e")]
-    assert editable == ['-e .[book,course]'], editable
+    assert editable == ['-e .[book,course,scale]'], editable
