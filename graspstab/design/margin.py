@@ -21,10 +21,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core.frames import grasp_frames
-from ..core.hessians import A, E_co, hessian
+from ..core.hessians import hessian
+from ..core.metric import motion_metric, reference_points, stiffness_scale, unit_free_eigenvalues
 from ..core.model import Grasp
-from ..core.stability import generalized_eigh
+
+# reference_points, motion_metric, stiffness_scale and unit_free_eigenvalues live in graspstab.core.metric (the
+# dynamics uses them too); they stay importable from here.
+__all__ = ["LENGTHS", "hessian_in_units", "in_units", "inertia", "motion_metric", "reference_points",
+           "stiffness_scale", "unit_free_eigenvalues", "unit_free_margin"]
 
 #: Which entries of epsilon are lengths (the rest, alpha_3, is an angle).
 LENGTHS = {5: np.array([1.0, 1.0, 0.0, 1.0, 1.0]), 4: np.array([1.0, 1.0, 0.0, 1.0])}
@@ -53,62 +57,6 @@ def inertia(H: np.ndarray, tol: float = 1e-12) -> np.ndarray:
     lam = np.linalg.eigvalsh(H)
     scale = tol * np.max(np.abs(lam), axis=-1, keepdims=True)
     return np.stack([np.sum(lam < -scale, -1), np.sum(np.abs(lam) <= scale, -1), np.sum(lam > scale, -1)], -1)
-
-
-def reference_points(grasp: Grasp):
-    """Per object, in Sigma_coi: the centroid q_i of its contact points and their radius of gyration L_i."""
-    out, frames = [], grasp_frames(grasp)
-    for obj in frames.objects:
-        pts = [np.zeros(grasp.batch_shape + (2,))]  # the object contact point itself
-        for fr in frames.fingers:
-            if fr.obj is obj:
-                pts.append(fr.co_c_c - obj.co_c_co)
-        pts = np.stack(pts, -2)  # positions relative to the object contact point, Sigma_c axes
-        q = pts.mean(-2)
-        L = np.sqrt(np.mean(np.sum((pts - q[..., None, :]) ** 2, -1), -1))
-        if pts.shape[-2] == 1:  # no finger: the radius of its circle at the object contact is its length
-            L = np.broadcast_to(1.0 / np.abs(obj.kappa_co), L.shape)
-        out.append((q, L))
-    return out
-
-
-def motion_metric(grasp: Grasp) -> np.ndarray:
-    """M of the generalized problem H v = lambda M v, shape (..., n, n).
-
-    Sum over the objects of the squared displacement of q_i plus L_i^2 times
-    the squared turn of object i, for the linearised motion (eq 6) of each object.
-    """
-    n = grasp.n_coordinates
-    M = np.zeros(grasp.batch_shape + (5, 5))
-    for obj, (q, L) in zip(grasp_frames(grasp).objects, reference_points(grasp), strict=True):
-        E = E_co(obj)
-        arm = q + obj.co_c_co  # q relative to the centre of the circle at the object contact
-        # displacement of q: dx_co + dzeta J arm; the turn scaled by L
-        B = np.zeros(grasp.batch_shape + (3, 3))
-        B[..., 0, 0] = B[..., 1, 1] = 1.0
-        B[..., 0, 2], B[..., 1, 2] = -arm[..., 1], arm[..., 0]
-        B[..., 2, 2] = L
-        EB = E @ np.swapaxes(B, -1, -2)  # (5 x 3): alpha -> (motion of q, L turn)
-        M = M + EB @ np.swapaxes(EB, -1, -2)
-    return A @ M @ A.T if n == 4 else M
-
-
-def stiffness_scale(grasp: Grasp) -> np.ndarray:
-    """The mean of every spring's k_x and k_y, N/m: what the unit-free eigenvalues are measured in."""
-    ks = [f.stiffness for _, _, f in grasp.fingers]
-    return np.mean(np.stack([np.broadcast_to(k, grasp.batch_shape + (2,)) for k in ks], -2), axis=(-1, -2))
-
-
-def unit_free_eigenvalues(grasp: Grasp) -> np.ndarray:
-    """Eigenvalues of H v = lambda M v divided by the mean spring stiffness: pure numbers, ascending.
-
-    They do not change with the unit of length nor with the parameterisation
-    of the motion (a change of parameters changes H and M alike), and they
-    have the same signs as the eigenvalues of H.
-    """
-    # M is positive definite: every object has a reference point and a length; NaN where H is not
-    # finite (the edge of condition 20)
-    return generalized_eigh(hessian(grasp), motion_metric(grasp)) / stiffness_scale(grasp)[..., None]
 
 
 def unit_free_margin(grasp: Grasp) -> np.ndarray:

@@ -20,9 +20,9 @@ from typing import NamedTuple
 import numpy as np
 
 from ..core.hessians import hessian
+from ..core.metric import motion_metric, stiffness_scale, unit_free_eigenvalues
 from ..core.model import Grasp
 from ..core.stability import generalized_eigh, sign_fixed
-from ..design.margin import motion_metric, stiffness_scale, unit_free_eigenvalues
 from ..errors import UsageError
 from ..paper.figures import follow_branches
 from .mechanics import System
@@ -105,7 +105,7 @@ def omega_squared_bounds(grasp: Grasp) -> np.ndarray:
     """Where the unit-free margin puts omega^2: per mode [low, high], s^-2, shape batch + (n, 2).
 
     lambda_k = k_bar x (unit-free eigenvalue k) solves H v = lambda Mm v with the motion metric Mm
-    of :func:`graspstab.design.margin.motion_metric`; mu_min, mu_max are the extreme eigenvalues of
+    of :func:`graspstab.core.metric.motion_metric`; mu_min, mu_max are the extreme eigenvalues of
     Mm v = mu M0 v.  Then omega^2_k lies in [mu_min lambda_k, mu_max lambda_k] (for lambda_k < 0 the
     ends swap): the two problems share their signs and differ by at most the spread of mu.
     """

@@ -46,13 +46,16 @@ from typing import NamedTuple
 import numpy as np
 
 from ..core.frames import grasp_frames
+from ..core.hessians import hessian
 from ..core.model import Grasp
 from ..errors import GraspError
-
-#: Newton's method for the beta of a sliding fingertip, eq (17.a), stops after a step below this (rad):
-#: it converges quadratically, so the beta it returns is then within about the square of it, 1e-18.
-BETA_TOL = 1e-9
-BETA_ITERATIONS = 40
+from ..exact.energy import (  # noqa: F401 - the solver's stopping rule, once defined here  # the one solver of eq (17.a), unwrapped
+    BETA_ITERATIONS,
+    BETA_TOL,
+    _expm1i,
+    _is_scalar,
+    _solve_sliding_beta,
+)
 
 
 def as_complex(v):
@@ -67,25 +70,8 @@ def as_vector(z) -> np.ndarray:
     return np.stack([z.real, z.imag], -1)
 
 
-def _is_scalar(x) -> bool:
-    return isinstance(x, (float, int))
-
-
-def _expm1i(theta):
-    """exp(i theta) - 1 = (cos theta - 1) + i sin theta, without cancellation: (Rot(theta) - I) as a number."""
-    if _is_scalar(theta):
-        s = math.sin(0.5 * theta)
-        return complex(-2.0 * s * s, math.sin(theta))
-    s = np.sin(0.5 * theta)
-    return -2.0 * s * s + 1j * np.sin(theta)
-
-
 def _cos(x):
     return math.cos(x) if _is_scalar(x) else np.cos(x)
-
-
-def _largest(x) -> float:
-    return abs(x) if _is_scalar(x) else float(np.max(np.abs(x)))
 
 
 def check_dynamics_grasp(grasp: Grasp) -> None:
@@ -158,26 +144,6 @@ class FingerState(NamedTuple):
     ew: complex  # w in the current normal frame exp(-i beta) w: real part normal, imaginary tangential, N
 
 
-def _beta_newton(fp: FingerParameters, base, beta):
-    """Newton's method on dU_ij/dbeta = 0 (eq 17.a) from ``beta``."""
-    pf, kp, km = fp.pf, fp.kp, fp.km
-    scalar = _is_scalar(beta)
-    for _ in range(BETA_ITERATIONS):
-        if scalar:
-            sh, ch = math.sin(0.5 * beta), math.cos(0.5 * beta)
-        else:
-            sh, ch = np.sin(0.5 * beta), np.cos(0.5 * beta)
-        sb = 2.0 * sh * ch
-        ebm1 = -2.0 * sh * sh + 1j * sb  # exp(i beta) - 1
-        u = pf * ebm1
-        ew = (1.0 + ebm1).conjugate() * (base + kp * u + km * u.conjugate())
-        step = ew.imag / (pf * (kp - km * (1.0 - 2.0 * sb * sb)) - ew.real)  # g / h, both divided by pf
-        beta = beta - step
-        if _largest(step) <= BETA_TOL:
-            break
-    return beta
-
-
 def _finger_state(fp: FingerParameters, rolling, a, e3m1, fc, zeta_f, ezm1_f, guess) -> FingerState:
     """One fingertip (or a stack of them): eqs (6.a), (11.a), (13), beta of (21) or (17.a).
 
@@ -189,11 +155,11 @@ def _finger_state(fp: FingerParameters, rolling, a, e3m1, fc, zeta_f, ezm1_f, gu
     if rolling is True:
         beta = fp.rho * zeta_f  # (21)
     elif rolling is False:
-        beta = _beta_newton(fp, base, guess)  # (17.a)
+        beta = _solve_sliding_beta(fp.pf, fp.kp, fp.km, base, guess)  # (17.a)
     else:  # a stack with both kinds: Newton on the sliding columns only
         sl, part = rolling
         beta = fp.rho * zeta_f
-        beta[..., sl] = _beta_newton(part, base[..., sl], guess[..., sl])
+        beta[..., sl] = _solve_sliding_beta(part.pf, part.kp, part.km, base[..., sl], guess[..., sl])
     ebm1 = _expm1i(beta)
     u = fp.pf * ebm1
     w = base + fp.kp * u + fp.km * u.conjugate()
@@ -296,8 +262,6 @@ class System:
 
     def hessians(self) -> np.ndarray:
         """H of eq (24) or (29) at rest for each member, (n, n) for one grasp, (B, n, n) for a batch."""
-        from ..core.hessians import hessian
-
         H = hessian(self.grasp)
         return H if self.source is None else H.reshape((-1, self.n, self.n))[self.source]
 

@@ -8,11 +8,13 @@ energy is least along the surface, eq (17.a), found here numerically.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from ..core.frames import FingerFrame, grasp_frames, rot
+from ..core.frames import FingerFrame, grasp_frames
 from ..core.model import Grasp
-from .displacement import alpha_from_epsilon, finger_displacement, rolling_beta
+from .displacement import alpha_from_epsilon, finger_contact_displacement, finger_displacement, rolling_beta
 
 
 def spring_precompression(frame: FingerFrame) -> np.ndarray:
@@ -26,32 +28,132 @@ def finger_energy(alpha: np.ndarray, beta, frame: FingerFrame) -> np.ndarray:
     return 0.5 * np.sum(frame.K * x * x, -1)
 
 
+#: Newton's method for the beta of a sliding fingertip, eq (17.a), stops after a step below this (rad);
+#: it converges quadratically, so the beta it returns is then within about the square of it.  The
+#: motion (:mod:`graspstab.dynamics.mechanics`) uses these; :func:`sliding_beta` a tighter step, 1e-15.
+BETA_TOL = 1e-9
+BETA_ITERATIONS = 40
+
+
+def _is_scalar(x) -> bool:
+    return isinstance(x, (float, int))
+
+
+def _expm1i(theta):
+    """exp(i theta) - 1 = (cos theta - 1) + i sin theta, without cancellation: (Rot(theta) - I) as a number."""
+    if _is_scalar(theta):
+        s = math.sin(0.5 * theta)
+        return complex(-2.0 * s * s, math.sin(theta))
+    s = np.sin(0.5 * theta)
+    return -2.0 * s * s + 1j * np.sin(theta)
+
+
+def _largest(x) -> float:
+    return abs(x) if _is_scalar(x) else float(np.max(np.abs(x)))
+
+
+def _spring_in_complex(frame: FingerFrame):
+    """A fingertip's spring as complex numbers: pf, kp, km and f (see :func:`_solve_sliding_beta`)."""
+    pf = frame.c_p_f[..., 0]  # cij p_fij = kappa~^{-1} u_1 (eq 2)
+    kp = 0.5 * (frame.K[..., 0] + frame.K[..., 1])
+    km = 0.5 * (frame.K[..., 0] - frame.K[..., 1])
+    return pf, kp, km, frame.f[..., 0] + 1j * frame.f[..., 1]
+
+
+def _spring_base(alpha: np.ndarray, frame: FingerFrame):
+    """pf, kp, km and base = K_ij (delta x_fij0 + delta x_cij) of eqs (5) and (11.a), complex, N."""
+    pf, kp, km, f = _spring_in_complex(frame)
+    dx, _ = finger_contact_displacement(alpha, frame)
+    dxc = dx[..., 0] + 1j * dx[..., 1]
+    return pf, kp, km, f + kp * dxc + km * np.conjugate(dxc)
+
+
+def _solve_sliding_beta(pf, kp, km, base, beta, tol=BETA_TOL, iterations=BETA_ITERATIONS):
+    """Newton's method on dU_ij/dbeta = 0 (eq 17.a) from ``beta``: the one solver of eq (17.a).
+
+    In the plane vectors of Sigma_fij written as complex numbers x + iy, the spring's force is
+    K v = kp v + km conj(v) (kp, km = (k_x +- k_y) / 2) and eq (13) adds pf (exp(i beta) - 1) to
+    delta x_cij (pf = kappa~_ij^{-1}).  With w = base + K pf (exp(i beta) - 1) the spring's
+    force and ew = exp(-i beta) w:
+
+        dU_ij/dbeta = pf Im(ew),   d^2U_ij/dbeta^2 = pf (pf (kp - km cos 2 beta) - Re(ew)).
+
+    It runs on Python numbers (one fingertip: the fast path of an integration step in
+    :mod:`graspstab.dynamics.mechanics`, which calls it unwrapped for that reason) and on numpy
+    arrays (that broadcast), and stops after a step of at most ``tol`` rad (at most
+    ``iterations`` steps).
+    """
+    scalar = _is_scalar(beta)
+    for _ in range(iterations):
+        if scalar:
+            sh, ch = math.sin(0.5 * beta), math.cos(0.5 * beta)
+        else:
+            sh, ch = np.sin(0.5 * beta), np.cos(0.5 * beta)
+        sb = 2.0 * sh * ch
+        ebm1 = -2.0 * sh * sh + 1j * sb  # exp(i beta) - 1
+        u = pf * ebm1
+        ew = (1.0 + ebm1).conjugate() * (base + kp * u + km * u.conjugate())
+        step = ew.imag / (pf * (kp - km * (1.0 - 2.0 * sb * sb)) - ew.real)  # g / h, both divided by pf
+        beta = beta - step
+        if _largest(step) <= tol:
+            break
+    return beta
+
+
 def beta_derivatives(alpha: np.ndarray, beta, frame: FingerFrame):
     """dU_ij/dbeta and d^2U_ij/dbeta^2 at (alpha, beta): the quantities of eq (17).
 
-    Exact derivatives of eqs (13) and (15) in beta, for finite alpha and beta.
+    Exact derivatives of eqs (13) and (15) in beta, for finite alpha and beta, in the form
+    that :func:`_solve_sliding_beta` (the solver of eq 17.a) iterates on.
+
+    Parameters
+    ----------
+    alpha : numpy.ndarray, shape (..., 5)
+        alpha of eq (16): m, m, rad, m, m.
+    beta : float or numpy.ndarray, shape (...)
+        The fingertip's direction on the object's circle from its initial normal (eq 13), rad.
+    frame : FingerFrame
+        Finger j of object i, from :func:`graspstab.core.frames.grasp_frames`.
+
+    Returns
+    -------
+    dU : numpy.ndarray, shape (...)
+        dU_ij/dbeta, J/rad (0 at a sliding fingertip's beta, eq 17.a).
+    d2U : numpy.ndarray, shape (...)
+        d^2U_ij/dbeta^2, J/rad^2 (> 0 there is eq 17.b).
     """
-    x = spring_precompression(frame) + finger_displacement(alpha, beta, frame)
-    d1 = np.einsum("...ij,...j->...i", rot(beta + np.pi / 2), frame.c_p_f)  # d(13)/dbeta
-    d2 = -np.einsum("...ij,...j->...i", rot(beta), frame.c_p_f)  # d^2(13)/dbeta^2
-    return np.sum(frame.K * x * d1, -1), np.sum(frame.K * (d1 * d1 + x * d2), -1)
+    pf, kp, km, base = _spring_base(alpha, frame)
+    beta = np.asarray(beta, float)
+    ebm1 = _expm1i(beta)
+    u = pf * ebm1
+    ew = np.conjugate(1.0 + ebm1) * (base + kp * u + km * np.conjugate(u))
+    return pf * ew.imag, pf * (pf * (kp - km * np.cos(2.0 * beta)) - ew.real)
 
 
 def sliding_beta(alpha: np.ndarray, frame: FingerFrame, iterations: int = 50) -> np.ndarray:
     """beta_ij of a sliding fingertip: the stationary point of U_ij near beta = 0, eq (17.a).
 
-    Newton's method on dU_ij/dbeta (:func:`beta_derivatives`), started at
-    beta = 0 (the initial configuration).  It is a minimum, eq (17.b),
-    exactly when condition (20) holds.
+    Newton's method (:func:`_solve_sliding_beta`, the solver the motion uses too) on
+    dU_ij/dbeta, started at beta = 0 (the initial configuration), to a step below 1e-15 rad.
+    It is a minimum, eq (17.b), exactly when condition (20) holds.
+
+    Parameters
+    ----------
+    alpha : numpy.ndarray, shape (..., 5)
+        alpha of eq (16): m, m, rad, m, m.
+    frame : FingerFrame
+        Finger j of object i, from :func:`graspstab.core.frames.grasp_frames`.
+    iterations : int
+        At most this many Newton steps.
+
+    Returns
+    -------
+    numpy.ndarray, shape (...)
+        beta_ij, rad (the batch shapes of ``alpha`` and of the grasp, broadcast).
     """
+    pf, kp, km, base = _spring_base(alpha, frame)
     beta = np.zeros(np.broadcast_shapes(np.shape(alpha)[:-1], frame.kappa_t.shape))
-    for _ in range(iterations):
-        grad, curv = beta_derivatives(alpha, beta, frame)
-        step = grad / curv
-        beta = beta - step
-        if np.all(np.abs(step) < 1e-15 * (1 + np.abs(beta))):
-            break
-    return beta
+    return _solve_sliding_beta(pf, kp, km, base, beta, tol=1e-15, iterations=iterations)
 
 
 def potential_energy(grasp: Grasp, eps, betas=None) -> np.ndarray:
