@@ -20,8 +20,10 @@ from graspstab import cli, dynamics, paper
 from graspstab.core.frames import grasp_frames
 from graspstab.core.text import number
 from graspstab.design import boxes
+from graspstab.design.margin import in_units
 from graspstab.dynamics.mechanics import System
 from graspstab.errors import GraspstabError
+from graspstab.exact import energy
 from graspstab.exact.displacement import alpha_from_epsilon, object_transform
 from graspstab.exact.energy import potential_energy
 from graspstab.verification.random_grasps import random_grasps
@@ -50,22 +52,57 @@ def grasps_to_check(random_equilibria):
 
 
 # -- the potential, its gradient, the mass matrix -----------------------------------------------------
-def test_potential_equals_the_exact_energy_of_graspstab_exact(random_equilibria):
+def test_fast_potential_equals_the_one_implementation_of_U_at_random_states(random_equilibria):
+    """System.potential_fast (the integrator's form) is graspstab.exact.energy.potential_energy - U(0)."""
     rng = np.random.default_rng(0)
     for g in grasps_to_check(random_equilibria):
         n = g.n_coordinates
+        system = System(g)
         for _ in range(3):
             eps = rng.normal(size=n) * SCALE[:n]
-            mine = System(g).potential(eps.tolist())
             exact = float(potential_energy(g, eps) - potential_energy(g, np.zeros(n)))
-            assert abs(mine - exact) <= 1e-12 * abs(exact) + 1e-17, (mine, exact)
+            np.testing.assert_allclose(system.potential_fast(eps.tolist()), exact, rtol=1e-12, atol=1e-17)
+    assert System.potential is System.potential_fast  # the old name, the same method
+
+
+def test_fast_potential_of_a_batch_equals_the_one_implementation_of_U_of_each_grasp():
+    g = paper.example_grasp(2, np.array([20.0, 45.0, 70.0]), inertia=True)
+    rng = np.random.default_rng(11)
+    eps = rng.normal(size=(4, 3, 5)) * SCALE  # 4 configurations of each of the 3 grasps
+    fast = System(g).potential_fast([eps[..., k] for k in range(5)])
+    exact = potential_energy(g, eps) - potential_energy(g, np.zeros(5))
+    assert fast.shape == (4, 3)
+    np.testing.assert_allclose(fast, exact, rtol=1e-12, atol=1e-17)
+
+
+def test_rest_potential_is_the_one_implementation_of_U_at_rest(random_equilibria):
+    for g in grasps_to_check(random_equilibria):
+        np.testing.assert_allclose(System(g).rest_potential(), float(potential_energy(g, np.zeros(g.n_coordinates))),
+                                   rtol=1e-14)
+
+
+def test_motion_and_exact_energy_find_the_same_sliding_beta_at_random_states(random_equilibria):
+    """One solver of eq (17.a): the motion's beta of each sliding fingertip is graspstab.exact.energy.sliding_beta."""
+    rng = np.random.default_rng(12)
+    checked = 0
+    for g in grasps_to_check(random_equilibria):
+        n = g.n_coordinates
+        system, frames = System(g), grasp_frames(g).fingers
+        for _ in range(3):
+            eps = rng.normal(size=n) * SCALE[:n]
+            alpha = alpha_from_epsilon(eps, g.object_friction)
+            for fr, s in zip(frames, system.springs(eps.tolist()), strict=True):
+                if not fr.finger.friction:
+                    np.testing.assert_allclose(s.beta, energy.sliding_beta(alpha, fr), rtol=0, atol=1e-12)
+                    checked += 1
+    assert checked > 20
 
 
 def test_potential_of_a_tiny_nudge_keeps_its_digits():
     """U - U(0) without cancellation: at 1e-7 it is the quadratic form of H to 1e-6 (U(0) = 0.036 J leaves none)."""
     g = example(2)
     v = np.array([1.0, -0.5, 20.0, 0.3, 0.7]) * 1e-7
-    assert System(g).potential(v.tolist()) == pytest.approx(0.5 * v @ gs.hessian(g) @ v, rel=1e-6)
+    assert System(g).potential_fast(v.tolist()) == pytest.approx(0.5 * v @ gs.hessian(g) @ v, rel=1e-6)
 
 
 def test_gradient_is_the_derivative_of_the_exact_energy(random_equilibria):
@@ -155,8 +192,6 @@ def test_mass_matrix_of_a_batch_of_any_shape_is_the_mass_matrix_of_each_grasp():
 
 def test_natural_frequencies_do_not_depend_on_the_unit_of_length():
     """omega^2 (s^-2) is physics: a grasp written in millimetres (in_units keeps the inertia) has the same."""
-    from graspstab.design.margin import in_units
-
     g = paper.example_grasp(2, np.array([20.0, 60.0]), inertia=True)
     assert np.allclose(dynamics.omega_squared(in_units(g, 1e-3)), dynamics.omega_squared(g), rtol=1e-10, atol=0.0)
 
@@ -340,7 +375,7 @@ def test_a_followed_mode_keeps_its_motion_where_sorted_modes_swap():
 
 
 def test_survival_is_reordered_by_branch_not_changed():
-    from graspstab.book import animation
+    from graspstab.book import animation  # here: it loads matplotlib, which no other test of this file needs
 
     grid = np.array([30.0, 45.0, 55.0])
     s = dynamics.survivable_nudge(example(4, grid), t_end=0.05, sizes=2, refine=0)

@@ -125,3 +125,38 @@ def test_sliding_beta_is_the_energy_minimum():
     b = energy.sliding_beta(alpha, fr)
     around = energy.finger_energy(alpha, b + np.array([-1e-4, 0.0, 1e-4]), fr)
     assert around[1] < around[0] and around[1] < around[2]
+
+
+def test_beta_derivatives_match_finite_differences_of_the_finger_energy(frames):
+    """The solver's complex form of dU/dbeta, d2U/dbeta2 against differences of eq (15) in vectors (finger_energy)."""
+    rng = np.random.default_rng(21)
+    h = 1e-4
+    for fr in frames:
+        alpha, beta = rng.normal(size=5) * np.array([1e-3, 1e-3, 0.05, 1e-3, 1e-3]), rng.normal() * 0.3
+        U = [float(energy.finger_energy(alpha, beta + s * h, fr)) for s in (-2, -1, 0, 1, 2)]
+        d1 = (U[0] - 8 * U[1] + 8 * U[3] - U[4]) / (12 * h)
+        d2 = (-U[0] + 16 * U[1] - 30 * U[2] + 16 * U[3] - U[4]) / (12 * h * h)
+        dU, d2U = energy.beta_derivatives(alpha, beta, fr)
+        scale = abs(d2U) + abs(float(energy.spring_precompression(fr)[0] * fr.f[0])) + 1e-3
+        np.testing.assert_allclose(dU, d1, rtol=0, atol=1e-7 * scale)
+        np.testing.assert_allclose(d2U, d2, rtol=0, atol=1e-5 * scale)
+
+
+def test_sliding_beta_solver_gives_the_same_beta_on_numbers_and_on_arrays():
+    """The solver of eq (17.a) runs on Python numbers (the motion) and on arrays (exact.energy) alike.
+
+    On the example's fingers, where condition (20) holds (at its edge d2U/dbeta2 -> 0 and Newton's
+    method slows to a linear rate, so the two paths stop at different points).
+    """
+    rng = np.random.default_rng(22)
+    frames = [finger_frame(g, i, f) for g in (paper.example_grasp(c, 30.0) for c in sorted(paper.CASES))
+              for i, _, f in g.fingers]
+    for fr in frames:
+        alphas = rng.normal(size=(6, 5)) * np.array([1e-3, 1e-3, 0.05, 1e-3, 1e-3])
+        pf, kp, km, base = energy._spring_base(alphas, fr)
+        on_array = energy._solve_sliding_beta(pf, kp, km, base, np.zeros(6), tol=1e-15)
+        on_numbers = [energy._solve_sliding_beta(float(pf), float(kp), float(km), complex(b), 0.0, tol=1e-15)
+                      for b in base]
+        np.testing.assert_allclose(on_numbers, on_array, rtol=0, atol=1e-15)
+        dU, d2U = energy.beta_derivatives(alphas, on_array, fr)
+        np.testing.assert_allclose(dU, 0.0, atol=1e-12 * np.max(np.abs(d2U)))  # eq (17.a) holds there

@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
+from scipy.optimize import linprog  # already loaded: graspstab.dynamics imports scipy.integrate
 
 from ..core.frames import curvature_centre, grasp_frames, rot
 from ..core.hessians import gradient
@@ -71,7 +72,6 @@ def balanced(grasp: Grasp, min_force: float = 0.2, max_force: float = 5.0, scale
     sliding fingertip keeps no tangential force and condition (20) (k_y - kappa~ f_x >= 0.1 k_y);
     every force component stays within ``max_force`` N.  None when t < ``min_force`` N.  A single grasp.
     """
-    from scipy.optimize import linprog
 
     if grasp.batch_shape != ():
         raise GraspError("", "balanced() takes one grasp")

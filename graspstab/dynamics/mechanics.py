@@ -28,9 +28,12 @@ Everything is written out by hand for finite motions, with plane vectors as comp
 (x + iy: Rot(theta) v is exp(i theta) v, and (Rot(theta) - I) v is expm1(i theta) v, exact for
 small theta).  The same code runs on Python numbers (one grasp, one configuration: the fast path
 of an integration) and on numpy arrays (a batch of grasps, or every sample of a trajectory at
-once), which broadcast.  U is evaluated relative to the equilibrium, U - U(0) = sum_ij f_ij^T d_ij
-+ 1/2 d_ij^T K_ij d_ij with d_ij = delta x_fij of eq (13), so that a nudge's energy is not lost in
-the rounding of U(0).  tests/test_dynamics.py checks U against
+once), which broadcast.  U has one implementation, :func:`graspstab.exact.energy.potential_energy`;
+the integrator's fast form of it, :meth:`System.potential_fast`, is evaluated relative to the
+equilibrium, U - U(0) = sum_ij f_ij^T d_ij + 1/2 d_ij^T K_ij d_ij with d_ij = delta x_fij of eq
+(13), so that a nudge's energy is not lost in the rounding of U(0).  The beta of a sliding
+fingertip comes from the one solver of eq (17.a), that of :mod:`graspstab.exact.energy`, on the
+same complex numbers.  tests/test_dynamics.py checks the fast U against
 :func:`graspstab.exact.energy.potential_energy`, dU/deps against finite differences of it, M
 against finite differences of the objects' poses from
 :func:`graspstab.exact.displacement.object_transform`, and the contact forces against Newton's
@@ -40,7 +43,6 @@ third law and the balance of moments.
 from __future__ import annotations
 
 import copy
-import math
 from typing import NamedTuple
 
 import numpy as np
@@ -49,9 +51,10 @@ from ..core.frames import grasp_frames
 from ..core.hessians import hessian
 from ..core.model import Grasp
 from ..errors import GraspError
-from ..exact.energy import (  # noqa: F401 - the solver's stopping rule, once defined here  # the one solver of eq (17.a), unwrapped
-    BETA_ITERATIONS,
-    BETA_TOL,
+from ..exact.energy import (  # eq (17): the exact route's solver, called unwrapped (no argument checks per step)
+    BETA_ITERATIONS,  # noqa: F401 - importable from here, where it was defined
+    BETA_TOL,  # noqa: F401 - importable from here, where it was defined
+    _beta_curvature,
     _expm1i,
     _is_scalar,
     _solve_sliding_beta,
@@ -68,10 +71,6 @@ def as_vector(z) -> np.ndarray:
     """Complex numbers as plane vectors (..., 2)."""
     z = np.asarray(z)
     return np.stack([z.real, z.imag], -1)
-
-
-def _cos(x):
-    return math.cos(x) if _is_scalar(x) else np.cos(x)
 
 
 def check_dynamics_grasp(grasp: Grasp) -> None:
@@ -331,21 +330,50 @@ class System:
 
     def second_derivative_in_beta(self, states) -> list:
         """d^2 U_ij / dbeta^2 at each fingertip, J/rad^2: > 0 is eq (17.b) (condition 20 at rest)."""
-        return [fp.pf * (fp.pf * (fp.kp - fp.km * _cos(2.0 * s.beta)) - s.ew.real)
+        return [_beta_curvature(fp.pf, fp.kp, fp.km, s.ew, s.beta)
                 for fp, s in zip(self.fingers, self.finger_states(states), strict=True)]
 
-    def potential(self, q, states=None):
-        """U(eps) - U(0), J: eqs (14)-(15) relative to the equilibrium, without cancellation.
+    def potential_fast(self, q, states=None):
+        """U(eps) - U(0), the springs' energy above the equilibrium: the integrator's fast form of U.
 
-        Per finger f^T d + 1/2 d^T K d = 1/2 Re(conj(d) (f + w)), d = delta x_fij, w = f + K d.
+        The one implementation of U(epsilon), eqs (14)-(15) and (36), is
+        :func:`graspstab.exact.energy.potential_energy`.  This second form exists for the
+        motion: it takes the fingertip states that the integration step computes anyway for the
+        forces (:meth:`springs`, Python numbers for one grasp, so no numpy call per finger), and it
+        gives U relative to the equilibrium without cancellation, per finger
+        f^T d + 1/2 d^T K d = 1/2 Re(conj(d) (f + w)), d = delta x_fij, w = f + K d, so that a
+        nudge's energy (1e-12 J) is not lost in the rounding of U(0) (0.036 J).  tests/test_dynamics.py
+        checks it against potential_energy at random states, for one grasp and for a batch.
+
+        Parameters
+        ----------
+        q : sequence of n numbers or arrays
+            epsilon of eq (16) (n = 5: m, m, rad, m, m) or of eq (28) (n = 4); for a batch each
+            entry an array whose last axis is the batch.
+        states : optional
+            The fingertip states of :meth:`springs` at q (computed when not given).
+
+        Returns
+        -------
+        float or numpy.ndarray, shape (...)
+            U(eps) - U(0), J.
         """
         states = self.springs(q) if states is None else states
         if self.stack is not None:
             return np.sum(0.5 * (states.dxf.conjugate() * (self.stack.fingers.f + states.w)).real, -1)
         return sum(0.5 * (s.dxf.conjugate() * (fp.f + s.w)).real for fp, s in zip(self.fingers, states, strict=True))
 
+    #: The name :meth:`potential_fast` had before it said what it is; kept for callers.
+    potential = potential_fast
+
     def rest_potential(self):
-        """U(0) = sum_ij 1/2 f_ij^T K_ij^{-1} f_ij, J: eq (15) at the equilibrium."""
+        """U(0) = sum_ij 1/2 f_ij^T K_ij^{-1} f_ij, J: eq (15) at the equilibrium (eq 5: x_0 = K^{-1} f).
+
+        Returns
+        -------
+        float or numpy.ndarray, shape (B,)
+            J; tests/test_dynamics.py checks it against :func:`graspstab.exact.energy.potential_energy` at 0.
+        """
         return sum(0.5 * (fp.f.real ** 2 / (fp.kp + fp.km) + fp.f.imag ** 2 / (fp.kp - fp.km))
                    for fp in self.fingers)
 

@@ -367,7 +367,7 @@ def _record(grasp, system, q0, v0, t, Y, violation, w2, nfev, rtol) -> Motion:
     return Motion(
         grasp=grasp, nudge=q0, velocity=v0, t=t, q=Y[:n].T.copy(), qd=Y[n:].T.copy(),
         kinetic=np.broadcast_to(system.kinetic(q, qd), t.shape).copy(),
-        potential=np.broadcast_to(system.potential(q, states), t.shape).copy(),
+        potential=np.broadcast_to(system.potential_fast(q, states), t.shape).copy(),
         rest_energy=float(system.rest_potential()), beta=columns([s.beta for s in states]),
         finger_names=system.names, finger_normal_force=columns(forces["finger_normal"]),
         finger_tangential_force=columns(forces["finger_tangential"]),

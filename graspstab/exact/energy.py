@@ -4,6 +4,10 @@ The energy is evaluated exactly, at finite displacements, from the finite
 rigid-body relations of :mod:`graspstab.exact.displacement`.  A rolling fingertip's
 beta follows the motion by eq (21); a sliding one settles where its spring's
 energy is least along the surface, eq (17.a), found here numerically.
+
+This module holds the one implementation of U(epsilon) (:func:`potential_energy`) and the
+one solver of eq (17.a) (:func:`_solve_sliding_beta`, on complex numbers, which
+:func:`sliding_beta` and the motion of :mod:`graspstab.dynamics.mechanics` both call).
 """
 
 from __future__ import annotations
@@ -23,7 +27,22 @@ def spring_precompression(frame: FingerFrame) -> np.ndarray:
 
 
 def finger_energy(alpha: np.ndarray, beta, frame: FingerFrame) -> np.ndarray:
-    """U_ij(alpha, beta_ij) of eq (15), J."""
+    """U_ij(alpha, beta_ij) of eq (15): the energy of finger j's spring on object i.
+
+    Parameters
+    ----------
+    alpha : numpy.ndarray, shape (..., 5)
+        alpha of eq (16): m, m, rad, m, m.
+    beta : float or numpy.ndarray, shape (...)
+        The fingertip's direction on the object's circle from its initial normal (eq 13), rad.
+    frame : FingerFrame
+        Finger j of object i, from :func:`graspstab.core.frames.grasp_frames`.
+
+    Returns
+    -------
+    numpy.ndarray, shape (...)
+        U_ij, J.
+    """
     x = spring_precompression(frame) + finger_displacement(alpha, beta, frame)
     return 0.5 * np.sum(frame.K * x * x, -1)
 
@@ -46,6 +65,15 @@ def _expm1i(theta):
         return complex(-2.0 * s * s, math.sin(theta))
     s = np.sin(0.5 * theta)
     return -2.0 * s * s + 1j * np.sin(theta)
+
+
+def _cos(x):
+    return math.cos(x) if _is_scalar(x) else np.cos(x)
+
+
+def _beta_curvature(pf, kp, km, ew, beta):
+    """d^2U_ij/dbeta^2 = pf (pf (kp - km cos 2 beta) - Re(ew)), J/rad^2: eq (17.b) (see :func:`_solve_sliding_beta`)."""
+    return pf * (pf * (kp - km * _cos(2.0 * beta)) - ew.real)
 
 
 def _largest(x) -> float:
@@ -127,7 +155,7 @@ def beta_derivatives(alpha: np.ndarray, beta, frame: FingerFrame):
     ebm1 = _expm1i(beta)
     u = pf * ebm1
     ew = np.conjugate(1.0 + ebm1) * (base + kp * u + km * np.conjugate(u))
-    return pf * ew.imag, pf * (pf * (kp - km * np.cos(2.0 * beta)) - ew.real)
+    return pf * ew.imag, _beta_curvature(pf, kp, km, ew, beta)
 
 
 def sliding_beta(alpha: np.ndarray, frame: FingerFrame, iterations: int = 50) -> np.ndarray:
@@ -157,12 +185,28 @@ def sliding_beta(alpha: np.ndarray, frame: FingerFrame, iterations: int = 50) ->
 
 
 def potential_energy(grasp: Grasp, eps, betas=None) -> np.ndarray:
-    """U(epsilon) of eqs (14) and (36): the energy of all springs, J.
+    """U(epsilon) of eqs (14) and (36): the energy of all springs.
 
-    ``eps`` is epsilon of eq (16) (5 components) or of eq (28) (4, with
-    friction between the objects), shape (..., n).  Rolling fingers follow
-    eq (21).  Sliding fingers take ``betas[(i, j)]`` when given (i the object
-    0/1, j the finger's index on it), otherwise the beta of eq (17.a).
+    The one implementation of U; the motion's fast form of it,
+    :meth:`graspstab.dynamics.mechanics.System.potential_fast`, is tested against it.  Rolling
+    fingers follow eq (21).  Sliding fingers take ``betas[(i, j)]`` when given, otherwise the
+    beta of eq (17.a) (:func:`sliding_beta`).
+
+    Parameters
+    ----------
+    grasp : Grasp
+        One grasp or a batch, batch shape (...).
+    eps : array_like, shape (..., n)
+        epsilon of eq (16) (n = 5: m, m, rad, m, m) or of eq (28) (n = 4, with friction between
+        the objects); broadcasts with the grasp's batch.
+    betas : dict, optional
+        {(i, j): beta_ij in rad, shape (...)} for sliding fingers, i the object (0 or 1) and j
+        the finger's index on it.
+
+    Returns
+    -------
+    numpy.ndarray, shape (...)
+        U, J.
 
     >>> from graspstab.paper import example_grasp
     >>> g = example_grasp(3, kappa_co=30.0)
