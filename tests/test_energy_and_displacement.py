@@ -142,21 +142,24 @@ def test_beta_derivatives_match_finite_differences_of_the_finger_energy(frames):
         np.testing.assert_allclose(d2U, d2, rtol=0, atol=1e-5 * scale)
 
 
-def test_sliding_beta_solver_gives_the_same_beta_on_numbers_and_on_arrays():
-    """The solver of eq (17.a) runs on Python numbers (the motion) and on arrays (exact.energy) alike.
+def test_fast_sliding_beta_equals_the_one_implementation_on_numbers_and_on_arrays():
+    """The motion's fast form of eq (17.a) (complex numbers; Python numbers or arrays) is sliding_beta.
 
     On the example's fingers, where condition (20) holds (at its edge d2U/dbeta2 -> 0 and Newton's
-    method slows to a linear rate, so the two paths stop at different points).
+    method slows to a linear rate, so two stopping rules stop at different points).
     """
     rng = np.random.default_rng(22)
     frames = [finger_frame(g, i, f) for g in (paper.example_grasp(c, 30.0) for c in sorted(paper.CASES))
               for i, _, f in g.fingers]
     for fr in frames:
         alphas = rng.normal(size=(6, 5)) * np.array([1e-3, 1e-3, 0.05, 1e-3, 1e-3])
+        reference = energy.sliding_beta(alphas, fr)
         pf, kp, km, base = energy._spring_base(alphas, fr)
-        on_array = energy._solve_sliding_beta(pf, kp, km, base, np.zeros(6), tol=1e-15)
-        on_numbers = [energy._solve_sliding_beta(float(pf), float(kp), float(km), complex(b), 0.0, tol=1e-15)
-                      for b in base]
-        np.testing.assert_allclose(on_numbers, on_array, rtol=0, atol=1e-15)
-        dU, d2U = energy.beta_derivatives(alphas, on_array, fr)
-        np.testing.assert_allclose(dU, 0.0, atol=1e-12 * np.max(np.abs(d2U)))  # eq (17.a) holds there
+        on_array = energy._sliding_beta_fast(pf, kp, km, base, np.zeros(6), tol=1e-15)
+        on_numbers = [energy._sliding_beta_fast(float(pf), float(kp), float(km), complex(b), 0.0) for b in base]
+        np.testing.assert_allclose(on_array, reference, rtol=0, atol=1e-14)
+        np.testing.assert_allclose(on_numbers, reference, rtol=0, atol=1e-14)
+        ew = np.conjugate(np.exp(1j * reference)) * (base + kp * pf * np.expm1(1j * reference)
+                                                     + km * np.conjugate(pf * np.expm1(1j * reference)))
+        np.testing.assert_allclose(energy._beta_curvature(pf, kp, km, ew, reference),
+                                   energy.beta_derivatives(alphas, reference, fr)[1], rtol=1e-12)

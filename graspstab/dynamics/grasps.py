@@ -70,7 +70,24 @@ def balanced(grasp: Grasp, min_force: float = 0.2, max_force: float = 5.0, scale
     press every fingertip and the two objects together with at least t newtons; then, pressing
     with at least t / 2, the forces nearest ``scale`` times the grasp's own in the 1-norm.  A
     sliding fingertip keeps no tangential force and condition (20) (k_y - kappa~ f_x >= 0.1 k_y);
-    every force component stays within ``max_force`` N.  None when t < ``min_force`` N.  A single grasp.
+    every force component stays within ``max_force`` N.  None when t < ``min_force`` N.
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A single grasp (no batch).
+    min_force : float
+        N: the least pressing force t found that still counts (else None).
+    max_force : float
+        N: the bound on every force component.
+    scale : float
+        The forces sought are nearest ``scale`` times the grasp's own (dimensionless).
+
+    Returns
+    -------
+    Grasp or None
+        The grasp with the new fingertip forces f_ij (N, eq 5), in equilibrium and with condition
+        (20) at every sliding fingertip; None when no such forces press with ``min_force``.
     """
 
     if grasp.batch_shape != ():

@@ -31,9 +31,10 @@ of an integration) and on numpy arrays (a batch of grasps, or every sample of a 
 once), which broadcast.  U has one implementation, :func:`graspstab.exact.energy.potential_energy`;
 the integrator's fast form of it, :meth:`System.potential_fast`, is evaluated relative to the
 equilibrium, U - U(0) = sum_ij f_ij^T d_ij + 1/2 d_ij^T K_ij d_ij with d_ij = delta x_fij of eq
-(13), so that a nudge's energy is not lost in the rounding of U(0).  The beta of a sliding
-fingertip comes from the one solver of eq (17.a), that of :mod:`graspstab.exact.energy`, on the
-same complex numbers.  tests/test_dynamics.py checks the fast U against
+(13), so that a nudge's energy is not lost in the rounding of U(0).  Likewise eq (17.a) has one
+implementation, :func:`graspstab.exact.energy.sliding_beta`; the beta of a sliding fingertip here
+comes from its fast form on these complex numbers, which sits next to it in graspstab.exact.energy
+(``_sliding_beta_fast``) and is tested against it.  tests/test_dynamics.py checks the fast U against
 :func:`graspstab.exact.energy.potential_energy`, dU/deps against finite differences of it, M
 against finite differences of the objects' poses from
 :func:`graspstab.exact.displacement.object_transform`, and the contact forces against Newton's
@@ -51,13 +52,13 @@ from ..core.frames import grasp_frames
 from ..core.hessians import hessian
 from ..core.model import Grasp
 from ..errors import GraspError
-from ..exact.energy import (  # eq (17): the exact route's solver, called unwrapped (no argument checks per step)
+from ..exact.energy import (  # eq (17)'s fast form, unwrapped: no argument checks per step
     BETA_ITERATIONS,  # noqa: F401 - importable from here, where it was defined
     BETA_TOL,  # noqa: F401 - importable from here, where it was defined
     _beta_curvature,
     _expm1i,
     _is_scalar,
-    _solve_sliding_beta,
+    _sliding_beta_fast,
 )
 
 
@@ -154,11 +155,11 @@ def _finger_state(fp: FingerParameters, rolling, a, e3m1, fc, zeta_f, ezm1_f, gu
     if rolling is True:
         beta = fp.rho * zeta_f  # (21)
     elif rolling is False:
-        beta = _solve_sliding_beta(fp.pf, fp.kp, fp.km, base, guess)  # (17.a)
+        beta = _sliding_beta_fast(fp.pf, fp.kp, fp.km, base, guess)  # (17.a)
     else:  # a stack with both kinds: Newton on the sliding columns only
         sl, part = rolling
         beta = fp.rho * zeta_f
-        beta[..., sl] = _solve_sliding_beta(part.pf, part.kp, part.km, base[..., sl], guess[..., sl])
+        beta[..., sl] = _sliding_beta_fast(part.pf, part.kp, part.km, base[..., sl], guess[..., sl])
     ebm1 = _expm1i(beta)
     u = fp.pf * ebm1
     w = base + fp.kp * u + fp.km * u.conjugate()

@@ -6,7 +6,7 @@ beta follows the motion by eq (21); a sliding one settles where its spring's
 energy is least along the surface, eq (17.a), found here numerically.
 
 This module holds the one implementation of U(epsilon) (:func:`potential_energy`) and the
-one solver of eq (17.a) (:func:`_solve_sliding_beta`, on complex numbers, which
+one solver of eq (17.a) (:func:`_sliding_beta_fast`, on complex numbers, which
 :func:`sliding_beta` and the motion of :mod:`graspstab.dynamics.mechanics` both call).
 """
 
@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from ..core.frames import FingerFrame, grasp_frames
+from ..core.frames import FingerFrame, grasp_frames, rot
 from ..core.model import Grasp
 from .displacement import alpha_from_epsilon, finger_contact_displacement, finger_displacement, rolling_beta
 
@@ -49,7 +49,7 @@ def finger_energy(alpha: np.ndarray, beta, frame: FingerFrame) -> np.ndarray:
 
 #: Newton's method for the beta of a sliding fingertip, eq (17.a), stops after a step below this (rad);
 #: it converges quadratically, so the beta it returns is then within about the square of it.  The
-#: motion (:mod:`graspstab.dynamics.mechanics`) uses these; :func:`sliding_beta` a tighter step, 1e-15.
+#: motion (:mod:`graspstab.dynamics.mechanics`) uses these; :func:`sliding_beta` stops at a relative step of 1e-15.
 BETA_TOL = 1e-9
 BETA_ITERATIONS = 40
 
@@ -72,7 +72,7 @@ def _cos(x):
 
 
 def _beta_curvature(pf, kp, km, ew, beta):
-    """d^2U_ij/dbeta^2 = pf (pf (kp - km cos 2 beta) - Re(ew)), J/rad^2: eq (17.b) (see :func:`_solve_sliding_beta`)."""
+    """d^2U_ij/dbeta^2 = pf (pf (kp - km cos 2 beta) - Re(ew)), J/rad^2: eq (17.b) (see :func:`_sliding_beta_fast`)."""
     return pf * (pf * (kp - km * _cos(2.0 * beta)) - ew.real)
 
 
@@ -81,7 +81,7 @@ def _largest(x) -> float:
 
 
 def _spring_in_complex(frame: FingerFrame):
-    """A fingertip's spring as complex numbers: pf, kp, km and f (see :func:`_solve_sliding_beta`)."""
+    """A fingertip's spring as complex numbers: pf, kp, km and f (see :func:`_sliding_beta_fast`)."""
     pf = frame.c_p_f[..., 0]  # cij p_fij = kappa~^{-1} u_1 (eq 2)
     kp = 0.5 * (frame.K[..., 0] + frame.K[..., 1])
     km = 0.5 * (frame.K[..., 0] - frame.K[..., 1])
@@ -96,20 +96,24 @@ def _spring_base(alpha: np.ndarray, frame: FingerFrame):
     return pf, kp, km, f + kp * dxc + km * np.conjugate(dxc)
 
 
-def _solve_sliding_beta(pf, kp, km, base, beta, tol=BETA_TOL, iterations=BETA_ITERATIONS):
-    """Newton's method on dU_ij/dbeta = 0 (eq 17.a) from ``beta``: the one solver of eq (17.a).
+def _sliding_beta_fast(pf, kp, km, base, beta, tol=BETA_TOL, iterations=BETA_ITERATIONS):
+    """Newton's method on dU_ij/dbeta = 0 (eq 17.a) from ``beta``: the motion's fast form of :func:`sliding_beta`.
 
-    In the plane vectors of Sigma_fij written as complex numbers x + iy, the spring's force is
-    K v = kp v + km conj(v) (kp, km = (k_x +- k_y) / 2) and eq (13) adds pf (exp(i beta) - 1) to
-    delta x_cij (pf = kappa~_ij^{-1}).  With w = base + K pf (exp(i beta) - 1) the spring's
-    force and ew = exp(-i beta) w:
+    Why a second form: an integration of the motion (:mod:`graspstab.dynamics.mechanics`)
+    solves eq (17.a) for each sliding fingertip at every evaluation of its right-hand side, on
+    Python numbers; :func:`sliding_beta` and :func:`beta_derivatives` (the one implementation,
+    on numpy arrays of plane vectors) would make the integration several times slower.  Here
+    the plane vectors of Sigma_fij are complex numbers x + iy: the spring's force is
+    K v = kp v + km conj(v) (kp, km = (k_x +- k_y) / 2) and eq (13) adds pf (exp(i beta) - 1)
+    to delta x_cij (pf = kappa~_ij^{-1}).  With w = base + K pf (exp(i beta) - 1) the spring's
+    force (base = K (delta x_fij0 + delta x_cij)) and ew = exp(-i beta) w:
 
         dU_ij/dbeta = pf Im(ew),   d^2U_ij/dbeta^2 = pf (pf (kp - km cos 2 beta) - Re(ew)).
 
-    It runs on Python numbers (one fingertip: the fast path of an integration step in
-    :mod:`graspstab.dynamics.mechanics`, which calls it unwrapped for that reason) and on numpy
-    arrays (that broadcast), and stops after a step of at most ``tol`` rad (at most
-    ``iterations`` steps).
+    It runs on Python numbers and on numpy arrays (that broadcast), is called unwrapped (no
+    argument checks per step), and stops after a step of at most ``tol`` rad (at most
+    ``iterations`` steps).  tests/test_energy_and_displacement.py and tests/test_dynamics.py
+    check it against :func:`sliding_beta` at random states.
     """
     scalar = _is_scalar(beta)
     for _ in range(iterations):
@@ -131,8 +135,8 @@ def _solve_sliding_beta(pf, kp, km, base, beta, tol=BETA_TOL, iterations=BETA_IT
 def beta_derivatives(alpha: np.ndarray, beta, frame: FingerFrame):
     """dU_ij/dbeta and d^2U_ij/dbeta^2 at (alpha, beta): the quantities of eq (17).
 
-    Exact derivatives of eqs (13) and (15) in beta, for finite alpha and beta, in the form
-    that :func:`_solve_sliding_beta` (the solver of eq 17.a) iterates on.
+    Exact derivatives of eqs (13) and (15) in beta, for finite alpha and beta: the reference
+    that the motion's fast form (:func:`_sliding_beta_fast`, :func:`_beta_curvature`) is tested against.
 
     Parameters
     ----------
@@ -150,20 +154,19 @@ def beta_derivatives(alpha: np.ndarray, beta, frame: FingerFrame):
     d2U : numpy.ndarray, shape (...)
         d^2U_ij/dbeta^2, J/rad^2 (> 0 there is eq 17.b).
     """
-    pf, kp, km, base = _spring_base(alpha, frame)
-    beta = np.asarray(beta, float)
-    ebm1 = _expm1i(beta)
-    u = pf * ebm1
-    ew = np.conjugate(1.0 + ebm1) * (base + kp * u + km * np.conjugate(u))
-    return pf * ew.imag, _beta_curvature(pf, kp, km, ew, beta)
+    x = spring_precompression(frame) + finger_displacement(alpha, beta, frame)
+    d1 = np.einsum("...ij,...j->...i", rot(beta + np.pi / 2), frame.c_p_f)  # d(13)/dbeta
+    d2 = -np.einsum("...ij,...j->...i", rot(beta), frame.c_p_f)  # d^2(13)/dbeta^2
+    return np.sum(frame.K * x * d1, -1), np.sum(frame.K * (d1 * d1 + x * d2), -1)
 
 
 def sliding_beta(alpha: np.ndarray, frame: FingerFrame, iterations: int = 50) -> np.ndarray:
     """beta_ij of a sliding fingertip: the stationary point of U_ij near beta = 0, eq (17.a).
 
-    Newton's method (:func:`_solve_sliding_beta`, the solver the motion uses too) on
-    dU_ij/dbeta, started at beta = 0 (the initial configuration), to a step below 1e-15 rad.
-    It is a minimum, eq (17.b), exactly when condition (20) holds.
+    Newton's method on dU_ij/dbeta (:func:`beta_derivatives`), started at beta = 0 (the initial
+    configuration), to a relative step below 1e-15: the one implementation of eq (17.a).  The
+    motion's fast form of it is :func:`_sliding_beta_fast` (tested against this one).  It is a
+    minimum, eq (17.b), exactly when condition (20) holds.
 
     Parameters
     ----------
@@ -179,9 +182,14 @@ def sliding_beta(alpha: np.ndarray, frame: FingerFrame, iterations: int = 50) ->
     numpy.ndarray, shape (...)
         beta_ij, rad (the batch shapes of ``alpha`` and of the grasp, broadcast).
     """
-    pf, kp, km, base = _spring_base(alpha, frame)
     beta = np.zeros(np.broadcast_shapes(np.shape(alpha)[:-1], frame.kappa_t.shape))
-    return _solve_sliding_beta(pf, kp, km, base, beta, tol=1e-15, iterations=iterations)
+    for _ in range(iterations):
+        grad, curv = beta_derivatives(alpha, beta, frame)
+        step = grad / curv
+        beta = beta - step
+        if np.all(np.abs(step) < 1e-15 * (1 + np.abs(beta))):
+            break
+    return beta
 
 
 def potential_energy(grasp: Grasp, eps, betas=None) -> np.ndarray:
