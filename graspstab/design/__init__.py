@@ -4,7 +4,7 @@
 boundary), ``search`` (the most stable parameters within bounds), ``plots``
 (their figures), ``margin`` (units, Sylvester's law, a unit-free margin) and
 ``boxes`` (a grasp of two boxes with flat contacts, which the paper's own
-form cannot analyse) and ``uncertainty`` (:func:`robustness`: how likely a grasp
+form cannot analyse) and ``uncertainty`` (:func:`~graspstab.design.uncertainty.robustness`: how likely a grasp
 stays stable when its parameters are spread).
 """
 

@@ -6,7 +6,7 @@ caller's ``make``, and counts the verdicts of :class:`graspstab.core.stability.A
 unstable (by any of the three conditions: equilibrium, condition (20) at the sliding fingers, H
 positive definite) and undecided (in equilibrium, (20) holds, but float64 cannot tell H's
 definiteness). The fraction of stable samples comes with a 95% interval (Wilson's score
-interval, :func:`scipy.stats.binomtest`), widened to hold every undecided sample on either side.
+interval, ``scipy.stats.binomtest``), widened to hold every undecided sample on either side.
 
 The samples are drawn in blocks of :data:`BLOCK`: block ``b`` has its own random stream
 (``numpy.random.SeedSequence(seed, spawn_key=(b,))``), so sample ``j`` is the same number however
@@ -40,7 +40,7 @@ from ..errors import GraspError, UsageError, describe
 BLOCK = 1 << 16
 #: The distributions a parameter may follow, and what each takes.
 DISTRIBUTIONS = {"normal": ("mean", "std"), "uniform": ("low", "high")}
-#: The confidence of :attr:`Robustness.interval`.
+#: The confidence of the interval of a :class:`Robustness`.
 CONFIDENCE = 0.95
 
 

@@ -6,7 +6,7 @@ beta follows the motion by eq (21); a sliding one settles where its spring's
 energy is least along the surface, eq (17.a), found here numerically.
 
 This module holds the one implementation of U(epsilon) (:func:`potential_energy`) and the
-one solver of eq (17.a) (:func:`_sliding_beta_fast`, on complex numbers, which
+one solver of eq (17.a) (``_sliding_beta_fast``, on complex numbers, which
 :func:`sliding_beta` and the motion of :mod:`graspstab.dynamics.mechanics` both call).
 """
 
@@ -72,7 +72,7 @@ def _cos(x):
 
 
 def _beta_curvature(pf, kp, km, ew, beta):
-    """d^2U_ij/dbeta^2 = pf (pf (kp - km cos 2 beta) - Re(ew)), J/rad^2: eq (17.b) (see :func:`_sliding_beta_fast`)."""
+    """d^2U_ij/dbeta^2 = pf (pf (kp - km cos 2 beta) - Re(ew)), J/rad^2: eq (17.b) (see ``_sliding_beta_fast``)."""
     return pf * (pf * (kp - km * _cos(2.0 * beta)) - ew.real)
 
 
@@ -81,7 +81,7 @@ def _largest(x) -> float:
 
 
 def _spring_in_complex(frame: FingerFrame):
-    """A fingertip's spring as complex numbers: pf, kp, km and f (see :func:`_sliding_beta_fast`)."""
+    """A fingertip's spring as complex numbers: pf, kp, km and f (see ``_sliding_beta_fast``)."""
     pf = frame.c_p_f[..., 0]  # cij p_fij = kappa~^{-1} u_1 (eq 2)
     kp = 0.5 * (frame.K[..., 0] + frame.K[..., 1])
     km = 0.5 * (frame.K[..., 0] - frame.K[..., 1])
@@ -136,7 +136,7 @@ def beta_derivatives(alpha: np.ndarray, beta, frame: FingerFrame):
     """dU_ij/dbeta and d^2U_ij/dbeta^2 at (alpha, beta): the quantities of eq (17).
 
     Exact derivatives of eqs (13) and (15) in beta, for finite alpha and beta: the reference
-    that the motion's fast form (:func:`_sliding_beta_fast`, :func:`_beta_curvature`) is tested against.
+    that the motion's fast form (``_sliding_beta_fast``, ``_beta_curvature``) is tested against.
 
     Parameters
     ----------
@@ -165,7 +165,7 @@ def sliding_beta(alpha: np.ndarray, frame: FingerFrame, iterations: int = 50) ->
 
     Newton's method on dU_ij/dbeta (:func:`beta_derivatives`), started at beta = 0 (the initial
     configuration), to a relative step below 1e-15: the one implementation of eq (17.a).  The
-    motion's fast form of it is :func:`_sliding_beta_fast` (tested against this one).  It is a
+    motion's fast form of it is ``_sliding_beta_fast`` (tested against this one).  It is a
     minimum, eq (17.b), exactly when condition (20) holds.
 
     Parameters
