@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 import scipy.linalg
 from helpers import run
+from numpy.testing import assert_allclose
 
 import graspstab as gs
 from graspstab import dynamics, paper
@@ -124,7 +125,7 @@ def test_gradient_is_the_derivative_of_the_exact_energy(random_equilibria):
 def test_gradient_at_rest_is_the_closed_form_G_and_vanishes_at_equilibrium(random_equilibria):
     for g in grasps_to_check(random_equilibria):
         G = np.array(System(g).gradient([0.0] * g.n_coordinates))
-        assert np.allclose(G, gs.gradient(g), rtol=0, atol=1e-12)
+        assert_allclose(G, gs.gradient(g), rtol=0, atol=1e-12)
 
 
 def _poses_by_exact_displacement(g, eps):
@@ -150,7 +151,7 @@ def test_mass_matrix_is_symmetric_positive_definite_and_matches_the_objects_pose
             assert np.linalg.eigvalsh(M)[0] > 0
             J = np.stack([_derivative(lambda x, g=g: _poses_by_exact_displacement(g, x), eps, e * h)
                           for e, h in zip(np.eye(n), 1e-3 * SCALE[:n], strict=True)], -1)
-            assert np.allclose(M, J.T @ D @ J, rtol=0, atol=1e-10 * np.max(np.abs(M)))
+            assert_allclose(M, J.T @ D @ J, rtol=0, atol=1e-10 * np.max(np.abs(M)))
 
 
 def _derivative(f, x, step):
@@ -175,7 +176,7 @@ def test_batch_and_single_grasp_paths_agree():
     together = batch.accelerations(list(q.T), list(qd.T))[0]
     for k in range(3):
         alone = single.accelerations(q[k].tolist(), qd[k].tolist())[0]
-        assert np.allclose(together[k], alone, rtol=1e-12, atol=1e-12 * np.max(np.abs(alone)))
+        assert_allclose(together[k], alone, rtol=1e-12, atol=1e-12 * np.max(np.abs(alone)))
 
 
 def test_mass_matrix_of_a_batch_of_any_shape_is_the_mass_matrix_of_each_grasp():
@@ -185,7 +186,7 @@ def test_mass_matrix_of_a_batch_of_any_shape_is_the_mass_matrix_of_each_grasp():
     assert M.shape == (2, 3, 5, 5)
     for idx in np.ndindex(2, 3):
         alone = dynamics.mass_matrix(g.item(idx), eps[idx])
-        assert np.allclose(M[idx], alone, rtol=1e-14, atol=0.0)
+        assert_allclose(M[idx], alone, rtol=1e-14, atol=0.0)
         assert idx == (0, 0) or not np.allclose(alone, M[0, 0])  # each grasp and configuration its own
     assert np.array_equal(dynamics.mass_matrix(g.item((0, 1)), np.stack([eps[0, 1]] * 4)),
                           np.stack([dynamics.mass_matrix(g.item((0, 1)), eps[0, 1])] * 4))
@@ -194,7 +195,7 @@ def test_mass_matrix_of_a_batch_of_any_shape_is_the_mass_matrix_of_each_grasp():
 def test_natural_frequencies_do_not_depend_on_the_unit_of_length():
     """omega^2 (s^-2) is physics: a grasp written in millimetres (in_units keeps the inertia) has the same."""
     g = paper.example_grasp(2, np.array([20.0, 60.0]), inertia=True)
-    assert np.allclose(dynamics.omega_squared(in_units(g, 1e-3)), dynamics.omega_squared(g), rtol=1e-10, atol=0.0)
+    assert_allclose(dynamics.omega_squared(in_units(g, 1e-3)), dynamics.omega_squared(g), rtol=1e-10, atol=0.0)
 
 
 # -- the contact forces ------------------------------------------------------------------------------------------
@@ -249,7 +250,7 @@ def test_a_sliding_finger_off_its_minimum_is_refused_at_the_start():
 def test_omega_squared_is_scipys_generalized_eigenproblem():
     g = example(2)
     expected = scipy.linalg.eigh(gs.hessian(g), dynamics.mass_matrix(g), eigvals_only=True)
-    assert np.allclose(dynamics.omega_squared(g), expected, rtol=1e-12)
+    assert_allclose(dynamics.omega_squared(g), expected, rtol=1e-12)
 
 
 def test_omega_squared_has_the_signs_of_the_eigenvalues_of_H_sylvester():
@@ -446,7 +447,8 @@ def test_simulate_prints_the_run_and_its_json_agrees_with_the_api(tmp_path, caps
     code, out, _ = run(capsys, "simulate", str(path), "--nudge=-1e-3,0,0,0,-1e-3", "--time", "0.05", "--json")
     d = json.loads(out)
     m = dynamics.simulate(example(2), [-1e-3, 0, 0, 0, -1e-3], 0.05)
-    assert np.allclose(d["q"], m.q, rtol=0, atol=1e-15) and d["violation"] is None
+    assert_allclose(d["q"], m.q, rtol=0, atol=1e-15)
+    assert d["violation"] is None
     assert d["friction_ratio"][0][1] is None  # finger 12 slides: no friction needed, no nan printed
 
 
