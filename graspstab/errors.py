@@ -17,6 +17,8 @@ The command line turns either into exit status 2 and that one line on stderr.
 
 from __future__ import annotations
 
+import tempfile
+
 
 class GraspstabError(ValueError):
     """Base of graspstab's errors: ``field`` (a path such as ``objects[1].fingers[0].stiffness``, or an
@@ -106,8 +108,6 @@ def one_line(text) -> str:
 def check_writable_folder(folder, field: str = "--out") -> None:
     """UsageError (naming ``field``) unless a file can be made in ``folder``: tried, since permission
     bits do not bind root."""
-    import tempfile
-
     try:
         with tempfile.NamedTemporaryFile(dir=folder, prefix=".graspstab-probe-"):
             pass

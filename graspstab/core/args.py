@@ -36,6 +36,7 @@ FOREIGN = (TypeError, ValueError, IndexError, AttributeError, KeyError, np.linal
 
 def as_grasp(value, name: str = "grasp"):
     """``value`` as a Grasp: a Grasp as it is, a path or a grasp-file dict through load_grasp, else UsageError."""
+    # late: grasp_file and model wrap their functions with this module's check_module
     from .grasp_file import load_grasp
     from .model import Grasp
 

@@ -48,6 +48,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .args import as_grasp
 from .assembly import _leading, assemble, chunked, condition_20, hessian
 from .model import Grasp
 from .text import VECTOR_NOISE, clean
@@ -393,8 +394,6 @@ class Analysis:
     """
 
     def __init__(self, grasp: Grasp):
-        from .args import as_grasp
-
         grasp = as_grasp(grasp)  # a path or a grasp-file dict is read; anything else is refused
         self.grasp = grasp  # the grasp analysed
         v = _verdicts(grasp)

@@ -19,11 +19,13 @@ stiffness it is a pure number, :func:`unit_free_eigenvalues`.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from ..core.hessians import hessian
 from ..core.metric import motion_metric, reference_points, stiffness_scale, unit_free_eigenvalues
-from ..core.model import Grasp
+from ..core.model import Contact, Grasp, GraspedObject
 
 # reference_points, motion_metric, stiffness_scale and unit_free_eigenvalues live in graspstab.core.metric (the
 # dynamics uses them too); they stay importable from here.
@@ -79,10 +81,6 @@ def in_units(grasp: Grasp, metres_per_unit: float) -> Grasp:
     centre of mass divided by u, so the natural frequencies do not change.
     The unit-free eigenvalues do not change either; the paper's eigenvalues do.
     """
-    from dataclasses import replace
-
-    from ..core.model import Contact, GraspedObject
-
     u = float(metres_per_unit)
     objects = []
     for o in grasp.objects:

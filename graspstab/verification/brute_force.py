@@ -68,7 +68,7 @@ def _symbolic(model: str, module: str = "numpy"):
     the curvatures of the object and of the fingertip (a flat one never
     appears as a divisor: the line models take its place).
     """
-    import sympy as sp
+    import sympy as sp  # graspstab[verify]; sympy takes seconds to import, only for the symbolic check
 
     a1, a2, a3, s, q = motion = sp.symbols(MOTION, real=True)
     Ox, Px, Py, nx, ny, kc, kf, kx, ky, fx, fy = params = sp.symbols(PARAMS, real=True)

@@ -49,7 +49,7 @@ def identities() -> list[Identity]:
     >>> all(i.difference == 0 for i in identities())
     True
     """
-    import sympy as sp
+    import sympy as sp  # graspstab[verify]; sympy takes seconds to import, only for the derivation
 
     kc, kf, fx, ky, cx, cy, nx, ny, cf = sp.symbols("kappa_c kappa_f f_x k_y c_x c_y n_x n_y cf", real=True)
     c, n, t = sp.Matrix([cx, cy]), sp.Matrix([nx, ny]), sp.Matrix([-ny, nx])

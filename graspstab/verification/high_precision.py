@@ -42,7 +42,7 @@ def _vec(mp, a) -> list:
 
 def hessian_mp(grasp: Grasp, dps: int = DIGITS):
     """The Hessian of U(epsilon) of one grasp (batch shape ()), an mpmath matrix, from the exact energy."""
-    import mpmath
+    import mpmath  # graspstab[verify], only when the oracle is asked for
 
     if not isinstance(grasp, Grasp) or grasp.batch_shape != ():
         raise UsageError("grasp", "the oracle takes one Grasp (batch shape ()), "
@@ -100,7 +100,7 @@ def hessian_mp(grasp: Grasp, dps: int = DIGITS):
 
 def oracle(grasp: Grasp, dps: int = DIGITS) -> Oracle:
     """:func:`hessian_mp` with its eigenvalues and those of its scaled form (the verdict's S), ascending."""
-    import mpmath
+    import mpmath  # graspstab[verify], only when the oracle is asked for
 
     H = hessian_mp(grasp, dps)
     with mpmath.workdps(dps):
