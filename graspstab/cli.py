@@ -271,14 +271,18 @@ def build_parser() -> argparse.ArgumentParser:
                    help="print one JSON object: t, q, energy, the contact forces, friction_ratio, violation, ...")
 
     p = sub.add_parser("robustness", help="how likely a grasp file's grasp stays stable when fields are spread",
-                       description="Draw chosen numbers of a grasp file from distributions (a stiffness, a force, "
-                       "a curvature known to a few percent) and count how many of the samples are stable "
+                       description="Draw chosen numbers of a grasp file from distributions (a stiffness or a "
+                       "curvature known to a few percent) and count how many of the samples are stable "
                        "(graspstab.design.robustness): the probability, its 95% interval, the counts. A sample "
-                       "whose verdict float64 cannot decide is counted apart (the interval holds it either way).")
+                       "whose verdict float64 cannot decide is counted apart (the interval holds it either way). "
+                       "Fields joined by commas share one draw: both objects' contact curvature is the paper's "
+                       "kappa_co. A single finger's force or position spread alone breaks equilibrium (counted "
+                       "as such): spread what the grasp keeps balanced under, a stiffness or a curvature.")
     p.add_argument("grasp", metavar="GRASP.json", help="the grasp file")
     p.add_argument("--spread", type=_spread, action="append", required=True, metavar="FIELD=DIST",
-                   help="a field of the file and its distribution, normal:MEAN:STD or uniform:LOW:HIGH (SI "
-                   "units; repeatable), e.g. --spread 'objects[0].contact.curvature=normal:53.4:0.534'")
+                   help="a field of the file (or several joined by commas: one draw for all) and its "
+                   "distribution, normal:MEAN:STD or uniform:LOW:HIGH (SI units; repeatable), e.g. --spread "
+                   "'objects[0].contact.curvature,objects[1].contact.curvature=normal:53.4:0.534' (kappa_co)")
     p.add_argument("--samples", type=_whole, default=100_000, metavar="N",
                    help="how many samples (default 100000)")
     p.add_argument("--seed", type=_whole, default=0, metavar="S",
@@ -317,8 +321,10 @@ def cmd_robustness(args) -> int:
     if grasp.batch_shape != ():
         raise GraspError("", "holds a batch: robustness spreads a single grasp", args.grasp)
     spread = dict(args.spread)
-    if len(spread) != len(args.spread):
-        raise UsageError("--spread", "a field is given twice")
+    fields = [p.strip() for key, _ in args.spread for p in key.split(",")]
+    twice = sorted({p for p in fields if fields.count(p) > 1})
+    if twice:
+        raise UsageError("--spread", f"a field is given twice: {', '.join(twice)}")
     rb.check_fields(grasp, spread)  # a field that is not a number of the grasp, named before any sample
     try:
         result = rb.robustness(functools.partial(rb.grasp_with, grasp), spread, samples=args.samples,

@@ -60,11 +60,27 @@ def pages(pdf) -> list[str]:
     return text.split("\f")
 
 
+TAG = re.compile(r" {4,}\(([0-9]+(?:\.[0-9a-z]+)?)\)[ \t]*$", re.M)
+
+
+def _notation_pages(pages) -> range:
+    """The pages of the notation chapter: from its opening page (CHAPTER ... Notation) to the next opening."""
+    starts = [i for i, p in enumerate(pages) if p.lstrip().startswith(("CHAPTER", "Part "))]
+    first = next(i for i in starts if "NOTATION" in pages[i].upper()[:1000])
+    return range(first, next(i for i in starts if i > first))
+
+
 def test_every_equation_label_of_the_paper_is_typeset_once_as_the_paper_numbers_it(pages):
-    """A display equation's tag sits alone at the right end of its line: "(6.a)" after wide space."""
-    text = "\n".join(pages)
-    tags = re.findall(r" {4,}\(([0-9]+(?:\.[0-9a-z]+)?)\)[ \t]*$", text, re.M)
+    """A display equation's tag sits alone at the right end of its line: "(6.a)" after wide space.
+
+    The notation chapter's tables end their rows with the number of an equation, in the same form:
+    its pages are read apart (each number there is one of the paper's)."""
+    notation = _notation_pages(pages)
+    assert len(notation) >= 2
+    tags = TAG.findall("\n".join(p for i, p in enumerate(pages) if i not in notation))
     assert sorted(tags) == PAPER_LABELS  # each once, and no (3.1)-style numbers of LaTeX's own
+    listed = TAG.findall("\n".join(pages[i] for i in notation))
+    assert listed and set(listed) <= set(PAPER_LABELS), listed
 
 
 def test_table_1_is_in_the_pdf_with_the_hessian_of_every_case(pages):

@@ -61,9 +61,23 @@ def test_same_seed_same_counts_however_the_run_is_cut():
     assert c.stable != a.stable  # another seed, other samples
 
 
-def test_sample_j_does_not_depend_on_how_many_are_drawn():
-    items = rb._spread_items(SPREAD)
-    assert np.array_equal(rb._draw(items, 3, 2, 1000)["kappa_co"], rb._draw(items, 3, 2, rb.BLOCK)["kappa_co"][:1000])
+def test_sample_j_of_every_parameter_does_not_depend_on_how_many_are_drawn():
+    two = {"kappa_co": ("normal", 53.4, 0.534), "k": ("uniform", 450.0, 550.0), "phi": ("normal", 1.0, 0.01)}
+    few, many = rb.draw(two, 1000, seed=3), rb.draw(two, 2 * rb.BLOCK + 5, seed=3)
+    for name in two:
+        assert np.array_equal(few[name], many[name][:1000]), name
+    assert not np.array_equal(few["kappa_co"], few["phi"] - 1.0 + 53.4)  # each parameter its own stream
+
+
+def test_fields_joined_by_commas_share_one_draw():
+    g = paper.example_grasp(2, 30.0)
+    both = "objects[0].contact.curvature,objects[1].contact.curvature"
+    out = rb.grasp_with(g, **{both: np.array([40.0, 60.0])})
+    assert out.objects[0].contact.curvature.tolist() == out.objects[1].contact.curvature.tolist() == [40.0, 60.0]
+    # both objects at one kappa_co is the paper's example: the same counts as example_grasp's kappa_co
+    fromfile = rb.robustness(functools.partial(rb.grasp_with, g), {both: SPREAD["kappa_co"]}, samples=4000, seed=2)
+    example = rb.robustness(case2, SPREAD, samples=4000, seed=2)
+    assert (fromfile.stable, fromfile.unstable) == (example.stable, example.unstable)
 
 
 def test_a_dask_local_cluster_of_two_workers_gives_exactly_the_same_result():
@@ -82,7 +96,7 @@ def test_undecided_samples_are_counted_apart_and_the_interval_holds_them():
                       samples=2000)
     assert r.undecided == 2000 and r.stable == 0 and r.probability == 0.0
     assert r.interval[0] == 0.0 and r.interval[1] == 1.0
-    assert "undecided in float64 2000" in str(r)
+    assert "undecided in float64 2000" in str(r) and "(decided stable; see the undecided)" in str(r)
 
 
 def test_a_spread_field_of_a_grasp_file_sets_that_number_alone():
@@ -173,6 +187,8 @@ def test_cli_robustness_of_a_grasp_file_prints_the_probability_and_counts(grasp_
      "--spread objects[0].contact.curvature: a uniform distribution needs low < high"),
     (["--spread", "objects[0].contact.curvature=normal:53:1", "--samples", "0"], "--samples: must be a whole number"),
     (["--spread", "objects[0].contact.curvature=normal:53:1", "--seed", "x"], "argument --seed: not a whole number"),
+    (["--spread", "objects[0].contact.curvature=normal:53:1", "--spread", "objects[1].contact.curvature,"
+      "objects[0].contact.curvature=normal:53:1"], "--spread: a field is given twice: objects[0].contact.curvature"),
 ])
 def test_cli_bad_input_is_exit_2_and_one_line(grasp_file, argv, message):
     r = graspstab("robustness", str(grasp_file), *argv)

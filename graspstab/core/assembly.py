@@ -20,14 +20,17 @@ E_coi belongs to the object, not to the finger, so eq (24) is
 
     H^os = sum_i E_coi (sum_j M_ij) E_coi^T + (sum_ij s_bij) v_b v_b^T,
 
-and eq (29), H^or = A H^os A^T, is the same with A E_coi in place of E_coi.
+and eq (29), H^or = A H^os A^T, is the same with A E_coi in place of E_coi and A v_b in
+place of v_b.  (Eq (18) is printed as E W K (W E)^T, a product that does not conform; it is
+read as E W K (E W)^T, see :mod:`graspstab.core.hessians`.)
 The code follows that sum:
 
 1. ``_object_sums`` walks object i's fingers and adds up the entries of
    ``sum_j M_ij`` (:class:`FingerTerms`: ``M_xx``, ``M_xy``, ``M_yy``, ``M_xz``,
    ``M_yz``; ``M_zz`` finger by finger, :class:`MomentTerms`), of ``sum_j W_ij f_ij``
-   (``Wf_x``, ``Wf_y``, ``Wf_z``, the gradient of eq 37) and of ``s_bij``
-   (``f_x_co``);
+   (``Wf_x``, ``Wf_y``, ``Wf_z``, the gradient of eq 37) and of the finger
+   forces ``f_x_co`` that make up ``s_bij = (gamma_i / kappa_coi) f_x_co`` (the
+   factor is applied once per object);
 2. ``_add_object`` multiplies by E_coi of eq (19) on both sides (``E M E^T``,
    written out for the rows of E_coi) and adds object i's share of
    ``s_b v_b v_b^T``;
@@ -45,8 +48,9 @@ and ``D = k_y - kappa~ f_x`` (condition 20),
 
 * rolling (eqs 22-23):  ``M^fr = k_x w_x w_x^T + k_y w_t w_t^T + (f_x / (kappa_c + kappa_f) - c.f) e_3 e_3^T``;
 * sliding (eqs 18-19):  ``M^fs = k_x w_x w_x^T + K w_t w_t^T + (lambda f_x k_y / D) (w_t e_3^T + e_3 w_t^T)
-  + (f_x (k_y / (kappa_c + kappa_f) - lambda f_x) / D - c.f) e_3 e_3^T``, with ``K = -kappa~ f_x k_y / D``,
-  the second entry of K^fs_ij of eq (19);
+  + (f_x (k_y / (kappa_c + kappa_f) - lambda f_x) / D - c.f) e_3 e_3^T``, with the scalar
+  ``K = -kappa~ f_x k_y / D``, the second entry of K^fs_ij of eq (19) (not the spring's
+  stiffness K_ij);
 
 and the gradient of eq (37), ``G = sum_ij E_coi W^*_ij f_ij``, is ``E_coi (f_x w_x + f_y w_t)``
 (``f_y = 0`` for a sliding finger).  The two forms agree to rounding wherever
@@ -322,6 +326,8 @@ def _add_object(H: dict, G, M: dict, at_contact: dict, Wf, gamma, kappa_co, inde
     """Step 2 of eq (24): add E_coi (sum_j M_ij) E_coi^T to H {(row, col): array} (lower triangle), E_coi W f to G.
 
     E_coi of eq (19), in Sigma_coi (where coi c_coi = gamma_i kappa_coi^-1 u_1, eq 7), has the rows
+    (counted from 0, as the code indexes them; the columns x, y, z of M are the force along
+    u_1, the force along u_2 and the moment, in Sigma_coi)
 
     * [1 0 0] and [0 1 0] (alpha_1, alpha_2: the translation);
     * [0, e1, 1] with e1 = -gamma_i / kappa_coi (-[coi c_coi x] of eq 19; alpha_3, the turn about

@@ -1,16 +1,18 @@
 """How likely a grasp is to stay stable when its parameters are known only to within a spread.
 
-:func:`robustness` draws the parameters of a grasp from distributions (a stiffness, a force, a
-placement or a curvature known to a few percent), builds each batch of grasps at once with the
+:func:`robustness` draws the parameters of a grasp from distributions (a stiffness or a curvature
+known to a few percent; for the paper's example also the fingers' force f_x or placement phi, which
+move all four fingers together and keep them balanced), builds each batch of grasps at once with the
 caller's ``make``, and counts the verdicts of :class:`graspstab.core.stability.Analysis`: stable,
 unstable (by any of the three conditions: equilibrium, condition (20) at the sliding fingers, H
 positive definite) and undecided (in equilibrium, (20) holds, but float64 cannot tell H's
 definiteness). The fraction of stable samples comes with a 95% interval (Wilson's score
 interval, ``scipy.stats.binomtest``), widened to hold every undecided sample on either side.
 
-The samples are drawn in blocks of :data:`BLOCK`: block ``b`` has its own random stream
-(``numpy.random.SeedSequence(seed, spawn_key=(b,))``), so sample ``j`` is the same number however
-the run is cut into tasks (``chunk``) and wherever a task runs. With ``scheduler`` (a
+The samples are drawn in blocks of :data:`BLOCK`: in block ``b`` the ``p``-th parameter (in the
+order of their names) has its own random stream (``numpy.random.SeedSequence(seed, spawn_key=(b, p))``),
+so sample ``j`` of each parameter is the same number however many samples are drawn, however the
+run is cut into tasks (``chunk``) and wherever a task runs. With ``scheduler`` (a
 ``dask.distributed.Client``, from the optional extra ``graspstab[scale]``) the tasks run on that
 cluster; the counts are integers summed, so the result is exactly the one without it.
 
@@ -67,7 +69,8 @@ class Robustness:
 
     def __str__(self) -> str:
         low, high = self.interval
-        lines = [f"stable in {self.stable} of {self.samples} samples: probability {self.probability:.4f}",
+        lines = [f"stable in {self.stable} of {self.samples} samples: probability {self.probability:.4f}"
+                 + (" (decided stable; see the undecided)" if self.undecided else ""),
                  f"95% interval {low:.4f} to {high:.4f}; unstable {self.unstable}, "
                  f"undecided in float64 {self.undecided}"]
         if self.not_in_equilibrium or self.sliding_broken:
@@ -102,10 +105,10 @@ def _spread_items(spread) -> tuple:
 
 
 def _draw(items: tuple, seed: int, block: int, n: int) -> dict:
-    """The first ``n`` samples of block ``block``: {name: array (n,)} (drawn in the order of ``items``)."""
-    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(block,)))
+    """The first ``n`` samples of block ``block``: {name: array (n,)}, each parameter from its own stream."""
     out = {}
-    for name, kind, a, b in items:
+    for p, (name, kind, a, b) in enumerate(items):
+        rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(block, p)))
         out[name] = rng.normal(a, b, n) if kind == "normal" else rng.uniform(a, b, n)
     return out
 
@@ -121,8 +124,8 @@ def _count(make, items: tuple, seed: int, blocks: tuple, samples: int) -> np.nda
             grasps = make(**params)
         except GraspError as exc:  # a sample outside the model's ranges (a UsageError passes as it is)
             names = ", ".join(name for name, *_ in items)
-            raise type(exc)(exc.field, f"{exc.problem} (in a sample of the spread of {names}: narrow it, "
-                                       "or keep it inside the model's ranges)", exc.source) from None
+            raise type(exc)(exc.field, f"{exc.problem} (in a sample of the spread of {names}: keep the spread "
+                                       "inside the model's ranges)", exc.source) from None
         a = Analysis(grasps)
         if a.stable.shape != (n,):
             raise UsageError("make", f"must return a batch of one grasp per sample, shape ({n},) "
@@ -194,6 +197,7 @@ def robustness(make, spread: dict, samples: int = 10**6, seed: int = 0, schedule
 
 #: Grasp-file names of fields whose record attribute is named otherwise (graspstab.core.model.Inertia).
 _RECORD_NAMES = {"moment_of_inertia": "moment", "centre_of_mass": "centre"}
+_FILE_NAMES = {"moment": "moment_of_inertia", "centre": "centre_of_mass", "object_friction": "object_contact"}
 _TOKEN = re.compile(r"\.?([A-Za-z_][A-Za-z_0-9]*)|\[(\d+)\]")
 
 
@@ -234,7 +238,8 @@ def _set(node, parts: tuple, value, path: str):
         names = {f.name for f in fields(node)}
         attr = _RECORD_NAMES.get(key, key)
         if attr not in names or attr.startswith("_"):
-            raise UsageError(path, f"no field {key!r} there (it has {', '.join(sorted(names))})")
+            shown = sorted(_FILE_NAMES.get(n, n) for n in names)
+            raise UsageError(path, f"no field {key!r} there (it has {', '.join(shown)})")
         return replace(node, **{attr: _set(getattr(node, attr), rest, value, path)})
     if isinstance(node, tuple) and isinstance(key, int):
         if key >= len(node):
@@ -253,7 +258,11 @@ def _set(node, parts: tuple, value, path: str):
 def grasp_with(grasp: Grasp, **values) -> Grasp:
     """``grasp`` with each grasp-file field of ``values`` (``"objects[0].fingers[1].stiffness[0]"``:
     an array) set, a batch over the arrays (the ``make`` of :func:`robustness` for a grasp file:
-    ``functools.partial(grasp_with, grasp)``).
+    ``functools.partial(grasp_with, grasp)``).  A key of fields joined by commas sets each of them
+    to the same values: ``"objects[0].contact.curvature,objects[1].contact.curvature"`` is the
+    paper's kappa_co, one number for both objects.  A single finger's force or position, spread
+    alone, breaks equilibrium (the fingers no longer balance): such samples are unstable, counted as
+    ``not_in_equilibrium``.
 
     >>> from graspstab import paper
     >>> field = {"objects[0].contact.curvature": np.array([30.0, 60.0])}
@@ -262,8 +271,9 @@ def grasp_with(grasp: Grasp, **values) -> Grasp:
     (2,)
     """
     out = grasp
-    for path, value in values.items():
-        out = _set(out, field_path(path), np.asarray(value, float), path)
+    for key, value in values.items():
+        for path in key.split(","):  # "a,b": both fields take the same values (one draw)
+            out = _set(out, field_path(path.strip()), np.asarray(value, float), path.strip())
     return out
 
 
@@ -287,11 +297,12 @@ def draw(spread: dict, samples: int, seed: int = 0) -> dict:
 
 def check_fields(grasp: Grasp, names) -> None:
     """UsageError naming the first of ``names`` that is not one number of ``grasp`` (see :func:`field_path`)."""
-    for path in names:
-        try:
-            _set(grasp, field_path(path), np.float64(1.0), path)
-        except GraspError:  # the path is right; 1.0 is only not a value the model takes there
-            pass
+    for key in names:
+        for path in (p.strip() for p in key.split(",")):
+            try:
+                _set(grasp, field_path(path), np.float64(1.0), path)
+            except GraspError:  # the path is right; 1.0 is only not a value the model takes there
+                pass
 
 
 def normal_probability(mean: float, std: float, below: float) -> float:
