@@ -30,23 +30,13 @@ import time
 from pathlib import Path
 
 import numpy as np
+from bench_verdict import interleaved  # the same medians of interleaved runs (this folder)
 
 import graspstab as gs
 from graspstab import design, dynamics, paper
 from graspstab.core import grasp_file
 
 GOALS = {1: 2.0, 2: 0.35, 3: 1.3, 4: 15.0, 5: 65.0, 6: 1.15, 7: 0.1, 8: 5.0}
-
-
-def interleaved(fns: dict, repeat: int) -> dict:
-    """Median wall time of each function, the functions run in turn ``repeat`` times."""
-    times = {name: [] for name in fns}
-    for _ in range(repeat):
-        for name, fn in fns.items():
-            t = time.perf_counter()
-            fn()
-            times[name].append(time.perf_counter() - t)
-    return {name: float(np.median(t)) for name, t in times.items()}
 
 
 def per_call(fn, seconds: float = 0.3) -> float:

@@ -20,6 +20,7 @@ import numpy as np
 import pandas as pd
 
 from ..core import hessians
+from ..core.crossings import _runs
 from ..core.frames import grasp_frames
 from ..core.stability import (
     analyze,
@@ -231,16 +232,8 @@ def same_metric_comparison(without: int, with_: int, metric=None, kappa_co=None)
 
 
 def runs(mask: np.ndarray, x: np.ndarray) -> list[tuple[float, float]]:
-    """The stretches of x where mask holds, as (first, last) values."""
-    out, k = [], 0
-    while k < mask.size:
-        if mask[k]:
-            start = k
-            while k + 1 < mask.size and mask[k + 1]:
-                k += 1
-            out.append((float(x[start]), float(x[k])))
-        k += 1
-    return out
+    """The stretches of x where mask holds, as (first, last) values (the runs the root finder reports)."""
+    return _runs(np.asarray(x), np.asarray(mask))
 
 
 #: The parameters whose stability edges :func:`parameter_edges` looks for: (name, unit, searched from, to).
