@@ -197,7 +197,7 @@ def robustness(make, spread: dict, samples: int = 10**6, seed: int = 0, schedule
 
 #: Grasp-file names of fields whose record attribute is named otherwise (graspstab.core.model.Inertia).
 _RECORD_NAMES = {"moment_of_inertia": "moment", "centre_of_mass": "centre"}
-_FILE_NAMES = {"moment": "moment_of_inertia", "centre": "centre_of_mass", "object_friction": "object_contact"}
+_FILE_NAMES = {record: name for name, record in _RECORD_NAMES.items()} | {"object_friction": "object_contact"}
 _TOKEN = re.compile(r"\.?([A-Za-z_][A-Za-z_0-9]*)|\[(\d+)\]")
 
 
@@ -303,12 +303,6 @@ def check_fields(grasp: Grasp, names) -> None:
                 _set(grasp, field_path(path), np.float64(1.0), path)
             except GraspError:  # the path is right; 1.0 is only not a value the model takes there
                 pass
-
-
-def normal_probability(mean: float, std: float, below: float) -> float:
-    """P(X < below) for X ~ N(mean, std): the stable fraction when a grasp is stable exactly below a
-    critical value of one parameter (the check of :func:`robustness` where the stable set is an interval)."""
-    return float(stats.norm.cdf(below, loc=mean, scale=std))
 
 
 from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
