@@ -110,8 +110,9 @@ def test_the_parts_named_exist_and_every_file_named_is_in_the_package():
     assert all((ROOT / rel).is_file() for rel in PARTS)
 
 
-def test_the_core_needs_numpy_scipy_and_jsonschema_alone():
-    assert CORE == {"numpy", "scipy", "jsonschema"}
+def test_the_core_needs_numpy_scipy_and_the_schema_validators_alone():
+    # jsonschema words what is wrong with a grasp file; jsonschema-rs decides fast that one is valid
+    assert CORE == {"numpy", "scipy", "jsonschema", "jsonschema-rs"}
     core_files = [p for p in FILES if str(p.relative_to(ROOT)) not in PARTS]
     used = {_distribution(m) for p in core_files for m in _third_party(_imports(p))}
     assert used == CORE  # and each is used: none is declared for nothing

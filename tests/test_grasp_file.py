@@ -358,3 +358,53 @@ def test_records_made_in_python_with_wrong_types_are_one_line_errors(make, phras
     with pytest.raises(GraspError) as info:
         make(c, finger)
     assert str(info.value).startswith(phrase) and "\n" not in str(info.value)
+
+
+def _mutations(doc, rng, count):
+    """Documents made from ``doc`` by one random change of form each: a key removed or added, a value of
+    another type, a vector of another length, a number outside the schema's range, a list emptied."""
+    paths = []
+
+    def walk(x, path):
+        paths.append(path)
+        if isinstance(x, dict):
+            for k, v in x.items():
+                walk(v, (*path, k))
+        elif isinstance(x, list):
+            for i, v in enumerate(x):
+                walk(v, (*path, i))
+
+    walk(doc, ())
+    replacements = [None, True, "1", 1, -1.0, 0.0, 1e12, -1e12, [], [1.0], [1.0, 2.0, 3.0], {}, {"x": 1},
+                    [[1.0, 2.0]], "x" * 200]
+    for _ in range(count):
+        d = copy.deepcopy(doc)
+        path = paths[rng.integers(len(paths))]
+        if not path:
+            continue
+        parent = d
+        for p in path[:-1]:
+            parent = parent[p]
+        action = rng.integers(3)
+        if action == 0 and isinstance(parent, dict):
+            del parent[path[-1]]
+        elif action == 1 and isinstance(parent, dict):
+            parent["extra_field"] = 1.0
+        else:
+            parent[path[-1]] = replacements[rng.integers(len(replacements))]
+        yield d
+
+
+def test_the_fast_schema_check_agrees_with_jsonschema_on_every_document():
+    """jsonschema-rs decides validity alone (a valid file skips jsonschema): both must say the same."""
+    rng = np.random.default_rng(11)
+    docs = [paper.example_grasp(c, 30.0).to_dict() for c in range(1, 7)]
+    docs += [g.to_dict() for g in random_grasps(10, seed=5)]
+    docs.append(paper.example_grasp(2, 30.0, inertia=True).to_dict())
+    checked = {True: 0, False: 0}
+    for doc in docs:
+        for d in [doc, *_mutations(doc, rng, 150)]:
+            slow = grasp_file._validator().is_valid(d)
+            assert grasp_file._fast_validator().is_valid(d) == slow, json.dumps(d)[:300]
+            checked[slow] += 1
+    assert checked[True] > 100 and checked[False] > 1000  # both kinds seen, many times

@@ -112,3 +112,31 @@ def test_a_rejected_batch_names_the_bad_elements_index():
         paper.example_grasp(1, np.array([[30.0], [np.nan]]))
     with pytest.raises(GraspError, match=r"^kappa_co: must be between .* \(got -1\)"):  # a single value: no index
         paper.example_grasp(1, -1.0)
+
+
+def test_eigenvalues_without_vectors_equal_those_with_vectors_to_rounding():
+    """Analysis.eigenvalues (no eigenvectors) against the eigenvalues that come with the eigenvectors."""
+    from graspstab.verification.random_grasps import random_grasps
+
+    grasps = random_grasps(40, seed=3) + [paper.example_grasp(c, k) for c in range(1, 7) for k in (1.0, 30.0, 80.0)]
+    for g in grasps:
+        a = gs.analyze(g)
+        lam, vec = a.eigenvalues, a.eigenvectors
+        rayleigh = np.einsum("ik,ij,jk->k", vec, gs.hessian(g), vec)
+        scale = np.max(np.abs(lam))
+        assert_allclose(lam, rayleigh, rtol=0, atol=1e-12 * scale)
+        assert_allclose(lam, np.linalg.eigvalsh(gs.hessian(g)), rtol=0, atol=1e-12 * scale)
+
+
+def test_graded_hessians_get_jacobi_eigenvalues_without_vectors_too():
+    """A stiff spring beside a weak one: LAPACK's absolute error would swamp the small eigenvalue."""
+    from graspstab.core.stability import accurate_eigh, accurate_eigvalsh
+
+    rng = np.random.default_rng(7)
+    Q, _ = np.linalg.qr(rng.normal(size=(5, 5)))
+    D = np.diag([1e12, 3e8, 1.0, 2e-3, 5e-6])
+    H = D ** 0.5 @ (np.eye(5) + 0.1 * (Q + Q.T)) @ D ** 0.5  # graded, positive definite
+    lam = accurate_eigvalsh(H[None])[0]
+    assert lam[0] < 1e-6 * lam[-1]  # graded: the Jacobi route
+    assert_allclose(lam, accurate_eigh(H[None])[0][0], rtol=1e-13)
+    assert np.all(lam > 0)

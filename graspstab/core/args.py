@@ -125,33 +125,39 @@ def checked(func):
             if c is not None:
                 checks[p.name] = c
     generator = inspect.isgeneratorfunction(func)
+    params = list(sig.parameters.values())
+    # The common call (no *args/**kwargs in the signature, every required argument given, no name twice)
+    # is checked without Signature.bind, which costs more than many of the functions it guards; any other
+    # call takes bind's route, so that what is raised, and in which order, is the same either way.
+    simple = all(p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY) for p in params)
+    positional = [p.name for p in params if p.kind is p.POSITIONAL_OR_KEYWORD]
+    index = {name: i for i, name in enumerate(positional)}
+    keyword_only = {p.name for p in params if p.kind is p.KEYWORD_ONLY}
+    required = [(index.get(p.name, len(params)), p.name) for p in params if p.default is p.empty]
+    slot = {name: index.get(name) for name in checks}
 
-    @functools.wraps(func)
-    def wrapper(*args, **kwargs):
-        try:
-            bound = sig.bind(*args, **kwargs)
-        except TypeError as exc:
-            raise UsageError(f"{func.__name__}()", one_line(exc)) from None
-        changed = False
-        for name, (check, optional) in checks.items():
-            if name not in bound.arguments:
-                continue
-            value = bound.arguments[name]
-            if check == "grasp":
-                if value is None and optional:
-                    continue
-                grasp = as_grasp(value, name)
-                if grasp is not value:
-                    bound.arguments[name], changed = grasp, True
-            else:
-                what, test = check
-                kind = sig.parameters[name].kind
-                values = value if kind is inspect.Parameter.VAR_POSITIONAL else (value,)
-                for v in values:
-                    if not test(v):
-                        raise UsageError(name, f"must be {what} (got {describe(v)})")
-        if changed:
-            args, kwargs = bound.args, bound.kwargs
+    def check(name, value):
+        """``value`` checked for argument ``name``; the grasp it stands for, or value itself."""
+        c, optional = checks[name]
+        if c == "grasp":
+            return value if value is None and optional else as_grasp(value, name)
+        what, test = c
+        values = value if sig.parameters[name].kind is inspect.Parameter.VAR_POSITIONAL else (value,)
+        for v in values:
+            if not test(v):
+                raise UsageError(name, f"must be {what} (got {describe(v)})")
+        return value
+
+    def is_simple(args, kwargs) -> bool:
+        if not simple or len(args) > len(positional):
+            return False
+        for key in kwargs:
+            if key not in keyword_only and index.get(key, len(args)) < len(args) or \
+                    key not in keyword_only and key not in index:
+                return False  # a name given twice, or unknown: bind words it
+        return all(i < len(args) or name in kwargs for i, name in required)
+
+    def call(args, kwargs):
         if generator:
             return func(*args, **kwargs)
         try:
@@ -161,6 +167,35 @@ def checked(func):
         except FOREIGN as exc:
             raise UsageError(f"{func.__name__}()", "cannot be carried out with these arguments "
                              f"({type(exc).__name__}: {one_line(exc)[:200]})") from None
+
+    @functools.wraps(func)
+    def wrapper(*args, **kwargs):
+        if is_simple(args, kwargs):
+            for name, i in slot.items():
+                if i is not None and i < len(args):
+                    value = check(name, args[i])
+                    if value is not args[i]:
+                        args = args[:i] + (value,) + args[i + 1:]
+                elif name in kwargs:
+                    value = check(name, kwargs[name])
+                    if value is not kwargs[name]:
+                        kwargs = {**kwargs, name: value}
+            return call(args, kwargs)
+        try:
+            bound = sig.bind(*args, **kwargs)
+        except TypeError as exc:
+            raise UsageError(f"{func.__name__}()", one_line(exc)) from None
+        changed = False
+        for name in checks:
+            if name not in bound.arguments:
+                continue
+            value = bound.arguments[name]
+            new = check(name, value)
+            if new is not value:
+                bound.arguments[name], changed = new, True
+        if changed:
+            args, kwargs = bound.args, bound.kwargs
+        return call(args, kwargs)
 
     wrapper.__wrapped__ = func
     return wrapper

@@ -81,10 +81,21 @@ MAX_FINGERS = 100
 MAX_NAME = 100
 
 
+_PLAIN = (float, int)  # Python numbers as a file or a call gives them (bool, a subclass of int, is not one)
+
+
 def as_float_array(value, name: str) -> np.ndarray:
     """A read-only float array of real numbers (no text, bool, complex or None), or GraspError naming it."""
-    if isinstance(value, np.ndarray) and value.dtype.kind == "f":  # the common case: nothing to check
-        arr = np.array(value, dtype=float)
+    return _as_float_array(value, name)
+
+
+def _as_float_array(value, name: str) -> np.ndarray:
+    """:func:`as_float_array` without the argument check of the public name (the records call it)."""
+    kind = type(value)
+    if kind is np.ndarray and value.dtype.kind == "f" or kind is float or kind is list and len(value) == 2 and \
+            type(value[0]) in _PLAIN and type(value[1]) in _PLAIN and not (
+                type(value[0]) is int and abs(value[0]) > 2 ** 53 or type(value[1]) is int and abs(value[1]) > 2 ** 53):
+        arr = np.array(value, dtype=float)  # the common cases (a float array, a number, a file's vector): no check
         arr.flags.writeable = False
         return arr
 
@@ -125,7 +136,7 @@ class Contact:
 
     def __post_init__(self):
         for f in fields(self):
-            object.__setattr__(self, f.name, as_float_array(getattr(self, f.name), f.name))
+            object.__setattr__(self, f.name, _as_float_array(getattr(self, f.name), f.name))
 
 
 @dataclass(frozen=True, eq=False)
@@ -144,7 +155,7 @@ class Finger:
     def __post_init__(self):
         for f in fields(self):
             if f.name not in ("friction", "name"):
-                object.__setattr__(self, f.name, as_float_array(getattr(self, f.name), f.name))
+                object.__setattr__(self, f.name, _as_float_array(getattr(self, f.name), f.name))
         object.__setattr__(self, "friction", _as_bool(self.friction, "friction"))
         if not isinstance(self.name, str):
             raise GraspError("name", f"must be a string (got {describe(self.name)})")
@@ -160,7 +171,7 @@ class Inertia:
 
     def __post_init__(self):
         for f in fields(self):
-            object.__setattr__(self, f.name, as_float_array(getattr(self, f.name), f.name))
+            object.__setattr__(self, f.name, _as_float_array(getattr(self, f.name), f.name))
 
 
 @dataclass(frozen=True, eq=False)
@@ -407,7 +418,7 @@ def _validate(g: Grasp) -> tuple[int, ...]:
         shapes.append(arr.shape[:-1])
 
     def check_finite(arr, path):
-        if not np.all(np.isfinite(arr)):
+        if not np.isfinite(arr).all():
             bad = ~np.isfinite(arr)
             at = "" if arr.ndim == 0 else f" at index {_index(bad)}"
             raise GraspError(path, f"must be a finite number (got {arr[bad].flat[0]}{at})")
@@ -415,11 +426,11 @@ def _validate(g: Grasp) -> tuple[int, ...]:
     def check_normal(arr, path):
         length = np.hypot(arr[..., 0], arr[..., 1])
         bad = np.abs(length - 1.0) > UNIT_NORMAL_TOL
-        if np.any(bad):
+        if (bad).any():
             raise GraspError(path, f"must be a unit vector (got length {_first_bad(bad, length)})")
 
     def check_curvature(arr, path, flat_allowed: bool):
-        if not flat_allowed and np.any(arr == 0.0):
+        if not flat_allowed and (arr == 0.0).any():
             raise GraspError(
                 path, "curvature 0 (a flat surface) at the contact between the objects is outside the "
                 "model: eq (6) moves each object about the centre of its circle of curvature there, which "
@@ -427,7 +438,7 @@ def _validate(g: Grasp) -> tuple[int, ...]:
         check_at_most(arr, path, MAX_CURVATURE, "1/m", _CURVATURE_WHY)
         if not flat_allowed:
             bad = np.abs(arr) < MIN_CONTACT_CURVATURE
-            if np.any(bad):
+            if (bad).any():
                 raise GraspError(
                     path, f"abs(curvature) must be at least {_g(MIN_CONTACT_CURVATURE)} 1/m, a radius of at most "
                     f"{_g(1e-3 / MIN_CONTACT_CURVATURE)} km (got {_first_bad(bad, arr)} 1/m): eq (6) turns each "
@@ -437,12 +448,12 @@ def _validate(g: Grasp) -> tuple[int, ...]:
 
     def check_at_most(arr, path, limit, unit, why):
         bad = np.abs(arr) > limit
-        if np.any(bad):
+        if (bad).any():
             raise GraspError(path, f"must lie within +-{_g(limit)} {unit} (got {_first_bad(bad, arr)} {unit}): {why}")
 
     def check_between(arr, path, lohi, unit, why):
         bad = (arr < lohi[0]) | (arr > lohi[1])
-        if np.any(bad):
+        if (bad).any():
             raise GraspError(path, f"must be between {_g(lohi[0])} and {_g(lohi[1])} {unit} "
                              f"(got {_first_bad(bad, arr)} {unit}): {why}")
 
@@ -474,7 +485,7 @@ def _validate(g: Grasp) -> tuple[int, ...]:
             for name, label, unit, lohi in (("mass", "mass", "kg", MASS_RANGE),
                                             ("moment", "moment_of_inertia", "kg m^2", MOMENT_RANGE)):
                 value = getattr(m, name)
-                if np.any(value <= 0):
+                if (value <= 0).any():
                     raise GraspError(f"{base}.{label}", f"must be > 0 {unit} (got {_first_bad(value <= 0, value)})")
                 check_between(value, f"{base}.{label}", lohi, unit, "far beyond any grasped object")
                 shapes.append(value.shape)
@@ -492,29 +503,29 @@ def _validate(g: Grasp) -> tuple[int, ...]:
             check_at_most(f.position, f"{base}.position", MAX_LENGTH, "m", _LENGTH_WHY)
             check_curvature(f.curvature, f"{base}.curvature", flat_allowed=True)
             check_curvature(f.finger_curvature, f"{base}.finger_curvature", flat_allowed=True)
-            if np.any(f.stiffness <= 0):
+            if (f.stiffness <= 0).any():
                 raise GraspError(f"{base}.stiffness",
                                  f"must be > 0 (got {_first_bad(f.stiffness <= 0, f.stiffness)})")
             check_between(f.stiffness, f"{base}.stiffness", STIFFNESS_RANGE, "N/m",
                           "from a hair spring to far stiffer than any real contact (steel on steel: about 1e9 N/m)")
-            if np.any(f.force[..., 0] < 0):
+            if (f.force[..., 0] < 0).any():
                 fx = f.force[..., 0]
                 raise GraspError(f"{base}.force",
                                  f"force[0] = {_first_bad(fx < 0, fx)} < 0 would pull the object; "
                                  "a fingertip can only press (force[0] >= 0)")
             check_at_most(f.force, f"{base}.force", MAX_FORCE, "N", "far beyond what any grasp presses with")
             both_flat = (f.curvature == 0) & (f.finger_curvature == 0)
-            if np.any(both_flat):
+            if (both_flat).any():
                 raise GraspError(
                     base, "a flat fingertip on a flat face (curvature = finger_curvature = 0) is a line "
                     "contact: the object cannot turn against the non-rotating fingertip, and the Hessian "
                     "grows without bound as both curvatures tend to 0; it is outside the point-contact model")
             total = f.curvature + f.finger_curvature
-            if np.any(total <= 0):
+            if (total <= 0).any():
                 raise GraspError(
                     base, f"curvature + finger_curvature = {_first_bad(total <= 0, total)} <= 0: "
                     "the fingertip cannot touch the object at a single point")
-            if np.any(total < MIN_CURVATURE_SUM):
+            if (total < MIN_CURVATURE_SUM).any():
                 raise GraspError(
                     base, f"curvature + finger_curvature = {_first_bad(total < MIN_CURVATURE_SUM, total)} 1/m is "
                     f"below {_g(MIN_CURVATURE_SUM)} 1/m: the two surfaces are flat together to within a radius of "
@@ -523,14 +534,14 @@ def _validate(g: Grasp) -> tuple[int, ...]:
             if not f.friction:
                 ft, fn = np.abs(f.force[..., 1]), np.hypot(f.force[..., 0], f.force[..., 1])
                 bad = ft > TANGENTIAL_FORCE_TOL * fn
-                if np.any(bad):
+                if (bad).any():
                     raise GraspError(
                         f"{base}.force",
                         f"a frictionless finger cannot carry a tangential force (force[1] = "
                         f"{_first_bad(bad, f.force[..., 1])}): it would slide, so there is no "
                         "equilibrium")
     total = g.objects[0].contact.curvature + g.objects[1].contact.curvature
-    if np.any(total <= 0):
+    if (total <= 0).any():
         raise GraspError(
             "objects[0].contact.curvature + objects[1].contact.curvature",
             f"= {_first_bad(total <= 0, total)} <= 0: the objects cannot touch at a single point")

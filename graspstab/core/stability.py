@@ -278,6 +278,21 @@ def accurate_eigh(H: np.ndarray):
     return lam, vec
 
 
+def accurate_eigvalsh(H: np.ndarray) -> np.ndarray:
+    """The eigenvalues of :func:`accurate_eigh`, without its eigenvectors where LAPACK's are kept.
+
+    LAPACK's eigenvalues alone (no eigenvectors: about a third of the work); the matrices where
+    one is below GRADED of the largest are redone by :func:`jacobi_eigh`, as in accurate_eigh.
+    """
+    lam = _eigvalsh(H)
+    big = np.max(np.abs(lam), axis=-1)
+    graded = ~np.all(np.isfinite(lam), axis=-1) | np.any(np.abs(lam) < GRADED * big[..., None], axis=-1)
+    if np.any(graded):
+        lam = lam.copy()
+        lam[graded] = jacobi_eigh(H[graded])[0]
+    return lam
+
+
 def eigenvalue_error(H: np.ndarray, vectors: np.ndarray, tau: np.ndarray) -> np.ndarray:
     """The rounding of each eigenvalue of H (..., n): tau sum_i abs(H_ii) v_ik^2, first order in the error of S.
 
@@ -385,10 +400,11 @@ def sign_fixed(vectors: np.ndarray) -> np.ndarray:
 class Analysis:
     """Everything the verdict rests on, for one grasp or a batch.
 
-    The verdict (``in_equilibrium``, ``sliding_ok``, ``positive_definite``,
-    ``undecided``, ``stable``) is computed chunk by chunk when the analysis is
-    made; the numbers behind it (``hessian``, ``eigenvalues``, ``eigenvectors``,
-    ``gradient``, ``gradient_scale``, ``sliding_margin``) when first asked for.
+    Each part is computed when first asked for, and kept: the verdict
+    (``in_equilibrium``, ``sliding_ok``, ``positive_definite``, ``undecided``,
+    ``stable``, in one pass chunk by chunk), and the numbers behind it
+    (``hessian``, ``eigenvalues`` -- without eigenvectors --, ``eigenvectors``
+    with ``eigenvalue_error``, ``gradient``, ``gradient_scale``, ``sliding_margin``).
     Every array has the batch on its leading axes.  ``reason`` says in words
     why the grasp is, or is not, stable (an array of str for a batch).
     """
@@ -396,17 +412,54 @@ class Analysis:
     def __init__(self, grasp: Grasp):
         grasp = as_grasp(grasp)  # a path or a grasp-file dict is read; anything else is refused
         self.grasp = grasp  # the grasp analysed
-        v = _verdicts(grasp)
-        self.in_equilibrium = v.in_equilibrium  # condition 1 of the Appendix, (...)
-        self.sliding_ok = v.sliding_ok  # condition (20) at every sliding finger, (...)
-        self.positive_definite = v.decision == POSITIVE  # condition 2 of the Appendix, decided, (...)
-        self.undecided = v.decision == UNDECIDED  # float64 cannot tell H's definiteness, (...)
-        self.stable = self.in_equilibrium & self.sliding_ok & self.positive_definite  # all three, (...)
+
+    @cached_property
+    def _conditions(self) -> _Verdict:
+        """The three conditions, in one pass over the batch (when the first of them is asked for)."""
+        return _verdicts(self.grasp)
+
+    @cached_property
+    def in_equilibrium(self) -> np.ndarray:
+        """Condition 1 of the Appendix: G = 0 to within :data:`EQUILIBRIUM_TOL` of its scale, bool (...)."""
+        return self._conditions.in_equilibrium
+
+    @cached_property
+    def sliding_ok(self) -> np.ndarray:
+        """Condition (20) at every sliding finger, bool (...)."""
+        return self._conditions.sliding_ok
+
+    @cached_property
+    def positive_definite(self) -> np.ndarray:
+        """Condition 2 of the Appendix, decided: H positive definite, bool (...)."""
+        return self._conditions.decision == POSITIVE
+
+    @cached_property
+    def undecided(self) -> np.ndarray:
+        """Where float64 cannot tell H's definiteness, bool (...)."""
+        return self._conditions.decision == UNDECIDED
+
+    @cached_property
+    def stable(self) -> np.ndarray:
+        """All three: in equilibrium, condition (20), positive definite, bool (...)."""
+        return self.in_equilibrium & self.sliding_ok & self.positive_definite
 
     @cached_property
     def hessian(self) -> np.ndarray:
         """H of eq (24) or (29), (..., n, n): :func:`graspstab.core.assembly.hessian`."""
         return hessian(self.grasp)
+
+    @cached_property
+    def _eigenvalues(self) -> np.ndarray:
+        """The eigenvalues alone (no eigenvectors): LAPACK's, and Jacobi's where H is graded."""
+        n = self.grasp.n_coordinates
+
+        def block(a):
+            H = _leading(a.H)
+            finite = np.all(np.isfinite(H), axis=(-1, -2))
+            return np.where(finite[..., None], accurate_eigvalsh(np.where(finite[..., None, None], H, 0.0)),
+                            np.nan)
+
+        return chunked(self.grasp, block, (n,), gradient=False)
 
     @cached_property
     def _eig(self):
@@ -430,9 +483,10 @@ class Analysis:
 
         By Jacobi rotations where H is graded (:func:`accurate_eigh`): each is right to
         :attr:`eigenvalue_error`, and the smallest has the sign of the verdict wherever
-        that error is below its size.
+        that error is below its size.  No eigenvectors are computed for them (those of
+        :attr:`eigenvectors` come with eigenvalues equal to these to rounding).
         """
-        return self._eig[0]
+        return self._eigenvalues
 
     @property
     def eigenvalue_error(self) -> np.ndarray:
