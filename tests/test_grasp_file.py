@@ -1,6 +1,7 @@
 """The grasp file: its schema, the round trip, and every kind of bad input (API and command line)."""
 
 import copy
+import dataclasses
 import json
 import re
 import subprocess
@@ -408,3 +409,48 @@ def test_the_fast_schema_check_agrees_with_jsonschema_on_every_document():
             assert grasp_file._fast_validator().is_valid(d) == slow, json.dumps(d)[:300]
             checked[slow] += 1
     assert checked[True] > 100 and checked[False] > 1000  # both kinds seen, many times
+
+
+BAD_FINGER_VALUES = [("position", [1e4, 0.0]), ("normal", [1.0, 1.0]), ("curvature", 1e10),
+                     ("finger_curvature", -1e10), ("stiffness", [0.0, 500.0]), ("stiffness", [500.0, 1e19]),
+                     ("force", [-1.0, 0.0]), ("force", [1.0, 1e10]), ("position", [float("nan"), 0.0])]
+
+
+@pytest.mark.parametrize("field, value", BAD_FINGER_VALUES)
+def test_a_bad_number_of_any_finger_is_named_with_its_finger(field, value):
+    """All fingers of a single grasp are checked at once first; a failure is still named finger by finger."""
+    doc = paper.example_grasp(2, 30.0).to_dict()
+    for i in (0, 1):
+        for j in range(len(doc["objects"][i]["fingers"])):
+            d = copy.deepcopy(doc)
+            d["objects"][i]["fingers"][j][field] = value
+            with pytest.raises(GraspError, match=re.escape(f"objects[{i}].fingers[{j}]")):
+                grasp_file.grasp_from_dict(d)
+            g = paper.example_grasp(2, 30.0)  # and a grasp made in Python, not read from a file
+            fingers = list(g.objects[i].fingers)
+            with pytest.raises(GraspError, match=re.escape(field)):
+                fingers[j] = dataclasses.replace(fingers[j], **{field: value})
+                objects = list(g.objects)
+                objects[i] = GraspedObject(g.objects[i].contact, tuple(fingers))
+                Grasp(tuple(objects), g.object_friction)
+
+
+def test_the_fast_document_check_is_never_looser_than_the_full_one():
+    rng = np.random.default_rng(2)
+    docs = [paper.example_grasp(c, 30.0).to_dict() for c in (1, 2, 5)]
+    odd = [float("inf"), float("nan"), 10 ** 400, {1: 2}, (1, 2), b"x", object(), np.float64(1.0)]
+    passed = refused = 0
+    for doc in docs:
+        for d in _mutations(doc, rng, 100):
+            objects = d.get("objects")
+            if rng.integers(2) and isinstance(objects, list) and objects and isinstance(objects[0], dict):
+                objects[0]["odd"] = odd[int(rng.integers(len(odd)))]
+            try:
+                grasp_file._check_document(d)
+                full = True
+            except GraspError:
+                full = False
+            fast = grasp_file._document_ok(d)
+            assert full or not fast
+            passed, refused = passed + fast, refused + (not full)
+    assert passed > 50 and refused > 50  # both kinds of document seen

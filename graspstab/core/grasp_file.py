@@ -146,6 +146,38 @@ def _text_depth(text: str) -> int:
     return int(np.cumsum(steps).max(initial=0))
 
 
+def _document_ok(doc) -> bool:
+    """Whether :func:`_check_document` would pass ``doc``, decided fast (no field paths are made).
+
+    Stricter, never looser: anything it does not recognise at once (a subclass, a number out of
+    range, ...) makes it say False, and the full check then names the problem or passes the document.
+    """
+    stack, count = [(doc, 0)], 0
+    while stack:
+        value, depth = stack.pop()
+        count += 1
+        kind = type(value)
+        if kind is float:
+            if value - value != 0.0:  # inf or nan
+                return False
+        elif kind is str or kind is bool or value is None:
+            continue
+        elif kind is int:
+            if abs(value) > sys.float_info.max:
+                return False
+        elif kind is list:
+            if depth >= MAX_DEPTH:
+                return False
+            stack.extend((v, depth + 1) for v in value)
+        elif kind is dict or kind is _Keys:
+            if depth >= MAX_DEPTH or getattr(value, "duplicates", ()) or not all(type(k) is str for k in value):
+                return False
+            stack.extend((v, depth + 1) for v in value.values())
+        else:
+            return False
+    return count <= MAX_VALUES
+
+
 def _check_document(doc) -> None:
     """What the JSON reader and the schema validator need of a document: raise GraspError at the first problem.
 
@@ -225,7 +257,8 @@ def grasp_from_dict(doc) -> Grasp:
     ranges and says what is accepted and why (any range error the model would
     not see is still reported).
     """
-    _check_document(doc)
+    if not _document_ok(doc):
+        _check_document(doc)  # names the problem (or finds none: then the document is fine)
     errors = [] if _fast_validator().is_valid(doc) else list(_validator().iter_errors(doc))
     form = [e for e in errors if e.validator not in _RANGE_KEYWORDS]
     if form:
@@ -272,11 +305,17 @@ def _read(path: Path) -> str:
             raise GraspError("", f"is {_kind(mode)}, not a grasp file (graspstab reads regular files only)", source)
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
         with os.fdopen(fd, "rb") as fh:
-            mode = os.fstat(fh.fileno()).st_mode
+            status = os.fstat(fh.fileno())
+            mode = status.st_mode
             if not stat.S_ISREG(mode):
                 raise GraspError("", f"is {_kind(mode)}, not a grasp file (graspstab reads regular files only)",
                                  source)
-            data = fh.read(MAX_FILE_BYTES + 1)
+            # as many bytes as the file holds (asking for MAX_FILE_BYTES at once allocates them all), then
+            # whatever it grew by since, up to one byte past the limit
+            first = min(status.st_size, MAX_FILE_BYTES) + 1
+            data = fh.read(first)
+            if len(data) == first:
+                data += fh.read(MAX_FILE_BYTES + 1 - first)
     except GraspError:
         raise
     except FileNotFoundError:
@@ -318,7 +357,8 @@ def load_grasp(path_or_dict) -> Grasp:
     text = _read(path)
     if not text.strip():
         raise GraspError("", "is empty (a grasp file is a JSON object)", source)
-    if _text_depth(text) > MAX_TEXT_DEPTH:
+    if text.count("[") + text.count("{") > MAX_TEXT_DEPTH and _text_depth(text) > MAX_TEXT_DEPTH:  # (few brackets
+        # cannot nest deep: the count, in C, spares most files the scan)
         raise GraspError("", f"nested more than {MAX_DEPTH} levels deep (a grasp file needs 6)", source)
     try:
         doc = json.loads(text, parse_float=_parse_float, parse_int=_parse_int, object_pairs_hook=_pairs)

@@ -44,6 +44,7 @@ from __future__ import annotations
 
 import numbers
 from dataclasses import dataclass, field, fields, replace
+from typing import NamedTuple
 
 import numpy as np
 
@@ -392,6 +393,38 @@ _LENGTH_WHY = f"graspstab takes grasps up to {_g(MAX_LENGTH / 1e3)} km across"
 _CURVATURE_WHY = f"a radius of curvature of at least {_g(1e9 / MAX_CURVATURE)} nm, sharper than no real surface"
 
 
+class _Stacked(NamedTuple):
+    """The numbers of all the fingers of one grasp, stacked along a first axis (what the checks read)."""
+
+    position: np.ndarray
+    normal: np.ndarray
+    curvature: np.ndarray
+    finger_curvature: np.ndarray
+    stiffness: np.ndarray
+    force: np.ndarray
+    frictionless: np.ndarray  # bool, per finger
+
+
+def _stacked_fingers(objects) -> _Stacked | None:
+    """All the fingers of a single grasp, stacked; None for a batch, a record of another type or few fingers.
+
+    Every rule of the checks is elementwise, so the stack passes them exactly when each finger does:
+    one pass over all the fingers instead of one per finger.
+    """
+    try:
+        fingers = [f for o in objects for f in o.fingers]
+    except (AttributeError, TypeError):
+        return None
+    if len(fingers) < 2 or not all(type(f) is Finger for f in fingers):
+        return None
+    for f in fingers:
+        if f.curvature.ndim or f.finger_curvature.ndim or any(
+                getattr(f, name).shape != (2,) for name in ("position", "normal", "stiffness", "force")):
+            return None
+    numbers = (np.array([getattr(f, name) for f in fingers]) for name in _Stacked._fields[:-1])
+    return _Stacked(*numbers, np.array([not f.friction for f in fingers]))
+
+
 def _validate(g: Grasp) -> tuple[int, ...]:
     """Check what the model needs of a grasp; return its batch shape.
 
@@ -457,6 +490,62 @@ def _validate(g: Grasp) -> tuple[int, ...]:
             raise GraspError(path, f"must be between {_g(lohi[0])} and {_g(lohi[1])} {unit} "
                              f"(got {_first_bad(bad, arr)} {unit}): {why}")
 
+    def check_finger(f, base, frictionless):
+        """The numbers of finger f (or of the fingers stacked, with frictionless one bool each), named base."""
+        for name in ("position", "normal", "curvature", "finger_curvature", "stiffness", "force"):
+            check_finite(getattr(f, name), f"{base}.{name}")
+        for name in ("position", "normal", "stiffness", "force"):
+            check_vector(getattr(f, name), f"{base}.{name}")
+        check_normal(f.normal, f"{base}.normal")
+        check_at_most(f.position, f"{base}.position", MAX_LENGTH, "m", _LENGTH_WHY)
+        check_curvature(f.curvature, f"{base}.curvature", flat_allowed=True)
+        check_curvature(f.finger_curvature, f"{base}.finger_curvature", flat_allowed=True)
+        if (f.stiffness <= 0).any():
+            raise GraspError(f"{base}.stiffness",
+                             f"must be > 0 (got {_first_bad(f.stiffness <= 0, f.stiffness)})")
+        check_between(f.stiffness, f"{base}.stiffness", STIFFNESS_RANGE, "N/m",
+                      "from a hair spring to far stiffer than any real contact (steel on steel: about 1e9 N/m)")
+        if (f.force[..., 0] < 0).any():
+            fx = f.force[..., 0]
+            raise GraspError(f"{base}.force",
+                             f"force[0] = {_first_bad(fx < 0, fx)} < 0 would pull the object; "
+                             "a fingertip can only press (force[0] >= 0)")
+        check_at_most(f.force, f"{base}.force", MAX_FORCE, "N", "far beyond what any grasp presses with")
+        both_flat = (f.curvature == 0) & (f.finger_curvature == 0)
+        if (both_flat).any():
+            raise GraspError(
+                base, "a flat fingertip on a flat face (curvature = finger_curvature = 0) is a line "
+                "contact: the object cannot turn against the non-rotating fingertip, and the Hessian "
+                "grows without bound as both curvatures tend to 0; it is outside the point-contact model")
+        total = f.curvature + f.finger_curvature
+        if (total <= 0).any():
+            raise GraspError(
+                base, f"curvature + finger_curvature = {_first_bad(total <= 0, total)} <= 0: "
+                "the fingertip cannot touch the object at a single point")
+        if (total < MIN_CURVATURE_SUM).any():
+            raise GraspError(
+                base, f"curvature + finger_curvature = {_first_bad(total < MIN_CURVATURE_SUM, total)} 1/m is "
+                f"below {_g(MIN_CURVATURE_SUM)} 1/m: the two surfaces are flat together to within a radius of "
+                f"{_g(1e-3 / MIN_CURVATURE_SUM)} km, a line contact in all but name (the Hessian grows as "
+                "1/(curvature + finger_curvature))")
+        if np.any(frictionless):  # a bool, or one per stacked finger
+            ft, fn = np.abs(f.force[..., 1]), np.hypot(f.force[..., 0], f.force[..., 1])
+            bad = (ft > TANGENTIAL_FORCE_TOL * fn) & frictionless
+            if (bad).any():
+                raise GraspError(
+                    f"{base}.force",
+                    f"a frictionless finger cannot carry a tangential force (force[1] = "
+                    f"{_first_bad(bad, f.force[..., 1])}): it would slide, so there is no "
+                    "equilibrium")
+
+    stacked = _stacked_fingers(g.objects)
+    if stacked is not None:  # one grasp: all its fingers' numbers checked together, each rule once for all
+        known = len(shapes)
+        try:
+            check_finger(stacked, "fingers", stacked.frictionless)
+        except GraspError:
+            stacked = None  # one is wrong: the finger-by-finger checks below name it
+        del shapes[known:]  # the stacked arrays' shapes are not the batch's (a single grasp: ())
     for i, obj in enumerate(g.objects):
         if not isinstance(obj, GraspedObject):
             raise GraspError(f"objects[{i}]", f"must be a GraspedObject (got {describe(obj)})")
@@ -495,51 +584,8 @@ def _validate(g: Grasp) -> tuple[int, ...]:
                 raise GraspError(base, f"must be a Finger (got {describe(f)})")
             if len(f.name) > MAX_NAME:
                 raise GraspError(f"{base}.name", f"at most {MAX_NAME} characters (got {len(f.name)})")
-            for name in ("position", "normal", "curvature", "finger_curvature", "stiffness", "force"):
-                check_finite(getattr(f, name), f"{base}.{name}")
-            for name in ("position", "normal", "stiffness", "force"):
-                check_vector(getattr(f, name), f"{base}.{name}")
-            check_normal(f.normal, f"{base}.normal")
-            check_at_most(f.position, f"{base}.position", MAX_LENGTH, "m", _LENGTH_WHY)
-            check_curvature(f.curvature, f"{base}.curvature", flat_allowed=True)
-            check_curvature(f.finger_curvature, f"{base}.finger_curvature", flat_allowed=True)
-            if (f.stiffness <= 0).any():
-                raise GraspError(f"{base}.stiffness",
-                                 f"must be > 0 (got {_first_bad(f.stiffness <= 0, f.stiffness)})")
-            check_between(f.stiffness, f"{base}.stiffness", STIFFNESS_RANGE, "N/m",
-                          "from a hair spring to far stiffer than any real contact (steel on steel: about 1e9 N/m)")
-            if (f.force[..., 0] < 0).any():
-                fx = f.force[..., 0]
-                raise GraspError(f"{base}.force",
-                                 f"force[0] = {_first_bad(fx < 0, fx)} < 0 would pull the object; "
-                                 "a fingertip can only press (force[0] >= 0)")
-            check_at_most(f.force, f"{base}.force", MAX_FORCE, "N", "far beyond what any grasp presses with")
-            both_flat = (f.curvature == 0) & (f.finger_curvature == 0)
-            if (both_flat).any():
-                raise GraspError(
-                    base, "a flat fingertip on a flat face (curvature = finger_curvature = 0) is a line "
-                    "contact: the object cannot turn against the non-rotating fingertip, and the Hessian "
-                    "grows without bound as both curvatures tend to 0; it is outside the point-contact model")
-            total = f.curvature + f.finger_curvature
-            if (total <= 0).any():
-                raise GraspError(
-                    base, f"curvature + finger_curvature = {_first_bad(total <= 0, total)} <= 0: "
-                    "the fingertip cannot touch the object at a single point")
-            if (total < MIN_CURVATURE_SUM).any():
-                raise GraspError(
-                    base, f"curvature + finger_curvature = {_first_bad(total < MIN_CURVATURE_SUM, total)} 1/m is "
-                    f"below {_g(MIN_CURVATURE_SUM)} 1/m: the two surfaces are flat together to within a radius of "
-                    f"{_g(1e-3 / MIN_CURVATURE_SUM)} km, a line contact in all but name (the Hessian grows as "
-                    "1/(curvature + finger_curvature))")
-            if not f.friction:
-                ft, fn = np.abs(f.force[..., 1]), np.hypot(f.force[..., 0], f.force[..., 1])
-                bad = ft > TANGENTIAL_FORCE_TOL * fn
-                if (bad).any():
-                    raise GraspError(
-                        f"{base}.force",
-                        f"a frictionless finger cannot carry a tangential force (force[1] = "
-                        f"{_first_bad(bad, f.force[..., 1])}): it would slide, so there is no "
-                        "equilibrium")
+            if stacked is None:
+                check_finger(f, base, not f.friction)
     total = g.objects[0].contact.curvature + g.objects[1].contact.curvature
     if (total <= 0).any():
         raise GraspError(
