@@ -256,6 +256,17 @@ def grasp_from_dict(doc) -> Grasp:
     schema finds them; its ranges are left to the model, which checks the same
     ranges and says what is accepted and why (any range error the model would
     not see is still reported).
+
+    Parameters
+    ----------
+    doc : dict
+        A parsed grasp file (lengths in m, curvatures in 1/m, stiffness in
+        N/m, forces in N).
+
+    Returns
+    -------
+    Grasp
+        A single grasp (batch shape ``()``).
     """
     if not _document_ok(doc):
         _check_document(doc)  # names the problem (or finds none: then the document is fine)
@@ -344,6 +355,17 @@ def load_grasp(path_or_dict) -> Grasp:
     Raises :class:`~graspstab.errors.GraspError` (a ValueError) with one line
     naming the file, the field and the problem; :class:`~graspstab.errors.UsageError`
     when ``path_or_dict`` is neither a path (str or os.PathLike) nor a dict.
+
+    Parameters
+    ----------
+    path_or_dict : str, os.PathLike or dict
+        The path of a grasp file (JSON, at most MAX_FILE_BYTES bytes), or
+        a grasp-file dictionary.
+
+    Returns
+    -------
+    Grasp
+        A single grasp (batch shape ``()``).
     """
     if isinstance(path_or_dict, dict):
         return grasp_from_dict(path_or_dict)
@@ -374,7 +396,19 @@ def load_grasp(path_or_dict) -> Grasp:
 
 
 def dumps(grasp: Grasp) -> str:
-    """The grasp as the text of a grasp file (indented JSON)."""
+    """The grasp as the text of a grasp file (indented JSON).
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A single grasp (batch shape ``()``).
+
+    Returns
+    -------
+    str
+        The grasp file's text, JSON indented by 2; ``load_grasp`` reads it
+        back to the same numbers.
+    """
     return json.dumps(grasp.to_dict(), indent=2)
 
 

@@ -89,6 +89,23 @@ def scaled_hessian(H: np.ndarray, H_bound: np.ndarray | None = None):
     carry more rounding than their size tells, and tau grows with it.  A zero
     diagonal entry is scaled by the largest one instead (S then has a zero on
     its diagonal, and cannot be positive definite).
+
+    Parameters
+    ----------
+    H : numpy.ndarray
+        Hessians with rows and columns first, ``(n, n, *b)``; mixed units
+        (N/m, N, N m), only the lower triangle read.
+    H_bound : numpy.ndarray or None
+        The diagonal of the assembly's bound on abs(H), ``(n, *b)``, same
+        units as H's diagonal; None: abs(H_kk).
+
+    Returns
+    -------
+    S : numpy.ndarray
+        ``(n, n, *b)``, a pure number in every entry (unit diagonal where
+        H_kk != 0).
+    tau : numpy.ndarray
+        The rounding tolerance of S's eigenvalues, shape ``b``, a pure number.
     """
     d, tau = _scales(H, H_bound)
     with np.errstate(invalid="ignore", over="ignore"):
@@ -125,7 +142,21 @@ def _smallest_scaled(H: np.ndarray, H_bound: np.ndarray | None = None):
 
 
 def decide_by_eigenvalues(H: np.ndarray, H_bound: np.ndarray | None = None) -> np.ndarray:
-    """The verdict on H ``(n, n, *b)`` from the eigenvalues of S: POSITIVE, NOT_POSITIVE or UNDECIDED (int8, ``b``)."""
+    """The verdict on H ``(n, n, *b)`` from the eigenvalues of S: POSITIVE, NOT_POSITIVE or UNDECIDED (int8, ``b``).
+
+    Parameters
+    ----------
+    H : numpy.ndarray
+        Hessians, rows and columns first, ``(n, n, *b)`` (N/m, N, N m).
+    H_bound : numpy.ndarray or None
+        The diagonal of the bound on abs(H), ``(n, *b)``; None: abs(H_kk).
+
+    Returns
+    -------
+    numpy.ndarray
+        int8 of shape ``b``: POSITIVE (1), NOT_POSITIVE (-1) or UNDECIDED (0,
+        also where H is not finite).
+    """
     verdict = decision_of(*_smallest_scaled(H, H_bound))
     return np.where(np.isnan(verdict), UNDECIDED, verdict).astype(np.int8)
 
@@ -136,6 +167,19 @@ def decide(H: np.ndarray, H_bound: np.ndarray | None = None) -> np.ndarray:
     S - 2 tau I positive definite: POSITIVE; S + 2 tau I not: NOT_POSITIVE;
     in between (within 2 tau of the boundary) the eigenvalues decide.  Reads
     H's lower triangle only.
+
+    Parameters
+    ----------
+    H : numpy.ndarray
+        Hessians, rows and columns first, ``(n, n, *b)`` (N/m, N, N m).
+    H_bound : numpy.ndarray or None
+        The diagonal of the bound on abs(H), ``(n, *b)``; None: abs(H_kk).
+
+    Returns
+    -------
+    numpy.ndarray
+        int8 of shape ``b``: POSITIVE, NOT_POSITIVE or UNDECIDED, as
+        :func:`decide_by_eigenvalues` gives them.
     """
     n = H.shape[0]
     d, tau = _scales(H, H_bound)
@@ -166,6 +210,16 @@ def eigvalsh_finite(H: np.ndarray) -> np.ndarray:
     """np.linalg.eigvalsh of a batch (..., n, n), NaN for a matrix that is not finite or that LAPACK fails on.
 
     One bad matrix never spoils the rest of the batch, and nothing is raised.
+
+    Parameters
+    ----------
+    H : numpy.ndarray
+        Symmetric matrices, ``(..., n, n)``, in any units.
+
+    Returns
+    -------
+    numpy.ndarray
+        Their eigenvalues, ascending, ``(..., n)``, in H's units.
     """
     finite = np.all(np.isfinite(H), axis=(-1, -2))
     return np.where(finite[..., None], _eigvalsh(np.where(finite[..., None, None], H, 0.0)), np.nan)
@@ -177,6 +231,24 @@ def generalized_eigh(H: np.ndarray, M: np.ndarray, vectors: bool = False):
     By Cholesky reduction, M = L L^T: the eigenvalues of L^-1 H L^-T.  With
     ``vectors``, also the eigenvectors as columns (..., n, n), M-orthonormal
     (V^T M V = I).  Used by the unit-free margin and the linearised motion.
+
+    Parameters
+    ----------
+    H : numpy.ndarray
+        Symmetric matrices, ``(..., n, n)`` (a Hessian: N/m, N, N m).
+    M : numpy.ndarray
+        Positive definite matrices broadcasting with H, ``(..., n, n)``
+        (a mass matrix: kg, kg m, kg m^2).
+    vectors : bool
+        Also return the eigenvectors.
+
+    Returns
+    -------
+    w : numpy.ndarray
+        ``(..., n)``, ascending, in H's units over M's (s^-2 for a Hessian
+        and a mass matrix).
+    V : numpy.ndarray
+        Only with ``vectors``: ``(..., n, n)``, the eigenvectors as columns.
     """
     finite = np.all(np.isfinite(H), axis=(-1, -2))
     L = np.linalg.cholesky(M)
@@ -228,6 +300,20 @@ def jacobi_eigh(H: np.ndarray, sweeps: int = 40):
     stiff spring next to a weak one, kappa_co 1e9), its error in each
     eigenvalue is that of the scaled matrix D^-1/2 H D^-1/2 (see
     :func:`eigenvalue_error`).  Expects finite H.
+
+    Parameters
+    ----------
+    H : numpy.ndarray
+        Finite symmetric matrices, ``(..., n, n)``, in any units.
+    sweeps : int
+        The most sweeps over all (p, q) pairs.
+
+    Returns
+    -------
+    lam : numpy.ndarray
+        Eigenvalues, ascending, ``(..., n)``, in H's units.
+    vectors : numpy.ndarray
+        Unit eigenvectors as columns, ``(..., n, n)``.
     """
     A = np.array(H, float, copy=True)
     n = A.shape[-1]
@@ -268,7 +354,20 @@ GRADED = 1e-6
 
 def accurate_eigh(H: np.ndarray):
     """Eigenvalues and eigenvectors of finite symmetric H (..., n, n): LAPACK, and Jacobi rotations for the
-    matrices where an eigenvalue is below GRADED of the largest (where LAPACK's absolute error would show)."""
+    matrices where an eigenvalue is below GRADED of the largest (where LAPACK's absolute error would show).
+
+    Parameters
+    ----------
+    H : numpy.ndarray
+        Finite symmetric matrices, ``(..., n, n)``, in any units.
+
+    Returns
+    -------
+    lam : numpy.ndarray
+        Eigenvalues, ascending, ``(..., n)``, in H's units.
+    vectors : numpy.ndarray
+        Unit eigenvectors as columns, ``(..., n, n)``.
+    """
     lam, vec = _eigh(H)
     big = np.max(np.abs(lam), axis=-1)
     graded = ~np.all(np.isfinite(lam), axis=-1) | np.any(np.abs(lam) < GRADED * big[..., None], axis=-1)
@@ -283,6 +382,17 @@ def accurate_eigvalsh(H: np.ndarray) -> np.ndarray:
 
     LAPACK's eigenvalues alone (no eigenvectors: about a third of the work); the matrices where
     one is below GRADED of the largest are redone by :func:`jacobi_eigh`, as in accurate_eigh.
+
+    Parameters
+    ----------
+    H : numpy.ndarray
+        Finite symmetric matrices, ``(..., n, n)``, in any units.
+
+    Returns
+    -------
+    numpy.ndarray
+        Eigenvalues, ascending, ``(..., n)``, in H's units: those of
+        :func:`accurate_eigh` to rounding.
     """
     lam = _eigvalsh(H)
     big = np.max(np.abs(lam), axis=-1)
@@ -298,6 +408,21 @@ def eigenvalue_error(H: np.ndarray, vectors: np.ndarray, tau: np.ndarray) -> np.
 
     With S = D^-1/2 H D^-1/2 known to tau in norm (:func:`scaled_hessian`), an eigenvalue of H
     with unit eigenvector v moves by v^T dH v = (D^1/2 v)^T dS (D^1/2 v), at most tau norm(D^1/2 v)^2.
+
+    Parameters
+    ----------
+    H : numpy.ndarray
+        Symmetric matrices, ``(..., n, n)`` (N/m, N, N m).
+    vectors : numpy.ndarray
+        Their unit eigenvectors as columns, ``(..., n, n)``.
+    tau : numpy.ndarray
+        The rounding of S in norm, shape ``...`` (:func:`scaled_hessian`),
+        a pure number.
+
+    Returns
+    -------
+    numpy.ndarray
+        The rounding of each eigenvalue, ``(..., n)``, in H's units.
     """
     diag = np.abs(np.diagonal(H, axis1=-2, axis2=-1))
     return np.asarray(tau)[..., None] * np.einsum("...i,...ik->...k", diag, vectors * vectors)
@@ -306,6 +431,18 @@ def eigenvalue_error(H: np.ndarray, vectors: np.ndarray, tau: np.ndarray) -> np.
 # -- what users call ---------------------------------------------------------------------------------
 def eigenvalues(grasp: Grasp) -> np.ndarray:
     """Eigenvalues of the Hessian, ascending, shape (..., n); NaN for a grasp whose Hessian is not finite.
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A grasp or a batch of shape ``b`` (a grasp file's path or dict is
+        read).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(*b, n)``, n = 5 (eq 24) or 4 (eq 29); mixed units (N/m, N, N m:
+        the coordinates of eq 16 are lengths but alpha_3, an angle).
 
     >>> from graspstab.paper import example_grasp
     >>> eigenvalues(example_grasp(3, kappa_co=30.0)).shape
@@ -322,6 +459,18 @@ def smallest_scaled_eigenvalue(grasp: Grasp):
 
     It has the sign of H's smallest eigenvalue (a congruence) and is what the
     verdict and the root finders work on; NaN where H is not finite.
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A grasp or a batch of shape ``b``.
+
+    Returns
+    -------
+    lam : numpy.ndarray
+        lambda_min of S, shape ``b``, a pure number (NaN: H not finite).
+    tau : numpy.ndarray
+        Its rounding tolerance, shape ``b``, a pure number.
     """
     def block(a):
         return np.stack(_smallest_scaled(a.H, a.H_bound), -1)
@@ -341,6 +490,18 @@ def equilibrium_scale(grasp: Grasp) -> np.ndarray:
     alpha_1 and alpha_2, ``F L`` for alpha_3 (a moment), ``F L abs(kappa_coi)``
     for alpha_4 and alpha_5 (a moment per unit arc), added as ``abs(A)``
     combines them when the objects roll (eq 29).
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A grasp or a batch of shape ``b``.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(*b, n)``, in G's units: N for alpha_1, alpha_2, alpha_4 and
+        alpha_5 (F L abs(kappa_coi), a moment per unit arc), N m for
+        alpha_3.
     """
     return chunked(grasp, lambda a: np.moveaxis(a.G_scale, 0, -1), (grasp.n_coordinates,))
 
@@ -374,6 +535,17 @@ def is_stable(grasp: Grasp):
     verdict is undecided in float64 (see :func:`analyze` for the reason).
     Sign-only and chunk by chunk: no eigenvalues but near the boundary.
 
+    Parameters
+    ----------
+    grasp : Grasp
+        A grasp or a batch of shape ``b`` (a grasp file's path or dict is
+        read).
+
+    Returns
+    -------
+    bool or numpy.ndarray
+        A bool for a single grasp; bool of shape ``b`` for a batch.
+
     >>> from graspstab.paper import example_grasp
     >>> is_stable(example_grasp(1, 30.0)), is_stable(example_grasp(1, 80.0))
     (True, False)
@@ -389,6 +561,16 @@ def sign_fixed(vectors: np.ndarray) -> np.ndarray:
     differently on another machine; fixing it makes printed vectors
     repeatable (the first large component, not the largest, so that two
     components of nearly equal size do not make the choice depend on rounding).
+
+    Parameters
+    ----------
+    vectors : numpy.ndarray
+        Eigenvectors as columns, ``(..., n, n)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        The same vectors, some negated, ``(..., n, n)``.
     """
     v = np.asarray(vectors, float)
     a = np.abs(v)
@@ -539,7 +721,18 @@ class Analysis:
         return out
 
     def reason_at(self, index) -> str:
-        """The reason for one grasp of the batch (index () for a single grasp)."""
+        """The reason for one grasp of the batch (index () for a single grasp).
+
+        Parameters
+        ----------
+        index : tuple
+            A numpy index of one grasp of the batch; ``()`` for a single grasp.
+
+        Returns
+        -------
+        str
+            One line, as :attr:`reason` gives it.
+        """
         G, scale = _one(self.gradient, index), _one(self.gradient_scale, index)
         n = G.shape[-1]
         if not self.in_equilibrium[index]:
@@ -588,6 +781,17 @@ def _one(array: np.ndarray, index) -> np.ndarray:
 def analyze(grasp: Grasp) -> Analysis:
     """Hessian, eigenvalues, G and the verdict, with the reason when unstable.
 
+    Parameters
+    ----------
+    grasp : Grasp
+        A grasp or a batch of shape ``b`` (a grasp file's path or dict is
+        read).
+
+    Returns
+    -------
+    Analysis
+        Its attributes have the batch shape ``b`` on their leading axes.
+
     >>> from graspstab.paper import example_grasp
     >>> analyze(example_grasp(3, kappa_co=30.0)).reason[:9]
     'stable: G'
@@ -598,7 +802,20 @@ def analyze(grasp: Grasp) -> Analysis:
 # -- the verdict from the scaled smallest eigenvalue ------------------------------------------
 def decision_of(Z: np.ndarray, T: np.ndarray) -> np.ndarray:
     """The verdict (POSITIVE, NOT_POSITIVE, UNDECIDED as floats; NaN where Z is NaN) from the scaled smallest
-    eigenvalue Z and its tolerance T."""
+    eigenvalue Z and its tolerance T.
+
+    Parameters
+    ----------
+    Z : numpy.ndarray
+        Scaled smallest eigenvalues, any shape, pure numbers.
+    T : numpy.ndarray
+        Their tolerances, broadcasting with Z.
+
+    Returns
+    -------
+    numpy.ndarray
+        float of Z's shape: 1.0, -1.0, 0.0 (undecided) or NaN.
+    """
     with np.errstate(invalid="ignore"):
         return np.where(np.isnan(Z), np.nan, np.where(Z > T, float(POSITIVE), np.where(Z < -T, float(NOT_POSITIVE),
                                                                                     float(UNDECIDED))))
