@@ -39,7 +39,19 @@ class GraspstabError(ValueError):
         super().__init__(": ".join(parts))
 
     def with_source(self, source: str):
-        """The same error, naming the file it came from."""
+        """The same error, naming the file it came from.
+
+        Parameters
+        ----------
+        source : str
+            The file (its path as the message should show it).
+
+        Returns
+        -------
+        GraspstabError
+            A new error of this one's class, with the same field and
+            problem.
+        """
         return type(self)(self.field, self.problem, source)
 
 
@@ -71,6 +83,21 @@ def describe(value, limit: int = 40) -> str:
     An integer too long to print (Python refuses more than 4,300 digits) is
     described by its number of digits; a long text is cut with "...".
 
+    Parameters
+    ----------
+    value : object
+        Anything.
+    limit : int
+        The longest text returned, in characters.
+
+    Returns
+    -------
+    str
+        Its repr on one line (:func:`one_line`), at most ``limit``
+        characters.
+
+    Examples
+    --------
     >>> describe(10 ** 5000)
     'an integer of 5001 digits'
     >>> describe("x" * 100)
@@ -96,6 +123,19 @@ def _digits(value: int) -> int:
 def one_line(text) -> str:
     """``text`` as one line: control characters (a newline in a finger's name, say) escaped.
 
+    Parameters
+    ----------
+    text : object
+        Turned into ``str`` first.
+
+    Returns
+    -------
+    str
+        The text with every non-printable character written as its
+        Python escape (``\\n``, ``\\x00``, ...).
+
+    Examples
+    --------
     >>> one_line("finger\\n11")
     'finger\\\\n11'
     """
@@ -106,8 +146,23 @@ def one_line(text) -> str:
 
 
 def check_writable_folder(folder, field: str = "--out") -> None:
-    """UsageError (naming ``field``) unless a file can be made in ``folder``: tried, since permission
-    bits do not bind root."""
+    """UsageError (naming ``field``) unless a file can be made in ``folder``.
+
+    Tried (a temporary file made and removed), since permission bits do
+    not bind root.
+
+    Parameters
+    ----------
+    folder : str or os.PathLike
+        The folder to write into.
+    field : str
+        The option or argument the message names.
+
+    Raises
+    ------
+    UsageError
+        When no file can be made there.
+    """
     try:
         with tempfile.NamedTemporaryFile(dir=folder, prefix=".graspstab-probe-"):
             pass

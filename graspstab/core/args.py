@@ -35,7 +35,28 @@ FOREIGN = (TypeError, ValueError, IndexError, AttributeError, KeyError, np.linal
 
 
 def as_grasp(value, name: str = "grasp"):
-    """``value`` as a Grasp: a Grasp as it is, a path or a grasp-file dict through load_grasp, else UsageError."""
+    """``value`` as a Grasp: a Grasp as it is, a path or a grasp-file dict through load_grasp.
+
+    Parameters
+    ----------
+    value : Grasp, str, os.PathLike or dict
+        A grasp, a grasp file's path, or a grasp file's contents.
+    name : str
+        The argument the error message names.
+
+    Returns
+    -------
+    Grasp
+        ``value`` itself when it is a Grasp, else what
+        :func:`~graspstab.core.grasp_file.load_grasp` reads.
+
+    Raises
+    ------
+    UsageError
+        When ``value`` is none of these.
+    GraspError
+        When the file or dict is not a grasp.
+    """
     # late: grasp_file and model wrap their functions with this module's check_module
     from .grasp_file import load_grasp
     from .model import Grasp
@@ -113,7 +134,29 @@ def _checker(annotation: str, namespace: dict):
 
 
 def checked(func):
-    """``func`` with its arguments checked (module docstring) and foreign exceptions raised as UsageError."""
+    """``func`` with its arguments checked and foreign exceptions raised as UsageError.
+
+    The checks follow the annotations, as the module docstring lists
+    them; an argument whose annotation is not one of those is passed on
+    unchecked.
+
+    Parameters
+    ----------
+    func : function
+        A plain Python function (not a class or a builtin).
+
+    Returns
+    -------
+    function
+        A wrapper with func's name, docstring and signature
+        (``__wrapped__`` is func).  A generator function's exceptions
+        are not converted (they arise after the wrapper returns).
+
+    Raises
+    ------
+    UsageError
+        When ``func`` is not a function.
+    """
     if not inspect.isfunction(func):
         raise UsageError("func", f"must be a function (got {describe(func)})")
     sig = inspect.signature(func)
@@ -167,8 +210,23 @@ def checked(func):
 
 
 def check_module(namespace: dict, names=None) -> None:
-    """Wrap with :func:`checked` every public function defined in the module whose globals are ``namespace``
-    (or those of ``names``): called at the end of a module."""
+    """Wrap with :func:`checked` every public function of a module: called at its end.
+
+    Parameters
+    ----------
+    namespace : dict
+        The module's ``globals()``; its public functions (defined in
+        that module, name not starting with ``_``, not wrapped yet) are
+        replaced by their wrappers in place.
+    names : iterable of str or None
+        Only these names (still subject to the same conditions); None:
+        every name of ``namespace``.
+
+    Raises
+    ------
+    UsageError
+        When ``namespace`` is not a module's globals.
+    """
     if not isinstance(namespace, dict) or not isinstance(namespace.get("__name__"), str):
         raise UsageError("namespace", f"must be a module's globals() (got {describe(namespace)})")
     module = namespace["__name__"]

@@ -7,7 +7,8 @@
 hold the two to each other (tests/test_assembly.py) and both to the brute force
 (tests/test_closed_forms.py, tests/test_mutation.py).  A formula corrected there
 changes the book's tables of the paper's form; a formula corrected here changes
-the verdict.
+the verdict.  The symbols (E_coi, W^*_ij, K^*_ij, s_aij, s_bij, ...) are
+those of the notation page, :doc:`/book/notation`.
 
 **From eq (24) to the code.**  Eqs (18) and (22) share one shape.  With
 e_3 = [0, 0, 1]^T and v_a = E_coi e_3,
@@ -116,7 +117,20 @@ class Affine(NamedTuple):
     d_oy: np.ndarray  # its derivative in o_y
 
     def at(self, u, v, skip_v: bool):
-        """The value at o = (u, v)."""
+        """The value at o = (u, v).
+
+        Parameters
+        ----------
+        u, v : float or numpy.ndarray
+            o_x and o_y, m (broadcast with the fields).
+        skip_v : bool
+            Leave out the ``o_y d_oy`` term (when v is 0 throughout).
+
+        Returns
+        -------
+        numpy.ndarray
+            ``at_contact + u d_ox + v d_oy``, in the term's own unit.
+        """
         return _affine(self.at_contact, self.d_ox, self.d_oy, u, v, skip_v)
 
 

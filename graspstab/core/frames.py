@@ -10,7 +10,8 @@ object 1 to object 2).
 
 All functions take numpy arrays with the batch on the leading axes; vectors
 carry their two components on the last axis, rotations their 2 x 2 on the
-last two.
+last two.  The frame prefixes of the names (``o_R_co``, ``co_c_c``, ...)
+and the symbols are explained on the notation page, :doc:`/book/notation`.
 """
 
 from __future__ import annotations
@@ -31,8 +32,20 @@ U2 = np.array([0.0, 1.0])
 
 
 def rot(angle) -> np.ndarray:
-    """Rot(angle) of eq (4), shape (..., 2, 2).
+    """Rot(angle) of eq (4): the rotation by ``angle``.
 
+    Parameters
+    ----------
+    angle : float or numpy.ndarray
+        Of any shape ``(...)``, rad.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., 2, 2)``: ``[[cos, -sin], [sin, cos]]``.
+
+    Examples
+    --------
     >>> rot(np.pi / 2).round(12)
     array([[ 0., -1.],
            [ 1.,  0.]])
@@ -42,8 +55,21 @@ def rot(angle) -> np.ndarray:
 
 
 def tangent(n: np.ndarray) -> np.ndarray:
-    """t = Rot(pi/2) n of eq (2).
+    """t = Rot(pi/2) n of eq (2): the tangent, n turned a quarter turn.
 
+    Parameters
+    ----------
+    n : numpy.ndarray
+        Normals, shape ``(..., 2)`` (unit vectors; any vector is
+        turned).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., 2)``: ``[-n_y, n_x]``.
+
+    Examples
+    --------
     >>> tangent(np.array([1.0, 0.0]))
     array([-0.,  1.])
     """
@@ -51,13 +77,44 @@ def tangent(n: np.ndarray) -> np.ndarray:
 
 
 def contact_rotation(n: np.ndarray, gamma: float = 1.0) -> np.ndarray:
-    """oi R_cij = [n, t] and oi R_coi = gamma_i [n, t] of eq (2), shape (..., 2, 2)."""
+    """oi R_cij = [n, t] and oi R_coi = gamma_i [n, t] of eq (2).
+
+    Parameters
+    ----------
+    n : numpy.ndarray
+        The outward unit normal in Sigma_oi, shape ``(..., 2)``.
+    gamma : float
+        1 for oi R_cij and object 1's oi R_coi, -1 for object 2's
+        (gamma_i of eq 2).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., 2, 2)``, the columns gamma n and gamma t.
+    """
     return gamma * np.stack([n, tangent(n)], -1)
 
 
 def curvature_centre(c: np.ndarray, n: np.ndarray, kappa) -> np.ndarray:
     """oi p = oi c - kappa^{-1} oi n of eq (2): the centre of the circle of curvature.
 
+    Parameters
+    ----------
+    c : numpy.ndarray
+        The contact point in Sigma_oi, shape ``(..., 2)``, m.
+    n : numpy.ndarray
+        The outward unit normal there, shape ``(..., 2)``.
+    kappa : float or numpy.ndarray
+        The curvature there, shape ``(...)``, 1/m (negative where
+        concave; 0, a flat face, puts the centre at infinity).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., 2)``, m, in Sigma_oi.
+
+    Examples
+    --------
     >>> curvature_centre(np.array([0.02, 0.0]), np.array([1.0, 0.0]), 50.0)
     array([0., 0.])
     """
@@ -70,6 +127,22 @@ def kappa_tilde(kappa_c, kappa_f):
     kappa~^{-1} is the distance between the centres of the object's and the
     fingertip's circles (negative when the object is concave there).
 
+    Parameters
+    ----------
+    kappa_c : float or numpy.ndarray
+        kappa_cij, the object's curvature at the finger, 1/m.
+    kappa_f : float or numpy.ndarray
+        kappa_fij, the fingertip's curvature, 1/m (broadcast with
+        kappa_c).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        kappa~_ij, 1/m, of the broadcast shape; 0 when one surface is
+        flat.
+
+    Examples
+    --------
     >>> kappa_tilde(50.0, 200.0)
     40.0
     """
@@ -77,7 +150,21 @@ def kappa_tilde(kappa_c, kappa_f):
 
 
 def c_co_in_co(kappa_co, gamma: float) -> np.ndarray:
-    """coi c_coi = gamma_i kappa_coi^{-1} u_1 of eq (7): the contact point seen from Sigma_coi."""
+    """coi c_coi = gamma_i kappa_coi^{-1} u_1 of eq (7): the contact point seen from Sigma_coi.
+
+    Parameters
+    ----------
+    kappa_co : float or numpy.ndarray
+        kappa_coi, object i's curvature at the contact between the
+        objects, shape ``(...)``, 1/m.
+    gamma : float
+        gamma_i of eq (2): 1 (object 1) or -1 (object 2).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., 2)``, m, in Sigma_coi.
+    """
     return (gamma / np.asarray(kappa_co))[..., None] * U1
 
 
@@ -103,14 +190,37 @@ class ObjectFrame(NamedTuple):
     contact: Contact  # the record it was computed from
 
     def point_in_c(self, x) -> np.ndarray:
-        """Points x (..., 2) given in Sigma_oi, in Sigma_c (m): R_coi^T (x - p_coi) - c_coi (eqs 2, 7).
+        """Points given in Sigma_oi, in Sigma_c: R_coi^T (x - p_coi) - c_coi (eqs 2, 7).
 
-        Sigma_coi is parallel to Sigma_c, and its origin is at -coi c_coi from the contact point.
+        Sigma_coi is parallel to Sigma_c, and its origin is at -coi c_coi
+        from the contact point.
+
+        Parameters
+        ----------
+        x : array_like
+            Points in Sigma_oi, shape ``(..., 2)``, m (broadcast with
+            the frame's batch).
+
+        Returns
+        -------
+        numpy.ndarray
+            The same points in Sigma_c, shape ``(..., 2)``, m.
         """
         return _matvec(np.swapaxes(self.o_R_co, -1, -2), np.asarray(x, float) - self.o_p_co) - self.co_c_co
 
     def direction_in_c(self, d) -> np.ndarray:
-        """Directions d (..., 2) given in Sigma_oi, in Sigma_c: R_coi^T d."""
+        """Directions given in Sigma_oi, in Sigma_c: R_coi^T d.
+
+        Parameters
+        ----------
+        d : array_like
+            Vectors in Sigma_oi, shape ``(..., 2)`` (any unit).
+
+        Returns
+        -------
+        numpy.ndarray
+            The same vectors in Sigma_c, shape ``(..., 2)``, same unit.
+        """
         return _matvec(np.swapaxes(self.o_R_co, -1, -2), np.asarray(d, float))
 
 
@@ -194,6 +304,21 @@ def grasp_frames(grasp: Grasp) -> GraspFrames:
     The result is kept with the grasp (a Grasp never changes), so every
     stage of the analysis of one grasp shares the same frames.
 
+    Parameters
+    ----------
+    grasp : Grasp
+        A grasp or a batch of them, of shape ``b``.
+
+    Returns
+    -------
+    GraspFrames
+        ``objects``: the two :class:`ObjectFrame`; ``fingers``: a
+        :class:`FingerFrame` for each finger, in ``grasp.fingers``
+        order; every array of batch shape ``b`` (plus its own
+        trailing axes).
+
+    Examples
+    --------
     Finger 23 of the example touches object 2 at r [cos phi, sin phi] =
     [0.01, 0.01732] m in Sigma_o2; Sigma_co2 is parallel to it, 1/kappa_co - r
     = 0.01333 m to its right, so there the contact point is at [-0.00333, 0.01732] m:
@@ -213,14 +338,43 @@ def grasp_frames(grasp: Grasp) -> GraspFrames:
 
 
 def object_frame(grasp: Grasp, i: int) -> ObjectFrame:
-    """The frame of object i (0 or 1): Sigma_coi of eqs (2) and (7)."""
+    """The frame of object i (0 or 1): Sigma_coi of eqs (2) and (7).
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A grasp or a batch of them, of shape ``b``.
+    i : int
+        0 for object 1, 1 for object 2 (else UsageError).
+
+    Returns
+    -------
+    ObjectFrame
+        Its arrays of batch shape ``b`` (plus their trailing axes).
+    """
     if i not in (0, 1):
         raise UsageError("i", f"an object index is 0 or 1 (got {i!r})")
     return grasp_frames(grasp).objects[i]
 
 
 def finger_frame(grasp: Grasp, i: int, finger: Finger) -> FingerFrame:
-    """The frames of eqs (1), (2), (7) and (12) for ``finger``, one of the fingers of object i (0 or 1)."""
+    """The frames of eqs (1), (2), (7) and (12) for ``finger``, one of object i's fingers.
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A grasp or a batch of them, of shape ``b``.
+    i : int
+        0 for object 1, 1 for object 2 (else UsageError).
+    finger : Finger
+        The record itself (compared by identity), one of
+        ``grasp.objects[i].fingers``; UsageError when it is not.
+
+    Returns
+    -------
+    FingerFrame
+        Its arrays of batch shape ``b`` (plus their trailing axes).
+    """
     if i not in (0, 1):
         raise UsageError("i", f"an object index is 0 or 1 (got {i!r})")
     held = [(k, oi, j) for k, (oi, j, f) in enumerate(grasp.fingers) if f is finger]
