@@ -30,7 +30,6 @@ PENDING: set[str] = {
     "graspstab.cli",
     "graspstab.core.crossings",
     "graspstab.core.grasp_file",
-    "graspstab.core.hessians",
     "graspstab.core.metric",
     "graspstab.core.model",
     "graspstab.core.stability",

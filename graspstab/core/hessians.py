@@ -12,7 +12,12 @@ with v_a = E_coi [0,0,1]^T,
 
 where * is "fs" (sliding fingertip: W^fs, K^fs, s^fs_a of eq 19) or "fr"
 (rolling fingertip: W^fr, K_ij, s^fr_a of eq 23), and the whole grasp is the
-sum of eq (24), or eq (29) with :data:`A`.
+sum of eq (24), or eq (29) with :data:`A`.  The symbols and the frame
+prefixes (``co_p_c`` is coi p_cij) are those of :doc:`/book/notation`.
+
+The entries of a 5 x 5 Hessian are in N/m, N or N m, by the pair of
+parameters: alpha_1, alpha_2, alpha_4, alpha_5 are lengths (m), alpha_3
+an angle (rad).
 
 **These functions are not the verdict's.**  :func:`~graspstab.core.assembly.hessian`,
 :func:`~graspstab.core.assembly.gradient` and the verdict of :mod:`graspstab.core.stability` run the engine of
@@ -83,6 +88,20 @@ def E_co(obj: ObjectFrame) -> np.ndarray:
     """E_coi of eq (19) for object ``obj``, shape (..., 5, 3).
 
     E_coi^T alpha = [delta x_coi; delta zeta_coi], eq (6) to first order.
+
+    Parameters
+    ----------
+    obj : ObjectFrame
+        Object i's frame (:func:`~graspstab.core.frames.object_frame`),
+        batch shape ``(...)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., 5, 3)``: rows alpha_1 .. alpha_5, columns the
+        translation (m) and the turn (rad) of Sigma_coi; entries
+        unit-free, in m (row 3, the lever -[coi c_coi x]) and in 1/m
+        (the arcs, rows 4 and 5).
     """
     return _leading(_E_cf(obj))
 
@@ -99,17 +118,60 @@ def _W_cf(frame: FingerFrame, friction: bool) -> np.ndarray:
 
 
 def W_fs(frame: FingerFrame) -> np.ndarray:
-    """W^fs_ij = [I_2; [coi p_cij x]] coi R_cij of eq (19), shape (..., 3, 2)."""
+    """W^fs_ij = [I_2; [coi p_cij x]] coi R_cij of eq (19).
+
+    It maps a force in Sigma_cij to the force and the moment about the
+    origin of Sigma_coi of that force acting at coi p_cij.
+
+    Parameters
+    ----------
+    frame : FingerFrame
+        Finger j on object i (:func:`~graspstab.core.frames.finger_frame`),
+        batch shape ``(...)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., 3, 2)``; rows 1-2 unit-free, row 3 in m (N ->
+        N m).  Infinite where the object is flat at the finger.
+    """
     return _leading(_W_cf(frame, friction=False))
 
 
 def W_fr(frame: FingerFrame) -> np.ndarray:
-    """W^fr_ij = W^fs_ij + [0_{2x2}; [(kappa_cij^{-1} u_1) x]] of eq (23), shape (..., 3, 2)."""
+    """W^fr_ij = W^fs_ij + [0_{2x2}; [(kappa_cij^{-1} u_1) x]] of eq (23).
+
+    The same map as :func:`W_fs` for a force acting at the contact
+    point, kappa_cij^{-1} from the centre of curvature.
+
+    Parameters
+    ----------
+    frame : FingerFrame
+        Finger j on object i (:func:`~graspstab.core.frames.finger_frame`),
+        batch shape ``(...)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., 3, 2)``; rows 1-2 unit-free, row 3 in m.
+    """
     return _leading(_W_cf(frame, friction=True))
 
 
 def s_fs(frame: FingerFrame):
-    """s^fs_aij = -(coi p_cij)^T coi f_ij and s^fs_bij = (coi c_coi)^T coi f_ij of eq (19)."""
+    """s^fs_aij = -(coi p_cij)^T coi f_ij and s^fs_bij = (coi c_coi)^T coi f_ij of eq (19).
+
+    Parameters
+    ----------
+    frame : FingerFrame
+        Finger j on object i (:func:`~graspstab.core.frames.finger_frame`),
+        batch shape ``(...)``.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(s_a, s_b)``, each of shape ``(...)``, N m.
+    """
     p, c, f = frame.co_p_c, frame.obj.co_c_co, frame.co_f
     s_a = -(p[..., 0] * f[..., 0] + p[..., 1] * f[..., 1])
     s_b = c[..., 0] * f[..., 0] + c[..., 1] * f[..., 1]
@@ -117,18 +179,58 @@ def s_fs(frame: FingerFrame):
 
 
 def s_fr(frame: FingerFrame):
-    """s^fr_aij = s^fs_aij - kappa~ kappa_cij^{-2} f_x and s^fr_bij = s^fs_bij of eq (23)."""
+    """s^fr_aij = s^fs_aij - kappa~ kappa_cij^{-2} f_x and s^fr_bij = s^fs_bij of eq (23).
+
+    Parameters
+    ----------
+    frame : FingerFrame
+        Finger j on object i (:func:`~graspstab.core.frames.finger_frame`),
+        batch shape ``(...)``.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(s_a, s_b)``, each of shape ``(...)``, N m.
+    """
     s_a, s_b = s_fs(frame)
     return s_a - frame.kappa_t / frame.kappa_c**2 * frame.f[..., 0], s_b
 
 
 def sliding_margin(frame: FingerFrame) -> np.ndarray:
-    """k_yij - kappa~_ij f_xij: condition (20) asks that it be positive (N/m)."""
+    """k_yij - kappa~_ij f_xij: condition (20) asks that it be positive.
+
+    The paper's form, from the frames; the verdict takes the same number
+    from :func:`graspstab.core.assembly.condition_20`.
+
+    Parameters
+    ----------
+    frame : FingerFrame
+        Finger j on object i (:func:`~graspstab.core.frames.finger_frame`),
+        batch shape ``(...)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(...)``, N/m.
+    """
     return frame.K[..., 1] - frame.kappa_t * frame.f[..., 0]
 
 
 def K_fs(frame: FingerFrame) -> np.ndarray:
-    """The diagonal of K^fs_ij of eq (19): [k_x, -kappa~ f_x k_y / (k_y - kappa~ f_x)], (..., 2)."""
+    """The diagonal of K^fs_ij of eq (19): [k_x, -kappa~ f_x k_y / (k_y - kappa~ f_x)].
+
+    Parameters
+    ----------
+    frame : FingerFrame
+        Finger j on object i (:func:`~graspstab.core.frames.finger_frame`),
+        batch shape ``(...)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., 2)``, N/m; the second entry is inf or nan where
+        k_y - kappa~ f_x = 0 (the edge of condition 20).
+    """
     ky = frame.K[..., 1]
     with np.errstate(divide="ignore", invalid="ignore"):
         kfs = -frame.kappa_t * frame.f[..., 0] * ky / sliding_margin(frame)
@@ -142,6 +244,25 @@ def printed_form(E, W, k, s_a, s_b, v_b=V_B) -> np.ndarray:
     K^*_ij (..., 2), v_a = E [0, 0, 1]^T (eq 19).  The paper's form of one finger;
     :func:`H_fs`, :func:`H_fr` and the other readings of
     :mod:`graspstab.verification.checks` are this with their own pieces.
+
+    Parameters
+    ----------
+    E : numpy.ndarray
+        E_coi, shape ``(..., 5, 3)`` (:func:`E_co`).
+    W : numpy.ndarray
+        W^*_ij, shape ``(..., 3, 2)`` (:func:`W_fs`, :func:`W_fr`).
+    k : numpy.ndarray
+        The diagonal of K^*_ij, shape ``(..., 2)``, N/m.
+    s_a, s_b : float or numpy.ndarray
+        s^*_aij and s^*_bij, shape ``(...)``, N m.
+    v_b : numpy.ndarray
+        v_b of eq (19), shape ``(5,)`` (:data:`V_B`).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., 5, 5)``: entries in N/m, N or N m, by the pair
+        of parameters (alpha_3 in rad, the others in m).
     """
     v_a = E[..., :, 2]
     EW = E @ W
@@ -152,12 +273,39 @@ def printed_form(E, W, k, s_a, s_b, v_b=V_B) -> np.ndarray:
 
 
 def H_fs(frame: FingerFrame) -> np.ndarray:
-    """H^fs_ij of eq (18), (..., 5, 5): a fingertip that slides on the object, in the paper's form."""
+    """H^fs_ij of eq (18): a fingertip that slides on the object, in the paper's form.
+
+    Parameters
+    ----------
+    frame : FingerFrame
+        Finger j on object i (:func:`~graspstab.core.frames.finger_frame`),
+        batch shape ``(...)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., 5, 5)``, N/m, N and N m (module docstring); not
+        finite where a surface at the finger is flat or at the edge of
+        condition (20).
+    """
     return printed_form(E_co(frame.obj), W_fs(frame), K_fs(frame), *s_fs(frame))
 
 
 def H_fr(frame: FingerFrame) -> np.ndarray:
-    """H^fr_ij of eq (22), (..., 5, 5): a fingertip that rolls on the object, in the paper's form."""
+    """H^fr_ij of eq (22): a fingertip that rolls on the object, in the paper's form.
+
+    Parameters
+    ----------
+    frame : FingerFrame
+        Finger j on object i (:func:`~graspstab.core.frames.finger_frame`),
+        batch shape ``(...)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., 5, 5)``, N/m, N and N m (module docstring); not
+        finite where a surface at the finger is flat.
+    """
     return printed_form(E_co(frame.obj), W_fr(frame), frame.K, *s_fr(frame))
 
 
@@ -180,13 +328,42 @@ def H_finger(frame: FingerFrame, friction: bool) -> np.ndarray:
     Equal to :func:`H_fr` / :func:`H_fs` (eqs 18, 22), and finite for a flat
     object face or a flat fingertip: the assembly of :func:`~graspstab.core.assembly.hessian` for a
     grasp of this finger alone.
+
+    Parameters
+    ----------
+    frame : FingerFrame
+        Finger j on object i (:func:`~graspstab.core.frames.finger_frame`),
+        batch shape ``(...)``.
+    friction : bool
+        True: the rolling H^fr_ij; False: the sliding H^fs_ij (the
+        finger's own ``friction`` is not read).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., 5, 5)``, N/m, N and N m (module docstring).
     """
     H = _leading(_alone(frame, friction).H)
     return np.broadcast_to(H, frame.kappa_c.shape + (5, 5))
 
 
 def w_fd(frame: FingerFrame) -> np.ndarray:
-    """w^fd_ij of eq (26), shape (..., 3)."""
+    """w^fd_ij of eq (26).
+
+    The second column of W^fs_ij plus kappa_cij^{-1} (k_y - kappa~ f_x)
+    / k_y in its last entry.
+
+    Parameters
+    ----------
+    frame : FingerFrame
+        Finger j on object i (:func:`~graspstab.core.frames.finger_frame`),
+        batch shape ``(...)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., 3)``: two unit-free entries, the last in m.
+    """
     w = W_fs(frame)[..., :, 1].copy()
     w[..., 2] += (1.0 / frame.kappa_c) * sliding_margin(frame) / frame.K[..., 1]
     return w
@@ -197,6 +374,17 @@ def H_fd(frame: FingerFrame) -> np.ndarray:
 
     It is (k_y^2 / (k_y - kappa~ f_x)) (E w^fd)(E w^fd)^T, positive
     semi-definite whenever condition (20) holds.
+
+    Parameters
+    ----------
+    frame : FingerFrame
+        Finger j on object i (:func:`~graspstab.core.frames.finger_frame`),
+        batch shape ``(...)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., 5, 5)``, N/m, N and N m (module docstring).
     """
     v = np.einsum("...ij,...j->...i", E_co(frame.obj), w_fd(frame))
     weight = frame.K[..., 1] ** 2 / sliding_margin(frame)
@@ -204,8 +392,24 @@ def H_fd(frame: FingerFrame) -> np.ndarray:
 
 
 def H_fd_kind(frame: FingerFrame, rtol: float = 1e-9):
-    """What H^fd_ij of eq (25) is, from its eigenvalues: (rank one and positive semi-definite, with a
-    negative eigenvalue), each of the batch shape; "zero" is within ``rtol`` of the largest in size."""
+    """What H^fd_ij of eq (25) is, from its eigenvalues (:func:`H_fd`).
+
+    Parameters
+    ----------
+    frame : FingerFrame
+        Finger j on object i (:func:`~graspstab.core.frames.finger_frame`),
+        batch shape ``(...)``.
+    rtol : float
+        An eigenvalue within ``rtol`` times the largest in size counts
+        as zero.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(rank_one, negative)``, bool, each of shape ``(...)``:
+        rank one and positive semi-definite (four zero eigenvalues
+        and a positive one), and having a negative eigenvalue.
+    """
     lam = np.linalg.eigvalsh(H_fd(frame))
     size = np.max(np.abs(lam), axis=-1, keepdims=True)
     zero = np.abs(lam) <= rtol * size
