@@ -31,7 +31,6 @@ PENDING: set[str] = {
     "graspstab.core.crossings",
     "graspstab.core.grasp_file",
     "graspstab.core.metric",
-    "graspstab.core.model",
     "graspstab.core.stability",
     "graspstab.design.boxes",
     "graspstab.design.margin",

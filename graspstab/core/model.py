@@ -82,7 +82,27 @@ MAX_NAME = 100
 
 
 def as_float_array(value, name: str) -> np.ndarray:
-    """A read-only float array of real numbers (no text, bool, complex or None), or GraspError naming it."""
+    """A read-only float array of real numbers (no text, bool, complex or None).
+
+    Parameters
+    ----------
+    value : array_like
+        A real number or a (nested) sequence or array of them, in its
+        field's unit.
+    name : str
+        The field the error names (``objects[0].contact.curvature``).
+
+    Returns
+    -------
+    numpy.ndarray
+        A float64 copy, same shape, not writeable.
+
+    Raises
+    ------
+    GraspError
+        Naming ``name``, when value is not real numbers (or beyond the
+        float range).
+    """
     if isinstance(value, np.ndarray) and value.dtype.kind == "f":  # the common case: nothing to check
         arr = np.array(value, dtype=float)
         arr.flags.writeable = False
@@ -226,13 +246,41 @@ class Grasp:
         return [(i, j, f) for i, obj in enumerate(self.objects) for j, f in enumerate(obj.fingers)]
 
     def finger_label(self, i: int, j: int) -> str:
-        """How messages name finger j of object i: its field path and its name."""
+        """How messages name finger j of object i: its field path and its name.
+
+        Parameters
+        ----------
+        i : int
+            The object, 0 or 1.
+        j : int
+            The finger's index among that object's fingers.
+
+        Returns
+        -------
+        str
+            ``objects[i].fingers[j]``, followed by ``('name')`` when the
+            finger has a name (on one line, :func:`~graspstab.errors.one_line`).
+        """
         name = one_line(self.objects[i].fingers[j].name)  # one line: a newline in a name is shown as \n
         return f"objects[{i}].fingers[{j}]" + (f" ('{name}')" if name else "")
 
     # -- batches ----------------------------------------------------------
     def item(self, index) -> Grasp:
-        """One grasp (or a smaller batch) out of a batch, by numpy index."""
+        """One grasp (or a smaller batch) out of a batch, by numpy index.
+
+        Parameters
+        ----------
+        index : int, slice, tuple or array
+            A numpy index into the batch shape ``b`` (every array is
+            first broadcast to ``b``).
+
+        Returns
+        -------
+        Grasp
+            A new grasp of copied arrays, of batch shape
+            ``np.empty(b)[index].shape`` (``()`` for a full integer
+            index), checked again as any new grasp.
+        """
         shape = self.batch_shape
 
         def pick(arr: np.ndarray, vector: bool) -> np.ndarray:
@@ -260,6 +308,18 @@ class Grasp:
         ``part`` is the grasp restricted to ``batch[index]``; no array is
         copied beyond the part itself.  A batch of at most ``size`` grasps is
         one part, with index ``...``.
+
+        Parameters
+        ----------
+        size : int
+            The most grasps a part holds (at least 1).
+
+        Yields
+        ------
+        tuple
+            ``(index, part)``: ``index`` a tuple of ints and one slice
+            over the leading batch axes (``(Ellipsis,)`` for the whole
+            batch), ``part`` the Grasp at ``batch[index]``.
         """
         shape = self.batch_shape
         if int(np.prod(shape)) <= size:
@@ -302,6 +362,13 @@ class Grasp:
 
         Only a single grasp (batch shape ``()``) has a file form; pick one out
         of a batch with :meth:`item`.
+
+        Returns
+        -------
+        dict
+            ``{"object_contact": {"friction": ...}, "objects": [...]}``
+            with plain floats and lists, in the units of the records
+            (SI); GraspError for a batch.
         """
         if self.batch_shape != ():
             raise GraspError(
@@ -338,6 +405,23 @@ def restrict_array(arr, batch_ndim: int, index: tuple, trailing: int = 0):
     :meth:`Grasp.chunks` yields them); ``arr`` carries its batch axes last
     (before its own ``trailing`` axes), possibly fewer of them and of size 1,
     and the result broadcasts to the part's shape.  A view, never a copy.
+
+    Parameters
+    ----------
+    arr : array_like
+        An array of the batch (or broadcasting to it), in any unit.
+    batch_ndim : int
+        The number of axes of the whole batch.
+    index : tuple
+        Ints and one slice, or ``(Ellipsis,)`` for the whole batch.
+    trailing : int
+        The array's own axes after the batch (1 for a vector field).
+
+    Returns
+    -------
+    numpy.ndarray
+        The view of ``arr`` at ``batch[index]``; an axis of size 1
+        stays (it broadcasts).
     """
     arr = np.asarray(arr)
     if index == (Ellipsis,):  # the whole batch
@@ -356,8 +440,22 @@ _VECTOR_FIELDS = {"position", "normal", "stiffness", "force", "centre"}
 
 
 def first_bad(mask: np.ndarray, values: np.ndarray) -> str:
-    """The first value where mask holds, for the message, with its index when there are several values
-    (a batch: "-3 at index [4]", the index into the field's array, components last)."""
+    """The first value where mask holds, for a message, with its index in a batch.
+
+    Parameters
+    ----------
+    mask : numpy.ndarray
+        Bool, where a value is wrong; at least one True.
+    values : numpy.ndarray
+        The field's values, broadcasting to ``mask``'s shape.
+
+    Returns
+    -------
+    str
+        The value (10 significant digits), and, when mask is not 0-d,
+        its index into the field's array (components last): "-3 at
+        index [4]".
+    """
     mask = np.asarray(mask)
     value = f"{float(np.broadcast_to(values, mask.shape)[mask].flat[0]):.10g}"
     return value if mask.ndim == 0 else f"{value} at index {_index(mask)}"
