@@ -8,7 +8,9 @@ functions here are the exact rigid-body relations for *finite* alpha and
 beta, not their linearisation, so that the energy of eqs (14)-(15) can be
 evaluated at any displacement.
 
-``alpha`` has shape (..., 5) and broadcasts with the batch of the grasp.
+``alpha`` has shape (..., 5) and broadcasts with the batch of the grasp;
+its entries are lengths (m) but alpha_3, an angle (rad).  The frame
+prefixes (``co_p_c``) and the symbols are those of :doc:`/book/notation`.
 """
 
 from __future__ import annotations
@@ -22,6 +24,20 @@ from ..errors import UsageError
 def homogeneous(R: np.ndarray, p: np.ndarray) -> np.ndarray:
     """The 3 x 3 homogeneous matrix [R p; 0 1] of eqs (1) and (3).
 
+    Parameters
+    ----------
+    R : array_like
+        Rotations, shape ``(..., 2, 2)``.
+    p : array_like
+        Translations, shape ``(..., 2)``, m (broadcast with R).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., 3, 3)``, the batch shapes broadcast.
+
+    Examples
+    --------
     >>> homogeneous(np.eye(2), np.array([1.0, 2.0]))
     array([[1., 0., 1.],
            [0., 1., 2.],
@@ -43,6 +59,21 @@ def alpha_from_epsilon(eps: np.ndarray, object_friction: bool) -> np.ndarray:
     friction the objects roll on each other, alpha_5 = -alpha_4 (eq 27), and
     epsilon = [alpha_1 .. alpha_4] (eq 28).
 
+    Parameters
+    ----------
+    eps : numpy.ndarray
+        epsilon, shape ``(..., 5)`` (eq 16) or ``(..., 4)`` (eq 28):
+        m, m, rad, m (, m); another length is a UsageError.
+    object_friction : bool
+        Friction between the objects (they roll): eps has 4 entries.
+
+    Returns
+    -------
+    numpy.ndarray
+        alpha, shape ``(..., 5)``, same units.
+
+    Examples
+    --------
     >>> alpha_from_epsilon(np.array([1.0, 2.0, 3.0, 4.0]), True)
     array([ 1.,  2.,  3.,  4., -4.])
     """
@@ -59,11 +90,24 @@ def alpha_from_epsilon(eps: np.ndarray, object_friction: bool) -> np.ndarray:
 def object_contact_displacement(alpha: np.ndarray, obj: ObjectFrame):
     """delta x_coi (6.a) and delta zeta_coi (6.b): Sigma_coi of object ``obj`` after the motion alpha.
 
-    Returns (dx, dzeta): dx of shape (..., 2) in the initial Sigma_coi, dzeta (...).
     The centre of object i's circle moves with the rigid motion (alpha_1,
     alpha_2, alpha_3) about the contact point; on top of that the object turns
     about that centre by kappa_coi alpha_4 (object 1) or kappa_coi alpha_5
     (object 2).
+
+    Parameters
+    ----------
+    alpha : numpy.ndarray
+        alpha of eq (16), shape ``(..., 5)``: m, m, rad, m, m
+        (broadcast with the frame's batch).
+    obj : ObjectFrame
+        Object i's frame (:func:`~graspstab.core.frames.object_frame`).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(dx, dzeta)``: dx, shape ``(..., 2)``, m, in the initial
+        Sigma_coi; dzeta, shape ``(...)``, rad.
     """
     alpha = np.asarray(alpha, float)
     a3 = alpha[..., 2]
@@ -79,6 +123,19 @@ def object_transform(alpha: np.ndarray, obj: ObjectFrame) -> np.ndarray:
 
     From eq (8) with oi'T_coi' = oi T_coi (assumption 1):
     oi T_oi' = {oi T_coi} {coi T_coi'(delta X_coi)} {oi T_coi}^{-1}.
+
+    Parameters
+    ----------
+    alpha : numpy.ndarray
+        alpha of eq (16), shape ``(..., 5)``: m, m, rad, m, m
+        (broadcast with the frame's batch).
+    obj : ObjectFrame
+        Object i's frame (:func:`~graspstab.core.frames.object_frame`).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., 3, 3)``; its translation column in m, in Sigma_oi.
     """
     dx_co, dzeta = object_contact_displacement(alpha, obj)
     T_o_co = homogeneous(obj.o_R_co, obj.o_p_co)
@@ -90,6 +147,21 @@ def finger_contact_displacement(alpha: np.ndarray, frame: FingerFrame):
 
     dx is in the initial Sigma_cij.  Eq (11) is eq (10) multiplied out; see
     :func:`finger_contact_transform` for the product itself.
+
+    Parameters
+    ----------
+    alpha : numpy.ndarray
+        alpha of eq (16), shape ``(..., 5)``: m, m, rad, m, m
+        (broadcast with the frame's batch).
+    frame : FingerFrame
+        Finger j on object i (:func:`~graspstab.core.frames.finger_frame`).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(dx, dzeta)``: dx, shape ``(..., 2)``, m, in the initial
+        Sigma_cij; dzeta, shape ``(...)``, rad (the object's turn,
+        that of Sigma_coi).
     """
     dx_co, dzeta = object_contact_displacement(alpha, frame.obj)
     moved = dx_co + np.einsum("...ij,...j->...i", rot(dzeta) - np.eye(2), frame.co_p_c)
@@ -102,6 +174,20 @@ def finger_contact_transform(alpha: np.ndarray, frame: FingerFrame) -> np.ndarra
 
     Sigma_cij and Sigma_coi are fixed on the same rigid object (assumption 1),
     so cij'T_coi' = cijT_coi.
+
+    Parameters
+    ----------
+    alpha : numpy.ndarray
+        alpha of eq (16), shape ``(..., 5)``: m, m, rad, m, m
+        (broadcast with the frame's batch).
+    frame : FingerFrame
+        Finger j on object i (:func:`~graspstab.core.frames.finger_frame`).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., 3, 3)``; its translation column in m, in the
+        initial Sigma_cij.
     """
     dx_co, dzeta = object_contact_displacement(alpha, frame.obj)
     T_co_c = homogeneous(frame.co_R_c, frame.co_p_c)  # coi T_cij
@@ -116,6 +202,19 @@ def rolling_beta(alpha: np.ndarray, frame: FingerFrame) -> np.ndarray:
     The fingertip does not turn (assumption 6) and does not slip, so the arcs
     it rolls on the object and on itself are equal; the relation is exact for
     finite turns.
+
+    Parameters
+    ----------
+    alpha : numpy.ndarray
+        alpha of eq (16), shape ``(..., 5)``: m, m, rad, m, m
+        (broadcast with the frame's batch).
+    frame : FingerFrame
+        Finger j on object i (:func:`~graspstab.core.frames.finger_frame`).
+
+    Returns
+    -------
+    numpy.ndarray
+        beta_ij, shape ``(...)``, rad.
     """
     _, dzeta = object_contact_displacement(alpha, frame.obj)
     return frame.kappa_t / frame.kappa_c * dzeta
@@ -127,6 +226,22 @@ def finger_displacement(alpha: np.ndarray, beta, frame: FingerFrame) -> np.ndarr
     The fingertip's centre stays at distance kappa~^{-1} from the centre of
     the object's circle, in the direction beta (measured from the initial
     normal), and the fingertip does not turn (assumption 6).
+
+    Parameters
+    ----------
+    alpha : numpy.ndarray
+        alpha of eq (16), shape ``(..., 5)``: m, m, rad, m, m
+        (broadcast with the frame's batch).
+    beta : float or numpy.ndarray
+        beta_ij, shape ``(...)``, rad: where the new contact sits on
+        the fingertip (:func:`rolling_beta` for a rolling one).
+    frame : FingerFrame
+        Finger j on object i (:func:`~graspstab.core.frames.finger_frame`).
+
+    Returns
+    -------
+    numpy.ndarray
+        delta x_fij, shape ``(..., 2)``, m, in Sigma_fij.
     """
     dx_c, _ = finger_contact_displacement(alpha, frame)
     return dx_c + np.einsum("...ij,...j->...i", rot(beta) - np.eye(2), frame.c_p_f)
