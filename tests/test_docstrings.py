@@ -43,7 +43,6 @@ PENDING: set[str] = {
     "graspstab.dynamics.mechanics",
     "graspstab.dynamics.motion",
     "graspstab.dynamics.spectra",
-    "graspstab.exact.energy",
     "graspstab.paper.claims",
     "graspstab.paper.example",
     "graspstab.paper.figures",

@@ -8,6 +8,7 @@ energy is least along the surface, eq (17.a), found here numerically.
 This module holds the one implementation of U(epsilon) (:func:`potential_energy`) and the
 one solver of eq (17.a) (``_sliding_beta_fast``, on complex numbers, which
 :func:`sliding_beta` and the motion of :mod:`graspstab.dynamics.mechanics` both call).
+The symbols are those of :doc:`/book/notation`.
 """
 
 from __future__ import annotations
@@ -22,7 +23,18 @@ from .displacement import alpha_from_epsilon, finger_contact_displacement, finge
 
 
 def spring_precompression(frame: FingerFrame) -> np.ndarray:
-    """delta x_fij0 = K_ij^{-1} f_ij, eq (5): how far the spring is compressed initially."""
+    """delta x_fij0 = K_ij^{-1} f_ij, eq (5): how far the spring is compressed initially.
+
+    Parameters
+    ----------
+    frame : FingerFrame
+        Finger j of object i, from :func:`graspstab.core.frames.grasp_frames`.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., 2)``, m, along the axes of Sigma_fij.
+    """
     return frame.f / frame.K
 
 
