@@ -22,8 +22,9 @@ spring's compression, and lets sympy differentiate the energy:
    (:data:`MODELS`).
 3. Its spring energy, 1/2 (x0 + d)^T K (x0 + d) with x0 = K^{-1} f and d the
    centre's displacement in the finger frame [n, t].
-4. Gradient and Hessian in (alpha_1 .. alpha_5, q) at zero (q = beta_ij for circles): exact
-   derivatives by sympy of the expression of steps 1-3 (``lambdify``).
+4. Gradient and Hessian in (alpha_1 .. alpha_5, q) at zero (q, in m, the
+   arc or shift of :data:`MODELS`; for circles beta_ij follows from it):
+   exact derivatives by sympy of the expression of steps 1-3 (``lambdify``).
 5. Constraints, applied to those numbers: a rolling fingertip has
    beta = kappa_f / (kappa_c + kappa_f) x (its object's turn), the no-slip
    condition (equal arcs on both circles; the same relation as eq (21),
@@ -34,7 +35,8 @@ spring's compression, and lets sympy differentiate the energy:
    alpha_5 = -alpha_4 (eq 27).
 
 The result is the Hessian of U(epsilon) (and its gradient) that the closed
-forms must reproduce.
+forms must reproduce.  The symbols are those of :doc:`/book/notation`.
+sympy comes with the extra ``graspstab[verify]``.
 """
 
 from __future__ import annotations
@@ -114,7 +116,23 @@ def _symbolic(model: str, module: str = "numpy"):
 
 
 def contact_model(finger) -> str:
-    """Which model of :data:`MODELS` the brute force uses for a finger (the same over its batch)."""
+    """Which model of :data:`MODELS` the brute force uses for a finger (the same over its batch).
+
+    Parameters
+    ----------
+    finger : Finger
+        The finger; its curvatures (1/m) decide the model.
+
+    Returns
+    -------
+    str
+        A key of :data:`MODELS`.
+
+    Raises
+    ------
+    UsageError
+        When the finger's batch needs more than one model.
+    """
     kc, kf = np.abs(finger.curvature), np.abs(finger.finger_curvature)
     for name, where in (("flat face", kc == 0), ("flat tip", kf == 0),
                         ("circle, arc on the object", (kc <= kf) & (kc > 0) & (kf > 0)),
@@ -133,6 +151,16 @@ def rolling_ratio(finger) -> np.ndarray:
     (kappa_c + kappa_f) x turn, which is eq (21) written from the arcs); a
     pad moves with the object's surface, 1/kappa_c x turn further than the
     centre's own shift.
+
+    Parameters
+    ----------
+    finger : Finger
+        The finger (its curvatures kappa_cij, kappa_fij in 1/m).
+
+    Returns
+    -------
+    numpy.ndarray
+        dq / d(turn), m/rad, of the finger's batch shape.
     """
     model = contact_model(finger)
     kc, kf = finger.curvature, finger.finger_curvature
@@ -165,7 +193,24 @@ def _apply(Q, origin, point):
 
 
 def finger_check(grasp: Grasp, i: int, finger) -> FingerCheck:
-    """Brute-force gradient and Hessian of finger ij's energy in (alpha, q)."""
+    """Brute-force gradient and Hessian of finger ij's energy in (alpha, q).
+
+    Parameters
+    ----------
+    grasp : Grasp
+        The grasp (or a batch of shape ``b``) the finger belongs to.
+    i : int
+        The finger's object: 0 or 1.
+    finger : Finger
+        One of ``grasp.objects[i].fingers``.
+
+    Returns
+    -------
+    FingerCheck
+        ``grad`` ``(..., 6)`` and ``hess`` ``(..., 6, 6)`` at zero
+        motion, in z = (alpha_1 .. alpha_5, q): q and every alpha but
+        alpha_3 (rad) in m, so N and N m; N/m, N and N m.
+    """
     grad_f, hess_f = _symbolic(contact_model(finger))
     Q, origin = _world_placement(grasp, i)
     kco = grasp.objects[i].contact.curvature
@@ -190,9 +235,25 @@ def finger_check(grasp: Grasp, i: int, finger) -> FingerCheck:
 def reduce_finger(check: FingerCheck, grasp: Grasp, i: int, finger):
     """Eliminate the fingertip's parameter q: rolling by the no-slip condition, sliding by the energy minimum.
 
-    Returns (gradient (..., 5), Hessian (..., 5, 5)) in alpha, and the
-    curvature of the energy along beta (for a sliding finger, eq 17.b asks
-    that it be positive).
+    Parameters
+    ----------
+    check : FingerCheck
+        :func:`finger_check` of that finger.
+    grasp : Grasp
+        The grasp (or a batch of shape ``b``) the finger belongs to.
+    i : int
+        The finger's object: 0 or 1.
+    finger : Finger
+        One of ``grasp.objects[i].fingers``.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(gradient, hessian, curvature)``: in alpha, ``(..., 5)`` (N,
+        N m) and ``(..., 5, 5)`` (N/m, N, N m); and d^2 U_ij / dq^2,
+        ``(...)``, N/m, the energy's curvature along the fingertip's
+        parameter, of the sign of d^2 U_ij / d beta^2 (for a sliding
+        finger eq 17.b asks that it be positive).
     """
     g, H = check.grad, check.hess
     if finger.friction:
@@ -213,7 +274,7 @@ class BruteForce(NamedTuple):
 
     hessian: np.ndarray  # (..., n, n), n = 5 or 4
     gradient: np.ndarray  # (..., n)
-    beta_curvature: dict  # (i, j) -> d^2 U_ij / d beta^2 for each sliding finger
+    beta_curvature: dict  # (i, j) -> d^2 U_ij / d q^2 (N/m; the sign of d^2 U_ij / d beta^2), each sliding finger
 
 
 #: The matrix B with alpha = B epsilon when the objects roll on each other (eq 27).
@@ -222,7 +283,22 @@ ROLLING_OBJECTS = np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0], [0, 0, 1.0, 0],
 
 
 def brute_force(grasp: Grasp) -> BruteForce:
-    """Hessian and gradient of U(epsilon) from the exact energy, independently of eqs (18)-(30)."""
+    """Hessian and gradient of U(epsilon) from the exact energy, independently of eqs (18)-(30).
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A grasp or a batch of shape ``b``.
+
+    Returns
+    -------
+    BruteForce
+        ``hessian`` ``(*b, n, n)`` (n = 5, or 4 when the objects roll;
+        N/m, N and N m as :func:`graspstab.hessian`), ``gradient``
+        ``(*b, n)`` (N, N m), and ``beta_curvature``: (i, j) -> the
+        curvature of :func:`reduce_finger` of each sliding finger
+        (N/m).
+    """
     shape = grasp.batch_shape
     H, G, curv = np.zeros(shape + (5, 5)), np.zeros(shape + (5,)), {}
     for i, j, finger in grasp.fingers:
@@ -248,6 +324,21 @@ def scaled_difference(H: np.ndarray, ref: np.ndarray, floor: float = SCALE_FLOOR
     so a small entry is not hidden by a large one; the floor keeps an
     entry whose row is exactly zero (a motion that costs no energy) from
     dividing rounding by zero.
+
+    Parameters
+    ----------
+    H : numpy.ndarray
+        Shape ``(..., n, n)``, the matrix checked.
+    ref : numpy.ndarray
+        Shape ``(..., n, n)``, the reference (its diagonal sets the
+        scale), in the same units as H.
+    floor : float
+        A fraction of ``max |ref|``, added to every scale.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(...)``, unit-free.
     """
     D = np.abs(np.diagonal(ref, axis1=-2, axis2=-1))
     norm = np.max(np.abs(ref), axis=(-1, -2))
@@ -256,7 +347,20 @@ def scaled_difference(H: np.ndarray, ref: np.ndarray, floor: float = SCALE_FLOOR
 
 
 def relative_difference(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``max(abs(a - b)) / max(abs(b))`` over the last two axes (the last axis for vectors)."""
+    """``max(abs(a - b)) / max(abs(b))`` over the last two axes (the last axis for vectors).
+
+    Parameters
+    ----------
+    a : numpy.ndarray
+        Shape ``(..., n, n)`` or ``(..., n)``.
+    b : numpy.ndarray
+        The reference, of a's shape and unit.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(...)``, unit-free (inf or nan where b is 0).
+    """
     axes = (-1, -2) if np.ndim(b) >= 2 else (-1,)
     return np.max(np.abs(a - b), axis=axes) / np.max(np.abs(b), axis=axes)
 
