@@ -47,7 +47,6 @@ PENDING: set[str] = {
     "graspstab.paper.example",
     "graspstab.paper.figures",
     "graspstab.paper.modes",
-    "graspstab.verification.checks",
     "graspstab.verification.contact_form",
     "graspstab.verification.high_precision",
     "graspstab.verification.random_grasps",

@@ -11,6 +11,8 @@ tests assert on it:
 * :func:`reading_alternatives`: what the brute force says of the other
   ways to read the printed equations (the reading notes of
   :mod:`graspstab.core.hessians`).
+
+The symbols are those of :doc:`/book/notation`.
 """
 
 from __future__ import annotations
@@ -25,7 +27,23 @@ from . import brute_force
 
 
 def taylor_remainders(grasp: Grasp, direction, steps=(1.0, 0.5, 0.25, 0.125)) -> np.ndarray:
-    """``abs(U(t d) - U(0) - t d.G - t^2/2 d.H.d)`` for each t: eq (37) says it shrinks like t^3."""
+    """``abs(U(t d) - U(0) - t d.G - t^2/2 d.H.d)`` for each t: eq (37) says it shrinks like t^3.
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A single grasp (batch shape ``()``).
+    direction : array_like
+        d, a step in epsilon, shape ``(n,)`` (n = 5 or 4): m, but rad
+        for alpha_3.
+    steps : sequence of float
+        The multiples t of d, unit-free.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(len(steps),)``, J.
+    """
     d = np.asarray(direction, float)
     G, H = hessians.gradient(grasp), hessians.hessian(grasp)
     U0 = float(potential_energy(grasp, np.zeros_like(d)))
@@ -37,7 +55,21 @@ def taylor_remainders(grasp: Grasp, direction, steps=(1.0, 0.5, 0.25, 0.125)) ->
 
 
 def brute_force_differences(grasps) -> np.ndarray:
-    """``max(abs(H_closed - H_brute)) / max(abs(H_brute))`` for each grasp."""
+    """``max(abs(H_closed - H_brute)) / max(abs(H_brute))`` for each grasp.
+
+    H_closed is :func:`graspstab.hessian`, H_brute
+    :func:`~graspstab.verification.brute_force.brute_force`'s.
+
+    Parameters
+    ----------
+    grasps : iterable of Grasp
+        Single grasps (batch shape ``()`` each).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(len(grasps),)``, unit-free.
+    """
     return np.array([float(np.max(brute_force.relative_difference(hessians.hessian(g),
                                                                   brute_force.brute_force(g).hessian)))
                      for g in grasps])
@@ -77,7 +109,23 @@ ALTERNATIVES = {
 
 
 def reading_alternatives(grasp: Grasp) -> dict[str, float]:
-    """For each reading in :data:`ALTERNATIVES`, its relative difference from the brute force."""
+    """For each reading in :data:`ALTERNATIVES`, its relative difference from the brute force.
+
+    Each reading sums the fingers' H of eqs (18) and (22) in the paper's
+    form (:func:`graspstab.core.hessians.printed_form`) with its one
+    change, A H A^T when the objects roll (eq 29).
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A single grasp (batch shape ``()``).
+
+    Returns
+    -------
+    dict
+        Reading (a key of :data:`ALTERNATIVES`) -> ``max(abs(H -
+        H_brute)) / max(abs(H_brute))``, a float, unit-free.
+    """
     ref = brute_force.brute_force(grasp).hessian
     out = {}
     for variant in ALTERNATIVES:
@@ -90,7 +138,18 @@ def reading_alternatives(grasp: Grasp) -> dict[str, float]:
 
 
 def difference_steps(n: int) -> np.ndarray:
-    """The default steps of the finite differences of U(epsilon): 2 um for lengths, 20 urad for alpha_3."""
+    """The default steps of the finite differences of U(epsilon): 2 um for lengths, 20 urad for alpha_3.
+
+    Parameters
+    ----------
+    n : int
+        The number of parameters, 5 or 4 (at least 3).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(n,)``: 2e-6 m, but 2e-5 rad for alpha_3.
+    """
     h = np.full(n, 2e-6)
     h[2] = 2e-5
     return h
@@ -103,6 +162,19 @@ def finite_difference_hessian(grasp: Grasp, steps=None) -> np.ndarray:
     the sliding fingers' beta found numerically (eq 17.a): it checks the
     brute force's own steps.  Default steps: :func:`difference_steps`.
     All stencil points are evaluated in one batched call.
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A single grasp (batch shape ``()``).
+    steps : array_like or None
+        The step of each parameter, shape ``(n,)``: m, but rad for
+        alpha_3; None: :func:`difference_steps`.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(n, n)``, N/m, N and N m as :func:`graspstab.hessian`.
     """
     n = grasp.n_coordinates
     h = difference_steps(n) if steps is None else np.asarray(steps, float)
