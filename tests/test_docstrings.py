@@ -48,8 +48,6 @@ PENDING: set[str] = {
     "graspstab.paper.figures",
     "graspstab.paper.modes",
     "graspstab.verification.contact_form",
-    "graspstab.verification.high_precision",
-    "graspstab.verification.random_grasps",
 }
 
 SECTION = re.compile(r"^\s*(?P<title>[A-Z][A-Za-z ]+)\n\s*-{3,}\s*$", re.M)

@@ -32,7 +32,13 @@ class Oracle(NamedTuple):
     scaled_eigenvalues: list  # of D^-1/2 H D^-1/2, D = diag(abs(H_kk)), ascending, mpf
 
     def smallest_scaled(self) -> float:
-        """lambda_min of the scaled Hessian, rounded to float64."""
+        """lambda_min of the scaled Hessian, rounded to float64.
+
+        Returns
+        -------
+        float
+            The smallest eigenvalue of D^-1/2 H D^-1/2, unit-free.
+        """
         return float(self.scaled_eigenvalues[0])
 
 
@@ -41,7 +47,21 @@ def _vec(mp, a) -> list:
 
 
 def hessian_mp(grasp: Grasp, dps: int = DIGITS):
-    """The Hessian of U(epsilon) of one grasp (batch shape ()), an mpmath matrix, from the exact energy."""
+    """The Hessian of U(epsilon) of one grasp, an mpmath matrix, from the exact energy.
+
+    Parameters
+    ----------
+    grasp : Grasp
+        One grasp, batch shape ``()`` (else UsageError).
+    dps : int
+        Significant decimal digits of the arithmetic.
+
+    Returns
+    -------
+    mpmath.matrix
+        n x n, n = 5 or 4 (objects rolling, eq 28), entries of ``dps``
+        digits in N/m, N and N m as :func:`graspstab.hessian`.
+    """
     import mpmath  # graspstab[verify], only when the oracle is asked for
 
     if not isinstance(grasp, Grasp) or grasp.batch_shape != ():
@@ -99,7 +119,25 @@ def hessian_mp(grasp: Grasp, dps: int = DIGITS):
 
 
 def oracle(grasp: Grasp, dps: int = DIGITS) -> Oracle:
-    """:func:`hessian_mp` with its eigenvalues and those of its scaled form (the verdict's S), ascending."""
+    """:func:`hessian_mp` with its eigenvalues and those of its scaled form (the verdict's S).
+
+    The scaled form is D^-1/2 H D^-1/2 with D = diag(abs(H_kk)) (a zero
+    diagonal entry is left unscaled).
+
+    Parameters
+    ----------
+    grasp : Grasp
+        One grasp, batch shape ``()`` (else UsageError).
+    dps : int
+        Significant decimal digits of the arithmetic.
+
+    Returns
+    -------
+    Oracle
+        ``hessian`` (mpmath matrix, n x n), ``eigenvalues`` (list of
+        mpf, ascending, in H's mixed units) and ``scaled_eigenvalues``
+        (list of mpf, ascending, unit-free).
+    """
     import mpmath  # graspstab[verify], only when the oracle is asked for
 
     H = hessian_mp(grasp, dps)

@@ -38,7 +38,25 @@ def random_grasp(rng: np.random.Generator, concave_probability: float = 0.3) -> 
 
     Condition (20) is kept away from its edge, ``abs(k_y - kappa~ f_x) >= 0.05 k_y``,
     so that the Hessian is well conditioned; it may fail, on purpose.
+    Positions lie within 0.05 m of each object's origin, curvatures are
+    5 to 200 1/m in size, stiffnesses 100 to 2000 N/m, forces f_x 0 to
+    5 N and, with friction, f_y within 2 N.
 
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The random stream (advanced by the draws).
+    concave_probability : float
+        The chance, per pair of touching surfaces, that one is concave.
+
+    Returns
+    -------
+    Grasp
+        A single grasp (batch shape ``()``), fingers named "11", "12",
+        ..., "21", ...
+
+    Examples
+    --------
     >>> g = random_grasp(np.random.default_rng(0))
     >>> 1 <= len(g.objects[0].fingers) <= 3
     True
@@ -65,7 +83,22 @@ def random_grasp(rng: np.random.Generator, concave_probability: float = 0.3) -> 
 
 
 def random_grasps(n: int, seed: int = 0, concave_probability: float = 0.3) -> list[Grasp]:
-    """n random grasps from a seeded generator (reproducible)."""
+    """n random grasps from a seeded generator (reproducible).
+
+    Parameters
+    ----------
+    n : int
+        How many.
+    seed : int
+        The seed of ``numpy.random.default_rng``.
+    concave_probability : float
+        As for :func:`random_grasp`.
+
+    Returns
+    -------
+    list of Grasp
+        n single grasps; the first k are the same whatever n.
+    """
     rng = np.random.default_rng(seed)
     return [random_grasp(rng, concave_probability) for _ in range(n)]
 
