@@ -38,9 +38,10 @@ def random_grasp(rng: np.random.Generator, concave_probability: float = 0.3) -> 
 
     Condition (20) is kept away from its edge, ``abs(k_y - kappa~ f_x) >= 0.05 k_y``,
     so that the Hessian is well conditioned; it may fail, on purpose.
-    Positions lie within 0.05 m of each object's origin, curvatures are
-    5 to 200 1/m in size, stiffnesses 100 to 2000 N/m, forces f_x 0 to
-    5 N and, with friction, f_y within 2 N.
+    Positions lie within 0.05 m of each object's origin (each
+    coordinate), curvatures are 5 to 200 1/m (a concave one -0.1 to -0.7
+    times the smaller of its pair), stiffnesses 100 to 2000 N/m, forces
+    f_x 0 to 5 N and, with friction, f_y within 2 N.
 
     Parameters
     ----------
