@@ -44,7 +44,6 @@ PENDING: set[str] = {
     "graspstab.dynamics.motion",
     "graspstab.dynamics.spectra",
     "graspstab.paper.claims",
-    "graspstab.paper.example",
     "graspstab.paper.figures",
     "graspstab.paper.modes",
     "graspstab.verification.contact_form",

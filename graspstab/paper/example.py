@@ -13,6 +13,10 @@ with ``kappa_c``).  With that reading the example reproduces every statement
 of section 5: G = 0; cases 1, 2, 4 and 5 lose stability near kappa_co = 50;
 cases 3 and 6 stay stable; friction between the objects raises the smallest
 eigenvalue (tests/test_paper.py, and the book's chapter 7).
+
+The symbols are those of :doc:`/book/notation`.  Eigenvalues of H are in
+its mixed units (its entries are in N/m, N and N m, by the pair of
+parameters).
 """
 
 from __future__ import annotations
@@ -63,8 +67,30 @@ RANGES = {
 def check_parameter(name: str, values, what: str | None = None, flat_ok: bool = False) -> np.ndarray:
     """kappa_co or an override as a float array, checked against :data:`RANGES` (GraspError naming ``what``).
 
-    ``flat_ok``: kappa_co = 0 is let through (a stability map leaves it blank).
+    Parameters
+    ----------
+    name : str
+        A key of :data:`RANGES`: ``kappa_co`` or an override of
+        :data:`OVERRIDES`.
+    values : float or array_like
+        In the unit of :data:`RANGES` (1/m, m, rad, N/m or N).
+    what : str or None
+        The name the error gives (None: ``name``).
+    flat_ok : bool
+        Let 0 through (kappa_co = 0: a stability map leaves it blank).
 
+    Returns
+    -------
+    numpy.ndarray
+        The values as a read-only float array, same shape.
+
+    Raises
+    ------
+    GraspError
+        When a value is not finite or lies outside its range.
+
+    Examples
+    --------
     >>> check_parameter("r", 0.0)
     Traceback (most recent call last):
     ...
@@ -117,6 +143,17 @@ def _case(case) -> Case:
 def check_case(case) -> int:
     """The case number of Table 1, checked (GraspError naming ``case``).
 
+    Parameters
+    ----------
+    case : int
+        1 to 6 (a bool, another number or another type: GraspError).
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
     >>> check_case(2)
     2
     """
@@ -131,6 +168,23 @@ def parameter_values(overrides: dict, varied: tuple = ()) -> dict:
 
     The one place the example's defaults are resolved (SI units, as given: no check here).
 
+    Parameters
+    ----------
+    overrides : dict
+        Name -> value replacing eq (35)'s (SI units).
+    varied : tuple of str
+        Names left out of the result (the parameter a sweep varies); with
+        ``r`` among them, kappa_c is not filled in.
+
+    Returns
+    -------
+    dict
+        Name -> value: ``r`` (m), ``phi`` (rad), ``kappa_f`` (1/m),
+        ``k`` (N/m), ``f_x`` (N), ``kappa_c`` (1/m), and any other
+        override as given.
+
+    Examples
+    --------
     >>> parameter_values({"r": 0.025})["kappa_c"]
     40.0
     """
@@ -153,6 +207,29 @@ def example_grasp(case: int, kappa_co, *, inertia: bool = False, **overrides) ->
     ``graspstab.dynamics`` needs: uniform disks of radius r of mass
     :data:`MASS`; without, none (the statics of the paper need none).
 
+    Parameters
+    ----------
+    case : int
+        A case of Table 1, 1 to 6 (else GraspError).
+    kappa_co : float or array_like
+        kappa_co1 = kappa_co2, 1/m (0 or out of :data:`RANGES`:
+        GraspError).
+    inertia : bool
+        Give the objects mass properties.
+    \\*\\*overrides : float or array_like
+        ``r`` (m), ``phi`` (rad), ``kappa_f`` (1/m), ``k`` (N/m, both
+        k_x and k_y), ``f_x`` (N), ``kappa_c`` (1/m); ``mass`` (kg) and
+        ``moment_of_inertia`` (kg m^2) imply inertia.
+
+    Returns
+    -------
+    Grasp
+        Fingers 11, 12 on object 1 and 23, 24 on object 2; batch shape
+        ``b``, kappa_co and the overrides broadcast (``()`` when all
+        are numbers).
+
+    Examples
+    --------
     >>> g = example_grasp(2, kappa_co=30.0)
     >>> fingers = [f for _, _, f in g.fingers]
     >>> [f.name for f in fingers], [f.friction for f in fingers]
@@ -211,6 +288,18 @@ def example_grasp(case: int, kappa_co, *, inertia: bool = False, **overrides) ->
 def hessian_latex(case: int) -> str:
     """The 'Hessian of the grasp' entry of Table 1 typeset, as LaTeX (also matplotlib's mathtext).
 
+    Parameters
+    ----------
+    case : int
+        A case of Table 1, 1 to 6 (else GraspError).
+
+    Returns
+    -------
+    str
+        LaTeX without the ``$`` delimiters.
+
+    Examples
+    --------
     >>> hessian_latex(5)
     'A(H^{fr}_{11} + H^{fs}_{12} + H^{fs}_{23} + H^{fr}_{24})A^T'
     """
@@ -223,6 +312,18 @@ def hessian_latex(case: int) -> str:
 def hessian_expression(case: int) -> str:
     """The 'Hessian of the grasp' entry of Table 1, from the case's friction pattern.
 
+    Parameters
+    ----------
+    case : int
+        A case of Table 1, 1 to 6 (else GraspError).
+
+    Returns
+    -------
+    str
+        Plain text, as Table 1 prints it (``H11^fr + ...``).
+
+    Examples
+    --------
     >>> hessian_expression(5)
     'A(H11^fr + H12^fs + H23^fs + H24^fr)A^T'
     """
@@ -239,6 +340,13 @@ def table1() -> pd.DataFrame:
     finger), Hessian of the grasp, Figure No.; 'w/' is with friction, 'w/o'
     without.
 
+    Returns
+    -------
+    pandas.DataFrame
+        Six rows (index 0-5, cases 1-6), the columns above.
+
+    Examples
+    --------
     >>> table1().loc[1, "Hessian of the grasp"]
     'H11^fr + H12^fs + H23^fs + H24^fr'
     """
@@ -296,6 +404,12 @@ class Table1Display:
 def table1_display() -> Table1Display:
     """Table 1 for display, its Hessian column typeset (see :class:`Table1Display`).
 
+    Returns
+    -------
+    Table1Display
+
+    Examples
+    --------
     >>> row = str(table1_display()).splitlines()[2].split(" | ")
     >>> row[:6]
     ['| 1', 'w/o', 'w/o', 'w/o', 'w/o', 'w/o']
@@ -316,6 +430,19 @@ def kinetic_metric(grasp: Grasp) -> np.ndarray:
     Units kg (two lengths), kg m (a length and alpha_3), kg m^2 (alpha_3 twice).  One metric for
     both parameterisations: with it, eigenvalues of H v = w M0 v do not depend on the coordinates.
 
+    Parameters
+    ----------
+    grasp : Grasp
+        A grasp with inertia (else GraspError), batch shape ``b``.
+
+    Returns
+    -------
+    numpy.ndarray
+        M0, shape ``(*b, n, n)``, n = 5 or 4 (objects rolling); kg,
+        kg m and kg m^2 as above.
+
+    Examples
+    --------
     >>> M0 = kinetic_metric(example_grasp(1, 30.0, inertia=True))
     >>> print(f"{M0[0, 0]:.3f} kg")  # alpha_1 moves both: m_1 + m_2
     0.100 kg
@@ -342,14 +469,45 @@ def kinetic_metric(grasp: Grasp) -> np.ndarray:
 def sweep(case: int, kappa_co, **overrides) -> np.ndarray:
     """Every eigenvalue of the case's Hessian at each kappa_co: one batched call.
 
-    Returns shape kappa_co.shape + (n,), ascending along the last axis
-    (n = 5 for cases 1-3, 4 for cases 4-6).
+    Parameters
+    ----------
+    case : int
+        A case of Table 1, 1 to 6 (else GraspError).
+    kappa_co : float or array_like
+        1/m.
+    \\*\\*overrides : float or numpy.ndarray
+        Values replacing those of eq (35), as for :func:`example_grasp`
+        (``r``, ``phi``, ``kappa_f``, ``k``, ``f_x``, ``kappa_c``).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(*b, n)``, b the batch shape of kappa_co and the
+        overrides broadcast, n = 5 for cases 1-3 and 4 for cases 4-6;
+        ascending along the last axis; in H's mixed units (module
+        docstring); NaN where H is not finite.
     """
     return eigenvalues(example_grasp(case, np.asarray(kappa_co, float), **overrides))
 
 
 def smallest_eigenvalue(case: int, kappa_co, **overrides) -> np.ndarray:
-    """The smallest eigenvalue of the case's Hessian at each kappa_co."""
+    """The smallest eigenvalue of the case's Hessian at each kappa_co.
+
+    Parameters
+    ----------
+    case : int
+        A case of Table 1, 1 to 6 (else GraspError).
+    kappa_co : float or array_like
+        1/m.
+    \\*\\*overrides : float or numpy.ndarray
+        Values replacing those of eq (35), as for :func:`example_grasp`
+        (``r``, ``phi``, ``kappa_f``, ``k``, ``f_x``, ``kappa_c``).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``b`` (as :func:`sweep`), in H's mixed units.
+    """
     return sweep(case, kappa_co, **overrides)[..., 0]
 
 
@@ -373,6 +531,33 @@ def critical_curvature(case: int, lo: float = 1.0, hi: float = 100.0, samples: i
     ranges, rather than None (stable, which was not found) or a value that
     would only be an upper bound.
 
+    Parameters
+    ----------
+    case : int
+        A case of Table 1, 1 to 6 (else GraspError).
+    lo, hi : float
+        The range searched, 1/m.
+    samples : int
+        How many kappa_co are sampled, 2 to 1000000.
+    \\*\\*overrides : float or numpy.ndarray
+        Values replacing those of eq (35), as for :func:`example_grasp`
+        (``r``, ``phi``, ``kappa_f``, ``k``, ``f_x``, ``kappa_c``);
+        numbers here, one grasp per sampled kappa_co.
+
+    Returns
+    -------
+    float or None
+        The critical kappa_co, 1/m.
+
+    Raises
+    ------
+    UndecidedError
+        As above.
+    UsageError
+        For a bad range or number of samples.
+
+    Examples
+    --------
     >>> round(critical_curvature(1), 3) > 40.0
     True
     """
@@ -390,8 +575,26 @@ def critical_curvature(case: int, lo: float = 1.0, hi: float = 100.0, samples: i
 def critical_crossing(case: int, lo: float = 1.0, hi: float = 100.0, samples: int = 2001, **overrides):
     """:func:`critical_curvature` with the ranges of kappa_co where float64 cannot decide the verdict.
 
-    A :class:`graspstab.core.crossings.Crossing`: ``value`` (as critical_curvature returns it) and
-    ``undecided``, the (from, to) ranges of kappa_co, 1/m, where the sampled verdict is undecided.
+    Parameters
+    ----------
+    case : int
+        A case of Table 1, 1 to 6 (else GraspError).
+    lo, hi : float
+        The range searched, 1/m, within ``RANGES["kappa_co"]`` (else
+        UsageError).
+    samples : int
+        How many kappa_co are sampled, 2 to 1000000.
+    \\*\\*overrides : float or numpy.ndarray
+        Values replacing those of eq (35), as for :func:`example_grasp`
+        (``r``, ``phi``, ``kappa_f``, ``k``, ``f_x``, ``kappa_c``).
+
+    Returns
+    -------
+    Crossing
+        A :class:`graspstab.core.crossings.Crossing`: ``value`` (as
+        critical_curvature returns it, 1/m, or None) and ``undecided``,
+        the (from, to) ranges of kappa_co, 1/m, where the sampled
+        verdict is undecided.
     """
     k_lo, k_hi = RANGES["kappa_co"][:2]
     try:
@@ -424,6 +627,25 @@ def figure_numbers(case: int, kappa_co=FIGURE_SAMPLES, **overrides) -> str:
     1e-10 of the largest eigenvalue at that kappa_co) prints as 0.  The samples must be
     points of :data:`KAPPA_CO`.
 
+    Parameters
+    ----------
+    case : int
+        A case of Table 1, 1 to 6 (else GraspError).
+    kappa_co : sequence of float
+        The kappa_co of the rows, 1/m, points of :data:`KAPPA_CO`.
+    \\*\\*overrides : float or numpy.ndarray
+        Values replacing those of eq (35), as for :func:`example_grasp`
+        (``r``, ``phi``, ``kappa_f``, ``k``, ``f_x``, ``kappa_c``).
+
+    Returns
+    -------
+    str
+        Several lines: a title, the table of
+        :func:`graspstab.paper.figures.branch_numbers`, the critical
+        kappa_co in [0.5, 100] 1/m.
+
+    Examples
+    --------
     >>> lines = figure_numbers(6, kappa_co=(30.0,)).splitlines()
     >>> print(lines[3]); print(lines[6])
     branch 3: sideways shift
