@@ -45,7 +45,6 @@ PENDING: set[str] = {
     "graspstab.dynamics.spectra",
     "graspstab.paper.claims",
     "graspstab.paper.figures",
-    "graspstab.paper.modes",
     "graspstab.verification.contact_form",
 }
 

@@ -21,7 +21,19 @@ NAMED_SHARE = 0.3
 
 
 def basis(n: int) -> np.ndarray:
-    """The named motions as columns in the coordinates epsilon (n = 5: eq 16; n = 4: eq 28, no sliding)."""
+    """The named motions as columns in the coordinates epsilon (n = 5: eq 16; n = 4: eq 28, no sliding).
+
+    Parameters
+    ----------
+    n : int
+        The number of coordinates, 5 or 4 (else ValueError).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(n, n)``, column k the motion ``MOTIONS[k]`` (unit
+        steps of the coordinates: m, but rad for the common turn).
+    """
     if n == 5:
         return np.array([[1.0, 0, 0, 0, 0], [0, 1, 0, 0, 0], [0, 0, 1, 0, 0],
                          [0, 0, 0, 1, -1], [0, 0, 0, 1, 1]]).T
@@ -31,10 +43,24 @@ def basis(n: int) -> np.ndarray:
 
 
 def motion_shares(vectors: np.ndarray, metric: np.ndarray) -> np.ndarray:
-    """How much of each named motion each mode holds: shares summing to 1, shape (..., len(basis), m).
+    """How much of each named motion each mode holds: shares summing to 1.
 
-    ``vectors`` are modes as columns (..., n, m) in epsilon; ``metric`` the kinetic metric (..., n, n).
-    Each mode is written in the named motions, v = sum_k c_k b_k, and part k weighs c_k^2 b_k^T M b_k.
+    Each mode is written in the named motions, v = sum_k c_k b_k, and part
+    k weighs c_k^2 b_k^T M b_k (a kinetic energy, so unit-free shares).
+
+    Parameters
+    ----------
+    vectors : numpy.ndarray
+        m modes as columns, shape ``(..., n, m)``, in epsilon (m, rad).
+    metric : numpy.ndarray
+        The kinetic metric M, shape ``(..., n, n)``, kg, kg m, kg m^2
+        (:func:`graspstab.paper.example.kinetic_metric`).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., n, m)``: the share of motion k in mode m, each
+        column summing to 1.
     """
     v = np.asarray(vectors, float)
     n = v.shape[-2]
@@ -46,12 +72,37 @@ def motion_shares(vectors: np.ndarray, metric: np.ndarray) -> np.ndarray:
 
 
 def mode_name(shares: np.ndarray) -> str:
-    """The motions holding at least :data:`NAMED_SHARE` of one mode (shares of shape (n,)), joined by ' + '."""
+    """The motions holding at least :data:`NAMED_SHARE` of one mode, joined by ' + '.
+
+    Parameters
+    ----------
+    shares : numpy.ndarray
+        One mode's shares, shape ``(n,)`` (a column of
+        :func:`motion_shares`).
+
+    Returns
+    -------
+    str
+        Such as ``'common turn + sliding'``; empty when no motion holds
+        that share.
+    """
     return " + ".join(MOTIONS[k] for k in range(len(shares)) if shares[k] >= NAMED_SHARE)
 
 
 def branch_name(shares: np.ndarray) -> str:
-    """A branch's name from its shares along a sweep (N, n): the mode at the first sample, and at the last
-    when it differs ('common turn, then sliding')."""
+    """A branch's name from its shares along a sweep.
+
+    Parameters
+    ----------
+    shares : numpy.ndarray
+        Shape ``(N, n)``: the branch's shares at N samples (at least the
+        first and the last).
+
+    Returns
+    -------
+    str
+        :func:`mode_name` at the first sample, and at the last when it
+        differs (``'common turn, then sliding'``).
+    """
     first, last = mode_name(shares[0]), mode_name(shares[-1])
     return first if first == last else f"{first}, then {last}"
