@@ -44,7 +44,6 @@ PENDING: set[str] = {
     "graspstab.dynamics.motion",
     "graspstab.dynamics.spectra",
     "graspstab.paper.claims",
-    "graspstab.paper.figures",
     "graspstab.verification.contact_form",
 }
 

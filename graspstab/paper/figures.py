@@ -10,7 +10,9 @@ A colour is one *branch*: an eigenvalue followed through the sweep by its eigenv
 (:func:`follow_branches`), so that two eigenvalues that cross keep their colours; the legend
 names each branch by its motion (:mod:`graspstab.paper.modes`).  The sorted reading of the
 paper's sweep (the smallest, the second smallest, ...), in which colours swap at a crossing,
-stays available with ``reading="sorted"``.
+stays available with ``reading="sorted"``.  An eigenvalue is in N/m along
+shifts and in N m along a turn (:data:`EIGENVALUE_LABEL`); the symbols are
+those of :doc:`/book/notation`.
 """
 
 from __future__ import annotations
@@ -85,6 +87,21 @@ def follow_branches(hessians) -> Branches:
     vectors.  The sweep must be fine enough that an eigenvector turns little
     between neighbouring samples away from crossings.
 
+    Parameters
+    ----------
+    hessians : array_like
+        Shape ``(N, n, n)``, symmetric, N samples of a sweep (any one
+        unit, or H's mixed units).
+
+    Returns
+    -------
+    Branches
+        ``values`` ``(N, n)`` and ``vectors`` ``(N, n, n)`` of the
+        branches (numbered ascending at the first sample), ``sorted``
+        ``(N, n)``; eigenvalues in the unit of the matrices.
+
+    Examples
+    --------
     >>> t = np.linspace(0.0, 1.0, 11)
     >>> H = np.zeros((11, 2, 2)); H[:, 0, 0], H[:, 1, 1] = t, 1.0 - t
     >>> follow_branches(H).values[[0, -1]].tolist()  # sorted: [[0, 1]] x 2
@@ -104,7 +121,24 @@ def follow_branches(hessians) -> Branches:
 
 
 def branches(case: int, kappa_co=None, **overrides) -> Branches:
-    """The eigenvalue branches of a case of Table 1 over kappa_co (default :data:`KAPPA_CO`)."""
+    """The eigenvalue branches of a case of Table 1 over kappa_co (default :data:`KAPPA_CO`).
+
+    Parameters
+    ----------
+    case : int
+        A case of Table 1, 1 to 6.
+    kappa_co : array_like or None
+        The sweep, shape ``(N,)``, 1/m, increasing; None:
+        :data:`KAPPA_CO`.
+    \\*\\*overrides : float
+        Those of :func:`graspstab.paper.example.example_grasp`.
+
+    Returns
+    -------
+    Branches
+        :func:`follow_branches` of the case's Hessians: ``values``
+        ``(N, n)``, n = 5 (cases 1-3) or 4 (cases 4-6).
+    """
     kappa = KAPPA_CO if kappa_co is None else np.asarray(kappa_co, float)
     return follow_branches(hessian(paper.example_grasp(case, kappa, **overrides)))
 
@@ -112,6 +146,18 @@ def branches(case: int, kappa_co=None, **overrides) -> Branches:
 def hessian_mathtext(case: int) -> str:
     """The 'Hessian of the grasp' entry of Table 1 as mathtext, e.g. ``$H^{fs}_{11} + ...$``.
 
+    Parameters
+    ----------
+    case : int
+        A case of Table 1, 1 to 6.
+
+    Returns
+    -------
+    str
+        :func:`graspstab.paper.example.hessian_latex` between ``$``.
+
+    Examples
+    --------
     >>> hessian_mathtext(5)
     '$A(H^{fr}_{11} + H^{fs}_{12} + H^{fs}_{23} + H^{fr}_{24})A^T$'
     """
@@ -125,6 +171,25 @@ def branch_motions(case: int, kappa_co=None, found: Branches | None = None, **ov
     objects' kinetic metric (:func:`graspstab.paper.example.kinetic_metric`).  ``found``: the
     :func:`branches` of the same sweep, when already computed.
 
+    Parameters
+    ----------
+    case : int
+        A case of Table 1, 1 to 6.
+    kappa_co : array_like or None
+        The sweep, shape ``(N,)``, 1/m, increasing; None:
+        :data:`KAPPA_CO`.
+    found : Branches or None
+        :func:`branches` of the same sweep, when already computed.
+    \\*\\*overrides : float
+        Those of :func:`graspstab.paper.example.example_grasp`.
+
+    Returns
+    -------
+    list of str
+        One name per branch, in the branches' order.
+
+    Examples
+    --------
     >>> for name in branch_motions(4):
     ...     print(name)
     common turn
@@ -156,6 +221,26 @@ def zero_crossings(case: int, kappa_co=None, found: Branches | None = None, **ov
     eigenvalue of H whose eigenvector lies closest to the branch's at the left sample is refined
     to its zero by Brent's method (scipy.optimize.brentq, xtol 1e-10 1/m).
 
+    Parameters
+    ----------
+    case : int
+        A case of Table 1, 1 to 6.
+    kappa_co : array_like or None
+        The sweep, shape ``(N,)``, 1/m, increasing; None:
+        :data:`KAPPA_CO`.
+    found : Branches or None
+        :func:`branches` of the same sweep, when already computed.
+    \\*\\*overrides : float
+        Those of :func:`graspstab.paper.example.example_grasp`.
+
+    Returns
+    -------
+    list of ZeroCrossing
+        ``(branch, kappa, down)``: the branch numbered from 1, kappa_co
+        in 1/m, True for a fall below zero; sorted by kappa_co.
+
+    Examples
+    --------
     >>> [f"{c.kappa:.4f}" for c in zero_crossings(4)]
     ['50.0000']
     """
@@ -181,7 +266,27 @@ def zero_crossings(case: int, kappa_co=None, found: Branches | None = None, **ov
 
 
 def unstable_modes(case: int, kappa_co=None, found: Branches | None = None, **overrides) -> list[tuple]:
-    """How many branches are negative where: (from, to, count) over the sweep, split at the zero crossings."""
+    """How many branches are negative where, over the sweep, split at the zero crossings.
+
+    Parameters
+    ----------
+    case : int
+        A case of Table 1, 1 to 6.
+    kappa_co : array_like or None
+        The sweep, shape ``(N,)``, 1/m, increasing; None:
+        :data:`KAPPA_CO`.
+    found : Branches or None
+        :func:`branches` of the same sweep, when already computed.
+    \\*\\*overrides : float
+        Those of :func:`graspstab.paper.example.example_grasp`.
+
+    Returns
+    -------
+    list of tuple
+        ``(from, to, count)``: a range of kappa_co (1/m) and the number
+        of negative branches in it (the unstable modes); neighbouring
+        ranges of one count merged.
+    """
     kappa = KAPPA_CO if kappa_co is None else np.asarray(kappa_co, float)
     found = branches(case, kappa, **overrides) if found is None else found
     cuts = [float(kappa[0])] + [c.kappa for c in zero_crossings(case, kappa, found, **overrides)]
@@ -207,7 +312,25 @@ def eigenvalue_figure(case: int, kappa_co=None, reading: str = "branches", **ove
     :func:`branch_motions`) or "sorted" (a colour is the m-th smallest); overrides are those of
     :func:`graspstab.paper.example.example_grasp`.  Panel (b) is symmetric-logarithmic, linear
     within +-:data:`LINTHRESH`, from YLIM[0] to YLIM[1] in every figure; each zero crossing of a
-    branch (:func:`zero_crossings`) is marked in both panels.  Returns the matplotlib Figure.
+    branch (:func:`zero_crossings`) is marked in both panels.
+
+    Parameters
+    ----------
+    case : int
+        A case of Table 1, 1 to 6.
+    kappa_co : array_like or None
+        The sweep, shape ``(N,)``, 1/m, increasing; None:
+        :data:`KAPPA_CO`.
+    reading : str
+        ``"branches"`` or ``"sorted"`` (else UsageError).
+    \\*\\*overrides : float
+        Those of :func:`graspstab.paper.example.example_grasp`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        8 x 8.6 inches; x axis kappa_co in 1/m, y the eigenvalues (N/m
+        along shifts, N m along a turn).
     """
     if reading not in ("branches", "sorted"):
         raise UsageError("reading", f"must be 'branches' or 'sorted' (got {reading!r})")
@@ -270,6 +393,20 @@ def branch_numbers(case: int, kappa_co, **overrides) -> str:
     per branch in the figure's order (colours), five significant digits; rounding noise (below
     1e-10 of the largest eigenvalue at that kappa_co) prints as 0; then the zero crossings and
     how many branches are negative where (:func:`unstable_modes`), kappa_co to 4 decimals.
+
+    Parameters
+    ----------
+    case : int
+        A case of Table 1, 1 to 6.
+    kappa_co : array_like
+        The rows, 1/m: points of :data:`KAPPA_CO` (else UsageError).
+    \\*\\*overrides : float
+        Those of :func:`graspstab.paper.example.example_grasp`.
+
+    Returns
+    -------
+    str
+        The lines above, joined by newlines.
     """
     kappa = np.asarray(kappa_co, float)
     index = [int(np.argmin(np.abs(KAPPA_CO - k))) for k in kappa]
@@ -296,7 +433,20 @@ def finger_curvature_figure(sweep, bands=()):
     """Each case's critical kappa_co against the reading kappa_c of the lost Figure 4.
 
     ``sweep`` is a :func:`graspstab.paper.claims.finger_curvature_sweep`; each of
-    ``bands`` is (lo, hi, label), a range of kappa_c shaded.  Returns the Figure.
+    ``bands`` is (lo, hi, label), a range of kappa_c shaded.
+
+    Parameters
+    ----------
+    sweep : pandas.DataFrame
+        Indexed by kappa_c (1/m), a column ``"case N"`` per case of
+        Table 1 holding its critical kappa_co (1/m; NaN: stable).
+    bands : sequence of tuple
+        ``(lo, hi, label)``, kappa_c in 1/m; the first two are drawn.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Critical kappa_co (1/m) against kappa_c (1/m).
     """
     import matplotlib.pyplot as plt  # as in eigenvalue_figure
 
