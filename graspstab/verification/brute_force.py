@@ -294,7 +294,7 @@ def brute_force(grasp: Grasp) -> BruteForce:
     -------
     BruteForce
         ``hessian`` ``(*b, n, n)`` (n = 5, or 4 when the objects roll;
-        N/m, N and N m as :func:`graspstab.hessian`), ``gradient``
+        N/m, N and N m as :func:`graspstab.core.assembly.hessian`), ``gradient``
         ``(*b, n)`` (N, N m), and ``beta_curvature``: (i, j) -> the
         curvature of :func:`reduce_finger` of each sliding finger
         (N/m).

@@ -57,7 +57,7 @@ def taylor_remainders(grasp: Grasp, direction, steps=(1.0, 0.5, 0.25, 0.125)) ->
 def brute_force_differences(grasps) -> np.ndarray:
     """``max(abs(H_closed - H_brute)) / max(abs(H_brute))`` for each grasp.
 
-    H_closed is :func:`graspstab.hessian`, H_brute
+    H_closed is :func:`graspstab.core.assembly.hessian`, H_brute
     :func:`~graspstab.verification.brute_force.brute_force`'s.
 
     Parameters
@@ -174,7 +174,7 @@ def finite_difference_hessian(grasp: Grasp, steps=None) -> np.ndarray:
     Returns
     -------
     numpy.ndarray
-        Shape ``(n, n)``, N/m, N and N m as :func:`graspstab.hessian`.
+        Shape ``(n, n)``, N/m, N and N m as :func:`graspstab.core.assembly.hessian`.
     """
     n = grasp.n_coordinates
     h = difference_steps(n) if steps is None else np.asarray(steps, float)

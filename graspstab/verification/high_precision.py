@@ -60,7 +60,7 @@ def hessian_mp(grasp: Grasp, dps: int = DIGITS):
     -------
     mpmath.matrix
         n x n, n = 5 or 4 (objects rolling, eq 28), entries of ``dps``
-        digits in N/m, N and N m as :func:`graspstab.hessian`.
+        digits in N/m, N and N m as :func:`graspstab.core.assembly.hessian`.
     """
     import mpmath  # graspstab[verify], only when the oracle is asked for
 
