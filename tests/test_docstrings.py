@@ -43,7 +43,6 @@ PENDING: set[str] = {
     "graspstab.dynamics.mechanics",
     "graspstab.dynamics.motion",
     "graspstab.dynamics.spectra",
-    "graspstab.paper.claims",
     "graspstab.verification.contact_form",
 }
 

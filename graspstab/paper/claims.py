@@ -8,7 +8,9 @@ claim says so and where.
 Everything here rests on the reading of the lost Figure 4 that
 :mod:`graspstab.paper.example` makes (the objects' curvature at the finger
 contacts kappa_c = 1/r); :func:`finger_curvature_sweep` shows which other
-readings would give the same picture.
+readings would give the same picture.  Eigenvalues of H are in its mixed
+units (N/m along shifts, N m along a turn); the symbols are those of
+:doc:`/book/notation`.
 """
 
 from __future__ import annotations
@@ -87,7 +89,25 @@ class PairComparison(NamedTuple):
 
 
 def compare_pair(without: int, with_: int, kappa_co=None) -> PairComparison:
-    """Section 5's comparison of one pair of Table 1, on ``kappa_co`` (default the axis of Figures 5-10)."""
+    """Section 5's comparison of one pair of Table 1, on ``kappa_co`` (default the axis of Figures 5-10).
+
+    Parameters
+    ----------
+    without : int
+        The case of Table 1 without friction between the objects (1-3).
+    with_ : int
+        The case with it and the same fingers (4-6).
+    kappa_co : array_like or None
+        The kappa_co axis, shape ``(N,)``, 1/m, increasing; None: that
+        of Figures 5-10 (:data:`graspstab.paper.example.KAPPA_CO`).
+
+    Returns
+    -------
+    PairComparison
+        The smallest eigenvalues of both cases along the axis, shape
+        ``(N,)`` each (H's mixed units), and the critical kappa_co of
+        the case without (1/m, or None).
+    """
     kappa = paper.KAPPA_CO if kappa_co is None else np.asarray(kappa_co, float)
     return PairComparison(without, with_, kappa, paper.smallest_eigenvalue(without, kappa),
                           paper.smallest_eigenvalue(with_, kappa),
@@ -107,6 +127,23 @@ def closest_approach(without: int, with_: int, lo: float, hi: float, step: float
     """The kappa_co in [lo, hi) where the case with friction between the objects comes closest to the one without.
 
     The gap is lambda_min(with) - lambda_min(without), on an axis of ``step`` (one batched call per case).
+
+    Parameters
+    ----------
+    without : int
+        The case of Table 1 without friction between the objects (1-3).
+    with_ : int
+        The case with it and the same fingers (4-6).
+    lo, hi : float
+        The range searched, 1/m.
+    step : float
+        The spacing of the axis, 1/m.
+
+    Returns
+    -------
+    Approach
+        ``kappa`` (1/m), ``gap`` (H's mixed units), ``turn_share``
+        (unit-free) and ``step`` (1/m).
     """
     kappa = np.arange(lo, hi - 1e-6, step)
     gap = paper.smallest_eigenvalue(with_, kappa) - paper.smallest_eigenvalue(without, kappa)
@@ -125,6 +162,20 @@ def finger_curvature_sweep(kappa_c=None, kappa_co=None):
     finder of the package (:func:`graspstab.core.crossings.first_crossings`);
     the axis's first value when the grasp is unstable there; NaN when no
     point of the axis is decided unstable.  One batched computation per case.
+
+    Parameters
+    ----------
+    kappa_c : array_like or None
+        The readings, shape ``(R,)``, 1/m; None: :data:`KAPPA_C_SWEEP`.
+    kappa_co : array_like or None
+        The kappa_co axis, shape ``(N,)``, 1/m, increasing; None: that
+        of Figures 5-10 (:data:`graspstab.paper.example.KAPPA_CO`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        R rows, columns ``"case 1"`` .. ``"case 6"`` (1/m or NaN);
+        ``attrs["kappa_co_start"]`` the axis's first value, 1/m.
     """
     kc = KAPPA_C_SWEEP if kappa_c is None else np.asarray(kappa_c, float)
     k = paper.KAPPA_CO if kappa_co is None else np.asarray(kappa_co, float)
@@ -147,7 +198,19 @@ def papers_picture(sweep, window=None):
     The picture: cases 1, 2, 4 and 5 lose stability inside the axis (stable at
     its first value, unstable later) and cases 3 and 6 stay stable; with
     ``window`` = (lo, hi) the four critical values must moreover lie in
-    (lo, hi) 1/m.  Returns a boolean pandas Series indexed like the sweep.
+    (lo, hi) 1/m.
+
+    Parameters
+    ----------
+    sweep : pandas.DataFrame
+        A :func:`finger_curvature_sweep`.
+    window : tuple of float or None
+        ``(lo, hi)``, 1/m; None: no window.
+
+    Returns
+    -------
+    pandas.Series
+        Bool, indexed like the sweep (kappa_c, 1/m).
     """
     crit = sweep[[f"case {c}" for c in UNSTABLE_CASES]]
     lo, hi = (sweep.attrs["kappa_co_start"], np.inf) if window is None else window
@@ -156,7 +219,19 @@ def papers_picture(sweep, window=None):
 
 
 def band(picture) -> tuple[float, float] | None:
-    """The smallest and largest kappa_c of a :func:`papers_picture` that hold, or None."""
+    """The smallest and largest kappa_c of a :func:`papers_picture` that hold, or None.
+
+    Parameters
+    ----------
+    picture : pandas.Series
+        A :func:`papers_picture`.
+
+    Returns
+    -------
+    tuple of float or None
+        ``(lowest, highest)`` kappa_c (1/m) where it holds (not
+        necessarily one unbroken stretch); None: nowhere.
+    """
     good = picture.index[picture.to_numpy()]
     return (float(good.min()), float(good.max())) if good.size else None
 
@@ -167,6 +242,17 @@ def alpha_metric(grasp) -> np.ndarray:
     Not a physical metric (it adds metres to radians), but one metric for both parameterisations:
     eps^or = A alpha on the motions alpha = A^T eps^or that rolling leaves, and the squared length of
     A^T eps^or is eps^T A A^T eps.
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A grasp or a batch of shape ``b``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(*b, n, n)``, n = 5 or 4 (a read-only broadcast view),
+        unit-free.
     """
     n = grasp.n_coordinates
     one = np.eye(5) if n == 5 else hessians.A @ hessians.A.T
@@ -211,6 +297,27 @@ def same_metric_comparison(without: int, with_: int, metric=None, kappa_co=None)
     subspace: ``outside`` is that mode's share, in M, off it (M-orthogonal projection onto the range
     of A^T), and 0 where the smallest w is ``multiple`` (to 1e-9 of the spectrum's scale): then its
     modes span a plane or more, which always meets the rolling motions (a hyperplane).
+
+    Parameters
+    ----------
+    without : int
+        The case of Table 1 without friction between the objects (1-3).
+    with_ : int
+        The case with it and the same fingers (4-6).
+    metric : callable or None
+        Grasp -> M, shape ``(..., n, n)``; None:
+        :func:`graspstab.paper.example.kinetic_metric` (kg, kg m,
+        kg m^2).
+    kappa_co : array_like or None
+        The kappa_co axis, shape ``(N,)``, 1/m, increasing; None: that
+        of Figures 5-10 (:data:`graspstab.paper.example.KAPPA_CO`).
+
+    Returns
+    -------
+    MetricComparison
+        Its fields along the axis, shape ``(N,)`` (``mode`` ``(N, 5)``);
+        ``w_without`` and ``w_with`` in the unit of H over that of M
+        (s^-2 for the kinetic metric).
     """
     kappa = paper.KAPPA_CO if kappa_co is None else np.asarray(kappa_co, float)
     metric = paper.kinetic_metric if metric is None else metric
@@ -232,7 +339,20 @@ def same_metric_comparison(without: int, with_: int, metric=None, kappa_co=None)
 
 
 def runs(mask: np.ndarray, x: np.ndarray) -> list[tuple[float, float]]:
-    """The stretches of x where mask holds, as (first, last) values (the runs the root finder reports)."""
+    """The stretches of x where mask holds, as (first, last) values (the runs the root finder reports).
+
+    Parameters
+    ----------
+    mask : numpy.ndarray
+        Bool, shape ``(N,)``.
+    x : numpy.ndarray
+        The axis, shape ``(N,)``, in its own unit.
+
+    Returns
+    -------
+    list of tuple of float
+        ``(first, last)`` values of x of each stretch, in order.
+    """
     return _runs(np.asarray(x), np.asarray(mask))
 
 
@@ -251,6 +371,23 @@ def parameter_edges(case: int, kappa_co: float = 30.0, search=EDGE_SEARCH):
     parameter: its eq (35) value, the edge below and above (NaN: none in the range searched), the
     nearer one's change relative to eq (35), and the share of the sideways shift alpha_1 in the
     mode that goes soft there (the eigenvector of the smallest eigenvalue at the edge).
+
+    Parameters
+    ----------
+    case : int
+        A case of Table 1, 1 to 6.
+    kappa_co : float
+        1/m.
+    search : sequence of tuple
+        ``(name, unit, lo, hi)``: a parameter of eq (35) and the range
+        searched, in its unit (default :data:`EDGE_SEARCH`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by name; columns ``unit``, ``eq (35)``, ``edge below``,
+        ``edge above`` (in the parameter's unit), ``nearest change``
+        and ``alpha_1 share`` (unit-free).
     """
     rows = {}
     for name, unit, lo, hi in search:
@@ -280,7 +417,18 @@ _SYMBOL = {"f_x": "f_x", "phi": "phi", "k": "k", "kappa_f": "kappa_f"}
 
 
 def fragility_text(edges) -> str:
-    """The evidence sentence of :func:`parameter_edges` (case 1) for the claim 'unstable around 50'."""
+    """The evidence sentence of :func:`parameter_edges` (case 1) for the claim 'unstable around 50'.
+
+    Parameters
+    ----------
+    edges : pandas.DataFrame
+        :func:`parameter_edges` of case 1.
+
+    Returns
+    -------
+    str
+        One sentence, each edge in its parameter's unit.
+    """
     parts = []
     for name, row in edges.iterrows():
         if np.isfinite(row["nearest change"]):
@@ -296,7 +444,19 @@ def fragility_text(edges) -> str:
 
 
 def fragility_verdict(edges) -> str:
-    """The verdict's caveat: how close eq (35) lies to other edges of case 1's stability."""
+    """The verdict's caveat: how close eq (35) lies to other edges of case 1's stability.
+
+    Parameters
+    ----------
+    edges : pandas.DataFrame
+        :func:`parameter_edges` of case 1.
+
+    Returns
+    -------
+    str
+        The edges within 5% of eq (35) as relative changes; empty when
+        there is none.
+    """
     near = edges.dropna(subset=["nearest change"])
     near = near[np.abs(near["nearest change"]) <= 0.05]
     moves = ", ".join(f"{'+' if row['nearest change'] > 0 else '-'}{100 * abs(row['nearest change']):.1f}% in "
@@ -307,7 +467,17 @@ def fragility_verdict(edges) -> str:
 def section5_claims(kappa_co=None) -> list[Claim]:
     """The statements of section 5 (and of section 4.1.4) checked on the example.
 
-    ``kappa_co`` is the axis of Figures 5-10 (default :data:`graspstab.paper.example.KAPPA_CO`).
+    Parameters
+    ----------
+    kappa_co : array_like or None
+        The kappa_co axis, shape ``(N,)``, 1/m, increasing; None: that
+        of Figures 5-10 (:data:`graspstab.paper.example.KAPPA_CO`).
+
+    Returns
+    -------
+    list of Claim
+        In the order of the text; each prints (``str``) as its
+        verdict, the statement and the numbers that decide it.
     """
     kappa = paper.KAPPA_CO if kappa_co is None else np.asarray(kappa_co, float)
     lo, hi = float(kappa[0]), float(kappa[-1])
@@ -441,6 +611,19 @@ def finger_curvature_readings(kappa_c=(45.0, 50.0, 55.0), lo: float = 0.5, hi: f
     an entry is the critical kappa_co (1/m, 3 decimals, by
     :func:`graspstab.paper.example.critical_curvature`), 'stable' when there
     is none in [lo, hi], or 'unstable at lo' when the grasp is unstable from the start.
+
+    Parameters
+    ----------
+    kappa_c : sequence of float
+        The readings, 1/m.
+    lo, hi : float
+        The kappa_co range searched, 1/m.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Rows ``"kappa_c = 50 1/m"``, ..., columns ``"case 1"`` ..
+        ``"case 6"``, entries text.
     """
     rows = {}
     for kc in kappa_c:
