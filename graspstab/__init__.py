@@ -1,8 +1,19 @@
 """graspstab: grasp stability of two objects with friction and frictionless contacts in 2-D.
 
-An executable edition of the paper *Grasp Stability Analysis of Two Objects
-with both Friction and Frictionless Contacts in Two Dimensions*.  One folder
-per part, the data flowing one way (a part imports only from those above it)::
+An executable edition of the paper
+
+    *Grasp Stability Analysis of Two Objects with both Friction and
+    Frictionless Contacts in Two Dimensions.*
+
+The text of the paper this edition was made from names neither its
+authors nor where or when it appeared, so none is given here (nor in
+CITATION.cff or references.bib).  Equation numbers, Table 1 and
+Figures 5-10 are the paper's; the symbols and the frame prefixes of the
+names (``o_R_co``, ``co_c_c``) are explained on the book's notation
+page, book/notation.md (the chapter "Notation").
+
+One folder per part, the data flowing one way (a part imports only from
+those above it)::
 
     core         the grasp (model, grasp_file), then two routes to H:
                  - the verdict's: assembly (eqs 19-24, 29, 37 as named terms
