@@ -98,7 +98,7 @@ def problems(name: str, fn) -> list[str]:
             for p in params:
                 shown = {inspect.Parameter.VAR_POSITIONAL: f"*{p.name}",
                          inspect.Parameter.VAR_KEYWORD: f"**{p.name}"}.get(p.kind, p.name)
-                if not re.search(rf"(^|[\s,]){re.escape(shown)}\b", text.replace("\\*", "*")):
+                if not re.search(rf"(^|[\s,]){re.escape(shown)}\b", text.replace("\\*", "*").replace("\\_", "_")):
                     out.append(f"{name}: parameter {shown} not described")
     returns_none = inspect.signature(fn).return_annotation in (None, "None")
     if not returns_none and not ({"Returns", "Yields"} & parts.keys()):

@@ -95,7 +95,7 @@ def compare_pair(without: int, with_: int, kappa_co=None) -> PairComparison:
     ----------
     without : int
         The case of Table 1 without friction between the objects (1-3).
-    with_ : int
+    with\\_ : int
         The case with it and the same fingers (4-6).
     kappa_co : array_like or None
         The kappa_co axis, shape ``(N,)``, 1/m, increasing; None: that
@@ -132,7 +132,7 @@ def closest_approach(without: int, with_: int, lo: float, hi: float, step: float
     ----------
     without : int
         The case of Table 1 without friction between the objects (1-3).
-    with_ : int
+    with\\_ : int
         The case with it and the same fingers (4-6).
     lo, hi : float
         The range searched, 1/m.
@@ -302,7 +302,7 @@ def same_metric_comparison(without: int, with_: int, metric=None, kappa_co=None)
     ----------
     without : int
         The case of Table 1 without friction between the objects (1-3).
-    with_ : int
+    with\\_ : int
         The case with it and the same fingers (4-6).
     metric : callable or None
         Grasp -> M, shape ``(..., n, n)``; None:
