@@ -28,9 +28,7 @@ PENDING: set[str] = {
     "graspstab.book.report",
     "graspstab.book.sandbox",
     "graspstab.cli",
-    "graspstab.core.crossings",
     "graspstab.core.grasp_file",
-    "graspstab.core.metric",
     "graspstab.core.stability",
     "graspstab.design.boxes",
     "graspstab.design.margin",
@@ -43,7 +41,6 @@ PENDING: set[str] = {
     "graspstab.dynamics.mechanics",
     "graspstab.dynamics.motion",
     "graspstab.dynamics.spectra",
-    "graspstab.verification.contact_form",
 }
 
 SECTION = re.compile(r"^\s*(?P<title>[A-Z][A-Za-z ]+)\n\s*-{3,}\s*$", re.M)
