@@ -154,6 +154,7 @@ def W_fr(frame: FingerFrame) -> np.ndarray:
     -------
     numpy.ndarray
         Shape ``(..., 3, 2)``; rows 1-2 unit-free, row 3 in m.
+        Infinite where the object is flat at the finger.
     """
     return _leading(_W_cf(frame, friction=True))
 
@@ -285,8 +286,8 @@ def H_fs(frame: FingerFrame) -> np.ndarray:
     -------
     numpy.ndarray
         Shape ``(..., 5, 5)``, N/m, N and N m (module docstring); not
-        finite where a surface at the finger is flat or at the edge of
-        condition (20).
+        finite where the object is flat at the finger (kappa_cij = 0;
+        :func:`H_finger` is) or at the edge of condition (20).
     """
     return printed_form(E_co(frame.obj), W_fs(frame), K_fs(frame), *s_fs(frame))
 
@@ -304,7 +305,8 @@ def H_fr(frame: FingerFrame) -> np.ndarray:
     -------
     numpy.ndarray
         Shape ``(..., 5, 5)``, N/m, N and N m (module docstring); not
-        finite where a surface at the finger is flat.
+        finite where the object is flat at the finger (kappa_cij = 0;
+        :func:`H_finger` is).
     """
     return printed_form(E_co(frame.obj), W_fr(frame), frame.K, *s_fr(frame))
 
