@@ -315,9 +315,9 @@ def same_metric_comparison(without: int, with_: int, metric=None, kappa_co=None)
     Returns
     -------
     MetricComparison
-        Its fields along the axis, shape ``(N,)`` (``mode`` ``(N, 5)``);
-        ``w_without`` and ``w_with`` in the unit of H over that of M
-        (s^-2 for the kinetic metric).
+        Its arrays along the axis of shape ``(N,)`` (``mode`` ``(N,
+        5)``), ``restricted`` a float; ``w_without`` and ``w_with`` in
+        the unit of H over that of M (s^-2 for the kinetic metric).
     """
     kappa = paper.KAPPA_CO if kappa_co is None else np.asarray(kappa_co, float)
     metric = paper.kinetic_metric if metric is None else metric
