@@ -17,6 +17,9 @@ made at all is one the model of the paper can analyse.  Problems raise
 :class:`~graspstab.errors.GraspError` naming the field, e.g.
 ``objects[1].fingers[0].stiffness``.
 
+The frames (Sigma_oi, Sigma_coi, ...) and the symbols (kappa_co, ...) are
+those of :doc:`/book/notation`; every number is in SI units.
+
 For example:
 
 >>> spring = dict(finger_curvature=200.0, stiffness=[500.0, 500.0],

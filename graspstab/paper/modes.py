@@ -8,6 +8,7 @@ combination alpha_5 = -alpha_4 is *rolling* on each other (eq 27) and alpha_5 = 
 each other.  An eigenvector is a mix of these; how much of each it holds is measured by the kinetic
 energy each part alone would have (:func:`graspstab.paper.example.kinetic_metric`), so that a turn
 and a shift are compared in one unit and the reading does not depend on the coordinates' units.
+The coordinates alpha and epsilon are those of :doc:`/book/notation`.
 """
 
 from __future__ import annotations

@@ -5,7 +5,7 @@ Each grasp has 1-3 fingers per object, friction or not at every contact
 with tangential parts where there is friction, and each object described in
 a frame of its own, turned and shifted at random.  Such grasps are in
 general not in equilibrium, which the closed-form Hessian must not care
-about.
+about.  The symbols are those of :doc:`/book/notation`.
 """
 
 from __future__ import annotations
