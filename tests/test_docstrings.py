@@ -28,14 +28,6 @@ PENDING: set[str] = {
     "graspstab.book.report",
     "graspstab.book.sandbox",
     "graspstab.cli",
-    "graspstab.core.args",
-    "graspstab.core.assembly",
-    "graspstab.core.crossings",
-    "graspstab.core.frames",
-    "graspstab.core.hessians",
-    "graspstab.core.metric",
-    "graspstab.core.model",
-    "graspstab.core.text",
     "graspstab.design.boxes",
     "graspstab.design.margin",
     "graspstab.design.maps",
@@ -47,18 +39,6 @@ PENDING: set[str] = {
     "graspstab.dynamics.mechanics",
     "graspstab.dynamics.motion",
     "graspstab.dynamics.spectra",
-    "graspstab.errors",
-    "graspstab.exact.displacement",
-    "graspstab.exact.energy",
-    "graspstab.paper.claims",
-    "graspstab.paper.example",
-    "graspstab.paper.figures",
-    "graspstab.paper.modes",
-    "graspstab.verification.brute_force",
-    "graspstab.verification.checks",
-    "graspstab.verification.contact_form",
-    "graspstab.verification.high_precision",
-    "graspstab.verification.random_grasps",
 }
 
 SECTION = re.compile(r"^\s*(?P<title>[A-Z][A-Za-z ]+)\n\s*-{3,}\s*$", re.M)
@@ -113,7 +93,7 @@ def problems(name: str, fn) -> list[str]:
             for p in params:
                 shown = {inspect.Parameter.VAR_POSITIONAL: f"*{p.name}",
                          inspect.Parameter.VAR_KEYWORD: f"**{p.name}"}.get(p.kind, p.name)
-                if not re.search(rf"(^|[\s,]){re.escape(shown)}\b", text.replace("\\*", "*")):
+                if not re.search(rf"(^|[\s,]){re.escape(shown)}\b", text.replace("\\*", "*").replace("\\_", "_")):
                     out.append(f"{name}: parameter {shown} not described")
     returns_none = inspect.signature(fn).return_annotation in (None, "None")
     if not returns_none and not ({"Returns", "Yields"} & parts.keys()):
