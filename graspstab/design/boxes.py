@@ -16,7 +16,8 @@ corner) and i4 (lower corner).
 
 Every finger presses with f_x along the normal.  The grasp is symmetric
 about the x axis and the pair is mirror-symmetric, so it is in equilibrium.
-Frames: Sigma_oi at the centre of box i.
+Frames: Sigma_oi at the centre of box i.  The symbols and frame names
+are those of the notation page, :doc:`/book/notation`.
 """
 
 from __future__ import annotations
@@ -58,6 +59,31 @@ BOX_CASES = {
 def box_pair(case: int, **overrides) -> Grasp:
     """The two-box grasp for a friction case of :data:`BOX_CASES`; overrides replace :data:`BOX`.
 
+    Parameters
+    ----------
+    case : int
+        The friction case, a key of :data:`BOX_CASES` (1 to 6).
+    **overrides : float
+        Values of :data:`BOX` to replace, in SI units: ``a``, ``b`` and
+        ``corner`` in m, ``kappa_co`` and ``kappa_f`` in 1/m, ``k`` in
+        N/m, ``f_x`` in N.  ``kappa_co`` and ``kappa_f`` may also be
+        arrays of one shape ``b``, which give a batch of grasps.
+
+    Returns
+    -------
+    Grasp
+        Box 1 and box 2, four fingers each (i1 top, i2 bottom, i3 upper
+        corner, i4 lower corner); batch shape ``b`` when an override is
+        an array, otherwise one grasp.
+
+    Raises
+    ------
+    GraspError
+        When ``case`` is not a key of :data:`BOX_CASES` or an override
+        is not a key of :data:`BOX`.
+
+    Examples
+    --------
     >>> g = box_pair(2)
     >>> top, bottom = g.objects[0].fingers[:2]
     >>> [(f.name, float(f.curvature), float(f.finger_curvature))
@@ -92,7 +118,23 @@ def box_pair(case: int, **overrides) -> Grasp:
 
 
 def box_table(**overrides):
-    """Every friction case of the box grasp: its verdict and its eigenvalues (a pandas DataFrame)."""
+    """Every friction case of the box grasp: its verdict and its eigenvalues (a pandas DataFrame).
+
+    Parameters
+    ----------
+    **overrides : float
+        Values of :data:`BOX` to replace, as in :func:`box_pair` (one
+        grasp per case: floats, not arrays).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per case of :data:`BOX_CASES`, indexed by ``case``:
+        "w/" or "w/o" friction between the boxes, at the round tips and
+        at the flat tips; the eigenvalues of H as text (4 significant
+        digits each, rounding noise relative to the largest in
+        magnitude printed as 0; mixed units N/m, N, N m); and ``stable`` (bool).
+    """
     rows = []
     for case, spec in BOX_CASES.items():
         a = analyze(box_pair(case, **overrides))
@@ -110,12 +152,45 @@ def box_table(**overrides):
 
 
 def critical_crown(case: int, lo: float = 1.0, hi: float = 200.0, **overrides) -> float | None:
-    """The crown curvature kappa_co (1/m) in [lo, hi] at which the box grasp first loses stability."""
+    """The crown curvature kappa_co (1/m) in [lo, hi] at which the box grasp first loses stability.
+
+    Parameters
+    ----------
+    case : int
+        The friction case, a key of :data:`BOX_CASES`.
+    lo, hi : float
+        The range of kappa_co searched, 1/m.
+    **overrides : float
+        Other values of :data:`BOX`, as in :func:`box_pair` (a given
+        ``kappa_co`` is replaced by the values searched).
+
+    Returns
+    -------
+    float or None
+        kappa_co in 1/m (refined to 1e-9 by
+        :func:`graspstab.core.crossings.first_zero`): ``lo`` when the
+        grasp is already unstable there, None when it stays stable on
+        the whole range.
+    """
     return first_zero(lambda k: box_pair(case, **{**overrides, "kappa_co": k}), lo, hi)
 
 
 def box_outline(**overrides) -> np.ndarray:
-    """The outline of a box in its own frame (m): a rectangle 2a x 2b with rounded corners, (k, 2)."""
+    """The outline of a box in its own frame (m): a rectangle 2a x 2b with rounded corners, (k, 2).
+
+    Parameters
+    ----------
+    **overrides : float
+        Values of :data:`BOX` to replace; ``a``, ``b`` and ``corner``
+        (m) are used.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(65, 2)``, m, in Sigma_oi: 16 points on each rounded
+        corner, counterclockwise from the right edge's top end, and
+        the first point again to close the curve.
+    """
     p = {**BOX, **overrides}
     a, b, rho = p["a"], p["b"], p["corner"]
     pieces = []

@@ -14,7 +14,9 @@ of its contact points (the object contact and its fingers), and L its radius
 of gyration: the root mean square distance of those points from it (for an
 object with no finger, the radius of its circle at the object contact).  Then
 lambda has the units of a stiffness (N/m); divided by the mean spring
-stiffness it is a pure number, :func:`unit_free_eigenvalues`.
+stiffness it is a pure number, :func:`unit_free_eigenvalues`.  The
+symbols (epsilon, alpha_1 .. alpha_5, H) are those of the notation page,
+:doc:`/book/notation`.
 """
 
 from __future__ import annotations
@@ -41,6 +43,24 @@ def hessian_in_units(grasp: Grasp, metres_per_unit: float) -> np.ndarray:
 
     If a length is x m = x / u units, H becomes D H D with D = diag(u or 1).
 
+    Parameters
+    ----------
+    grasp : Grasp
+        One grasp or a batch, batch shape ``(...)``.
+    metres_per_unit : float
+        The new unit of length u, in m (1e-3 for mm).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., n, n)``, n = 5 or 4, in the order of
+        :func:`graspstab.core.hessians.hessian`; the energy U (J = N m)
+        per unit of each pair of coordinates: J/unit^2 for two lengths,
+        J/unit for a length and alpha_3, N m for alpha_3 twice (with
+        u = 1 m: N/m, N and N m).
+
+    Examples
+    --------
     >>> from graspstab.paper import example_grasp
     >>> H = hessian_in_units(example_grasp(1, 30.0), 1e-3)
     >>> round(float(H[0, 0] / hessian(example_grasp(1, 30.0))[0, 0]), 12)
@@ -55,6 +75,21 @@ def inertia(H: np.ndarray, tol: float = 1e-12) -> np.ndarray:
     """(negative, zero, positive) eigenvalue counts of symmetric H, batched: Sylvester's inertia.
 
     An eigenvalue counts as zero below tol times the largest one in magnitude.
+
+    Parameters
+    ----------
+    H : numpy.ndarray
+        Shape ``(..., n, n)``, symmetric (any units: the counts do not
+        depend on them).
+    tol : float
+        Relative threshold (dimensionless) below which an eigenvalue
+        counts as zero.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(..., 3)``, integers: the numbers of negative, zero and
+        positive eigenvalues.
     """
     lam = np.linalg.eigvalsh(H)
     scale = tol * np.max(np.abs(lam), axis=-1, keepdims=True)
@@ -64,6 +99,20 @@ def inertia(H: np.ndarray, tol: float = 1e-12) -> np.ndarray:
 def unit_free_margin(grasp: Grasp) -> np.ndarray:
     """The smallest unit-free eigenvalue: > 0 exactly when H is positive definite.
 
+    Parameters
+    ----------
+    grasp : Grasp
+        One grasp or a batch, batch shape ``(...)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(...)``, dimensionless (the first of
+        :func:`unit_free_eigenvalues`); NaN where H is not finite (the
+        edge of condition 20).
+
+    Examples
+    --------
     >>> from graspstab.paper import example_grasp
     >>> [bool(unit_free_margin(example_grasp(1, k)) > 0) for k in (30, 80)]
     [True, False]
@@ -80,6 +129,20 @@ def in_units(grasp: Grasp, metres_per_unit: float) -> Grasp:
     its mass is multiplied by u, its moment of inertia divided by u, and its
     centre of mass divided by u, so the natural frequencies do not change.
     The unit-free eigenvalues do not change either; the paper's eigenvalues do.
+
+    Parameters
+    ----------
+    grasp : Grasp
+        One grasp or a batch, in SI units.
+    metres_per_unit : float
+        The new unit of length u, in m (1e-3: millimetres).
+
+    Returns
+    -------
+    Grasp
+        The same grasp (same batch shape, same friction), positions in
+        units of u, curvatures in 1/unit, stiffnesses in N/unit, the
+        masses in N s^2/unit, the moments of inertia in N s^2 unit.
     """
     u = float(metres_per_unit)
     objects = []
