@@ -36,7 +36,8 @@ Values no grasp can have (k <= 0, r <= 0, f_x < 0, kappa_co < 0,
 kappa_c + kappa_f <= 0, anything non-finite) raise
 :class:`~graspstab.errors.GraspError`, one line naming the axis or the
 parameter; anything else the model itself rejects raises its GraspError,
-prefixed with the parameters given.
+prefixed with the parameters given.  The symbols are those of the
+notation page, :doc:`/book/notation`.
 
 >>> x, y = ("kappa_co", [0.0, 30.0, 80.0]), ("phi", [0.8, 1.0])
 >>> z = stability_map(1, x=x, y=y)
@@ -86,7 +87,19 @@ MEASURE_LABELS = {
 
 
 def label(name: str) -> str:
-    """The axis label of a parameter: symbol and unit, e.g. '$\\kappa_{co}$ (1/m)'."""
+    """The axis label of a parameter: symbol and unit, e.g. '$\\kappa_{co}$ (1/m)'.
+
+    Parameters
+    ----------
+    name : str
+        A name of :data:`PARAMETERS`.
+
+    Returns
+    -------
+    str
+        Its matplotlib mathtext symbol (:data:`SYMBOLS`) and its SI unit
+        (:data:`UNITS`) in parentheses.
+    """
     return f"{SYMBOLS[name]} ({UNITS[name]})"
 
 
@@ -166,7 +179,24 @@ def _two_axes(x, y) -> tuple[str, np.ndarray, str, np.ndarray]:
 
 
 def fixed_values(overrides: dict, varied: tuple[str, ...] = ()) -> dict:
-    """Every parameter not varied, with its value (eq 35, kappa_c = 1/r, or the override), SI units."""
+    """Every parameter not varied, with its value (eq 35, kappa_c = 1/r, or the override), SI units.
+
+    Parameters
+    ----------
+    overrides : dict
+        Parameter name -> value (SI units) replacing eq (35); not
+        checked here.
+    varied : tuple of str
+        The names varied (axes or bounds): left out of the result, and
+        kappa_c is not derived from r when r is varied.
+
+    Returns
+    -------
+    dict
+        Name -> value (SI units, :data:`UNITS`) of each name of
+        :data:`PARAMETERS` that is fixed, in that order; kappa_co only
+        when it is an override.
+    """
     values = paper.example.parameter_values(overrides, varied)
     return {name: values[name] for name in PARAMETERS if name in values}
 
@@ -265,6 +295,37 @@ def stability_map(case: int, x="kappa_co", y="phi",
     :func:`graspstab.design.margin.unit_free_margin` instead (a pure number, same
     sign).  NaN where kappa_co == 0 or a sliding finger violates condition
     (20) (see the module docstring).  Units: mixed SI (N/m, N, N m), as H.
+
+    Parameters
+    ----------
+    case : int
+        The case of Table 1, 1 to 6.
+    x, y : str or (str, array_like)
+        The parameters of the columns and of the rows: a name of
+        :data:`PARAMETERS`, or (name, values) with 1-D strictly
+        increasing values in its SI unit (:data:`UNITS`).
+    measure : str
+        One of :data:`MEASURES`: "eigenvalue" (the smallest eigenvalue
+        of H), "unit-free" (the unit-free margin) or "verdict" (1 H
+        positive definite, -1 not, 0 undecided in float64).
+    **overrides : float
+        Fixed values of other parameters of :data:`PARAMETERS` (SI
+        units), each one number; kappa_co must be an axis or one of
+        them.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(len(ys), len(xs))``; "eigenvalue" in the mixed SI
+        units of H (N/m, N, N m: the number depends on the unit of
+        length, its sign does not), "unit-free" and "verdict"
+        dimensionless; NaN where the model does not apply.
+
+    Raises
+    ------
+    GraspError
+        One line naming the axis or parameter whose value no grasp can
+        have, or the parameters given when the model rejects them.
     """
     return map_data(case, x, y, measure, with_boundary=False, **overrides).values
 
@@ -283,6 +344,23 @@ def boundary(case: int, x="kappa_co", y="phi", **overrides) -> np.ndarray:
     a NaN gap (points outside the model); NaN when no point is decided
     unstable (a zero touched between two grid points without a change of
     sign is not seen).
+
+    Parameters
+    ----------
+    case : int
+        The case of Table 1, 1 to 6.
+    x, y : str or (str, array_like)
+        The parameter searched along (x) and the one of the rows (y),
+        as in :func:`stability_map`.
+    **overrides : float
+        Fixed values of other parameters (SI units), as in
+        :func:`stability_map`.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(len(ys),)``, in the SI unit of x (:data:`UNITS`); NaN
+        where the row has no decided unstable point.
     """
     return map_data(case, x, y, **overrides).boundary
 
@@ -308,6 +386,27 @@ class StabilityMap(NamedTuple):
         """Where the edges of the stable region cross the line x = ``x`` (their y) or y = ``y`` (their x), sorted.
 
         Linear between the refined points of each edge; empty when the map has no edge there.
+
+        Parameters
+        ----------
+        x : float or None
+            The line x = ``x``, in the unit of the map's x parameter.
+        y : float or None
+            The line y = ``y``, in the unit of the map's y parameter;
+            give exactly one of ``x`` and ``y``.
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape ``(k,)``, ascending: the y values (unit of y) where the
+            edges cross x = ``x``, or the x values (unit of x) where
+            they cross y = ``y``; ``(0,)`` when :attr:`edges` is None or
+            no edge crosses.
+
+        Raises
+        ------
+        GraspError
+            When both or neither of ``x`` and ``y`` are given.
         """
         if (x is None) == (y is None):
             raise GraspError("x, y", "give one of them: the line x = value or the line y = value")
@@ -392,6 +491,30 @@ def map_data(case: int, x="kappa_co", y="phi", measure: str = "eigenvalue", with
     (the zero lines of the map traced on the grid, each point then refined on
     the scaled smallest eigenvalue within its grid segment); the boundary is
     one part of them.
+
+    Parameters
+    ----------
+    case : int
+        The case of Table 1, 1 to 6.
+    x, y : str or (str, array_like)
+        The parameters of the columns and of the rows, as in
+        :func:`stability_map`.
+    measure : str
+        One of :data:`MEASURES`, as in :func:`stability_map`.
+    with_boundary : bool
+        Whether to compute the boundary and the edges (they need
+        root finding and contourpy); without, both are None.
+    **overrides : float
+        Fixed values of other parameters (SI units), as in
+        :func:`stability_map`.
+
+    Returns
+    -------
+    StabilityMap
+        The grid (xs, ys in SI units), the measure ``(ny, nx)``, the
+        blank points and why, the boundary ``(ny,)`` (unit of x) with
+        ``crossed``, the fixed values, and the edges (polylines of
+        shape ``(k, 2)``, points (x, y) in the axes' units).
     """
     case, measure = _check_case(case), _measure(measure)
     xname, xs, yname, ys = _two_axes(x, y)
