@@ -46,7 +46,29 @@ def _fmt(value: float) -> str:
 
 
 def figure_from(data: StabilityMap, optimum: Design | None = None):
-    """Draw a computed :class:`~graspstab.design.maps.StabilityMap`: :func:`map_figure` after the numbers."""
+    """Draw a computed :class:`~graspstab.design.maps.StabilityMap`: :func:`map_figure` after the numbers.
+
+    Parameters
+    ----------
+    data : StabilityMap
+        A map of :func:`graspstab.design.maps.map_data`, 2 or more
+        values on each axis.
+    optimum : Design or None
+        A design whose parameters ``data.x`` and ``data.y`` are marked
+        with a star and its smallest eigenvalue (mixed SI units) in the
+        legend.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes, 8 x 5.6 in, x and y in the parameters' SI units, a
+        colorbar in the unit of ``data.measure``.
+
+    Raises
+    ------
+    GraspError
+        When an axis has fewer than 2 values.
+    """
     if data.xs.size < 2 or data.ys.size < 2:
         raise GraspError("x, y", f"a map figure needs 2 or more values on each axis (got {data.xs.size} x "
                          f"{data.ys.size})")
@@ -115,6 +137,27 @@ def map_figure(case: int, x="kappa_co", y="phi", measure: str = "eigenvalue", op
     is a black line, the :func:`~graspstab.design.maps.boundary` (the first loss along x, one part
     of them) an orange band beneath; points outside the model are hatched grey, with a legend
     entry saying why.  ``optimum`` (a :class:`~graspstab.design.search.Design`) is marked with a star.
+
+    Parameters
+    ----------
+    case : int
+        The case of Table 1, 1 to 6.
+    x, y : str or (str, array_like)
+        The parameters of the columns and of the rows, as in
+        :func:`graspstab.design.maps.stability_map` (2 or more values
+        each).
+    measure : str
+        "eigenvalue" (mixed SI units), "unit-free" or "verdict", as in
+        :func:`graspstab.design.maps.stability_map`.
+    optimum : Design or None
+        A design to mark, as in :func:`figure_from`.
+    **overrides : float
+        Fixed values of other parameters (SI units).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure of :func:`figure_from`.
     """
     return figure_from(map_data(case, x, y, measure, **overrides), optimum)
 
@@ -126,6 +169,23 @@ def overview_figure(x="kappa_co", y="phi", points: int = 101, **overrides):
     stable, red unstable, grey where the model does not apply) and draws the
     edges of the stable region (``StabilityMap.edges``, every one in the plotted range, each point
     root-found); axes as :func:`map_figure`.  ``points`` per axis.
+
+    Parameters
+    ----------
+    x, y : str or (str, array_like)
+        The parameters of the columns and of the rows: a name (its
+        default range at ``points`` points) or (name, values), SI units.
+    points : int
+        Points per axis given by its name alone.
+    **overrides : float
+        Fixed values of other parameters (SI units), the same for the
+        six cases.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        A 2 x 3 grid of axes (cases 1-6 of Table 1), 11 x 6.6 in, with
+        a shared legend.
     """
     def axis(a):
         name = a if isinstance(a, str) else a[0]
