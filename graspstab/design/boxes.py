@@ -133,7 +133,8 @@ def box_table(**overrides):
         "w/" or "w/o" friction between the boxes, at the round tips and
         at the flat tips; the eigenvalues of H as text (4 significant
         digits each, rounding noise relative to the largest in
-        magnitude printed as 0; mixed units N/m, N, N m); and ``stable`` (bool).
+        magnitude printed as 0; mixed units N/m, N, N m); and
+        ``stable`` (bool).
     """
     rows = []
     for case, spec in BOX_CASES.items():
