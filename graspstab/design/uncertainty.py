@@ -205,6 +205,24 @@ def field_path(path: str) -> tuple:
     """A grasp-file field such as ``objects[0].fingers[1].stiffness[0]`` as its parts
     (``("objects", 0, "fingers", 1, "stiffness", 0)``); UsageError when it is not of that form.
 
+    Parameters
+    ----------
+    path : str
+        A field of the grasp file: names joined by dots, indices in
+        brackets.
+
+    Returns
+    -------
+    tuple of str and int
+        The names (str) and indices (int), in order.
+
+    Raises
+    ------
+    UsageError
+        When ``path`` is not a str, is empty or is not of that form.
+
+    Examples
+    --------
     >>> field_path("objects[1].contact.curvature")
     ('objects', 1, 'contact', 'curvature')
     """
@@ -264,6 +282,28 @@ def grasp_with(grasp: Grasp, **values) -> Grasp:
     alone, breaks equilibrium (the fingers no longer balance): such samples are unstable, counted as
     ``not_in_equilibrium``.
 
+    Parameters
+    ----------
+    grasp : Grasp
+        The grasp whose fields are set.
+    **values : array_like
+        Field path (or paths joined by commas) -> the values, in the
+        field's SI unit (m, 1/m, N/m, N, kg, kg m^2); the arrays
+        broadcast together into the batch.
+
+    Returns
+    -------
+    Grasp
+        ``grasp`` with those fields replaced, batch shape the
+        broadcast of the arrays' shapes with the grasp's own.
+
+    Raises
+    ------
+    UsageError
+        When a key is not a field holding one number of the grasp.
+
+    Examples
+    --------
     >>> from graspstab import paper
     >>> field = {"objects[0].contact.curvature": np.array([30.0, 60.0])}
     >>> g = grasp_with(paper.example_grasp(2, 30.0), **field)
@@ -281,6 +321,24 @@ def draw(spread: dict, samples: int, seed: int = 0) -> dict:
     """The parameter values :func:`robustness` draws for ``spread``, ``samples`` and ``seed``:
     {name: array (samples,)}, sample j the same number as in any run with that seed.
 
+    Parameters
+    ----------
+    spread : dict
+        Parameter name -> ``("normal", mean, std)`` or
+        ``("uniform", low, high)``, as in :func:`robustness`.
+    samples : int
+        How many samples (>= 1).
+    seed : int
+        The seed (>= 0).
+
+    Returns
+    -------
+    dict
+        Name -> numpy.ndarray of shape ``(samples,)``, in the units of
+        the spread.
+
+    Examples
+    --------
     >>> spread = {"kappa_co": ("normal", 53.4, 0.534)}
     >>> k = draw(spread, 5, seed=0)["kappa_co"]
     >>> k.shape
@@ -296,7 +354,21 @@ def draw(spread: dict, samples: int, seed: int = 0) -> dict:
 
 
 def check_fields(grasp: Grasp, names) -> None:
-    """UsageError naming the first of ``names`` that is not one number of ``grasp`` (see :func:`field_path`)."""
+    """UsageError naming the first of ``names`` that is not one number of ``grasp`` (see :func:`field_path`).
+
+    Parameters
+    ----------
+    grasp : Grasp
+        The grasp the fields belong to.
+    names : iterable of str
+        Field paths, or paths joined by commas (as the keys of
+        :func:`grasp_with`).
+
+    Raises
+    ------
+    UsageError
+        Naming the first path that is not a field holding one number.
+    """
     for key in names:
         for path in (p.strip() for p in key.split(",")):
             try:
