@@ -7,6 +7,8 @@
   can be nudged;
 * :func:`moved_grasp` describes the grasp in its configuration after a finite motion epsilon, as
   a :class:`~graspstab.core.model.Grasp` of its own, for the drawings of :mod:`graspstab.book`.
+
+The frames and symbols are those of the notation page, :doc:`/book/notation`.
 """
 
 from __future__ import annotations
@@ -32,17 +34,39 @@ def _rotate(v, angle):
 def with_inertia(grasp: Grasp, mass=0.05, moment=None, centre=None) -> Grasp:
     """The grasp with both objects given mass properties (kg, kg m^2, m in Sigma_oi).
 
-    >>> from graspstab import paper
-    >>> g = with_inertia(paper.example_grasp(2, 30.0))
-    >>> m = g.objects[0].inertia  # 0.05 kg, and 0.05 r^2 / 2
-    >>> [float(x) for x in (m.mass, m.moment)]
-    [0.05, 1e-05]
-
     By default the centre of mass is the centroid of the object's contact points (its contact
     with the other object and its fingers'), and the moment of inertia that of a uniform disk
     whose radius is their root mean square distance L from it, mass L^2 / 2 (for the paper's
     example these are the disks of :func:`graspstab.paper.example.example_grasp`).  ``mass``, ``moment``
     and ``centre`` may each be one value for both objects or a pair.
+
+    Parameters
+    ----------
+    grasp : Grasp
+        One grasp or a batch, batch shape ``(...)``; any inertia it
+        has is replaced.
+    mass : float or array_like, or a pair of them
+        kg, each of shape ``(...)`` or broadcasting to it.
+    moment : float or array_like, or a pair of them, or None
+        The moment of inertia about the centre of mass, kg m^2; None:
+        mass L^2 / 2.
+    centre : array_like, or a pair of them, or None
+        The centre of mass in Sigma_oi, ``(..., 2)``, m; None: the
+        centroid of the object's contact points.
+
+    Returns
+    -------
+    Grasp
+        The same grasp (contacts, fingers, friction), each object with
+        an :class:`~graspstab.core.model.Inertia`.
+
+    Examples
+    --------
+    >>> from graspstab import paper
+    >>> g = with_inertia(paper.example_grasp(2, 30.0))
+    >>> m = g.objects[0].inertia  # 0.05 kg, and 0.05 r^2 / 2
+    >>> [float(x) for x in (m.mass, m.moment)]
+    [0.05, 1e-05]
     """
     def pair(x):
         return tuple(x) if isinstance(x, (tuple, list)) else (x, x)
@@ -167,6 +191,31 @@ def moved_grasp(grasp: Grasp, eps):
     from the old normal, seen on the object (eqs 13, 17.a, 21).  The new contact frame Sigma_c'
     sits at ``origin`` = (alpha_1, alpha_2) in Sigma_c (m), turned by ``angle`` = alpha_3: a
     point X' of Sigma_c' is origin + Rot(angle) X' in Sigma_c.  Forces and inertia are kept.
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A single grasp (no batch) whose objects have mass properties
+        (:func:`with_inertia`; the motion's System needs them).
+    eps : array_like
+        epsilon, shape ``(n,)``: n = 5 (eq 16, the objects slide) or
+        4 (eq 28, they roll); alpha_1, alpha_2, alpha_4 (alpha_5) in
+        m, alpha_3 in rad.
+
+    Returns
+    -------
+    grasp : Grasp
+        The grasp in its new configuration, each object in its own
+        frame Sigma_oi (positions m, curvatures 1/m).
+    origin : numpy.ndarray
+        Shape ``(2,)``, m: the origin of Sigma_c' in Sigma_c.
+    angle : float
+        rad: the turn of Sigma_c' relative to Sigma_c.
+
+    Raises
+    ------
+    GraspError
+        When ``grasp`` is a batch or an object has no inertia.
     """
     if grasp.batch_shape != ():
         raise GraspError("", "moved_grasp() takes one grasp")
