@@ -11,6 +11,11 @@ The unit-free margin of :mod:`graspstab.design.margin` is the same kind of probl
 metric of the motion, Mm, in place of M0: H v = lambda Mm v.  With mu the eigenvalues of
 Mm v = mu M0 v, each omega^2_k lies between mu_min lambda_k and mu_max lambda_k (the generalized
 Ostrowski bounds: the Rayleigh quotients multiply), :func:`omega_squared_bounds`.
+
+The symbols (epsilon, alpha_1 .. alpha_5, H, Sigma_c) are those of the notation page,
+:doc:`/book/notation`.  Every function takes grasps whose objects have mass
+properties (:func:`graspstab.dynamics.grasps.with_inertia`, or the example's
+``inertia=True``).
 """
 
 from __future__ import annotations
@@ -33,6 +38,24 @@ def mass_matrix(grasp: Grasp, eps=None) -> np.ndarray:
 
     Entries in kg (two lengths), kg m (a length and alpha_3), kg m^2 (alpha_3 twice).
 
+    Parameters
+    ----------
+    grasp : Grasp
+        One grasp or a batch (batch shape ``b``), with inertia.
+    eps : array_like or None
+        epsilon, shape ``(..., n)`` broadcasting with ``b``, n = 5
+        (eq 16) or 4 (eq 28); lengths in m, alpha_3 in rad.  None: at
+        rest, epsilon = 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(*b', n, n)``, ``b'`` the broadcast of ``b`` and the
+        leading shape of ``eps``; symmetric positive definite, in kg,
+        kg m and kg m^2 as above.
+
+    Examples
+    --------
     >>> from graspstab import paper
     >>> M0 = mass_matrix(paper.example_grasp(3, 30.0, inertia=True))
     >>> print(f"{M0[0, 0]:.3f} kg")  # alpha_1 moves both objects: m_1 + m_2
@@ -56,8 +79,20 @@ def omega_squared(grasp: Grasp) -> np.ndarray:
 
     >0: a natural frequency squared; <0: the square of the rate at which the motion leaves,
     exp(sqrt(-omega^2) t).  Case 3 of the example has a translation mode of its own (eq 24 with
-    four rolling fingers: H_11 = 4 k), so one omega^2 is 4 k / (m_1 + m_2) = 20000 s^-2:
+    four rolling fingers: H_11 = 4 k), so one omega^2 is 4 k / (m_1 + m_2) = 20000 s^-2.
 
+    Parameters
+    ----------
+    grasp : Grasp
+        One grasp or a batch (batch shape ``b``), with inertia.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(*b, n)``, n = 5 or 4, ascending, s^-2.
+
+    Examples
+    --------
     >>> from graspstab import paper
     >>> w2 = omega_squared(paper.example_grasp(3, 30.0, inertia=True))
     >>> [f"{x:.6g}" for x in w2]
@@ -72,6 +107,19 @@ def modes(grasp: Grasp):
     Each shape v is scaled so that the nudge eps = v moves the objects' mass by 1 m root mean
     square (v^T M0 v = m_1 + m_2; see :func:`nudge_size`), its first large component
     positive.
+
+    Parameters
+    ----------
+    grasp : Grasp
+        One grasp or a batch (batch shape ``b``), with inertia.
+
+    Returns
+    -------
+    omega_squared : numpy.ndarray
+        Shape ``(*b, n)``, ascending, s^-2 (as :func:`omega_squared`).
+    shapes : numpy.ndarray
+        Shape ``(*b, n, n)``: column k the shape of mode k, in the
+        coordinates of epsilon (lengths in m, alpha_3 in rad).
     """
     H, M = hessian(grasp), mass_matrix(grasp)
     w, V = generalized_eigh(H, M, vectors=True)
@@ -90,6 +138,21 @@ def nudge_size(grasp: Grasp, eps) -> np.ndarray:
     For rigid bodies sum_i (m_i abs(dx_gi)^2 + I_i dzeta_i^2) is the integral of abs(dx)^2 over their
     mass, so this is the root mean square displacement of the objects' material (to first order).
 
+    Parameters
+    ----------
+    grasp : Grasp
+        One grasp or a batch (batch shape ``b``), with inertia.
+    eps : array_like
+        epsilon, shape ``(..., n)`` broadcasting with ``b``; lengths in
+        m, alpha_3 in rad.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape the broadcast of ``b`` and ``eps.shape[:-1]``, m.
+
+    Examples
+    --------
     >>> from graspstab import paper
     >>> g = paper.example_grasp(2, 30.0, inertia=True)
     >>> size = nudge_size(g, [1e-3, 0, 0, 0, 0])  # alpha_1: a shift
@@ -108,6 +171,17 @@ def omega_squared_bounds(grasp: Grasp) -> np.ndarray:
     of :func:`graspstab.core.metric.motion_metric`; mu_min, mu_max are the extreme eigenvalues of
     Mm v = mu M0 v.  Then omega^2_k lies in [mu_min lambda_k, mu_max lambda_k] (for lambda_k < 0 the
     ends swap): the two problems share their signs and differ by at most the spread of mu.
+
+    Parameters
+    ----------
+    grasp : Grasp
+        One grasp or a batch (batch shape ``b``), with inertia.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(*b, n, 2)``, s^-2: for mode k (in the ascending order
+        of the unit-free eigenvalues) the low and the high end.
     """
     lam = unit_free_eigenvalues(grasp) * stiffness_scale(grasp)[..., None]
     mu = generalized_eigh(motion_metric(grasp), mass_matrix(grasp))
@@ -147,6 +221,25 @@ def follow_modes(grasp: Grasp) -> ModeBranches:
     alpha_3, (alpha_4 - alpha_5) / sqrt 2 (the roll), (alpha_4 + alpha_5) / sqrt 2 (the slide),
     averaged over the sweep; the name gives the one or two with at least a quarter, largest first.
 
+    Parameters
+    ----------
+    grasp : Grasp
+        A sweep: batch shape ``(N,)``, N >= 2, with inertia.
+
+    Returns
+    -------
+    ModeBranches
+        ``omega_squared`` ``(N, n)`` in s^-2, ``vectors`` ``(N, n, n)``
+        (lengths in m, alpha_3 in rad, scaled as :func:`modes`),
+        ``order`` ``(N, n)`` and ``names`` (n str).
+
+    Raises
+    ------
+    UsageError
+        When ``grasp`` is not a 1-D batch of 2 or more grasps.
+
+    Examples
+    --------
     >>> import numpy as np
     >>> from graspstab import paper
     >>> kappa = np.linspace(20.0, 95.0, 31)
