@@ -19,7 +19,20 @@ from .motion import BATCH_RTOL, GROWTH, Motion, simulate, simulate_many
 
 
 def modal_coordinates(motion: Motion) -> np.ndarray:
-    """p_k(t) = v_k^T M0 eps(t) / (m_1 + m_2), (k samples, n modes), m; the modes ascending in omega^2."""
+    """p_k(t) = v_k^T M0 eps(t) / (m_1 + m_2), (k samples, n modes), m; the modes ascending in omega^2.
+
+    Parameters
+    ----------
+    motion : Motion
+        A simulated nudge of one grasp (with inertia):
+        :func:`graspstab.dynamics.motion.simulate`.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(k, n)``, m: row t the modal coordinates at
+        ``motion.t[t]``, column k the mode of :func:`modes` column k.
+    """
     g = motion.grasp
     _, V = modes(g)
     M0 = mass_matrix(g)
@@ -32,6 +45,29 @@ def spectrum(t: np.ndarray, x: np.ndarray, pad: int = 16):
 
     The mean is removed, a Hann window applied and the record zero-padded to the power of two at
     or above ``pad`` times its length before the FFT.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Shape ``(k,)``, s: at least 8 evenly spaced times.
+    x : numpy.ndarray
+        Shape ``(k,)``: the samples, in any unit.
+    pad : int
+        The zero padding, in multiples of the record's length.
+
+    Returns
+    -------
+    omega : numpy.ndarray
+        Shape ``(K // 2 + 1,)``, rad/s, K the padded length (a power
+        of 2).
+    amplitude : numpy.ndarray
+        Same shape: the magnitude of the FFT of the windowed record,
+        in the unit of x.
+
+    Raises
+    ------
+    UsageError
+        When t has fewer than 8 samples or they are not evenly spaced.
     """
     t, x = np.asarray(t, float), np.asarray(x, float)
     if t.size < 8 or not np.allclose(np.diff(t), t[1] - t[0], rtol=1e-6, atol=0):
@@ -47,6 +83,22 @@ def peak_frequency(t: np.ndarray, x: np.ndarray, pad: int = 16) -> float:
     The peak is refined by a parabola through the logarithms of the three largest bins
     around it (for a pure tone over a few periods, within a small fraction of a bin).
 
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Shape ``(k,)``, s, evenly spaced, as in :func:`spectrum`.
+    x : numpy.ndarray
+        Shape ``(k,)``, any unit.
+    pad : int
+        The zero padding, as in :func:`spectrum`.
+
+    Returns
+    -------
+    float
+        rad/s.
+
+    Examples
+    --------
     >>> t = np.linspace(0.0, 1.0, 1001)
     >>> omega = peak_frequency(t, np.cos(2 * np.pi * 12.3 * t))
     >>> print(f"{omega / (2 * np.pi):.3f} Hz")
@@ -66,6 +118,27 @@ def growth_rate(t: np.ndarray, x: np.ndarray, start: float = 3.0, stop: float = 
     cosh(sigma t), the motion of a nudge released at rest, its slope is sigma tanh(sigma t), within
     0.25% of sigma there).
 
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Shape ``(k,)``, s.
+    x : numpy.ndarray
+        Shape ``(k,)``, any unit, x[0] != 0.
+    start, stop : float
+        The window, in e-folds of growth (log(abs(x) / abs(x[0]))).
+
+    Returns
+    -------
+    float
+        sigma, 1/s.
+
+    Raises
+    ------
+    UsageError
+        When fewer than 3 samples lie in the window.
+
+    Examples
+    --------
     >>> t = np.linspace(0.0, 0.5, 501)
     >>> print(f"{growth_rate(t, 1e-9 * np.cosh(40.0 * t)):.2f} 1/s")
     40.00 1/s
@@ -83,6 +156,19 @@ def random_direction(grasp: Grasp, seed: int = 0) -> np.ndarray:
     """A direction of epsilon drawn at random (normal in each coordinate, seeded), of size 1 m.
 
     One draw for a whole batch, scaled to size 1 m for each of its grasps.
+
+    Parameters
+    ----------
+    grasp : Grasp
+        One grasp or a batch (batch shape ``b``), with inertia.
+    seed : int
+        The seed of numpy's default generator.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(*b, n)``: epsilon (lengths in m, alpha_3 in rad) with
+        :func:`graspstab.dynamics.linear.nudge_size` 1 m.
     """
     n = grasp.n_coordinates
     v = np.broadcast_to(np.random.default_rng(seed).normal(size=n), grasp.batch_shape + (n,))
@@ -99,6 +185,29 @@ def stays_small(grasp: Grasp, size: float = 1e-6, t_end: float = 1.0, *, seed: i
     stays at a minimum, eq 17.b).  For a batch the nudges run together
     (:func:`~graspstab.dynamics.motion.simulate_many`).
 
+    Parameters
+    ----------
+    grasp : Grasp
+        One grasp or a batch (batch shape ``b``), with inertia.
+    size : float
+        The nudge's size, m (:func:`graspstab.dynamics.linear.nudge_size`).
+    t_end : float
+        How long the motion is simulated, s.
+    seed : int
+        The seed of :func:`random_direction`.
+    growth : float
+        The size, in multiples of ``size``, that the motion must stay
+        below (dimensionless).
+    rtol : float
+        The integrator's relative tolerance.
+
+    Returns
+    -------
+    bool or numpy.ndarray
+        One bool for one grasp; for a batch, bools of shape ``b``.
+
+    Examples
+    --------
     >>> from graspstab import paper
     >>> stays_small(paper.example_grasp(2, 30.0, inertia=True), t_end=0.2)
     True
