@@ -686,6 +686,26 @@ def check(exercise_id: str, answer) -> CheckResult:
     A student notebook runs top to bottom before it is filled in: an answer
     that is still ``...`` gets :data:`NO_ANSWER`, not an error.
 
+    Parameters
+    ----------
+    exercise_id : str
+        A key of :data:`EXERCISES`.
+    answer : object
+        The student's answer, in the form and units the exercise asks
+        for (a number, an array, a bool ...), or ``...``.
+
+    Returns
+    -------
+    CheckResult
+        ``correct`` and, when not, a ``hint``.
+
+    Raises
+    ------
+    UsageError
+        When ``exercise_id`` is not a key of :data:`EXERCISES`.
+
+    Examples
+    --------
     >>> print(check("fingertip-distance", ...))
     not correct: no answer yet: replace the ... with yours and run ...
     """

@@ -13,6 +13,21 @@ from ..core.text import clean
 def fingers_table(grasp):
     """The fingers of a single grasp as a pandas DataFrame, one column a finger, SI units.
 
+    Parameters
+    ----------
+    grasp : Grasp
+        A single grasp (no batch).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One column a finger (its name, or ij), one row a quantity:
+        object, friction ("rolls" or "slides"), the contact point c_x,
+        c_y (m, Sigma_oi, 6 decimals), the normal n_x, n_y, kappa_c and
+        kappa_f (1/m), k_x and k_y (N/m), f_x and f_y (N).
+
+    Examples
+    --------
     >>> from graspstab.paper import example_grasp
     >>> fingers_table(example_grasp(2, 30.0)).loc["friction"].tolist()
     ['rolls', 'slides', 'slides', 'rolls']
