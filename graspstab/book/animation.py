@@ -13,6 +13,8 @@ see at the grasp's scale, so each picture states the factor by which they are en
 * :func:`save_gif` - the same as a GIF, through Pillow;
 * :func:`mode_shapes_drawing` - each linear mode before (grey) and after (colour), like the paper's
   Figure 2.
+
+The frames and symbols are those of the notation page, :doc:`/book/notation`.
 """
 
 from __future__ import annotations
@@ -84,7 +86,20 @@ def _radius(grasp: Grasp):
 
 
 def verdict(grasp: Grasp) -> str:
-    """The eigenvalue verdict in a line: stable or not, and the smallest omega^2 (s^-2)."""
+    """The eigenvalue verdict in a line: stable or not, and the smallest omega^2 (s^-2).
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A single grasp with inertia.
+
+    Returns
+    -------
+    str
+        matplotlib mathtext: whether H is positive definite, the
+        smallest omega^2 (s^-2, 4 significant digits) and, when it is
+        negative, the growth rate sqrt(-omega^2) (1/s).
+    """
     w2 = dynamics.omega_squared(grasp)
     if w2[0] > 0:
         return rf"H positive definite: stable, smallest $\omega^2$ = {number(w2[0], 4)} s$^{{-2}}$"
@@ -100,6 +115,34 @@ def nudge_animation(motions, titles=None, frames: int = 32, magnify=1.0, fps: in
     at rest faded behind it), titled with its eigenvalue verdict, and below it the motion's size
     (:func:`graspstab.dynamics.linear.nudge_size`) against time on a log scale, a marker at the moment
     shown.  Returns the :class:`Frames` for :func:`as_html` or :func:`save_gif`.
+
+    Parameters
+    ----------
+    motions : iterable of Motion
+        One or more simulated nudges
+        (:func:`graspstab.dynamics.motion.simulate`).
+    titles : list of str or None
+        One title per motion (None: none).
+    frames : int
+        Moments drawn per motion (at most its number of samples).
+    magnify : float or array_like
+        Enlargement of the displacements (dimensionless), one number
+        or one per motion.
+    fps : int
+        Frames per second when played.
+    dpi : int
+        Resolution of each frame, dots per inch.
+
+    Returns
+    -------
+    Frames
+        The figure (5.2 in wide per motion, 5.6 in high; positions in
+        mm, time in s) and its frame-drawing function.
+
+    Raises
+    ------
+    UsageError
+        When ``motions`` is empty.
     """
     motions = list(motions)
     if not motions:
@@ -175,7 +218,19 @@ class Frames(NamedTuple):
 
 
 def render(frames: Frames) -> list[np.ndarray]:
-    """Every frame as an RGB image (h, w, 3): the static figure drawn once, the moving artists onto it (blitting)."""
+    """Every frame as an RGB image (h, w, 3): the static figure drawn once, the moving artists onto it (blitting).
+
+    Parameters
+    ----------
+    frames : Frames
+        An animation, e.g. of :func:`nudge_animation`.
+
+    Returns
+    -------
+    list of numpy.ndarray
+        ``frames.count`` images, each of shape ``(h, w, 3)``, uint8, h
+        and w in pixels.
+    """
     fig = frames.fig
     canvas = fig.canvas
     frames.draw(0)
@@ -227,6 +282,28 @@ def as_html(frames: Frames, name: str = "nudge", frame_format: str = "jpeg", alt
     elements with a random uuid; it is replaced by ``name`` so that running
     the notebook twice gives the same bytes.  Its link to Font Awesome on a CDN (for the buttons'
     icons) is left out: the book's theme brings Font Awesome, and the page asks no other server.
+
+    Parameters
+    ----------
+    frames : Frames
+        An animation, e.g. of :func:`nudge_animation` (its figure is
+        closed).
+    name : str
+        The element id's suffix: letters, digits and _ only.
+    frame_format : str
+        The embedded frames' image format ("jpeg", "png" ...).
+    alt : str
+        The image's alt text.
+
+    Returns
+    -------
+    AnimationHTML
+        The HTML, a PNG of the first frame, and the number of frames.
+
+    Raises
+    ------
+    UsageError
+        When ``name`` has other characters.
     """
     if not re.fullmatch(r"[A-Za-z0-9_]+", name):
         raise UsageError("name", f"letters, digits and _ only (got {name!r})")
@@ -255,7 +332,20 @@ def as_html(frames: Frames, name: str = "nudge", frame_format: str = "jpeg", alt
 
 
 def save_gif(frames: Frames, path) -> None:
-    """Write the animation as a GIF through Pillow (no ffmpeg)."""
+    """Write the animation as a GIF through Pillow (no ffmpeg).
+
+    Parameters
+    ----------
+    frames : Frames
+        An animation (its figure is closed).
+    path : str or os.PathLike
+        The file written.
+
+    Raises
+    ------
+    UsageError
+        When the file cannot be written.
+    """
     images = [Image.fromarray(picture) for picture in render(frames)]
     plt.close(frames.fig)
     try:
@@ -271,6 +361,23 @@ def mode_shapes_drawing(grasp: Grasp, amplitude: float = 1e-3, magnify: float = 
     One panel per mode, ascending in omega^2: the grasp at rest (faded) and displaced along the
     mode shape v_k by ``amplitude`` (m, the size of :func:`graspstab.dynamics.linear.nudge_size`), drawn
     ``magnify`` times enlarged, titled with omega^2_k and the frequency (or the growth rate).
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A single grasp with inertia.
+    amplitude : float
+        The size of each displacement, m.
+    magnify : float
+        Its enlargement in the drawing (dimensionless).
+    title : str
+        Put before the figure's title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel per mode, 3 a row, 10 in wide; positions in mm,
+        omega^2 in s^-2, frequencies in Hz, rates in 1/s.
     """
     w2, V = dynamics.modes(grasp)
     n = w2.size
@@ -303,7 +410,23 @@ def mode_shapes_drawing(grasp: Grasp, amplitude: float = 1e-3, magnify: float = 
 
 
 def forces_figure(motion, title: str = ""):
-    """What a motion needs of its contacts, against time: normal forces (must stay > 0) and friction ratios."""
+    """What a motion needs of its contacts, against time: normal forces (must stay > 0) and friction ratios.
+
+    Parameters
+    ----------
+    motion : Motion
+        A simulated nudge (:func:`graspstab.dynamics.motion.simulate`).
+    title : str
+        The figure's title (none when empty).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three panels against t (s): the normal force between the
+        objects (N), each fingertip's normal force (N), and the
+        friction ratio abs(f_t) / f_n (dimensionless) at each rolling
+        fingertip and, with friction, between the objects.
+    """
     rolling = [f.friction for _, _, f in motion.grasp.fingers]
     fig, axes = plt.subplots(1, 3, figsize=(10.0, 3.0), facecolor="white", layout="constrained")
     ax = axes[0]
@@ -346,6 +469,21 @@ def survival_branches(results: dict, kappa_fine=None) -> dict:
     as Figures 5-10 follow the eigenvalues), so that column m of the result is one motion at every
     kappa_co.  Returns {case: (kappa_co, size (K, n) m per branch, fine kappa_co, omega^2 (F, n) per
     branch, the branches' names)}.
+
+    Parameters
+    ----------
+    results : dict
+        Case of Table 1 -> (kappa_co (K,) in 1/m, Survival with size
+        ``(K, n)``).
+    kappa_fine : array_like or None
+        The sweep the modes are followed on, 1/m (None: 400 points
+        over the range of kappa_co); the values of kappa_co are added.
+
+    Returns
+    -------
+    dict
+        Case -> (kappa_co ``(K,)`` 1/m, size ``(K, n)`` m, fine
+        kappa_co ``(F,)`` 1/m, omega^2 ``(F, n)`` s^-2, names: n str).
     """
     out = {}
     for case, (kappa, s) in results.items():
@@ -369,6 +507,22 @@ def survival_figure(results: dict, kappa_fine=None, title: str = ""):
     survives, a triangle at the top where the largest size tried survived).  Bottom: each branch's
     omega^2 of H v = omega^2 M0 v (s^-2, symmetric log scale, linear within +-100), the grasp
     unstable where the smallest is below zero (shaded).
+
+    Parameters
+    ----------
+    results : dict
+        Case -> (kappa_co, Survival), as in :func:`survival_branches`.
+    kappa_fine : array_like or None
+        The sweep the modes are followed on, 1/m, as in
+        :func:`survival_branches`.
+    title : str
+        The figure's title (none when empty).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Up to 3 cases a row, 10 in wide: nudge sizes in mm, omega^2 in
+        s^-2, kappa_co in 1/m.
     """
     cases = list(results)
     cols = min(3, len(cases))
