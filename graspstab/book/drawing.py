@@ -19,7 +19,8 @@ between the objects, x axis from object 1 to object 2), in millimetres.  A
 point x of object i, given in Sigma_oi, is at R_coi^T (x - p_coi) - c_coi
 (eqs 2, 7); Sigma_coi is at -c_coi, parallel to Sigma_c.  Each artist carries
 a ``gid`` naming what it is (e.g. ``"fingertip:11"``), so that a test can find
-it again.
+it again.  The frame names and symbols are those of the notation page,
+:doc:`/book/notation`.
 """
 
 from __future__ import annotations
@@ -55,13 +56,45 @@ def moved(obj: ObjectFrame, alpha, x) -> np.ndarray:
     The centre -c_coi of the contact circle moves by delta x_coi and the
     object turns by delta zeta_coi about it:
     X -> (-c_coi + delta x_coi) + Rot(delta zeta_coi) (X + c_coi).
+
+    Parameters
+    ----------
+    obj : ObjectFrame
+        The object's frames, e.g. of :func:`object_pose`.
+    alpha : array_like
+        alpha_1 .. alpha_5 of eq (6), shape ``(5,)``: m, m, rad, m, m.
+    x : array_like
+        Points of the object in Sigma_c, shape ``(..., 2)``, m.
+
+    Returns
+    -------
+    numpy.ndarray
+        The points moved, shape ``(..., 2)``, m, in Sigma_c.
     """
     dx, dzeta = displacement.object_contact_displacement(alpha, obj)
     return -obj.co_c_co + dx + np.einsum("ij,...j->...i", rot(dzeta), np.asarray(x, float) + obj.co_c_co)
 
 
 def object_pose(grasp: Grasp, i: int) -> ObjectFrame:
-    """Where object i (0 or 1) of a single grasp sits in Sigma_c: its frame (eqs 2, 7)."""
+    """Where object i (0 or 1) of a single grasp sits in Sigma_c: its frame (eqs 2, 7).
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A single grasp (no batch).
+    i : int
+        The object, 0 or 1.
+
+    Returns
+    -------
+    ObjectFrame
+        Its frames (:func:`graspstab.core.frames.object_frame`).
+
+    Raises
+    ------
+    GraspError
+        When ``grasp`` is a batch.
+    """
     if grasp.batch_shape != ():
         raise GraspError("", f"a drawing shows one grasp; this one is a batch of shape {grasp.batch_shape}")
     return object_frame(grasp, i)
@@ -84,13 +117,44 @@ PAD, SPRING = 0.6, 2.5
 
 
 def spring_ends(g: FingerGeometry, size: float):
-    """Where finger g's spring starts (on the fingertip, away from the contact) and ends (at the hand)."""
+    """Where finger g's spring starts (on the fingertip, away from the contact) and ends (at the hand).
+
+    Parameters
+    ----------
+    g : FingerGeometry
+        The finger, of :func:`finger_geometry`.
+    size : float
+        The scene's decoration length, m (a tenth of the grasp's
+        extent): a flat tip's pad is 0.6 of it thick, the spring 2.5
+        long.
+
+    Returns
+    -------
+    start, end : numpy.ndarray
+        Shape ``(2,)`` each, m, in Sigma_c: the fingertip's centre (a
+        flat tip: its pad's back; a concave tip: the contact), then
+        the spring's far end along the normal.
+    """
     start = g.contact + g.normal * (PAD * size if g.kappa_f == 0 else max(1 / g.kappa_f, 0.0))
     return start, start + SPRING * size * g.normal
 
 
 def finger_geometry(pose: ObjectFrame, finger: Finger) -> FingerGeometry:
-    """Where a finger and its frames are, in Sigma_c."""
+    """Where a finger and its frames are, in Sigma_c.
+
+    Parameters
+    ----------
+    pose : ObjectFrame
+        The frames of the finger's object (:func:`object_pose`).
+    finger : Finger
+        A finger of that object (one grasp, no batch).
+
+    Returns
+    -------
+    FingerGeometry
+        The contact, normal, axes and the two centres in Sigma_c (m;
+        a centre of a flat surface at infinity), the curvatures 1/m.
+    """
     n = pose.direction_in_c(finger.normal)
     kc, kf = float(finger.curvature), float(finger.finger_curvature)
     contact = pose.point_in_c(finger.position)
@@ -101,7 +165,20 @@ def finger_geometry(pose: ObjectFrame, finger: Finger) -> FingerGeometry:
 
 
 def finger_name(grasp: Grasp, i: int, j: int) -> str:
-    """The finger's name, or "{i+1}{j+1}" when it has none."""
+    """The finger's name, or "{i+1}{j+1}" when it has none.
+
+    Parameters
+    ----------
+    grasp : Grasp
+        The grasp.
+    i, j : int
+        The object (0 or 1) and the finger's index on it, from 0.
+
+    Returns
+    -------
+    str
+        The name.
+    """
     return grasp.objects[i].fingers[j].name or f"{i + 1}{j + 1}"
 
 
@@ -251,6 +328,36 @@ def draw_grasp(grasp: Grasp, ax=None, virtual_radius=None, frames=True, outlines
     ``extra_frames`` (``_Frame`` records) are drawn and labelled with the others, and
     ``extra_points`` (m) kept clear of the labels: what a caller adds around the grasp
     (``label_scale`` > 1 when that widens the view, so that the text takes more of it).
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A single grasp (no batch), SI units.
+    ax : matplotlib.axes.Axes or None
+        The axes drawn in (None: a new figure).
+    virtual_radius : float or None
+        The radius of the virtual circles, m (None: none drawn).
+    frames : bool
+        Whether to draw the frames.
+    outlines : dict or None
+        Object index (0, 1) -> its outline, shape ``(k, 2)``, m, in
+        Sigma_oi.
+    extra_frames : sequence of _Frame
+        More frames, drawn and labelled with the others.
+    extra_points : array_like
+        Points (m, Sigma_c), shape ``(..., 2)``, kept clear of labels.
+    label_scale : float
+        Enlargement of the frame labels' room (dimensionless).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure of ``ax``; axes in mm, in Sigma_c.
+
+    Raises
+    ------
+    GraspError
+        When ``grasp`` is a batch.
     """
     if grasp.batch_shape != ():
         raise GraspError("", f"draw_grasp needs a single grasp; this one holds a batch of shape "
@@ -345,6 +452,21 @@ def example_drawing(case: int = 2, kappa_co: float = 30.0, **overrides):
     Table 1, ``kappa_co`` in 1/m, overrides of eq 35) with the virtual circle
     of radius r of eq (32); fingers with friction (rolling) and without
     (sliding) are told apart by the fingertip's colour.
+
+    Parameters
+    ----------
+    case : int
+        The case of Table 1, 1 to 6.
+    kappa_co : float
+        The objects' curvature at their contact, 1/m.
+    **overrides : float
+        Values of eq (35) to replace (SI units), as in
+        :func:`graspstab.paper.example.example_grasp`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The drawing, 10 x 5.5 in, axes in mm.
     """
     grasp = paper.example_grasp(case, kappa_co, **overrides)
     r = float(overrides.get("r", paper.PARAMETERS["r"]))
@@ -380,6 +502,18 @@ def hand_geometry(grasp: Grasp) -> HandGeometry:
     one away from the contact between the objects.  Only the
     fingertips and springs come from the model; the links show how a hand could
     hold them.
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A single grasp (no batch).
+
+    Returns
+    -------
+    HandGeometry
+        The palm ``(4, 2)``, its centre ``(2,)``, and per finger (F in
+        all) its base, knuckle and wrist ``(F, 2)``: m, in Sigma_c;
+        and the F names.
     """
     size = _scene_size(grasp)
     wrists, names = [], []
@@ -421,6 +555,20 @@ def hand_drawing(case: int = 2, kappa_co: float = 30.0, **overrides):
     The example of eqs (31)-(35) (a case of Table 1, ``kappa_co`` in 1/m,
     overrides of eq 35) drawn by :func:`draw_grasp`, held by the hand of
     :func:`hand_geometry` with the base frame Sigma_b at its palm.  Returns the Figure.
+
+    Parameters
+    ----------
+    case : int
+        The case of Table 1, 1 to 6.
+    kappa_co : float
+        The objects' curvature at their contact, 1/m.
+    **overrides : float
+        Values of eq (35) to replace (SI units).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The drawing, 10 x 6.2 in, axes in mm.
     """
     grasp = paper.example_grasp(case, kappa_co, **overrides)
     hand = hand_geometry(grasp)
@@ -461,6 +609,24 @@ def motions_drawing(kappa_co: float = 30.0, amounts=None):
     :func:`graspstab.exact.displacement.object_contact_displacement`:
     X -> (-c_coi + delta x_coi) + Rot(delta zeta_coi) (X + c_coi).
     ``amounts`` (5 numbers: m, m, rad, m, m) default to :data:`MOTION_AMOUNTS`.
+
+    Parameters
+    ----------
+    kappa_co : float
+        The objects' curvature at their contact, 1/m.
+    amounts : array_like or None
+        Shape ``(5,)``: the amount of each alpha_k, m, m, rad, m, m.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        A 2 x 3 grid (five panels and a legend), 10 x 5 in, axes in
+        mm.
+
+    Raises
+    ------
+    UsageError
+        When ``amounts`` is not 5 numbers.
     """
     amounts = np.asarray(MOTION_AMOUNTS if amounts is None else amounts, float)
     if amounts.shape != (5,):
@@ -518,6 +684,19 @@ def turn_about_finger_centre(zeta: float, frame) -> np.ndarray:
 
     alpha = [(Rot(zeta) - I)(c_coi - p_cij), zeta, 0, 0]: then delta zeta_coi
     = zeta (6.b) and delta x_cij = 0 (11.a).
+
+    Parameters
+    ----------
+    zeta : float
+        The turn, rad.
+    frame : FingerFrame
+        The finger's frames
+        (:func:`graspstab.core.frames.finger_frame`), one grasp.
+
+    Returns
+    -------
+    numpy.ndarray
+        alpha, shape ``(5,)``: m, m, rad, m, m (the last two 0).
     """
     shift = (rot(zeta) - np.eye(2)) @ (frame.obj.co_c_co - frame.co_p_c)
     return np.array([shift[0], shift[1], zeta, 0.0, 0.0])
@@ -591,6 +770,18 @@ def finger_shift_drawing(kappa_co: float = 30.0, zeta: float = 0.5):
     (:func:`graspstab.exact.energy.sliding_beta`).  The arcs between the old and the
     new contact point are marked on the object and on the fingertip: equal
     when it rolls, beta / kappa_f = (zeta - beta) / kappa_c.
+
+    Parameters
+    ----------
+    kappa_co : float
+        The objects' curvature at their contact, 1/m.
+    zeta : float
+        The object's turn about Sigma_c11, rad.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Panels (a) and (b) and a legend, 10 x 5.8 in, axes in mm.
     """
     fig, axes = plt.subplot_mosaic([["a", "b"], ["legend", "legend"]], figsize=(10.0, 5.8), facecolor="white",
                                    layout="constrained", height_ratios=(5.0, 0.75))
@@ -612,7 +803,21 @@ def finger_shift_drawing(kappa_co: float = 30.0, zeta: float = 0.5):
 
 
 def box_drawing(case: int = 2, **overrides):
-    """The box grasp drawn to scale with the boxes' outlines (graspstab.book.drawing.draw_grasp)."""
+    """The box grasp drawn to scale with the boxes' outlines (graspstab.book.drawing.draw_grasp).
+
+    Parameters
+    ----------
+    case : int
+        A friction case of :data:`graspstab.design.boxes.BOX_CASES`.
+    **overrides : float
+        Values of :data:`graspstab.design.boxes.BOX` to replace (SI
+        units), floats.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The drawing of :func:`draw_grasp`, axes in mm.
+    """
     from ..design.boxes import BOX_CASES, box_outline, box_pair  # boxes imports pandas: only for this drawing
 
     outline = box_outline(**overrides)
