@@ -23,7 +23,8 @@ position (a :class:`bokeh.models.CustomJS`, a few lines, no model).
   installed ``bokeh`` package into the built site's ``_static/bokeh/``.
 
 Bokeh is imported only inside these functions: ``import graspstab`` does not
-need it (it is the optional ``explore`` part of the package).
+need it (it is the optional ``explore`` part of the package).  The frames
+and symbols are those of the notation page, :doc:`/book/notation`.
 """
 
 from __future__ import annotations
@@ -81,7 +82,21 @@ class GraspParts(NamedTuple):
 ZOOM = 15.0
 
 def contact_arc(pose, reach: float) -> np.ndarray:
-    """Object ``pose``'s circle of curvature at the contact between the objects, as draw_grasp draws it (m)."""
+    """Object ``pose``'s circle of curvature at the contact between the objects, as draw_grasp draws it (m).
+
+    Parameters
+    ----------
+    pose : ObjectFrame
+        The object's frames (one grasp).
+    reach : float
+        How far the grasp reaches from Sigma_c, m: the arc spans at
+        most +-45 degrees and 0.8 reach on each side.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(ARC_POINTS, 2)``, m, in Sigma_c.
+    """
     radius = abs(1.0 / float(pose.kappa_co))
     half = min(drawing.ARC_HALF_WIDTH, 0.8 * reach / radius)
     return drawing._contact_arc(-pose.co_c_co, np.zeros(2), half_width=half)[:: 60 // (ARC_POINTS - 1)]
@@ -95,6 +110,17 @@ def grasp_parts(grasp) -> GraspParts:
     marker from Sigma_oi to its first finger contact (it shows the object's
     turn); for each finger its fingertip circle (a flat fingertip: its pad) and
     its spring, as :func:`graspstab.book.drawing.draw_grasp` places them.
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A single grasp (no batch).  The virtual circles have the
+        example's radius r of eq (35), whatever the grasp.
+
+    Returns
+    -------
+    GraspParts
+        The polylines, each of shape ``(k, 2)``, m, in Sigma_c.
     """
     size = drawing._scene_size(grasp)
     reach = drawing._extent(grasp)
@@ -144,6 +170,21 @@ def motion(grasp, eps) -> Motion:
     as :func:`graspstab.book.drawing.moved`); a rolling fingertip by eq (21), a sliding one
     with the beta of eq (17.a) (:func:`graspstab.exact.energy.sliding_beta`), both by eq (13),
     turned into Sigma_c by the axes of :func:`graspstab.book.drawing.finger_geometry`.
+
+    Parameters
+    ----------
+    grasp : Grasp
+        One grasp or a batch (batch shape ``b``).
+    eps : array_like
+        epsilon, shape ``(*b, n)``, n = 5 (eq 16) or 4 (eq 28);
+        lengths in m, alpha_3 in rad.
+
+    Returns
+    -------
+    Motion
+        Per object the centre ``(*b, 2, 2)`` and shift ``(*b, 2, 2)``
+        in m and the turn ``(*b, 2)`` in rad; per fingertip the shift
+        ``(*b, F, 2)``, m; all in Sigma_c.
     """
     alpha = displacement.alpha_from_epsilon(np.asarray(eps, float), bool(grasp.object_friction))
     centres, shifts, turns, tips = [], [], [], []
@@ -172,7 +213,21 @@ def _turned(points, centre, shift, turn) -> np.ndarray:
 
 def displaced(parts: GraspParts, m: Motion) -> GraspParts:
     """The polylines of ``parts`` after the motion ``m`` (what the page's script does, in numpy; a batch of
-    motions gives polylines with the batch in front)."""
+    motions gives polylines with the batch in front).
+
+    Parameters
+    ----------
+    parts : GraspParts
+        The polylines at rest (:func:`grasp_parts`), m.
+    m : Motion
+        The motion (:func:`motion`), batch shape ``b``.
+
+    Returns
+    -------
+    GraspParts
+        The same parts moved, each polyline of shape ``(*b, k, 2)``,
+        m, in Sigma_c (names and friction unchanged).
+    """
     def obj(i, v):
         return _turned(v, m.centres[..., i, :], m.shifts[..., i, :], m.turns[..., i])
 
@@ -185,7 +240,21 @@ def displaced(parts: GraspParts, m: Motion) -> GraspParts:
 
 
 def largest_shift(parts: GraspParts, m: Motion) -> np.ndarray:
-    """How far the point of the drawing that moves most moves under ``m``, m (one number per motion)."""
+    """How far the point of the drawing that moves most moves under ``m``, m (one number per motion).
+
+    Parameters
+    ----------
+    parts : GraspParts
+        The polylines at rest, m.
+    m : Motion
+        The motion, batch shape ``b``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``b``, m: the largest displacement over the objects'
+        and fingertips' points (springs left out).
+    """
     moved = displaced(parts, m)
     before = np.concatenate([*(v for o in parts.objects for v in o.values()), *parts.tips], -2)
     after = np.concatenate([*(v for o in moved.objects for v in o.values()), *moved.tips], -2)
@@ -194,7 +263,28 @@ def largest_shift(parts: GraspParts, m: Motion) -> np.ndarray:
 
 def mode_motion(grasp, vectors, parts: GraspParts, amplitude: float = MODE_AMPLITUDE):
     """The motions along eigenvectors (epsilon coordinates, (..., n) with the grasp's batch), each scaled so that
-    the drawing's farthest point moves ``amplitude`` m; returns them and the scales s (epsilon = s * vector)."""
+    the drawing's farthest point moves ``amplitude`` m; returns them and the scales s (epsilon = s * vector).
+
+    The scale is found at a probe size of 1e-6 and taken as linear.
+
+    Parameters
+    ----------
+    grasp : Grasp
+        One grasp or a batch (batch shape ``b``).
+    vectors : array_like
+        Shape ``(*b, n)``: the eigenvectors, in epsilon coordinates.
+    parts : GraspParts
+        The polylines at rest (:func:`grasp_parts`), m.
+    amplitude : float
+        How far the farthest point moves, m.
+
+    Returns
+    -------
+    motion : Motion
+        The motions along ``s * vectors``, batch shape ``b``.
+    s : numpy.ndarray
+        Shape ``b``: the factors, epsilon = s * vector.
+    """
     vectors = np.asarray(vectors, float)
     probe = 1e-6
     s = amplitude * probe / np.maximum(largest_shift(parts, motion(grasp, probe * vectors)), 1e-300)
@@ -214,11 +304,41 @@ class Explorer(NamedTuple):
 
 
 def verdict_text(stable) -> str:
+    """The verdict as a word.
+
+    Parameters
+    ----------
+    stable : bool
+        Whether the grasp is stable.
+
+    Returns
+    -------
+    str
+        "stable" or "unstable".
+    """
     return "stable" if stable else "unstable"
 
 
 def readout_line(kappa_co: float, values, stable: bool, mode: int) -> str:
-    """The line the page prints at one kappa_co: every branch's eigenvalue, the verdict, the mode drawn."""
+    """The line the page prints at one kappa_co: every branch's eigenvalue, the verdict, the mode drawn.
+
+    Parameters
+    ----------
+    kappa_co : float
+        1/m (printed to 2 decimals).
+    values : array_like
+        Shape ``(n,)``: the eigenvalue of each branch, mixed SI units
+        (N/m, N, N m), printed to 5 significant digits.
+    stable : bool
+        The verdict.
+    mode : int
+        The branch drawn (from 0; printed from 1).
+
+    Returns
+    -------
+    str
+        One line of text.
+    """
     scale = float(np.max(np.abs(values)))
     eigs = ", ".join(f"branch {m + 1}: {number(x, 5, scale)}" for m, x in enumerate(values))
     return (f"kappa_co = {kappa_co:.2f} 1/m; eigenvalues {eigs}; verdict: {verdict_text(stable)}; "
@@ -226,7 +346,35 @@ def readout_line(kappa_co: float, values, stable: bool, mode: int) -> str:
 
 
 def explorer_data(case: int, kappa_co=None, amplitude: float = MODE_AMPLITUDE) -> dict:
-    """Every value the companion of a case's figure shows, per kappa_co (default :data:`paper.KAPPA_CO`)."""
+    """Every value the companion of a case's figure shows, per kappa_co (default :data:`paper.KAPPA_CO`).
+
+    Parameters
+    ----------
+    case : int
+        The case of Table 1, 1 to 6.
+    kappa_co : array_like or None
+        Shape ``(N,)``, increasing, N >= 2, 1/m (None: the figures'
+        axis).
+    amplitude : float
+        How far the drawing's farthest point moves, m.
+
+    Returns
+    -------
+    dict
+        ``kappa_co`` ``(N,)`` 1/m; ``values`` ``(N, n)`` the branches'
+        eigenvalues (mixed SI units, N/m, N, N m); ``stable`` ``(N,)``
+        bool; ``modes`` ``(N,)`` the branch of the smallest;
+        ``motions`` (a Motion of batch ``(N,)``, m and rad);
+        ``scales`` ``(N,)``; ``arcs`` ``(N, 2, k, 2)`` m; ``readout``
+        (N lines); ``parts`` (the GraspParts at rest, m).
+
+    Raises
+    ------
+    UsageError
+        When ``case`` is not a case of Table 1, ``kappa_co`` is not
+        increasing with 2 or more values, or it moves the grasp at
+        rest.
+    """
     if case not in paper.CASES:
         raise UsageError("case", f"must be one of the cases of Table 1, {list(paper.CASES)} (got {case!r})")
     kappa = paper.KAPPA_CO if kappa_co is None else np.asarray(kappa_co, float)
@@ -271,6 +419,23 @@ def eigen_explorer(case: int, kappa_co: float = 45.0, amplitude: float = MODE_AM
     a marker on each at the slider's kappa_co; right: the grasp at rest (grey) and displaced
     along the eigenvector of the smallest eigenvalue, its farthest point by ``amplitude`` m,
     blue when stable and red when not; below, the slider and the printed values.
+
+    Parameters
+    ----------
+    case : int
+        The case of Table 1, 1 to 6.
+    kappa_co : float
+        The slider's first position, 1/m (the nearest point of the
+        figures' axis).
+    amplitude : float
+        How far the drawing's farthest point moves, m.
+
+    Returns
+    -------
+    Explorer
+        The Bokeh layout (plots in the mixed SI units of H, the
+        drawing in mm), its element name ``explore-case<case>``, its
+        label, the readout lines and the slider's kappa_co (1/m).
     """
     from bokeh.layouts import column, row  # bokeh takes seconds to import: only when an explorer is drawn
     from bokeh.models import ColumnDataSource, CustomJS, Div, Slider, Span
@@ -421,7 +586,25 @@ caption.text = 'The grasp at kappa_co = ' + k.toFixed(2) + ' 1/m is <b>' + (d.st
 
 
 def explorer_numbers(case: int, kappa_co=(45.0, 50.0, 52.0)) -> str:
-    """What the companion prints at the given kappa_co (points of its slider, :data:`paper.KAPPA_CO`), one line each."""
+    """What the companion prints at the given kappa_co (points of its slider, :data:`paper.KAPPA_CO`), one line each.
+
+    Parameters
+    ----------
+    case : int
+        The case of Table 1, 1 to 6.
+    kappa_co : sequence of float
+        Points of :data:`graspstab.paper.example.KAPPA_CO`, 1/m.
+
+    Returns
+    -------
+    str
+        One :func:`readout_line` per value, joined by newlines.
+
+    Raises
+    ------
+    UsageError
+        When a value is not a point of KAPPA_CO.
+    """
     readout = _figure_data(case, MODE_AMPLITUDE)["readout"]
     index = [_nearest(paper.KAPPA_CO, k) for k in kappa_co]
     if not np.allclose(paper.KAPPA_CO[index], kappa_co, rtol=0, atol=1e-12):
@@ -436,7 +619,26 @@ MAP_X, MAP_Y = ("kappa_co", np.linspace(0.0, 100.0, 101)), ("phi", np.linspace(0
 
 def map_readout(case: int = 2, x=MAP_X, y=MAP_Y, **overrides) -> Explorer:
     """The stability map of a case with a readout: pointing at a cell shows its parameters, smallest eigenvalue
-    and verdict (a Bokeh HoverTool on the values of :func:`graspstab.design.maps.map_data`)."""
+    and verdict (a Bokeh HoverTool on the values of :func:`graspstab.design.maps.map_data`).
+
+    Parameters
+    ----------
+    case : int
+        The case of Table 1, 1 to 6.
+    x, y : str or (str, array_like)
+        The map's axes, as in
+        :func:`graspstab.design.maps.stability_map` (evenly spaced
+        values, 2 or more each); SI units.
+    **overrides : float
+        Fixed values of other parameters (SI units).
+
+    Returns
+    -------
+    Explorer
+        The Bokeh figure (axes in the parameters' SI units, the
+        smallest eigenvalue in mixed SI units), its element name
+        ``map-case<case>`` and its label; no readout, no slider.
+    """
     from bokeh.models import ColumnDataSource, HoverTool  # bokeh only when an explorer is drawn
     from bokeh.plotting import figure
 
@@ -466,7 +668,24 @@ def map_readout(case: int = 2, x=MAP_X, y=MAP_Y, **overrides) -> Explorer:
 
 
 def map_numbers(case: int = 2, points=((30.0, 0.9), (70.0, 0.9)), **overrides) -> str:
-    """What the readout shows at a few cells (kappa_co, phi) of :func:`map_readout`'s default grid."""
+    """What the readout shows at a few cells (kappa_co, phi) of :func:`map_readout`'s default grid.
+
+    Parameters
+    ----------
+    case : int
+        The case of Table 1, 1 to 6.
+    points : sequence of (float, float)
+        (kappa_co in 1/m, phi in rad): each read at the nearest cell
+        of :data:`MAP_X` x :data:`MAP_Y`.
+    **overrides : float
+        Fixed values of other parameters (SI units).
+
+    Returns
+    -------
+    str
+        One line per point: the cell's kappa_co and phi, its smallest
+        eigenvalue (5 significant digits, mixed SI units) and verdict.
+    """
     data = maps.map_data(case, MAP_X, MAP_Y, with_boundary=False, **overrides)
     out = []
     for kx, py in points:
@@ -506,7 +725,20 @@ LOADER = """(function () {
 
 
 def page_html(explorer: Explorer) -> str:
-    """The HTML of a companion: a labelled figure element, its precomputed document, and the loader of BokehJS."""
+    """The HTML of a companion: a labelled figure element, its precomputed document, and the loader of BokehJS.
+
+    Parameters
+    ----------
+    explorer : Explorer
+        A companion (:func:`eigen_explorer`, :func:`map_readout`).
+
+    Returns
+    -------
+    str
+        A ``<div>`` with role "figure", holding the Bokeh document as
+        JSON and the script that loads ``_static/bokeh/`` and embeds
+        it.
+    """
     from bokeh.embed import json_item  # bokeh only when an explorer is drawn
 
     item = json_item(explorer.layout, f"{explorer.name}-plot")
@@ -520,7 +752,13 @@ def page_html(explorer: Explorer) -> str:
 
 
 def show(explorer: Explorer) -> None:
-    """Display a companion in the notebook: HTML for the web edition, one plain line for the PDF edition."""
+    """Display a companion in the notebook: HTML for the web edition, one plain line for the PDF edition.
+
+    Parameters
+    ----------
+    explorer : Explorer
+        A companion (:func:`eigen_explorer`, :func:`map_readout`).
+    """
     from IPython.display import display  # IPython only in a notebook
 
     display({"text/html": page_html(explorer),
@@ -541,7 +779,19 @@ def _copy_bokeh(app, exception) -> None:
 
 
 def setup(app):
-    """Sphinx: copy BokehJS (:data:`BOKEH_FILES`) of the installed bokeh into the HTML build's _static/bokeh/."""
+    """Sphinx: copy BokehJS (:data:`BOKEH_FILES`) of the installed bokeh into the HTML build's _static/bokeh/.
+
+    Parameters
+    ----------
+    app : sphinx.application.Sphinx
+        The Sphinx application.
+
+    Returns
+    -------
+    dict
+        The extension's metadata: safe for parallel reading and
+        writing.
+    """
     app.connect("build-finished", _copy_bokeh)
     return {"parallel_read_safe": True, "parallel_write_safe": True}
 
