@@ -67,6 +67,18 @@ _CHECK_LINE = re.compile(r'^check\("(?P<id>[\w-]+)", (?P<var>\w+)\)$')
 def question_names(exercises: Iterable[Exercise]) -> dict[str, Exercise]:
     """The questions of an assignment, ``q1``, ``q2``, ..., in the order given.
 
+    Parameters
+    ----------
+    exercises : iterable of Exercise
+        The assignment's exercises, in order.
+
+    Returns
+    -------
+    dict
+        Question name (``q1``, ``q2``, ...) -> its exercise.
+
+    Examples
+    --------
     >>> from graspstab.book.exercises import EXERCISES
     >>> chosen = [EXERCISES["eq11a"], EXERCISES["fd-hessian"]]
     >>> {q: e.id for q, e in question_names(chosen).items()}
@@ -78,6 +90,24 @@ def question_names(exercises: Iterable[Exercise]) -> dict[str, Exercise]:
 def answer_variable(exercise: Exercise) -> str:
     """The name the student's answer is stored in: the one the starter's last line checks.
 
+    Parameters
+    ----------
+    exercise : Exercise
+        An exercise whose starter ends with ``check("ID", NAME)``.
+
+    Returns
+    -------
+    str
+        NAME, the answer's variable.
+
+    Raises
+    ------
+    UsageError
+        When the starter does not end with that line for this
+        exercise's id.
+
+    Examples
+    --------
     >>> from graspstab.book.exercises import EXERCISES
     >>> answer_variable(EXERCISES["critical-kappa-case2"])
     'kappa'
@@ -104,7 +134,18 @@ def _solution_cell(e: Exercise, solution_code: str | None) -> str:
 
 
 def public_test(e: Exercise) -> str:
-    """The test ``grader.check`` runs: the checker's verdict, its hint when the answer is wrong; no points."""
+    """The test ``grader.check`` runs: the checker's verdict, its hint when the answer is wrong; no points.
+
+    Parameters
+    ----------
+    e : Exercise
+        The question's exercise.
+
+    Returns
+    -------
+    str
+        The test cell's Python source, with Otter's test config.
+    """
     var = answer_variable(e)
     return (f'""" # BEGIN TEST CONFIG\npoints: 0\nsuccess_message: correct\n""" # END TEST CONFIG\n'
             f"def test_hint({var}):\n"
@@ -122,6 +163,18 @@ def hidden_test(e: Exercise, question: str) -> str:
     the same name (``distance``; ``H33``, where one's answer passes the other's check): the test notes in the
     graded notebook's namespace which answer it graded, and fails a later question whose variable
     still holds that very object, i.e. whose own cell did not assign it.
+
+    Parameters
+    ----------
+    e : Exercise
+        The question's exercise.
+    question : str
+        The question's name (``q1`` ...).
+
+    Returns
+    -------
+    str
+        The hidden test cell's Python source, with Otter's config.
     """
     var = answer_variable(e)
     return (f'""" # BEGIN TEST CONFIG\nhidden: true\n""" # END TEST CONFIG\n'
@@ -145,6 +198,32 @@ def master_notebook(name: str, title: str, exercises: Iterable[Exercise],
     plain text); ``chapters`` turns a chapter's file name into its title.  ``solutions`` gives each
     exercise's solution, ``{id: (text, code)}`` (book/solutions.py); without it the master holds none:
     each answer cell is the starter, and the student notebook ``otter assign`` writes is the same.
+
+    Parameters
+    ----------
+    name : str
+        The assignment's name: lower-case letters, digits and _.
+    title : str
+        The notebook's title.
+    exercises : iterable of Exercise
+        One question each, in order (at least one).
+    prose : callable
+        MyST markdown (str) -> the markdown Jupyter shows (str).
+    chapters : callable
+        A chapter's file name (str) -> its title (str).
+    solutions : mapping or None
+        Exercise id -> (solution text, solution code); None: none.
+
+    Returns
+    -------
+    nbformat.NotebookNode
+        The master notebook (nbformat 4), cell ids ``NAME-000`` ...
+
+    Raises
+    ------
+    UsageError
+        On a bad name, no exercise, a solution code not ending with
+        the check line, or an Otter marker in an exercise.
     """
     if not re.fullmatch(r"[a-z][a-z0-9_]*", name):
         raise UsageError("name", f"an assignment name is lower-case letters, digits and _ (got {name!r})")
@@ -187,6 +266,19 @@ def master_notebook(name: str, title: str, exercises: Iterable[Exercise],
 def master_questions(master: Path) -> dict[str, tuple[str, int]]:
     """``{question: (exercise id, points)}`` of a master notebook, read from its cells.
 
+    Parameters
+    ----------
+    master : pathlib.Path
+        A master notebook, e.g. of :func:`master_notebook`.
+
+    Returns
+    -------
+    dict
+        Question name -> (exercise id, points), in the notebook's
+        order.
+
+    Examples
+    --------
     >>> questions = master_questions(MASTERS / "beyond_the_paper.ipynb")
     >>> sorted(questions.items())[0]
     ('q1', ('eigenvalue-mm', 1))
@@ -238,6 +330,27 @@ def assign(master: Path | str, out: Path | str, run_tests: bool = False) -> Rele
     """Run ``otter assign`` on a master notebook, writing ``out/student`` and ``out/autograder``.
 
     ``run_tests`` has Otter run every test on the solutions first (a few seconds more).
+
+    Parameters
+    ----------
+    master : pathlib.Path or str
+        The master notebook.
+    out : pathlib.Path or str
+        The folder Otter writes into.
+    run_tests : bool
+        Whether Otter runs the tests on the solutions.
+
+    Returns
+    -------
+    Release
+        The paths of the student notebook, the solutions notebook and
+        the autograder zip.
+
+    Raises
+    ------
+    UsageError
+        When ``master`` is not a file, or Otter did not write exactly
+        one autograder zip.
     """
     from otter.assign import main as otter_assign  # otter takes seconds to import: only when assigning
 
@@ -255,6 +368,13 @@ def assign(master: Path | str, out: Path | str, run_tests: bool = False) -> Rele
 def shipped() -> list[str]:
     """The assignments this package releases and grades: the names of the master notebooks it ships.
 
+    Returns
+    -------
+    list of str
+        The names (file stems), sorted.
+
+    Examples
+    --------
     >>> shipped()
     ['beyond_the_paper', 'the_paper']
     """
@@ -289,6 +409,24 @@ def release(name: str, outdir: Path | str) -> Handout:
     them on) on ``MASTERS/NAME.ipynb``.  ``outdir`` is made when missing; a file it would overwrite,
     an unknown ``name`` or a folder that cannot be written is a :class:`~graspstab.errors.UsageError`,
     raised before anything is written.
+
+    Parameters
+    ----------
+    name : str
+        A shipped assignment (:func:`shipped`).
+    outdir : pathlib.Path or str
+        The folder written into.
+
+    Returns
+    -------
+    Handout
+        The paths of ``OUTDIR/NAME.ipynb`` and
+        ``OUTDIR/NAME-autograder.zip``.
+
+    Raises
+    ------
+    UsageError
+        As above.
     """
     names = shipped()
     if name not in names:
@@ -320,6 +458,20 @@ def student_feedback(student: Path | str, question: str, **answers) -> str:
 
     Runs the question's public tests, as the student's notebook does (in a scratch folder, where
     Otter writes its log).
+
+    Parameters
+    ----------
+    student : pathlib.Path or str
+        The student notebook (of :func:`release` or :func:`assign`).
+    question : str
+        The question checked (``q1`` ...).
+    **answers : object
+        The student's namespace: answer variable -> value.
+
+    Returns
+    -------
+    str
+        What the check cell shows (the repr of Otter's result).
     """
     import otter  # otter takes seconds to import: only when a check is run
 
@@ -375,7 +527,28 @@ def scores_table(rows: list[dict], questions):
     """The table of scores: one row per submission (``{"submission": name, question: points, ...}``,
     optionally ``status`` and ``notes``), one column per question in the given order, ``total``, then
     ``status`` (``graded`` unless given: see :data:`graspstab.book.sandbox.STATUSES`) and ``notes``
-    (what happened, when anything did); a pandas DataFrame indexed by submission."""
+    (what happened, when anything did); a pandas DataFrame indexed by submission.
+
+    Parameters
+    ----------
+    rows : list of dict
+        One per submission: ``submission`` (its file name), each
+        question's points, and optionally ``status`` and ``notes``.
+    questions : iterable of str
+        The question names, in column order (a dict by name will do).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by submission; columns the questions, ``total`` (the
+        sum of the points), ``status`` and ``notes``.
+
+    Raises
+    ------
+    UsageError
+        When ``rows`` is not a list of dicts or ``questions`` not
+        names.
+    """
     if not isinstance(rows, list | tuple) or not all(isinstance(r, dict) for r in rows):
         raise UsageError("rows", f"must be a list of dicts, one a submission (got {describe(rows)})")
     if isinstance(questions, str) or not isinstance(questions, Iterable) or not all(
@@ -388,7 +561,18 @@ def scores_table(rows: list[dict], questions):
 
 
 def scores_csv(table) -> str:
-    """The CSV that ``grade --out`` writes: whole points without a decimal point."""
+    """The CSV that ``grade --out`` writes: whole points without a decimal point.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        A table of :func:`scores_table`.
+
+    Returns
+    -------
+    str
+        The CSV text, a header line and one line per submission.
+    """
     return table.to_csv(float_format="%g")
 
 
@@ -429,6 +613,39 @@ def grade_folder(folder: Path | str, out: Path | str | None = None, masters: Pat
     cell) and ``memory`` bytes, isolated by bwrap (``isolation``: ``auto``, ``bwrap`` or ``none``;
     ``warn`` gets the one-line warning when it runs unisolated).  ``note`` gets one line per
     submission that did not simply run to the end (its status and what happened).
+
+    Parameters
+    ----------
+    folder : pathlib.Path or str
+        The folder of submitted notebooks (.ipynb).
+    out : pathlib.Path or str or None
+        The CSV file written (None: none).
+    masters : pathlib.Path or str
+        The folder of master notebooks (default :data:`MASTERS`).
+    progress : callable or None
+        Gets one line (str) per submission graded.
+    note : callable or None
+        Gets one line (str) per submission with a status or notes.
+    timeout : float
+        Seconds a submission may run in all.
+    cell_timeout : float
+        Seconds a cell may run.
+    memory : int
+        Bytes a submission may use.
+    isolation : str
+        "auto", "bwrap" or "none".
+    warn : callable or None
+        Gets the warning (str) when submissions run unisolated.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The table of :func:`scores_table`, points per question.
+
+    Raises
+    ------
+    UsageError
+        As above.
     """
     folder, masters = Path(folder), Path(masters)
     sandbox.check_limits(timeout, cell_timeout, memory, isolation)
