@@ -64,6 +64,24 @@ _NO_NETWORK = ("ConnectionRefusedError", "Network is unreachable", "Temporary fa
 def parse_memory(text: str) -> int:
     """A memory size: bytes, or a number with K, M, G (powers of 1024), e.g. ``2G``, ``1536M``.
 
+    Parameters
+    ----------
+    text : str
+        The size, optionally followed by ``i`` and ``B`` (``2GiB``).
+
+    Returns
+    -------
+    int
+        Bytes, at least :data:`MIN_MEMORY`.
+
+    Raises
+    ------
+    UsageError
+        Naming ``--memory`` when the text is not a size or is below
+        1 GiB.
+
+    Examples
+    --------
     >>> parse_memory("2G"), parse_memory("1536M")
     (2147483648, 1610612736)
     >>> parse_memory("1073741824")
@@ -79,7 +97,24 @@ def parse_memory(text: str) -> int:
 
 
 def check_limits(timeout: float, cell_timeout: float, memory: int, isolation: str) -> None:
-    """Bad limits raise :class:`~graspstab.errors.UsageError` naming the option."""
+    """Bad limits raise :class:`~graspstab.errors.UsageError` naming the option.
+
+    Parameters
+    ----------
+    timeout : float
+        Seconds per submission, finite and > 0.
+    cell_timeout : float
+        Seconds per cell, finite and > 0.
+    memory : int
+        Bytes per process, at least :data:`MIN_MEMORY`.
+    isolation : str
+        One of :data:`ISOLATIONS`.
+
+    Raises
+    ------
+    UsageError
+        Naming the first bad option (``--timeout``, ...).
+    """
     for name, value in (("--timeout", timeout), ("--cell-timeout", cell_timeout)):
         if not (isinstance(value, int | float) and value == value and 0 < value < float("inf")):
             raise UsageError(name, f"must be a number of seconds > 0 (got {value})")
@@ -91,7 +126,20 @@ def check_limits(timeout: float, cell_timeout: float, memory: int, isolation: st
 
 # -- bubblewrap ----------------------------------------------------------------------------------
 def bwrap_prefix(scratch: Path, hide: list[Path] = ()) -> list[str]:
-    """The bwrap command line that runs a command with only ``scratch`` writable, ``hide`` hidden."""
+    """The bwrap command line that runs a command with only ``scratch`` writable, ``hide`` hidden.
+
+    Parameters
+    ----------
+    scratch : pathlib.Path
+        The one folder left writable, and the working directory.
+    hide : list of pathlib.Path
+        Folders replaced by empty read-only ones.
+
+    Returns
+    -------
+    list of str
+        The arguments, ending with ``--``: the command follows.
+    """
     cmd = ["bwrap", "--ro-bind", "/", "/", "--tmpfs", "/tmp", "--dev", "/dev", "--proc", "/proc",
            "--unshare-net", "--unshare-pid", "--unshare-ipc", "--unshare-uts", "--die-with-parent", "--new-session",
            "--cap-drop", "ALL"]  # run by root, bwrap keeps root's capabilities (mount, ...) unless told not to
@@ -101,7 +149,13 @@ def bwrap_prefix(scratch: Path, hide: list[Path] = ()) -> list[str]:
 
 
 def probe_bwrap() -> str | None:
-    """None when bwrap runs a trivial command here (read-only root, no network), else why not (one line)."""
+    """None when bwrap runs a trivial command here (read-only root, no network), else why not (one line).
+
+    Returns
+    -------
+    str or None
+        None when bwrap works, else the reason in one line.
+    """
     if shutil.which("bwrap") is None:
         return "bwrap (bubblewrap) is not installed"
     with tempfile.TemporaryDirectory(prefix="graspstab-probe-") as tmp:
@@ -125,6 +179,24 @@ def choose_isolation(isolation: str) -> tuple[str, str | None]:
     """The isolation to use (``bwrap`` or ``none``) and the warning to show, if any.
 
     ``bwrap`` when it is asked for and does not work is an error.
+
+    Parameters
+    ----------
+    isolation : str
+        One of :data:`ISOLATIONS`: "auto", "bwrap" or "none".
+
+    Returns
+    -------
+    mode : str
+        "bwrap" or "none".
+    warning : str or None
+        The one-line warning when submissions will run unisolated.
+
+    Raises
+    ------
+    UsageError
+        When ``isolation`` is unknown, or is "bwrap" and bwrap does
+        not work here.
     """
     if isolation not in ISOLATIONS:
         raise UsageError("--isolation", f"must be one of {', '.join(ISOLATIONS)} (got {isolation!r})")
@@ -168,7 +240,18 @@ class Outcome:
 
 
 def question_of_cells(nb) -> list[str | None]:
-    """The question each cell belongs to: that of the next ``grader.check("q")`` cell (None after the last)."""
+    """The question each cell belongs to: that of the next ``grader.check("q")`` cell (None after the last).
+
+    Parameters
+    ----------
+    nb : nbformat.NotebookNode
+        A student notebook.
+
+    Returns
+    -------
+    list of str or None
+        One entry per cell: its question's name, or None.
+    """
     owner: list[str | None] = [None] * len(nb.cells)
     pending = []
     for k, cell in enumerate(nb.cells):
@@ -188,6 +271,34 @@ def run_submission(notebook: bytes, filename: str, autograder: Path, points: dic
 
     ``isolation`` is ``bwrap`` or ``none`` (see :func:`choose_isolation`); ``points`` is
     ``{question: points}``.  Never raises for anything the submission does.
+
+    Parameters
+    ----------
+    notebook : bytes
+        The submitted notebook's content.
+    filename : str
+        The name it is graded under (the one its grader cell reads).
+    autograder : pathlib.Path
+        The assignment's autograder zip.
+    points : dict
+        Question name -> its points (float).
+    timeout : float
+        Seconds for the whole submission.
+    cell_timeout : float
+        Seconds per cell.
+    memory : int
+        Bytes of address space per process.
+    isolation : str
+        "bwrap" or "none".
+    hide : list of pathlib.Path
+        Folders bwrap hides from the submission (those the runner
+        does not need).
+
+    Returns
+    -------
+    Outcome
+        Its status (one of :data:`STATUSES`), points per question,
+        notes, and the seconds it took.
     """
     start = time.monotonic()
     with tempfile.TemporaryDirectory(prefix="graspstab-submission-") as tmp:
