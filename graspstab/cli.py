@@ -147,6 +147,13 @@ def _add_params(p: argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The parser of every command and its options (``graspstab --help``).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        Its usage errors print one line and exit with status 2.
+    """
     parser = _Parser(prog=PROG, description=(
         "Grasp stability of two objects with friction and frictionless contacts in 2-D: "
         "Hessian of the springs' energy, its eigenvalues, the paper's example, Table 1 and "
@@ -315,6 +322,23 @@ def _spread(text: str):
 
 
 def cmd_robustness(args) -> int:
+    """The ``robustness`` command: how likely a grasp file's grasp stays
+    stable when its fields are spread; prints the counts and the interval.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``graspstab robustness``: ``grasp``
+        (a path), ``spread`` (list of (field, (kind, a, b)), SI units),
+        ``samples`` and ``seed`` (int).
+
+    Returns
+    -------
+    int
+        The exit status, 0; bad input raises a
+        :class:`~graspstab.errors.GraspstabError`, which :func:`main`
+        turns into status 2 and one line on stderr.
+    """
     from .design import uncertainty as rb
 
     grasp = grasp_file.load_grasp(args.grasp)
@@ -341,6 +365,22 @@ def cmd_robustness(args) -> int:
 
 
 def cmd_analyze(args) -> int:
+    """The ``analyze`` command: a grasp file's Hessian (SI units: N/m,
+    N, N m), eigenvalues, gradient G (N, N m) and verdict, printed.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``graspstab analyze``: ``grasp``
+        (a path) and ``json`` (bool).
+
+    Returns
+    -------
+    int
+        The exit status, 0; bad input raises a
+        :class:`~graspstab.errors.GraspstabError`, which :func:`main`
+        turns into status 2 and one line on stderr.
+    """
     grasp = grasp_file.load_grasp(args.grasp)
     a = analyze(grasp)
     if not all(np.all(np.isfinite(x)) for x in (a.hessian, a.eigenvalues, a.gradient)):  # never printed as a result
@@ -376,11 +416,43 @@ PRINTED_DIGITS = 5e-7
 
 
 def cmd_example(args) -> int:
+    """The ``example`` command: the paper's example grasp printed as a
+    grasp file.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``graspstab example``: ``case``
+        (int), ``kappa_co`` (1/m), ``param`` (list of (name, value), SI
+        units) and ``inertia`` (bool).
+
+    Returns
+    -------
+    int
+        The exit status, 0; bad input raises a
+        :class:`~graspstab.errors.GraspstabError`, which :func:`main`
+        turns into status 2 and one line on stderr.
+    """
     print(grasp_file.dumps(paper.example_grasp(args.case, args.kappa_co, inertia=args.inertia, **dict(args.param))))
     return 0
 
 
 def cmd_table1(args) -> int:
+    """The ``table1`` command: Table 1 printed as markdown or CSV.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``graspstab table1``: ``format``
+        ("markdown" or "csv").
+
+    Returns
+    -------
+    int
+        The exit status, 0; bad input raises a
+        :class:`~graspstab.errors.GraspstabError`, which :func:`main`
+        turns into status 2 and one line on stderr.
+    """
     table = paper.table1()
     print(table.to_csv(index=False) if args.format == "csv" else table.to_markdown(index=False),
           end="" if args.format == "csv" else "\n")
@@ -388,6 +460,22 @@ def cmd_table1(args) -> int:
 
 
 def cmd_critical(args) -> int:
+    """The ``critical`` command: each case's critical kappa_co (1/m),
+    printed one line a case.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``graspstab critical``: ``lo`` and
+        ``hi`` (1/m) and ``param`` (list of (name, value), SI units).
+
+    Returns
+    -------
+    int
+        The exit status, 0; bad input raises a
+        :class:`~graspstab.errors.GraspstabError`, which :func:`main`
+        turns into status 2 and one line on stderr.
+    """
     params = dict(args.param)
     for case in paper.CASES:
         try:
@@ -421,6 +509,21 @@ def cmd_critical(args) -> int:
 
 
 def cmd_figures(args) -> int:
+    """The ``figures`` command: Figures 5-10 written, one file each.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``graspstab figures``: ``out``
+        (a folder), ``format`` (png, svg or pdf) and ``param``.
+
+    Returns
+    -------
+    int
+        The exit status, 0; bad input raises a
+        :class:`~graspstab.errors.GraspstabError`, which :func:`main`
+        turns into status 2 and one line on stderr.
+    """
     from .paper.figures import eigenvalue_figure  # matplotlib only when a figure is asked for
 
     out = Path(args.out)
@@ -470,6 +573,22 @@ def _save(fig, path: Path) -> None:
 
 
 def cmd_map(args) -> int:
+    """The ``map`` command: a stability map of a case written to a file.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``graspstab map``: ``case``,
+        ``x`` and ``y`` (axes, SI units), ``out`` (a path), ``measure``
+        and ``param``.
+
+    Returns
+    -------
+    int
+        The exit status, 0; bad input raises a
+        :class:`~graspstab.errors.GraspstabError`, which :func:`main`
+        turns into status 2 and one line on stderr.
+    """
     import matplotlib  # matplotlib only when a figure is asked for
 
     matplotlib.use("Agg")
@@ -499,6 +618,22 @@ def cmd_map(args) -> int:
 
 
 def cmd_release(args) -> int:
+    """The ``release`` command: a shipped assignment's student notebook
+    and autograder zip written (or, with ``--list``, their names).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``graspstab release``: ``assignment``,
+        ``outdir`` and ``list``.
+
+    Returns
+    -------
+    int
+        The exit status, 0; bad input raises a
+        :class:`~graspstab.errors.GraspstabError`, which :func:`main`
+        turns into status 2 and one line on stderr.
+    """
     try:
         import otter  # noqa: F401 - what release runs; only in graspstab[course]
 
@@ -521,6 +656,23 @@ def cmd_release(args) -> int:
 
 
 def cmd_grade(args) -> int:
+    """The ``grade`` command: a folder of submissions graded, the scores
+    written as CSV.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``graspstab grade``: ``submissions``,
+        ``out``, ``timeout`` and ``cell_timeout`` (s), ``memory``
+        (bytes) and ``isolation``.
+
+    Returns
+    -------
+    int
+        The exit status, 0; bad input raises a
+        :class:`~graspstab.errors.GraspstabError`, which :func:`main`
+        turns into status 2 and one line on stderr.
+    """
     from .book import grading  # the course tools (nbformat, yaml, otter): only for release and grade
 
     table = grading.grade_folder(args.submissions, args.out, progress=lambda line: print(line, flush=True),
@@ -534,6 +686,23 @@ def cmd_grade(args) -> int:
 
 
 def cmd_simulate(args) -> int:
+    """The ``simulate`` command: a grasp file's motion after a nudge,
+    summarised (or as JSON), optionally written as a GIF.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``graspstab simulate``: ``grasp``,
+        ``nudge`` (epsilon: m, m, rad, m (, m)), ``time`` (s), ``out``
+        and ``json``.
+
+    Returns
+    -------
+    int
+        The exit status, 0; bad input raises a
+        :class:`~graspstab.errors.GraspstabError`, which :func:`main`
+        turns into status 2 and one line on stderr.
+    """
     from . import dynamics  # scipy.integrate only for `simulate`
 
     out = Path(args.out) if args.out else None
@@ -580,6 +749,17 @@ def main(argv=None) -> int:
 
     numpy's floating-point warnings never reach stderr: every result printed is
     checked to be finite instead.  ``GRASPSTAB_TRACEBACK=1`` shows a bug's traceback.
+
+    Parameters
+    ----------
+    argv : list of str or None
+        The arguments after the program's name (None: ``sys.argv``).
+
+    Returns
+    -------
+    int
+        The exit status: 0 done, 2 bad input, an output that cannot
+        be written or a part not installed, 1 a bug in graspstab.
     """
     try:
         args = build_parser().parse_args(argv)
