@@ -459,7 +459,7 @@ def example_drawing(case: int = 2, kappa_co: float = 30.0, **overrides):
         The case of Table 1, 1 to 6.
     kappa_co : float
         The objects' curvature at their contact, 1/m.
-    **overrides : float
+    \\*\\*overrides : float
         Values of eq (35) to replace (SI units), as in
         :func:`graspstab.paper.example.example_grasp`.
 
@@ -562,7 +562,7 @@ def hand_drawing(case: int = 2, kappa_co: float = 30.0, **overrides):
         The case of Table 1, 1 to 6.
     kappa_co : float
         The objects' curvature at their contact, 1/m.
-    **overrides : float
+    \\*\\*overrides : float
         Values of eq (35) to replace (SI units).
 
     Returns
@@ -809,7 +809,7 @@ def box_drawing(case: int = 2, **overrides):
     ----------
     case : int
         A friction case of :data:`graspstab.design.boxes.BOX_CASES`.
-    **overrides : float
+    \\*\\*overrides : float
         Values of :data:`graspstab.design.boxes.BOX` to replace (SI
         units), floats.
 

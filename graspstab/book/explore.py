@@ -629,7 +629,7 @@ def map_readout(case: int = 2, x=MAP_X, y=MAP_Y, **overrides) -> Explorer:
         The map's axes, as in
         :func:`graspstab.design.maps.stability_map` (evenly spaced
         values, 2 or more each); SI units.
-    **overrides : float
+    \\*\\*overrides : float
         Fixed values of other parameters (SI units).
 
     Returns
@@ -677,7 +677,7 @@ def map_numbers(case: int = 2, points=((30.0, 0.9), (70.0, 0.9)), **overrides) -
     points : sequence of (float, float)
         (kappa_co in 1/m, phi in rad): each read at the nearest cell
         of :data:`MAP_X` x :data:`MAP_Y`.
-    **overrides : float
+    \\*\\*overrides : float
         Fixed values of other parameters (SI units).
 
     Returns

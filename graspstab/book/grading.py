@@ -465,7 +465,7 @@ def student_feedback(student: Path | str, question: str, **answers) -> str:
         The student notebook (of :func:`release` or :func:`assign`).
     question : str
         The question checked (``q1`` ...).
-    **answers : object
+    \\*\\*answers : object
         The student's namespace: answer variable -> value.
 
     Returns

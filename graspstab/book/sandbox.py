@@ -72,7 +72,7 @@ def parse_memory(text: str) -> int:
     Returns
     -------
     int
-        Bytes, at least :data:`MIN_MEMORY`.
+        Bytes, at least ``MIN_MEMORY``.
 
     Raises
     ------
@@ -106,9 +106,9 @@ def check_limits(timeout: float, cell_timeout: float, memory: int, isolation: st
     cell_timeout : float
         Seconds per cell, finite and > 0.
     memory : int
-        Bytes per process, at least :data:`MIN_MEMORY`.
+        Bytes per process, at least ``MIN_MEMORY``.
     isolation : str
-        One of :data:`ISOLATIONS`.
+        One of ``ISOLATIONS``.
 
     Raises
     ------
@@ -183,7 +183,7 @@ def choose_isolation(isolation: str) -> tuple[str, str | None]:
     Parameters
     ----------
     isolation : str
-        One of :data:`ISOLATIONS`: "auto", "bwrap" or "none".
+        One of ``ISOLATIONS``: "auto", "bwrap" or "none".
 
     Returns
     -------

@@ -63,7 +63,7 @@ def box_pair(case: int, **overrides) -> Grasp:
     ----------
     case : int
         The friction case, a key of :data:`BOX_CASES` (1 to 6).
-    **overrides : float
+    \\*\\*overrides : float
         Values of :data:`BOX` to replace, in SI units: ``a``, ``b`` and
         ``corner`` in m, ``kappa_co`` and ``kappa_f`` in 1/m, ``k`` in
         N/m, ``f_x`` in N.  ``kappa_co`` and ``kappa_f`` may also be
@@ -122,7 +122,7 @@ def box_table(**overrides):
 
     Parameters
     ----------
-    **overrides : float
+    \\*\\*overrides : float
         Values of :data:`BOX` to replace, as in :func:`box_pair` (one
         grasp per case: floats, not arrays).
 
@@ -161,7 +161,7 @@ def critical_crown(case: int, lo: float = 1.0, hi: float = 200.0, **overrides) -
         The friction case, a key of :data:`BOX_CASES`.
     lo, hi : float
         The range of kappa_co searched, 1/m.
-    **overrides : float
+    \\*\\*overrides : float
         Other values of :data:`BOX`, as in :func:`box_pair` (a given
         ``kappa_co`` is replaced by the values searched).
 
@@ -181,7 +181,7 @@ def box_outline(**overrides) -> np.ndarray:
 
     Parameters
     ----------
-    **overrides : float
+    \\*\\*overrides : float
         Values of :data:`BOX` to replace; ``a``, ``b`` and ``corner``
         (m) are used.
 

@@ -308,7 +308,7 @@ def stability_map(case: int, x="kappa_co", y="phi",
         One of :data:`MEASURES`: "eigenvalue" (the smallest eigenvalue
         of H), "unit-free" (the unit-free margin) or "verdict" (1 H
         positive definite, -1 not, 0 undecided in float64).
-    **overrides : float
+    \\*\\*overrides : float
         Fixed values of other parameters of :data:`PARAMETERS` (SI
         units), each one number; kappa_co must be an axis or one of
         them.
@@ -352,7 +352,7 @@ def boundary(case: int, x="kappa_co", y="phi", **overrides) -> np.ndarray:
     x, y : str or (str, array_like)
         The parameter searched along (x) and the one of the rows (y),
         as in :func:`stability_map`.
-    **overrides : float
+    \\*\\*overrides : float
         Fixed values of other parameters (SI units), as in
         :func:`stability_map`.
 
@@ -504,7 +504,7 @@ def map_data(case: int, x="kappa_co", y="phi", measure: str = "eigenvalue", with
     with_boundary : bool
         Whether to compute the boundary and the edges (they need
         root finding and contourpy); without, both are None.
-    **overrides : float
+    \\*\\*overrides : float
         Fixed values of other parameters (SI units), as in
         :func:`stability_map`.
 

@@ -54,7 +54,7 @@ def hessian_in_units(grasp: Grasp, metres_per_unit: float) -> np.ndarray:
     -------
     numpy.ndarray
         Shape ``(..., n, n)``, n = 5 or 4, in the order of
-        :func:`graspstab.core.hessians.hessian`; the energy U (J = N m)
+        :func:`graspstab.core.assembly.hessian`; the energy U (J = N m)
         per unit of each pair of coordinates: J/unit^2 for two lengths,
         J/unit for a length and alpha_3, N m for alpha_3 twice (with
         u = 1 m: N/m, N and N m).

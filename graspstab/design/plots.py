@@ -151,7 +151,7 @@ def map_figure(case: int, x="kappa_co", y="phi", measure: str = "eigenvalue", op
         :func:`graspstab.design.maps.stability_map`.
     optimum : Design or None
         A design to mark, as in :func:`figure_from`.
-    **overrides : float
+    \\*\\*overrides : float
         Fixed values of other parameters (SI units).
 
     Returns
@@ -177,7 +177,7 @@ def overview_figure(x="kappa_co", y="phi", points: int = 101, **overrides):
         default range at ``points`` points) or (name, values), SI units.
     points : int
         Points per axis given by its name alone.
-    **overrides : float
+    \\*\\*overrides : float
         Fixed values of other parameters (SI units), the same for the
         six cases.
 

@@ -286,7 +286,7 @@ def grasp_with(grasp: Grasp, **values) -> Grasp:
     ----------
     grasp : Grasp
         The grasp whose fields are set.
-    **values : array_like
+    \\*\\*values : array_like
         Field path (or paths joined by commas) -> the values, in the
         field's SI unit (m, 1/m, N/m, N, kg, kg m^2); the arrays
         broadcast together into the batch.

@@ -58,7 +58,8 @@ def with_inertia(grasp: Grasp, mass=0.05, moment=None, centre=None) -> Grasp:
     -------
     Grasp
         The same grasp (contacts, fingers, friction), each object with
-        an :class:`~graspstab.core.model.Inertia`.
+        an ``Inertia`` record
+        (:mod:`graspstab.core.model`).
 
     Examples
     --------

@@ -31,7 +31,8 @@ def modal_coordinates(motion: Motion) -> np.ndarray:
     -------
     numpy.ndarray
         Shape ``(k, n)``, m: row t the modal coordinates at
-        ``motion.t[t]``, column k the mode of :func:`modes` column k.
+        ``motion.t[t]``, column k the mode of
+        :func:`graspstab.dynamics.linear.modes` column k.
     """
     g = motion.grasp
     _, V = modes(g)
