@@ -43,16 +43,16 @@ def mass_matrix(grasp: Grasp, eps=None) -> np.ndarray:
     grasp : Grasp
         One grasp or a batch (batch shape ``b``), with inertia.
     eps : array_like or None
-        epsilon, shape ``(..., n)`` broadcasting with ``b``, n = 5
-        (eq 16) or 4 (eq 28); lengths in m, alpha_3 in rad.  None: at
-        rest, epsilon = 0.
+        epsilon, n = 5 (eq 16) or 4 (eq 28), lengths in m, alpha_3 in
+        rad: shape ``(n,)`` or ``(*b, n)`` (one grasp: any
+        ``(..., n)``).  None: at rest, epsilon = 0.
 
     Returns
     -------
     numpy.ndarray
-        Shape ``(*b', n, n)``, ``b'`` the broadcast of ``b`` and the
-        leading shape of ``eps``; symmetric positive definite, in kg,
-        kg m and kg m^2 as above.
+        Shape ``(*b, n, n)`` (one grasp: ``(..., n, n)``, the leading
+        shape of ``eps``); symmetric positive definite, in kg, kg m
+        and kg m^2 as above.
 
     Examples
     --------
@@ -143,13 +143,13 @@ def nudge_size(grasp: Grasp, eps) -> np.ndarray:
     grasp : Grasp
         One grasp or a batch (batch shape ``b``), with inertia.
     eps : array_like
-        epsilon, shape ``(..., n)`` broadcasting with ``b``; lengths in
-        m, alpha_3 in rad.
+        epsilon, shape ``(n,)`` or ``(*b, n)`` (one grasp: any
+        ``(..., n)``); lengths in m, alpha_3 in rad.
 
     Returns
     -------
     numpy.ndarray
-        Shape the broadcast of ``b`` and ``eps.shape[:-1]``, m.
+        Shape ``b`` (one grasp: the leading shape of ``eps``), m.
 
     Examples
     --------
