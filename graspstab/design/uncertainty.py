@@ -143,27 +143,40 @@ def robustness(make, spread: dict, samples: int = 10**6, seed: int = 0, schedule
     Parameters
     ----------
     make : callable
-        ``make(**params)`` returns a :class:`~graspstab.core.model.Grasp` holding a batch of one grasp per
-        sample, shape ``(n,)``, from arrays ``params[name]`` of shape ``(n,)``; for example
-        ``lambda **p: paper.example_grasp(2, **p)``. With a scheduler it must pickle (cloudpickle: a
-        lambda does).
+        ``make(**params)`` returns a :class:`~graspstab.core.model.Grasp`
+        holding a batch of one grasp per sample, shape ``(n,)``, from
+        arrays ``params[name]`` of shape ``(n,)``; for example
+        ``lambda **p: paper.example_grasp(2, **p)``. With a scheduler it
+        must pickle (cloudpickle: a lambda does).
     spread : dict
-        Parameter name -> ``("normal", mean, std)`` or ``("uniform", low, high)``, in the units ``make``
-        takes them in (SI for the paper's example: kappa_co in 1/m, f_x in N, k in N/m, phi in rad).
+        Parameter name -> ``("normal", mean, std)`` or
+        ``("uniform", low, high)``, in the units ``make`` takes them in
+        (SI for the paper's example: kappa_co in 1/m, f_x in N, k in
+        N/m, phi in rad).
     samples : int
         How many samples to draw (>= 1).
     seed : int
-        The seed (>= 0): the same seed gives the same samples and the same counts, however the run is cut.
+        The seed (>= 0): the same seed gives the same samples and the
+        same counts, however the run is cut.
     scheduler : dask.distributed.Client, optional
-        Run the tasks on that cluster (``client.map``); None runs them here, one after the other.
+        Run the tasks on that cluster (``client.map``); None runs them
+        here, one after the other.
     chunk : int
-        Samples per task, a multiple of :data:`BLOCK`: the memory one task holds (about 2 kB per sample
-        for the paper's example) and the unit a scheduler distributes. It changes no number.
+        Samples per task, a multiple of :data:`BLOCK`: the memory one
+        task holds (about 2 kB per sample for the paper's example) and
+        the unit a scheduler distributes. It changes no number.
 
     Returns
     -------
     Robustness
-        The probability, its 95% interval and the counts.
+        The probability (a fraction, 0 to 1), its 95% interval and the
+        counts.
+
+    Raises
+    ------
+    UsageError
+        Naming the argument (``spread``, ``make``, ``samples``,
+        ``seed``, ``chunk``, ``scheduler``) that is not of that form.
     """
     items = _spread_items(spread)
     if not callable(make):

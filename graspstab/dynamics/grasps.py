@@ -102,17 +102,25 @@ def balanced(grasp: Grasp, min_force: float = 0.2, max_force: float = 5.0, scale
     grasp : Grasp
         A single grasp (no batch).
     min_force : float
-        N: the least pressing force t found that still counts (else None).
+        N: the least pressing force t found that still counts (else
+        None).
     max_force : float
         N: the bound on every force component.
     scale : float
-        The forces sought are nearest ``scale`` times the grasp's own (dimensionless).
+        The forces sought are nearest ``scale`` times the grasp's own
+        (dimensionless).
 
     Returns
     -------
     Grasp or None
-        The grasp with the new fingertip forces f_ij (N, eq 5), in equilibrium and with condition
-        (20) at every sliding fingertip; None when no such forces press with ``min_force``.
+        The grasp with the new fingertip forces f_ij (N, eq 5), in
+        equilibrium and with condition (20) at every sliding fingertip;
+        None when no such forces press with ``min_force``.
+
+    Raises
+    ------
+    GraspError
+        When ``grasp`` is a batch.
     """
 
     if grasp.batch_shape != ():
