@@ -20,25 +20,9 @@ import graspstab
 
 #: Modules whose docstrings are still being written (each leaves this set when it is done).
 PENDING: set[str] = {
-    "graspstab.book.animation",
-    "graspstab.book.drawing",
-    "graspstab.book.exercises",
-    "graspstab.book.explore",
-    "graspstab.book.grading",
-    "graspstab.book.report",
-    "graspstab.book.sandbox",
-    "graspstab.cli",
-    "graspstab.design.boxes",
-    "graspstab.design.margin",
-    "graspstab.design.maps",
-    "graspstab.design.plots",
     "graspstab.design.search",
-    "graspstab.design.uncertainty",
-    "graspstab.dynamics.grasps",
-    "graspstab.dynamics.linear",
     "graspstab.dynamics.mechanics",
     "graspstab.dynamics.motion",
-    "graspstab.dynamics.spectra",
 }
 
 SECTION = re.compile(r"^\s*(?P<title>[A-Z][A-Za-z ]+)\n\s*-{3,}\s*$", re.M)

@@ -143,27 +143,40 @@ def robustness(make, spread: dict, samples: int = 10**6, seed: int = 0, schedule
     Parameters
     ----------
     make : callable
-        ``make(**params)`` returns a :class:`~graspstab.core.model.Grasp` holding a batch of one grasp per
-        sample, shape ``(n,)``, from arrays ``params[name]`` of shape ``(n,)``; for example
-        ``lambda **p: paper.example_grasp(2, **p)``. With a scheduler it must pickle (cloudpickle: a
-        lambda does).
+        ``make(**params)`` returns a :class:`~graspstab.core.model.Grasp`
+        holding a batch of one grasp per sample, shape ``(n,)``, from
+        arrays ``params[name]`` of shape ``(n,)``; for example
+        ``lambda **p: paper.example_grasp(2, **p)``. With a scheduler it
+        must pickle (cloudpickle: a lambda does).
     spread : dict
-        Parameter name -> ``("normal", mean, std)`` or ``("uniform", low, high)``, in the units ``make``
-        takes them in (SI for the paper's example: kappa_co in 1/m, f_x in N, k in N/m, phi in rad).
+        Parameter name -> ``("normal", mean, std)`` or
+        ``("uniform", low, high)``, in the units ``make`` takes them in
+        (SI for the paper's example: kappa_co in 1/m, f_x in N, k in
+        N/m, phi in rad).
     samples : int
         How many samples to draw (>= 1).
     seed : int
-        The seed (>= 0): the same seed gives the same samples and the same counts, however the run is cut.
+        The seed (>= 0): the same seed gives the same samples and the
+        same counts, however the run is cut.
     scheduler : dask.distributed.Client, optional
-        Run the tasks on that cluster (``client.map``); None runs them here, one after the other.
+        Run the tasks on that cluster (``client.map``); None runs them
+        here, one after the other.
     chunk : int
-        Samples per task, a multiple of :data:`BLOCK`: the memory one task holds (about 2 kB per sample
-        for the paper's example) and the unit a scheduler distributes. It changes no number.
+        Samples per task, a multiple of :data:`BLOCK`: the memory one
+        task holds (about 2 kB per sample for the paper's example) and
+        the unit a scheduler distributes. It changes no number.
 
     Returns
     -------
     Robustness
-        The probability, its 95% interval and the counts.
+        The probability (a fraction, 0 to 1), its 95% interval and the
+        counts.
+
+    Raises
+    ------
+    UsageError
+        Naming the argument (``spread``, ``make``, ``samples``,
+        ``seed``, ``chunk``, ``scheduler``) that is not of that form.
     """
     items = _spread_items(spread)
     if not callable(make):
@@ -205,6 +218,24 @@ def field_path(path: str) -> tuple:
     """A grasp-file field such as ``objects[0].fingers[1].stiffness[0]`` as its parts
     (``("objects", 0, "fingers", 1, "stiffness", 0)``); UsageError when it is not of that form.
 
+    Parameters
+    ----------
+    path : str
+        A field of the grasp file: names joined by dots, indices in
+        brackets.
+
+    Returns
+    -------
+    tuple of str and int
+        The names (str) and indices (int), in order.
+
+    Raises
+    ------
+    UsageError
+        When ``path`` is not a str, is empty or is not of that form.
+
+    Examples
+    --------
     >>> field_path("objects[1].contact.curvature")
     ('objects', 1, 'contact', 'curvature')
     """
@@ -264,6 +295,28 @@ def grasp_with(grasp: Grasp, **values) -> Grasp:
     alone, breaks equilibrium (the fingers no longer balance): such samples are unstable, counted as
     ``not_in_equilibrium``.
 
+    Parameters
+    ----------
+    grasp : Grasp
+        The grasp whose fields are set.
+    \\*\\*values : array_like
+        Field path (or paths joined by commas) -> the values, in the
+        field's SI unit (m, 1/m, N/m, N, kg, kg m^2); the arrays
+        broadcast together into the batch.
+
+    Returns
+    -------
+    Grasp
+        ``grasp`` with those fields replaced, batch shape the
+        broadcast of the arrays' shapes with the grasp's own.
+
+    Raises
+    ------
+    UsageError
+        When a key is not a field holding one number of the grasp.
+
+    Examples
+    --------
     >>> from graspstab import paper
     >>> field = {"objects[0].contact.curvature": np.array([30.0, 60.0])}
     >>> g = grasp_with(paper.example_grasp(2, 30.0), **field)
@@ -281,6 +334,24 @@ def draw(spread: dict, samples: int, seed: int = 0) -> dict:
     """The parameter values :func:`robustness` draws for ``spread``, ``samples`` and ``seed``:
     {name: array (samples,)}, sample j the same number as in any run with that seed.
 
+    Parameters
+    ----------
+    spread : dict
+        Parameter name -> ``("normal", mean, std)`` or
+        ``("uniform", low, high)``, as in :func:`robustness`.
+    samples : int
+        How many samples (>= 1).
+    seed : int
+        The seed (>= 0).
+
+    Returns
+    -------
+    dict
+        Name -> numpy.ndarray of shape ``(samples,)``, in the units of
+        the spread.
+
+    Examples
+    --------
     >>> spread = {"kappa_co": ("normal", 53.4, 0.534)}
     >>> k = draw(spread, 5, seed=0)["kappa_co"]
     >>> k.shape
@@ -296,7 +367,21 @@ def draw(spread: dict, samples: int, seed: int = 0) -> dict:
 
 
 def check_fields(grasp: Grasp, names) -> None:
-    """UsageError naming the first of ``names`` that is not one number of ``grasp`` (see :func:`field_path`)."""
+    """UsageError naming the first of ``names`` that is not one number of ``grasp`` (see :func:`field_path`).
+
+    Parameters
+    ----------
+    grasp : Grasp
+        The grasp the fields belong to.
+    names : iterable of str
+        Field paths, or paths joined by commas (as the keys of
+        :func:`grasp_with`).
+
+    Raises
+    ------
+    UsageError
+        Naming the first path that is not a field holding one number.
+    """
     for key in names:
         for path in (p.strip() for p in key.split(",")):
             try:
