@@ -179,6 +179,65 @@ def test_batch_and_single_grasp_paths_agree():
         assert_allclose(together[k], alone, rtol=1e-12, atol=1e-12 * np.max(np.abs(alone)))
 
 
+def test_fast_accelerations_are_the_reference_accelerations_to_rounding(random_equilibria):
+    """System.accelerations_fast (simulate's form) is System.accelerations: the paper's six cases
+    (objects sliding and rolling, fingers with and without friction) and random grasps of several
+    fingers, at random states with nonzero velocities; each from a fresh System (the same Newton start)."""
+    rng = np.random.default_rng(21)
+    grasps = [example(c) for c in range(1, 7)] + random_equilibria
+    kinds = {(g.n_coordinates, f.friction) for g in grasps for _, _, f in g.fingers}
+    assert kinds == {(5, True), (5, False), (4, True), (4, False)}
+    assert max(len(g.fingers) for g in grasps) > 4
+    for g in grasps:
+        n = g.n_coordinates
+        for _ in range(4):
+            q = (rng.normal(size=n) * SCALE[:n]).tolist()
+            qd = (rng.normal(size=n) * SCALE[:n] * 30).tolist()
+            reference = System(g).accelerations(q, qd)[0]
+            fast = System(g).accelerations_fast(q + qd)
+            assert_allclose(fast, reference, rtol=1e-15, atol=1e-15 * np.max(np.abs(reference)))
+
+
+def test_forces_from_the_fast_forms_by_products_are_the_reference_forces(random_equilibria):
+    """forces(q, qd, solved=solved_at(state)) reuses accelerations_fast's work and gives forces(q, qd)."""
+    rng = np.random.default_rng(22)
+    for g in [example(c) for c in (2, 4, 6)] + random_equilibria[:3]:
+        n = g.n_coordinates
+        q = (rng.normal(size=n) * SCALE[:n]).tolist()
+        qd = (rng.normal(size=n) * SCALE[:n] * 30).tolist()
+        reference = System(g).forces(q, qd)
+        fast = System(g)
+        fast.accelerations_fast(q + qd)
+        solved = fast.solved_at(q + qd)  # the same state: no second evaluation
+        assert fast.last_solved[0] == q + qd
+        found = fast.forces(q, qd, solved=solved)
+        for key in ("finger_normal", "finger_tangential", "object_normal", "object_tangential", "qdd"):
+            scale = np.max(np.abs(reference[key]))
+            assert_allclose(found[key], reference[key], rtol=1e-15, atol=1e-15 * scale, err_msg=key)
+
+
+def test_simulate_with_the_fast_form_follows_the_reference_equations(monkeypatch):
+    """A run of simulate against one whose right-hand side and events are System.accelerations and
+    System.forces (the reference): the same samples to rounding, sliding and rolling objects."""
+    for case, nudge in ((2, [3e-4, -1e-4, 2e-3, 1e-4, -2e-4]), (5, [3e-4, -1e-4, 2e-3, 1e-4])):
+        g = example(case)
+        fast = dynamics.simulate(g, nudge, 0.05, velocity=[1e-3] * len(nudge))
+        with monkeypatch.context() as patch:
+            n = g.n_coordinates
+            patch.setattr(System, "accelerations_fast",
+                          lambda self, state, n=n: self.accelerations(state[:n], state[n:])[0].tolist())
+            patch.setattr(System, "solved_at", lambda self, state, n=n: self.accelerations(state[:n], state[n:]))
+            reference = dynamics.simulate(g, nudge, 0.05, velocity=[1e-3] * len(nudge))
+        assert fast.evaluations == reference.evaluations
+        assert_allclose(fast.q, reference.q, rtol=0, atol=1e-13 * np.max(np.abs(reference.q)))
+        assert_allclose(fast.object_normal_force, reference.object_normal_force, rtol=1e-13)
+
+
+def test_fast_accelerations_are_for_one_grasp():
+    with pytest.raises(GraspstabError, match="one grasp"):
+        System(example(2)).take(np.zeros(2, int)).accelerations_fast([0.0] * 10)
+
+
 def test_mass_matrix_of_a_batch_of_any_shape_is_the_mass_matrix_of_each_grasp():
     g = paper.example_grasp(2, np.array([[20.0, 30.0, 40.0], [25.0, 35.0, 45.0]]), inertia=True)
     eps = np.random.default_rng(4).normal(size=(2, 3, 5)) * SCALE

@@ -44,6 +44,7 @@ third law and the balance of moments.
 from __future__ import annotations
 
 import copy
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -51,7 +52,7 @@ import numpy as np
 from ..core.frames import grasp_frames
 from ..core.hessians import hessian
 from ..core.model import Grasp
-from ..errors import GraspError
+from ..errors import GraspError, UsageError
 from ..exact.energy import (  # eq (17)'s fast form, unwrapped: no argument checks per step
     BETA_ITERATIONS,  # noqa: F401 - importable from here, where it was defined
     BETA_TOL,  # noqa: F401 - importable from here, where it was defined
@@ -225,8 +226,10 @@ class System:
     def _restack(self):
         self.beta_guess = [0.0] * len(self.fingers)  # the last sliding betas: Newton's start
         self.stack_guess = 0.0
+        self.last_solved = None  # accelerations_fast's last state and by-products (see there)
         if self.source is None:
             self.stack = None
+            self._fast_constants()
             return
         fs = self.fingers
         stacked = {name: np.stack([getattr(fp, name) for fp in fs], -1) for name in _ARRAY_FIELDS}
@@ -519,8 +522,205 @@ class System:
         qdd = _as_vector(solve_mass(self._to_eps_matrix(self._mass_alpha(jac)), rhs))
         return qdd, (jac, convs, states, forces, cfg)
 
+    # -- the integrator's fast form of accelerations, for one grasp ------------------------------
+    def _fast_constants(self):
+        """What :meth:`accelerations_fast` reads, as Python numbers, once per System.
+
+        The fingers in runs of the same object, in their order (the sums keep it), each
+        finger's numbers in one tuple.
+        """
+        runs = []
+        for k, fp in enumerate(self.fingers):
+            numbers = (k, bool(fp.rolling), fp.r, fp.r.conjugate(), fp.p, fp.f, fp.kp, fp.km, fp.pf, fp.rho, fp.rp)
+            if runs and runs[-1][0] == fp.on:
+                runs[-1][1].append(numbers)
+            else:
+                runs.append((fp.on, [numbers]))
+        self._fast = (tuple((i, tuple(group)) for i, group in runs), self.c, self.d, self.kappa, self.mass,
+                      self.moment, self.mass[0] + self.mass[1])
+
+    def accelerations_fast(self, state) -> list:
+        """eps_ddot at one state of one grasp: the integrator's fast form of :meth:`accelerations`.
+
+        The one implementation of the equations of motion is :meth:`accelerations` (with
+        :meth:`springs`, :meth:`gradient_alpha`, :meth:`jacobians`, ``_mass_alpha`` and
+        :func:`solve_mass`), written once for one grasp and for a batch.  This second form exists
+        for :func:`graspstab.dynamics.simulate`, which evaluates it some 7000 times a simulated
+        second: the same equations, term by term in the same order, on Python numbers in one
+        function (the constants of each finger read once per System, no lists of lists, the
+        mass matrix's two translations eliminated and the rest, 3 x 3 or 2 x 2, solved by
+        L D L^T written out).  The sliding fingertips' beta is the one fast form of eq (17.a),
+        ``_sliding_beta_fast``, started from the last one (as :meth:`springs` does).  It keeps
+        what :meth:`forces` needs in ``last_solved``, so that the contact forces at the same
+        state cost no second evaluation (:meth:`solved_at`).  tests/test_dynamics.py checks it
+        against :meth:`accelerations` on the paper's six cases and on random grasps, rolling
+        and sliding, at nonzero velocities.
+
+        Parameters
+        ----------
+        state : list of 2 n float
+            epsilon (n = 5: m, m, rad, m, m of eq 16; n = 4: eq 28) then eps_dot (per s).
+
+        Returns
+        -------
+        list of n float
+            eps_ddot, per s^2 (m/s^2, rad/s^2).
+        """
+        if self.source is not None:
+            raise UsageError("state", "accelerations_fast is for one grasp; a batch takes accelerations")
+        runs, (c0, c1), (d0, d1), (k0, k1), (m0, m1), (I0, I1), mt = self._fast
+        n = self.n
+        if n == 5:
+            a1, a2, a3, a4, a5, v1, v2, v3, v4, v5 = state
+        else:
+            a1, a2, a3, a4, v1, v2, v3, v4 = state
+            a5, v5 = -a4, -v4
+        # eq (6.b): the turns, and the rotations as exp(i theta) - 1
+        z0 = a3 + k0 * a4
+        z1 = a3 + k1 * a5
+        h = math.sin(0.5 * a3)
+        e3m1 = complex(-2.0 * h * h, math.sin(a3))
+        h = math.sin(0.5 * z0)
+        ez0m1 = complex(-2.0 * h * h, math.sin(z0))
+        h = math.sin(0.5 * z1)
+        ez1m1 = complex(-2.0 * h * h, math.sin(z1))
+        e3, ez0, ez1 = 1.0 + e3m1, 1.0 + ez0m1, 1.0 + ez1m1
+        a = a1 + 1j * a2
+        # the fingertips: eqs (6.a), (11.a), (13), beta of (21) or (17.a), and dU/dalpha
+        sin = math.sin
+        guesses = self.beta_guess
+        total, g3 = 0.0, 0.0
+        gs = [0.0, 0.0]
+        states, forces = [], []
+        for i, group in runs:
+            if i == 0:
+                at, em, e, zi, ec, ki = a - e3m1 * c0, ez0m1, ez0, z0, (e3 * c0).conjugate(), k0
+            else:
+                at, em, e, zi, ec, ki = a - e3m1 * c1, ez1m1, ez1, z1, (e3 * c1).conjugate(), k1
+            g = gs[i]
+            for k, rolling, r, rconj, p, f, kp, km, pf, rho, rp in group:
+                moved = at + em * p  # (6.a) and (11.a)
+                dxc = rconj * moved  # (11.a): R^T [...]
+                base = f + kp * dxc + km * dxc.conjugate()  # K (x0 + dxc)
+                if rolling:
+                    beta = rho * zi  # (21)
+                else:
+                    guess = guesses[k]
+                    beta = guesses[k] = _sliding_beta_fast(pf, kp, km, base, guess if type(guess) is float else 0.0)
+                h = sin(0.5 * beta)
+                ebm1 = complex(-2.0 * h * h, sin(beta))
+                u = pf * ebm1
+                w = base + kp * u + km * u.conjugate()
+                ew = (1.0 + ebm1).conjugate() * w
+                wc = r * w  # the spring's force in Sigma_c axes
+                g_zeta = ((e * p).conjugate() * wc).imag + rp * ew.imag  # + (dU/dbeta)(dbeta/dzeta), eq (21)
+                states.append((beta, ebm1, moved, dxc + u, w, ew))
+                forces.append(wc)
+                total = total + wc
+                g3 = g3 + (g_zeta - (ec * wc).imag)
+                g = g + ki * g_zeta
+            gs[i] = g
+        gs0, gs1 = gs
+        # the objects' Jacobians (eq 6) and the velocity terms (dJ_i/dt) alpha_dot
+        Rc0, Rc1 = e3 * c0, e3 * c1
+        Rd0, Rd1 = ez0 * d0, ez1 * d1
+        iRd0, iRd1 = 1j * Rd0, 1j * Rd1
+        J02, J12 = iRd0 - 1j * Rc0, iRd1 - 1j * Rc1
+        J03, J14 = k0 * iRd0, k1 * iRd1
+        zd0, zd1 = v3 + k0 * v4, v3 + k1 * v5
+        vv = v3 * v3
+        conv0 = Rc0 * vv - Rd0 * (zd0 * zd0)
+        conv1 = Rc1 * vv - Rd1 * (zd1 * zd1)
+        mc0, mc1 = m0 * conv0, m1 * conv1
+        r1 = -(total.real + (mc0.real + mc1.real))
+        r2 = -(total.imag + (mc0.imag + mc1.imag))
+        r3 = -(g3 + ((J02.conjugate() * mc0).real + (J12.conjugate() * mc1).real))
+        r4 = -(gs0 + (J03.conjugate() * mc0).real)
+        r5 = -(gs1 + (J14.conjugate() * mc1).real)
+        # M in alpha (_mass_alpha)
+        M02 = m0 * J02.real + m1 * J12.real
+        M12 = m0 * J02.imag + m1 * J12.imag
+        M22 = m0 * (J02.conjugate() * J02).real + m1 * (J12.conjugate() * J12).real + I0 + I1
+        M33 = m0 * (J03.conjugate() * J03).real + I0 * k0 * k0
+        M44 = m1 * (J14.conjugate() * J14).real + I1 * k1 * k1
+        M23 = m0 * (J02.conjugate() * J03).real + I0 * k0
+        M24 = m1 * (J12.conjugate() * J14).real + I1 * k1
+        M03, M13 = m0 * J03.real, m0 * J03.imag
+        M04, M14 = m1 * J14.real, m1 * J14.imag
+        # solve_mass: the translations eliminated (M_11 = M_22 = mt, M_12 = 0), then L D L^T
+        if n == 5:
+            S22 = M22 - (M02 * M02 + M12 * M12) / mt
+            S32 = M23 - (M03 * M02 + M13 * M12) / mt
+            S42 = M24 - (M04 * M02 + M14 * M12) / mt
+            S33 = M33 - (M03 * M03 + M13 * M13) / mt
+            S43 = 0.0 - (M04 * M03 + M14 * M13) / mt
+            S44 = M44 - (M04 * M04 + M14 * M14) / mt
+            b2 = r3 - (M02 * r1 + M12 * r2) / mt
+            b3 = r4 - (M03 * r1 + M13 * r2) / mt
+            b4 = r5 - (M04 * r1 + M14 * r2) / mt
+            D0 = S22
+            L10 = S32 / D0
+            L20 = S42 / D0
+            D1 = S33 - L10 * L10 * D0
+            L21 = (S43 - L20 * L10 * D0) / D1
+            D2 = S44 - (L20 * L20 * D0 + L21 * L21 * D1)
+            w1 = b3 - L10 * b2
+            w2 = b4 - (L20 * b2 + L21 * w1)
+            y2 = w2 / D2
+            y1 = w1 / D1 - L21 * y2
+            y0 = b2 / D0 - (L10 * y1 + L20 * y2)
+            x0 = (r1 - (M02 * y0 + M03 * y1 + M04 * y2)) / mt
+            x1 = (r2 - (M12 * y0 + M13 * y1 + M14 * y2)) / mt
+            qdd = [x0, x1, y0, y1, y2]
+        else:  # the rolling objects: A M A^T and A (rhs) of eq (29), alpha_5 = -alpha_4
+            N03, N13, N23, N33 = M03 - M04, M13 - M14, M23 - M24, M33 + M44
+            r4 = r4 - r5
+            S22 = M22 - (M02 * M02 + M12 * M12) / mt
+            S32 = N23 - (N03 * M02 + N13 * M12) / mt
+            S33 = N33 - (N03 * N03 + N13 * N13) / mt
+            b2 = r3 - (M02 * r1 + M12 * r2) / mt
+            b3 = r4 - (N03 * r1 + N13 * r2) / mt
+            D0 = S22
+            L10 = S32 / D0
+            D1 = S33 - L10 * L10 * D0
+            w1 = b3 - L10 * b2
+            y1 = w1 / D1
+            y0 = b2 / D0 - L10 * y1
+            x0 = (r1 - (M02 * y0 + N03 * y1)) / mt
+            x1 = (r2 - (M12 * y0 + N13 * y1)) / mt
+            qdd = [x0, x1, y0, y1]
+        self.last_solved = (state, ([a1, a2, a3, a4, a5], (z0, z1), e3m1, (ez0m1, ez1m1), states, forces,
+                                    (J02, J03, Rc0, Rd0), (J12, J14, Rc1, Rd1), (conv0, conv1), qdd))
+        return qdd
+
+    def solved_at(self, state):
+        """What :meth:`forces` needs at ``state``: :meth:`accelerations_fast`'s, reused when it was last there.
+
+        Parameters
+        ----------
+        state : list of 2 n float
+            epsilon then eps_dot, as for :meth:`accelerations_fast`.
+
+        Returns
+        -------
+        tuple
+            (eps_ddot as a list of n float, then the Jacobians, the velocity terms, the
+            fingertip states, the fingers' forces and the configuration), as
+            :meth:`accelerations` returns them.
+        """
+        last = self.last_solved
+        if last is None or last[0] != state:
+            self.accelerations_fast(state)
+            last = self.last_solved
+        alpha, zeta, e3m1, ezm1, states, forces, (J02, J03, Rc0, Rd0), (J12, J14, Rc1, Rd1), convs, qdd = last[1]
+        k0, k1 = self.kappa
+        jac = [([1.0, 1j, J02, J03, 0.0], [0.0, 0.0, 1.0, k0, 0.0], Rc0, Rd0),
+               ([1.0, 1j, J12, 0.0, J14], [0.0, 0.0, 1.0, 0.0, k1], Rc1, Rd1)]
+        cfg = Configuration(alpha, zeta, e3m1, ezm1)  # alpha: all 5 (eq 27 when they roll)
+        return qdd, (jac, list(convs), [FingerState(*s) for s in states], forces, cfg)
+
     # -- the contact forces ----------------------------------------------------------------------
-    def forces(self, q, qd) -> dict:
+    def forces(self, q, qd, solved=None) -> dict:
         """The contact forces the motion needs at (q, qd), N.
 
         ``finger_normal`` (list per finger): each fingertip's pressing force along its current
@@ -532,8 +732,8 @@ class System:
         object i's Newton equation m_i x_gi'' = (its fingers' forces) + (the other object's) gives the
         force between the objects, from either object (a test checks Newton's third law).
         """
-        qdd, (jac, convs, states, wc, cfg) = self.accelerations(q, qd)
-        add = self.alpha([qdd[..., k] for k in range(self.n)])
+        qdd, (jac, convs, states, wc, cfg) = self.accelerations(q, qd) if solved is None else solved
+        add = self.alpha(qdd if isinstance(qdd, list) else [qdd[..., k] for k in range(self.n)])
         _, push = self._finger_forces(wc)  # the fingers' force on each object
         on_object, acc = [], []
         for i, (J, _, _, _) in enumerate(jac):

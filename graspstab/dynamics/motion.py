@@ -59,27 +59,42 @@ class Violation(NamedTuple):
     what: str  # in words, naming the contact
 
 
-def _margins(system: System, forces: dict, scale: float, friction_coefficient):
-    """(code, what, margin) per assumption: each margin > 0 while it holds, in units of the force scale."""
-    out = [(1, "the objects would separate: the normal force between them reaches 0 N",
-            forces["object_normal"] / scale)]
-    for fp, fn in zip(system.fingers, forces["finger_normal"], strict=True):
-        out.append((2, f"finger {fp.name} would lift off: its normal force reaches 0 N", fn / scale))
-    curvatures = system.second_derivative_in_beta(forces["states"])
-    for fp, h in zip(system.fingers, curvatures, strict=True):
-        if not fp.rolling:
-            out.append((3, f"sliding finger {fp.name} would leave the minimum of its spring's energy along the "
-                        "surface (eq 17.b)", h / (fp.pf * fp.pf * (fp.kp + abs(fp.km)))))
+def _assumptions(system: System, friction_coefficient) -> list:
+    """(code, what) of each assumption the motion checks, in the order of :func:`_margin_values`."""
+    out = [(1, "the objects would separate: the normal force between them reaches 0 N")]
+    out += [(2, f"finger {fp.name} would lift off: its normal force reaches 0 N") for fp in system.fingers]
+    out += [(3, f"sliding finger {fp.name} would leave the minimum of its spring's energy along the "
+             "surface (eq 17.b)") for fp in system.fingers if not fp.rolling]
     if friction_coefficient is not None:
         mu = friction_coefficient
-        for fp, fn, ft in zip(system.fingers, forces["finger_normal"], forces["finger_tangential"], strict=True):
-            if fp.rolling:
-                out.append((4, f"finger {fp.name} would slip: |f_t| / f_n reaches mu = {mu:g}",
-                            (mu * fn - abs(ft)) / scale))
+        out += [(4, f"finger {fp.name} would slip: |f_t| / f_n reaches mu = {mu:g}")
+                for fp in system.fingers if fp.rolling]
         if system.n == 4:
-            out.append((4, f"the objects would slip on each other: |f_t| / f_n reaches mu = {mu:g}",
-                        (mu * forces["object_normal"] - abs(forces["object_tangential"])) / scale))
+            out.append((4, f"the objects would slip on each other: |f_t| / f_n reaches mu = {mu:g}"))
     return out
+
+
+def _margin_values(system: System, forces: dict, scale, friction_coefficient) -> list:
+    """Each assumption's margin, > 0 while it holds, in units of the force scale (numbers or arrays)."""
+    out = [forces["object_normal"] / scale]
+    out += [fn / scale for fn in forces["finger_normal"]]
+    curvatures = system.second_derivative_in_beta(forces["states"])
+    out += [h / (fp.pf * fp.pf * (fp.kp + abs(fp.km))) for fp, h in zip(system.fingers, curvatures, strict=True)
+            if not fp.rolling]
+    if friction_coefficient is not None:
+        mu = friction_coefficient
+        out += [(mu * fn - abs(ft)) / scale for fp, fn, ft in
+                zip(system.fingers, forces["finger_normal"], forces["finger_tangential"], strict=True) if fp.rolling]
+        if system.n == 4:
+            out.append((mu * forces["object_normal"] - abs(forces["object_tangential"])) / scale)
+    return out
+
+
+def _margins(system: System, forces: dict, scale, friction_coefficient):
+    """(code, what, margin) per assumption: each margin > 0 while it holds, in units of the force scale."""
+    return [(code, what, value) for (code, what), value in
+            zip(_assumptions(system, friction_coefficient),
+                _margin_values(system, forces, scale, friction_coefficient), strict=True)]
 
 
 def _force_scale(system: System):
@@ -316,16 +331,22 @@ def simulate(grasp: Grasp, nudge, t_end: float, *, velocity=None, samples: int |
     atol = _tolerances(system, M0, size, w_max, rtol)
     scale = _force_scale(system)
 
-    def rhs(t, y):
-        qdd = system.accelerations(y[:n].tolist(), y[n:].tolist())[0]
-        return np.concatenate([y[n:], qdd])
+    def rhs(t, y):  # the fast form of System.accelerations (tested against it)
+        state = y.tolist()
+        return np.array(state[n:] + system.accelerations_fast(state))
+
+    assumptions = _assumptions(system, friction_coefficient)
+
+    def values(y):  # the forces at the state the last right-hand side saw cost no second evaluation
+        state = y.tolist()
+        forces = system.forces(state[:n], state[n:], solved=system.solved_at(state))
+        return _margin_values(system, forces, scale, friction_coefficient)
 
     def margins(y):
-        q, qd = y[:n].tolist(), y[n:].tolist()
-        return _margins(system, system.forces(q, qd), scale, friction_coefficient)
+        return [(code, what, v) for (code, what), v in zip(assumptions, values(y), strict=True)]
 
     def event(t, y):
-        return min(m for _, _, m in margins(y))
+        return min(values(y))
 
     event.terminal = True
     event.direction = -1

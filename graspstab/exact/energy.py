@@ -116,18 +116,16 @@ def _sliding_beta_fast(pf, kp, km, base, beta, tol=BETA_TOL, iterations=BETA_ITE
     check it against :func:`sliding_beta` at random states.
     """
     scalar = _is_scalar(beta)
+    sin, cos = (math.sin, math.cos) if scalar else (np.sin, np.cos)
     for _ in range(iterations):
-        if scalar:
-            sh, ch = math.sin(0.5 * beta), math.cos(0.5 * beta)
-        else:
-            sh, ch = np.sin(0.5 * beta), np.cos(0.5 * beta)
+        sh, ch = sin(0.5 * beta), cos(0.5 * beta)
         sb = 2.0 * sh * ch
         ebm1 = -2.0 * sh * sh + 1j * sb  # exp(i beta) - 1
         u = pf * ebm1
         ew = (1.0 + ebm1).conjugate() * (base + kp * u + km * u.conjugate())
         step = ew.imag / (pf * (kp - km * (1.0 - 2.0 * sb * sb)) - ew.real)  # g / h, both divided by pf
         beta = beta - step
-        if _largest(step) <= tol:
+        if (abs(step) if scalar else _largest(step)) <= tol:
             break
     return beta
 
