@@ -13,8 +13,8 @@ loaded machine slows both alike; the load average is printed before and after. R
 6. ``python -m graspstab analyze FILE`` as a whole process against ``python -c "import numpy,
    scipy.linalg, jsonschema"`` (wall time of the processes);
 7. ``design.most_stable`` on the design chapter's three problems (seconds, no anchor);
-8. ``dynamics.simulate`` of 1 s of case 2: its time per right-hand side evaluated, against one 5 x 5
-   ``eigvalsh``.
+8. ``dynamics.simulate`` of 1 s of case 2 (everything it does, the events included) per right-hand
+   side evaluated, against one 5 x 5 ``eigvalsh`` (interleaved with as many eigvalsh calls).
 
     python benchmarks/bench_paths.py [--repeat 5] [--n 1000]
 """
@@ -152,13 +152,17 @@ def main(argv=None):
     g8 = paper.example_grasp(2, 30.0, inertia=True)
     nudge = np.zeros(g8.n_coordinates)
     nudge[0] = 1e-4
-    dynamics.simulate(g8, nudge, 0.01)  # warm up
-    t0 = time.perf_counter()
-    m = dynamics.simulate(g8, nudge, 1.0)
-    sim = time.perf_counter() - t0
-    per_rhs = sim / max(m.evaluations, 1)
-    rows[8] = (per_rhs / eig1, f"simulate 1 s: {sim:.3f} s, {m.evaluations} right-hand sides, "
-               f"{per_rhs * 1e6:.0f} us each")
+    m = dynamics.simulate(g8, nudge, 1.0)  # warm up, and the number of right-hand sides (the same every run)
+    count = m.evaluations
+
+    def eigvalsh_per_rhs():  # as many 5 x 5 eigvalsh as simulate evaluates right-hand sides
+        for _ in range(count):
+            np.linalg.eigvalsh(H1)
+
+    t = interleaved({"simulate": lambda: dynamics.simulate(g8, nudge, 1.0), "eigvalsh": eigvalsh_per_rhs},
+                    args.repeat)
+    rows[8] = (t["simulate"] / t["eigvalsh"], f"simulate 1 s: {t['simulate']:.3f} s, {count} right-hand sides, "
+               f"{t['simulate'] / count * 1e6:.0f} us each (eigvalsh {t['eigvalsh'] / count * 1e6:.1f} us)")
 
     print(f"{'row':>3}  {'ratio':>8}  {'goal':>6}  met   details")
     for k in sorted(rows):

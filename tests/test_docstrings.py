@@ -46,8 +46,6 @@ PENDING: set[str] = {
     "graspstab.design.uncertainty",
     "graspstab.dynamics.grasps",
     "graspstab.dynamics.linear",
-    "graspstab.dynamics.mechanics",
-    "graspstab.dynamics.motion",
     "graspstab.dynamics.spectra",
     "graspstab.errors",
     "graspstab.exact.displacement",

@@ -64,19 +64,50 @@ from ..exact.energy import (  # eq (17)'s fast form, unwrapped: no argument chec
 
 
 def as_complex(v):
-    """Plane vectors (..., 2) as complex numbers x + iy."""
+    """Plane vectors as complex numbers x + iy.
+
+    Parameters
+    ----------
+    v : array_like, shape (..., 2)
+        Plane vectors (any unit).
+
+    Returns
+    -------
+    numpy.ndarray, shape (...)
+        complex, x + iy.
+    """
     v = np.asarray(v, float)
     return v[..., 0] + 1j * v[..., 1]
 
 
 def as_vector(z) -> np.ndarray:
-    """Complex numbers as plane vectors (..., 2)."""
+    """Complex numbers as plane vectors: the inverse of :func:`as_complex`.
+
+    Parameters
+    ----------
+    z : array_like, shape (...)
+        complex, x + iy.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 2)
+        (x, y).
+    """
     z = np.asarray(z)
     return np.stack([z.real, z.imag], -1)
 
 
 def check_dynamics_grasp(grasp: Grasp) -> None:
-    """Raise GraspError unless the grasp has what the motion needs: inertia, and round contacts only."""
+    """Raise GraspError unless the grasp has what the motion needs.
+
+    That is each object's inertia, round contacts only (no curvature 0)
+    and at least one finger.
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A grasp or a batch of them.
+    """
     for i, obj in enumerate(grasp.objects):
         if obj.inertia is None:
             raise GraspError(
@@ -247,7 +278,20 @@ class System:
         self.stack = Stack(fp, fc, fkappa, sel1, flag)
 
     def take(self, index) -> System:
-        """A batch system of the members ``index`` (an int array; a single grasp's numbers are repeated)."""
+        """A batch system of the members ``index``.
+
+        A single grasp's numbers are repeated, a batch's picked.
+
+        Parameters
+        ----------
+        index : array_like of int, shape (B,)
+            Members of this system's flattened batch (0 for one grasp).
+
+        Returns
+        -------
+        System
+            A batch of B members (``source`` maps each to the grasp's batch).
+        """
         index = np.asarray(index, int).ravel()
 
         def pick(x):
@@ -264,26 +308,80 @@ class System:
         return out
 
     def hessians(self) -> np.ndarray:
-        """H of eq (24) or (29) at rest for each member, (n, n) for one grasp, (B, n, n) for a batch."""
+        """H of eq (24) or (29) at rest for each member.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n, n) or (B, n, n)
+            The units of :func:`graspstab.core.assembly.hessian`
+            (N/m, N, N m); (n, n) for one grasp, (B, n, n) for a batch.
+        """
         H = hessian(self.grasp)
         return H if self.source is None else H.reshape((-1, self.n, self.n))[self.source]
 
     # -- coordinates ---------------------------------------------------------------------------
     def alpha(self, q) -> list:
-        """alpha of eq (16) from epsilon: eq (27) when the objects roll."""
+        """alpha of eq (16) from epsilon: eq (27) when the objects roll.
+
+        Parameters
+        ----------
+        q : sequence of n float or numpy.ndarray
+            epsilon (or its rate): n = 5 is alpha itself; n = 4 (eq 28)
+            gets alpha_5 = -alpha_4.
+
+        Returns
+        -------
+        list of 5 float or numpy.ndarray
+            alpha_1 .. alpha_5: m, m, rad, m, m.
+        """
         q = list(q)
         return q if self.n == 5 else q + [-q[3]]
 
     def to_epsilon(self, g_alpha: list) -> list:
-        """A gradient in alpha (5) as one in epsilon: A g (eq 29)."""
+        """A gradient in alpha as one in epsilon: A g (eq 29).
+
+        Parameters
+        ----------
+        g_alpha : list of 5 float or numpy.ndarray
+            d/dalpha_1 .. d/dalpha_5 (N, N, N m, N, N).
+
+        Returns
+        -------
+        list of n float or numpy.ndarray
+            d/deps: unchanged for n = 5, the last two combined for n = 4.
+        """
         return g_alpha if self.n == 5 else g_alpha[:3] + [g_alpha[3] - g_alpha[4]]
 
     def turns(self, alpha):
-        """zeta_i = delta zeta_coi of eq (6.b), for both objects."""
+        """zeta_i = delta zeta_coi of eq (6.b), for both objects.
+
+        Parameters
+        ----------
+        alpha : sequence of 5 float or numpy.ndarray
+            alpha of eq (16) (or its rate).
+
+        Returns
+        -------
+        tuple of 2 float or numpy.ndarray
+            zeta_1, zeta_2, rad (or rad/s).
+        """
         return (alpha[2] + self.kappa[0] * alpha[3], alpha[2] + self.kappa[1] * alpha[4])
 
     def configuration(self, q) -> Configuration:
-        """alpha, the objects' turns and the rotations of eq (6) at epsilon = q."""
+        """alpha, the objects' turns and the rotations of eq (6) at epsilon = q.
+
+        Parameters
+        ----------
+        q : sequence of n float or numpy.ndarray
+            epsilon (n = 5: m, m, rad, m, m of eq 16; n = 4: eq 28); for a
+            batch each entry an array whose last axis is the batch.
+
+        Returns
+        -------
+        Configuration
+            alpha, zeta, exp(i alpha_3) - 1, exp(i zeta_i) - 1 (and, for a
+            batch, the stacked quantities of each finger's object).
+        """
         alpha = self.alpha(q)
         zeta = self.turns(alpha)
         cfg = Configuration(alpha, zeta, _expm1i(alpha[2]), (_expm1i(zeta[0]), _expm1i(zeta[1])))
@@ -299,9 +397,25 @@ class System:
 
     # -- the potential, eqs (6), (11), (13), (15), (17.a), (21) -------------------------------------
     def springs(self, q, cfg: Configuration | None = None):
-        """Every fingertip at configuration q: eqs (6.a), (11.a), (13), with beta of (21) or (17.a).
+        """Every fingertip at configuration q: eqs (6.a), (11.a), (13), (21), (17.a).
 
-        A list of :class:`FingerState` per finger; for a batch one FingerState of arrays (..., B, F).
+        beta follows eq (21) at a rolling fingertip; at a sliding one it is
+        the stationary point of eq (17.a), by Newton's method from the last
+        beta found.
+
+        Parameters
+        ----------
+        q : sequence of n float or numpy.ndarray
+            epsilon (n = 5: m, m, rad, m, m of eq 16; n = 4: eq 28); for a
+            batch each entry an array whose last axis is the batch.
+        cfg : Configuration, optional
+            :meth:`configuration` at q (computed when not given).
+
+        Returns
+        -------
+        list of FingerState or FingerState
+            One per finger for one grasp; for a batch one FingerState of
+            arrays (..., B, F).
         """
         cfg = self.configuration(q) if cfg is None else cfg
         if self.stack is not None:
@@ -327,13 +441,37 @@ class System:
         return states
 
     def finger_states(self, states) -> list[FingerState]:
-        """The states of :meth:`springs` as one FingerState per finger (a batch's stack split)."""
+        """The states of :meth:`springs` as one FingerState per finger.
+
+        Parameters
+        ----------
+        states : list of FingerState or FingerState
+            What :meth:`springs` returns.
+
+        Returns
+        -------
+        list of FingerState
+            One per finger (a batch's stack split on its last axis).
+        """
         if self.stack is None:
             return states
         return [FingerState(*(np.asarray(x)[..., k] for x in states)) for k in range(len(self.fingers))]
 
     def second_derivative_in_beta(self, states) -> list:
-        """d^2 U_ij / dbeta^2 at each fingertip, J/rad^2: > 0 is eq (17.b) (condition 20 at rest)."""
+        """d^2 U_ij / dbeta^2 at each fingertip: > 0 is eq (17.b).
+
+        At rest it is condition (20).
+
+        Parameters
+        ----------
+        states : list of FingerState or FingerState
+            What :meth:`springs` returns.
+
+        Returns
+        -------
+        list of float or numpy.ndarray
+            One per finger, J/rad^2.
+        """
         return [_beta_curvature(fp.pf, fp.kp, fp.km, s.ew, s.beta)
                 for fp, s in zip(self.fingers, self.finger_states(states), strict=True)]
 
@@ -382,12 +520,30 @@ class System:
                    for fp in self.fingers)
 
     def gradient_alpha(self, q, states=None, cfg: Configuration | None = None):
-        """dU/dalpha (5 components) and each finger's force in Sigma_c axes, R w (complex).
+        """dU/dalpha and each finger's force in Sigma_c axes, R w.
 
-        dU/dalpha = sum_ij (d delta x_fij / dalpha)^T w_ij.  A rolling fingertip's beta follows
-        eq (21), so its beta derivative counts; a sliding one's does not, since dU_ij/dbeta = 0
-        there (eq 17.a: the envelope theorem).  The forces are a list per finger (for a batch,
-        an array (..., B, F)).
+        dU/dalpha = sum_ij (d delta x_fij / dalpha)^T w_ij.  A rolling
+        fingertip's beta follows eq (21), so its beta derivative counts; a
+        sliding one's does not, since dU_ij/dbeta = 0 there (eq 17.a: the
+        envelope theorem).
+
+        Parameters
+        ----------
+        q : sequence of n float or numpy.ndarray
+            epsilon (n = 5: m, m, rad, m, m of eq 16; n = 4: eq 28); for a
+            batch each entry an array whose last axis is the batch.
+        states : list of FingerState or FingerState, optional
+            :meth:`springs` at q (computed when not given).
+        cfg : Configuration, optional
+            :meth:`configuration` at q (computed when not given).
+
+        Returns
+        -------
+        gradient : list of 5 float or numpy.ndarray
+            dU/dalpha_1 .. dU/dalpha_5: N, N, N m, N, N.
+        forces : list of complex or numpy.ndarray
+            R w per finger, N, complex in Sigma_c (for a batch one array
+            (..., B, F)).
         """
         cfg = self.configuration(q) if cfg is None else cfg
         states = self.springs(q, cfg) if states is None else states
@@ -413,7 +569,21 @@ class System:
         return [total.real, total.imag, g3, gs[0], gs[1]], forces
 
     def gradient(self, q, states=None) -> list:
-        """dU/deps at q (n components: N, N, N m, N, N): the exact gradient of :meth:`potential`."""
+        """dU/deps at q: the exact gradient of :meth:`potential_fast`.
+
+        Parameters
+        ----------
+        q : sequence of n float or numpy.ndarray
+            epsilon (n = 5: m, m, rad, m, m of eq 16; n = 4: eq 28); for a
+            batch each entry an array whose last axis is the batch.
+        states : list of FingerState or FingerState, optional
+            :meth:`springs` at q (computed when not given).
+
+        Returns
+        -------
+        list of n float or numpy.ndarray
+            N, N, N m, N (, N).
+        """
         return self.to_epsilon(self.gradient_alpha(q, states)[0])
 
     def _finger_forces(self, forces):
@@ -428,7 +598,21 @@ class System:
 
     # -- the kinetic energy -----------------------------------------------------------------------
     def poses(self, q):
-        """The objects' centres of mass x_gi (complex, Sigma_c, m) and turns zeta_i (rad) at q."""
+        """The objects' centres of mass and turns at q.
+
+        Parameters
+        ----------
+        q : sequence of n float or numpy.ndarray
+            epsilon (n = 5: m, m, rad, m, m of eq 16; n = 4: eq 28); for a
+            batch each entry an array whose last axis is the batch.
+
+        Returns
+        -------
+        x : tuple of 2 complex or numpy.ndarray
+            x_g1, x_g2 in Sigma_c, m (complex x + iy).
+        zeta : tuple of 2 float or numpy.ndarray
+            zeta_1, zeta_2, rad.
+        """
         alpha = self.alpha(q)
         zeta = self.turns(alpha)
         a = alpha[0] + 1j * alpha[1]
@@ -437,7 +621,21 @@ class System:
         return x, zeta
 
     def jacobians(self, cfg: Configuration):
-        """Per object: J_i = d x_gi / d alpha (5, complex), z_i = d zeta_i / d alpha (5), Rot(a3) c_i, Rot(zeta) d_i."""
+        """Per object: the Jacobians of its centre of mass and of its turn.
+
+        Parameters
+        ----------
+        cfg : Configuration
+            :meth:`configuration` at the configuration wanted.
+
+        Returns
+        -------
+        list of 2 tuple
+            Per object (J_i, z_i, Rot(alpha_3) c_coi, Rot(zeta_i) d_i):
+            J_i = d x_gi / d alpha, 5 complex (m per m, m per rad);
+            z_i = d zeta_i / d alpha, 5 numbers (rad per m, rad per rad);
+            the two rotated vectors complex, m.
+        """
         e3 = 1.0 + cfg.e3m1
         out = []
         for i in (0, 1):
@@ -486,11 +684,38 @@ class System:
         return [[r[0], r[1], r[2], r[3] - r[4]] for r in rows]
 
     def mass_matrix(self, q) -> np.ndarray:
-        """M(eps), shape (..., n, n): T = 1/2 eps_dot^T M eps_dot (kg for lengths, kg m^2 for alpha_3)."""
+        """M(eps): T = 1/2 eps_dot^T M eps_dot.
+
+        Parameters
+        ----------
+        q : sequence of n float or numpy.ndarray
+            epsilon (n = 5: m, m, rad, m, m of eq 16; n = 4: eq 28); for a
+            batch each entry an array whose last axis is the batch.
+
+        Returns
+        -------
+        numpy.ndarray, shape (..., n, n)
+            kg for the lengths, kg m for length and angle, kg m^2 for
+            alpha_3.
+        """
         return _as_matrix(self._to_eps_matrix(self._mass_alpha(self.jacobians(self.configuration(q)))))
 
     def kinetic(self, q, qd):
-        """T = 1/2 eps_dot^T M(eps) eps_dot, J."""
+        """The objects' kinetic energy T = 1/2 eps_dot^T M(eps) eps_dot.
+
+        Parameters
+        ----------
+        q : sequence of n float or numpy.ndarray
+            epsilon (n = 5: m, m, rad, m, m of eq 16; n = 4: eq 28); for a
+            batch each entry an array whose last axis is the batch.
+        qd : sequence of n float or numpy.ndarray
+            eps_dot, the same shapes (m/s, rad/s).
+
+        Returns
+        -------
+        float or numpy.ndarray, shape (...)
+            T, J.
+        """
         ad = self.alpha(qd)
         jac = self.jacobians(self.configuration(q))
         T = 0.0
@@ -501,7 +726,31 @@ class System:
         return T
 
     def accelerations(self, q, qd, states=None):
-        """eps_ddot from Lagrange's equations at (q, qd), shape (..., n); also what the forces need."""
+        """eps_ddot from Lagrange's equations at (q, qd): the reference form.
+
+        M(eps) eps_ddot = -dU/deps - sum_i m_i J_i^T (dJ_i/dt eps_dot), for
+        one grasp or a batch (:meth:`accelerations_fast` is simulate's form
+        of it for one grasp).
+
+        Parameters
+        ----------
+        q : sequence of n float or numpy.ndarray
+            epsilon (n = 5: m, m, rad, m, m of eq 16; n = 4: eq 28); for a
+            batch each entry an array whose last axis is the batch.
+        qd : sequence of n float or numpy.ndarray
+            eps_dot, the same shapes (m/s, rad/s).
+        states : list of FingerState or FingerState, optional
+            :meth:`springs` at q (computed when not given).
+
+        Returns
+        -------
+        qdd : numpy.ndarray, shape (..., n)
+            eps_ddot, m/s^2 and rad/s^2.
+        solved : tuple
+            What :meth:`forces` needs: the Jacobians, the velocity terms
+            (dJ_i/dt) alpha_dot, the fingertip states, the fingers' forces
+            and the configuration.
+        """
         cfg = self.configuration(q)
         states = self.springs(q, cfg) if states is None else states
         grad, forces = self.gradient_alpha(q, states, cfg)
@@ -519,12 +768,12 @@ class System:
             inertial[0] = inertial[0] + mc.real
             inertial[1] = inertial[1] + mc.imag
         rhs = self.to_epsilon([-(g + c) for g, c in zip(grad, inertial, strict=True)])
-        qdd = _as_vector(solve_mass(self._to_eps_matrix(self._mass_alpha(jac)), rhs))
+        qdd = _as_vector(_solve_mass(self._to_eps_matrix(self._mass_alpha(jac)), rhs))
         return qdd, (jac, convs, states, forces, cfg)
 
     # -- the integrator's fast form of accelerations, for one grasp ------------------------------
     def _fast_constants(self):
-        """What :meth:`accelerations_fast` reads, as Python numbers, once per System.
+        """What :meth:`accelerations_fast` reads, as numbers, once per System.
 
         The fingers in runs of the same object, in their order (the sums keep it), each
         finger's numbers in one tuple.
@@ -540,31 +789,36 @@ class System:
                       self.moment, self.mass[0] + self.mass[1])
 
     def accelerations_fast(self, state) -> list:
-        """eps_ddot at one state of one grasp: the integrator's fast form of :meth:`accelerations`.
+        """eps_ddot at one state of one grasp: simulate's fast form of accelerations.
 
-        The one implementation of the equations of motion is :meth:`accelerations` (with
-        :meth:`springs`, :meth:`gradient_alpha`, :meth:`jacobians`, ``_mass_alpha`` and
-        :func:`solve_mass`), written once for one grasp and for a batch.  This second form exists
-        for :func:`graspstab.dynamics.simulate`, which evaluates it some 7000 times a simulated
-        second: the same equations, term by term in the same order, on Python numbers in one
-        function (the constants of each finger read once per System, no lists of lists, the
-        mass matrix's two translations eliminated and the rest, 3 x 3 or 2 x 2, solved by
-        L D L^T written out).  The sliding fingertips' beta is the one fast form of eq (17.a),
-        ``_sliding_beta_fast``, started from the last one (as :meth:`springs` does).  It keeps
-        what :meth:`forces` needs in ``last_solved``, so that the contact forces at the same
-        state cost no second evaluation (:meth:`solved_at`).  tests/test_dynamics.py checks it
-        against :meth:`accelerations` on the paper's six cases and on random grasps, rolling
-        and sliding, at nonzero velocities.
+        The one implementation of the equations of motion is
+        :meth:`accelerations` (with :meth:`springs`, :meth:`gradient_alpha`,
+        :meth:`jacobians`, ``_mass_alpha`` and :func:`solve_mass`), written
+        once for one grasp and for a batch.  This second form exists for
+        :func:`graspstab.dynamics.motion.simulate`, which evaluates it some 7000
+        times per simulated second: the same equations, term by term in
+        the same order, on Python numbers in one function (each finger's
+        constants read once per System, no lists of lists, the mass
+        matrix's two translations eliminated and the rest, 3 x 3 or 2 x 2,
+        solved by L D L^T written out).  A sliding fingertip's beta comes
+        from the one fast form of eq (17.a), ``_sliding_beta_fast``,
+        started from the last one (as :meth:`springs` does).  What
+        :meth:`forces` needs is kept in ``last_solved``, so that the
+        contact forces at the same state cost no second evaluation
+        (:meth:`solved_at`).  tests/test_dynamics.py checks it against
+        :meth:`accelerations` on the paper's six cases and on random
+        grasps, rolling and sliding, at nonzero velocities.
 
         Parameters
         ----------
         state : list of 2 n float
-            epsilon (n = 5: m, m, rad, m, m of eq 16; n = 4: eq 28) then eps_dot (per s).
+            epsilon (n = 5: m, m, rad, m, m of eq 16; n = 4: eq 28), then
+            eps_dot (m/s, rad/s).
 
         Returns
         -------
         list of n float
-            eps_ddot, per s^2 (m/s^2, rad/s^2).
+            eps_ddot, m/s^2 and rad/s^2.
         """
         if self.source is not None:
             raise UsageError("state", "accelerations_fast is for one grasp; a batch takes accelerations")
@@ -694,7 +948,11 @@ class System:
         return qdd
 
     def solved_at(self, state):
-        """What :meth:`forces` needs at ``state``: :meth:`accelerations_fast`'s, reused when it was last there.
+        """What :meth:`forces` needs at ``state``, from accelerations_fast.
+
+        The by-products of the last :meth:`accelerations_fast` when it was
+        at this very state (as the integrator's event is, right after the
+        step's last right-hand side), else of a new evaluation.
 
         Parameters
         ----------
@@ -704,9 +962,9 @@ class System:
         Returns
         -------
         tuple
-            (eps_ddot as a list of n float, then the Jacobians, the velocity terms, the
-            fingertip states, the fingers' forces and the configuration), as
-            :meth:`accelerations` returns them.
+            (eps_ddot as a list of n float, then the Jacobians, the
+            velocity terms, the fingertip states, the fingers' forces and
+            the configuration), as :meth:`accelerations` returns them.
         """
         last = self.last_solved
         if last is None or last[0] != state:
@@ -723,14 +981,37 @@ class System:
     def forces(self, q, qd, solved=None) -> dict:
         """The contact forces the motion needs at (q, qd), N.
 
-        ``finger_normal`` (list per finger): each fingertip's pressing force along its current
-        normal Rot(beta) u_1 (must stay > 0); ``finger_tangential``: along Rot(beta) u_2 (0 at a
-        sliding fingertip, eq 17.a); ``object_normal``: the compression between the objects along
-        Rot(alpha_3) u_1 (must stay > 0); ``object_tangential``: the friction force there (0 when
-        they slide); ``on_object``: the force of the other object on each object (complex,
-        Sigma_c).  The fingertips are massless, so each passes its spring's force on to its object;
-        object i's Newton equation m_i x_gi'' = (its fingers' forces) + (the other object's) gives the
-        force between the objects, from either object (a test checks Newton's third law).
+        ``finger_normal`` (list per finger): each fingertip's pressing force
+        along its current normal Rot(beta) u_1 (must stay > 0);
+        ``finger_tangential``: along Rot(beta) u_2 (0 at a sliding
+        fingertip, eq 17.a); ``object_normal``: the compression between the
+        objects along Rot(alpha_3) u_1 (must stay > 0);
+        ``object_tangential``: the friction force there (0 when they slide);
+        ``on_object``: the force of the other object on each object
+        (complex, Sigma_c).  The fingertips are massless, so each passes its
+        spring's force on to its object; object i's Newton equation
+        m_i x_gi'' = (its fingers' forces) + (the other object's) gives the
+        force between the objects, from either object (a test checks
+        Newton's third law).
+
+        Parameters
+        ----------
+        q : sequence of n float or numpy.ndarray
+            epsilon (n = 5: m, m, rad, m, m of eq 16; n = 4: eq 28); for a
+            batch each entry an array whose last axis is the batch.
+        qd : sequence of n float or numpy.ndarray
+            eps_dot, the same shapes (m/s, rad/s).
+        solved : tuple, optional
+            (qdd, by-products) at (q, qd), as :meth:`accelerations` or
+            :meth:`solved_at` return them (computed when not given).
+
+        Returns
+        -------
+        dict
+            ``finger_normal``, ``finger_tangential`` (lists per finger, N),
+            ``object_normal``, ``object_tangential`` (N), ``on_object`` and
+            ``by_fingers`` (per object, complex, N), ``acc`` (x_gi'', complex,
+            m/s^2), ``qdd`` (eps_ddot) and ``states`` (the fingertips).
         """
         qdd, (jac, convs, states, wc, cfg) = self.accelerations(q, qd) if solved is None else solved
         add = self.alpha(qdd if isinstance(qdd, list) else [qdd[..., k] for k in range(self.n)])
@@ -748,10 +1029,26 @@ class System:
                 "by_fingers": push, "acc": acc, "qdd": qdd, "states": states}
 
     def contact_points(self, q, states=None):
-        """Each fingertip's contact point in Sigma_c and the object's outward normal there (complex).
+        """Each fingertip's contact point and the object's outward normal there.
 
-        The contact is on the object's circle at finger j, in the direction beta from its initial
-        normal: (Sigma_cij after the motion) + kappa_cij^{-1} R Rot(beta) u_1 (eqs 2, 13).
+        The contact is on the object's circle at finger j, in the direction
+        beta from its initial normal: (Sigma_cij after the motion) +
+        kappa_cij^{-1} R Rot(beta) u_1 (eqs 2, 13).
+
+        Parameters
+        ----------
+        q : sequence of n float or numpy.ndarray
+            epsilon (n = 5: m, m, rad, m, m of eq 16; n = 4: eq 28); for a
+            batch each entry an array whose last axis is the batch.
+        states : list of FingerState or FingerState, optional
+            :meth:`springs` at q (computed when not given).
+
+        Returns
+        -------
+        points : list of complex or numpy.ndarray
+            Per finger, in Sigma_c, m (complex x + iy).
+        normals : list of complex or numpy.ndarray
+            Per finger, unit, complex.
         """
         states = self.finger_states(self.springs(q) if states is None else states)
         points, normals = [], []
@@ -764,11 +1061,25 @@ class System:
 
 
 def solve_mass(M: list, b: list) -> list:
-    """x with M x = b for a mass matrix M (nested lists of numbers or arrays) and b (a list).
+    """x with M x = b for a mass matrix M.
 
-    In both parameterisations M_11 = M_22 = m_1 + m_2 and M_12 = 0 (alpha_1, alpha_2 translate
-    both objects alike), so the two translations are eliminated first (a Schur complement); the
-    rest, symmetric positive definite, is solved by LDL^T elimination.
+    In both parameterisations M_11 = M_22 = m_1 + m_2 and M_12 = 0
+    (alpha_1, alpha_2 translate both objects alike), so the two
+    translations are eliminated first (a Schur complement); the rest,
+    symmetric positive definite, is solved by L D L^T elimination.
+
+    Parameters
+    ----------
+    M : list of n lists of n float or numpy.ndarray
+        The mass matrix (:meth:`System.mass_matrix`'s entries), kg,
+        kg m, kg m^2.
+    b : list of n float or numpy.ndarray
+        The generalized forces, N and N m.
+
+    Returns
+    -------
+    list of n float or numpy.ndarray
+        x, m/s^2 and rad/s^2.
     """
     n = len(b)
     mt = M[0][0]
@@ -791,6 +1102,9 @@ def solve_mass(M: list, b: list) -> list:
     x0 = (b[0] - sum(M[0][j + 2] * y[j] for j in range(m))) / mt
     x1 = (b[1] - sum(M[1][j + 2] * y[j] for j in range(m))) / mt
     return [x0, x1] + y
+
+
+_solve_mass = solve_mass  # as defined: the right-hand sides call it without check_module's argument checks
 
 
 def _as_matrix(M: list) -> np.ndarray:

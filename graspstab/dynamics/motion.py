@@ -185,7 +185,19 @@ class Motion:
         return nudge_size(self.grasp, self.q)
 
     def summary(self, width: int = 74) -> str:
-        """The run in a few lines of at most ``width`` characters, every number at a fixed precision."""
+        """The run in a few lines, every number at a fixed precision.
+
+        Parameters
+        ----------
+        width : int
+            The longest line, characters (longer ones wrap, indented).
+
+        Returns
+        -------
+        str
+            The verdict, omega^2, the nudge, the run, the energy, the
+            forces, the friction needed and the assumptions.
+        """
         n = self.q.shape[1]
         w2 = self.omega_squared
         lines = [f"the paper's verdict: {self.reason}",
@@ -218,7 +230,15 @@ class Motion:
                          for line in lines)
 
     def to_dict(self) -> dict:
-        """The run as JSON-ready lists (nan as None)."""
+        """The run as JSON-ready lists (nan as None).
+
+        Returns
+        -------
+        dict
+            ``t`` (s), ``q``, ``energy`` (J), the forces (N), the
+            friction ratios, ``omega_squared`` (s^-2), the verdict and
+            the violation (``time`` in s, ``what``), lists of floats.
+        """
         def clean(a):
             a = np.asarray(a, float)
             return np.where(np.isfinite(a), a, np.nan).tolist() if a.ndim else float(a)
@@ -245,7 +265,18 @@ class Motion:
 
 
 def below(x: float) -> str:
-    """'below 1e-09' for the smallest power of ten above x."""
+    """'below 1e-09' for the smallest power of ten above x.
+
+    Parameters
+    ----------
+    x : float
+        A non-negative number (a relative drift, say).
+
+    Returns
+    -------
+    str
+        ``below 1e-NN``; ``exactly (0)`` for 0, ``nan`` if not finite.
+    """
     if not np.isfinite(x):
         return "nan"
     if x == 0:
@@ -291,6 +322,36 @@ def simulate(grasp: Grasp, nudge, t_end: float, *, velocity=None, samples: int |
     201).  With ``stop`` the run ends where an assumption of the model first fails (see the
     module docstring); the last sample is then that moment.  ``friction_coefficient`` (mu):
     also stop where a contact with friction would need abs(f_t) / f_n > mu.
+    The right-hand side is
+    :meth:`~graspstab.dynamics.mechanics.System.accelerations_fast`,
+    tested against the reference
+    :meth:`~graspstab.dynamics.mechanics.System.accelerations`; the
+    event reuses its by-products at the end of each step.
+
+    Parameters
+    ----------
+    grasp : Grasp
+        One grasp, with inertia
+        (:func:`~graspstab.dynamics.grasps.with_inertia`).
+    nudge : array_like, shape (n,)
+        epsilon(0): m, m, rad, m, m (eq 16) or m, m, rad, m (eq 28).
+    t_end : float
+        The simulated time, s (at most MAX_TIME).
+    velocity : array_like, shape (n,), optional
+        eps_dot(0), m/s and rad/s (default 0).
+    samples : int, optional
+        Samples from 0 to t_end (default from the fastest mode).
+    rtol : float
+        DOP853's relative tolerance (1e-14 to 1e-3).
+    friction_coefficient : float, optional
+        mu: stop where a contact with friction needs more.
+    stop : bool
+        End the run where an assumption of the model first fails.
+
+    Returns
+    -------
+    Motion
+        The samples (t, epsilon, forces, energy) and the violation.
 
     A small nudge of a stable grasp oscillates at the linear frequencies and conserves T + U:
 
@@ -414,7 +475,31 @@ def simulate_many(system: System, nudges: np.ndarray, t_end: float, *, growth: f
     The stacked equations are integrated in short stretches; after each, every member is checked
     at ``checks`` samples per period of the fastest mode: the assumptions of the model (as in
     :func:`simulate`) and its size, which must stay below ``growth`` times the initial size.  A
-    member that fails leaves the batch.  Returns an :class:`Outcome`.
+    member that fails leaves the batch.
+
+    Parameters
+    ----------
+    system : System
+        A batch system of B members
+        (:meth:`~graspstab.dynamics.mechanics.System.take`).
+    nudges : array_like, shape (B, n)
+        epsilon(0) of each member, m and rad (released at rest).
+    t_end : float
+        The simulated time, s.
+    growth : float
+        A member fails once its size exceeds this times its first.
+    rtol : float
+        DOP853's relative tolerance.
+    friction_coefficient : float, optional
+        mu: a contact with friction that needs more fails.
+    checks : int
+        Checks per period of the fastest linear mode.
+
+    Returns
+    -------
+    Outcome
+        ``code`` (B,) int (0 survived, else the index into OUTCOMES),
+        ``time`` (B,) s, ``growth`` (B,).
     """
     if system.source is None:
         raise UsageError("system", "simulate_many takes a batch: System(grasp).take(index) repeats one grasp")
@@ -517,6 +602,38 @@ def survivable_nudge(grasp: Grasp, directions=None, *, t_end: float = 0.5, low: 
     (high / low)^(1 / ((sizes - 1) (refine + 1))) of the boundary, 1.19 by default.  Every grasp,
     direction, sign and size of a pass is one batch (:func:`simulate_many`).  ``grasp`` may be a
     batch (a sweep over kappa_co, say).
+
+    Parameters
+    ----------
+    grasp : Grasp
+        A grasp or a batch of them (batch shape ``b``), with inertia.
+    directions : array_like, shape (n, D), optional
+        The directions tried, m and rad per m of size (default every
+        linear mode, D = n).
+    t_end : float
+        How long each nudge must survive, s.
+    low, high : float
+        The smallest and the largest size tried, m.
+    sizes : int
+        Sizes tried first, evenly in log s.
+    refine : int
+        Sizes tried then between the last survivor and the first
+        failure.
+    signs : sequence of float
+        The signs of each direction tried (all must survive).
+    growth : float
+        A nudge fails once its size exceeds this times its first.
+    friction_coefficient : float, optional
+        mu: a contact with friction that needs more fails.
+    rtol : float
+        DOP853's relative tolerance of each batch.
+
+    Returns
+    -------
+    Survival
+        ``size``, ``next_size`` (m) and ``failure`` per grasp and
+        direction, shape ``(*b, D)``; ``omega_squared`` (s^-2) and
+        ``directions``.
 
     >>> from graspstab import paper
     >>> g = paper.example_grasp(1, 60.0, inertia=True)
