@@ -229,8 +229,9 @@ def test_simulate_with_the_fast_form_follows_the_reference_equations(monkeypatch
             patch.setattr(System, "solved_at", lambda self, state, n=n: self.accelerations(state[:n], state[n:]))
             reference = dynamics.simulate(g, nudge, 0.05, velocity=[1e-3] * len(nudge))
         assert fast.evaluations == reference.evaluations
-        assert_allclose(fast.q, reference.q, rtol=0, atol=1e-13 * np.max(np.abs(reference.q)))
-        assert_allclose(fast.object_normal_force, reference.object_normal_force, rtol=1e-13)
+        # only the sliding fingertips' Newton starts differ (the reference's event solves again): 1e-17 reached
+        assert_allclose(fast.q, reference.q, rtol=0, atol=1e-15 * np.max(np.abs(reference.q)))
+        assert_allclose(fast.object_normal_force, reference.object_normal_force, rtol=1e-14)
 
 
 def test_fast_accelerations_are_for_one_grasp():
