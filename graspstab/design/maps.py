@@ -53,11 +53,11 @@ import numpy as np
 from scipy.optimize.elementwise import find_root
 
 from .. import paper
-from ..core.hessians import chunked
-from ..core.stability import decide, eigenvalues, first_crossings, smallest_scaled_eigenvalue
+from ..core.hessians import assembled, chunked
+from ..core.metric import motion_metric, stiffness_scale
+from ..core.stability import _smallest_scaled, decide, eigvalsh_finite, first_crossings, generalized_eigh
 from ..errors import GraspError, describe
 from ..paper.example import check_parameter
-from .margin import unit_free_margin
 
 #: The parameters a map, a boundary or a design may vary (eq 35, kappa_co and the objects' curvature kappa_c).
 PARAMETERS = ("kappa_co", "phi", "f_x", "kappa_f", "k", "r", "kappa_c")
@@ -202,45 +202,64 @@ def _example(case: int, params: dict):
     return grasp, flat, shape
 
 
-def _verdicts(grasp) -> np.ndarray:
-    """Per grasp: the verdict on H (1, -1, 0) where condition (20) holds at every sliding finger, 2 where it fails.
-
-    One chunked pass of the fused assembly (the sign-only route of graspstab.core.stability.decide).
-    """
-    def block(a):
-        out = decide(a.H, a.H_bound).astype(np.int8)
-        for d in a.sliding_margin:
-            out[~(d > 0)] = 2
-        return out
-
-    return chunked(grasp, block, (), dtype=np.int8, gradient=False, bound=True, symmetric=False)
-
-
-def _evaluate(case: int, params: dict, measure: str = "eigenvalue") -> _Evaluation:
+def _evaluate(case: int, params: dict, measure: str = "eigenvalue", decision: bool = True) -> _Evaluation:
     """The measure and the verdict at every point of a batch of parameters (arrays that broadcast together).
 
     ``params`` holds kappa_co and any override of :func:`graspstab.paper.example.example_grasp`, checked.
-    Where the model does not apply (kappa_co = 0, condition (20) violated) both are NaN.
+    Where the model does not apply (kappa_co = 0, condition (20) violated) both are NaN.  Without
+    ``decision`` the verdict is not taken (``decision`` then holds 0 where the model applies): what
+    :func:`~graspstab.design.search.most_stable` needs.
+
+    One pass of the fused assembly (:func:`graspstab.core.hessians.assembled`) gives, chunk by chunk,
+    H, its bound and condition (20) at every sliding finger; the verdict (the sign-only route of
+    :func:`graspstab.core.stability.decide`), the smallest eigenvalue (as
+    :func:`graspstab.core.stability.eigenvalues`) or the unit-free margin (as
+    :func:`graspstab.design.margin.unit_free_margin`, against the metric of the whole batch) are
+    read off it: the same numbers as those functions give, with the grasp assembled once.
     """
     grasp, flat, shape = _example(case, params)
-    verdict = np.broadcast_to(_verdicts(grasp), shape)
+    batch = grasp.batch_shape
+    verdict = np.zeros(batch, np.int8)
+    values = np.full(batch, np.nan) if measure in ("eigenvalue", "unit-free") else None
+    unit_free = measure == "unit-free"
+    if unit_free:  # the metric and the stiffness scale do not need H: the whole batch at once
+        M, scale = motion_metric(grasp), stiffness_scale(grasp)
+    take = decision or measure == "verdict"
+    for index, a in assembled(grasp, gradient=False, bound=take, symmetric=unit_free):
+        v = decide(a.H, a.H_bound) if take else np.zeros(a.H.shape[2:], np.int8)
+        for d in a.sliding_margin:
+            v[~(d > 0)] = 2
+        verdict[index] = v
+        if measure == "eigenvalue":
+            values[index] = eigvalsh_finite(np.moveaxis(a.H, (0, 1), (-2, -1)))[..., 0]
+        elif unit_free:
+            H = np.moveaxis(a.H, (0, 1), (-2, -1))
+            values[index] = generalized_eigh(H, M[index])[..., 0] / scale[index]
+    verdict = np.broadcast_to(verdict, shape)
     blank = flat | (verdict == 2)
     decision = np.where(blank, np.nan, verdict)
-    if measure == "eigenvalue":
-        values = eigenvalues(grasp)[..., 0]
-    elif measure == "unit-free":
-        values = unit_free_margin(grasp)
-    else:  # "verdict": the sign-only route alone
+    if values is None:  # "verdict": the sign-only route alone
         values = decision
     values = np.where(blank, np.nan, np.broadcast_to(values, shape))
     return _Evaluation(values, decision, flat, blank & ~flat)
 
 
 def _scaled_smallest(case: int, params: dict) -> np.ndarray:
-    """The smallest eigenvalue of the scaled Hessian (the sign of H's), NaN outside the model: for the roots."""
+    """The smallest eigenvalue of the scaled Hessian (the sign of H's), NaN outside the model: for the roots.
+
+    One pass of the fused assembly, as :func:`graspstab.core.stability.smallest_scaled_eigenvalue`
+    with condition (20) read off the same chunks.
+    """
     grasp, flat, shape = _example(case, params)
-    lam = np.broadcast_to(smallest_scaled_eigenvalue(grasp)[0], shape)
-    return np.where(flat | (np.broadcast_to(_verdicts(grasp), shape) == 2), np.nan, lam)
+
+    def block(a):
+        lam = _smallest_scaled(a.H, a.H_bound)[0]
+        for d in a.sliding_margin:
+            lam[~(d > 0)] = np.nan
+        return lam
+
+    lam = np.broadcast_to(chunked(grasp, block, (), gradient=False, bound=True, symmetric=False), shape)
+    return np.where(flat, np.nan, lam)
 
 
 def _grid_params(xname, xs, yname, ys, fixed) -> dict:

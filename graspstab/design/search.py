@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
+import itertools
 from typing import NamedTuple
 
 import numpy as np
-from scipy.optimize import minimize
 
 from .. import paper
 from ..core.stability import eigenvalues, is_stable
@@ -22,6 +22,20 @@ from .maps import (
     _measure,
 )
 from .margin import unit_free_margin
+
+#: How finely :func:`most_stable` locates the optimum: the half-width of its last window, as a
+#: fraction of each bound's span.
+XTOL = 1e-6
+#: Points a side of each window of :func:`most_stable`'s refinement (one, two parameters): a window
+#: shrinks by (WINDOW - 1) / 2 a round.
+WINDOW = {1: 33, 2: 17}
+#: The most local maxima of the coarse grid that :func:`most_stable` refines.
+STARTS = 3
+#: A move of :func:`most_stable`'s frame keeps its size only when the measure gains more than this,
+#: relative to its value (less is rounding: on a plateau the frame shrinks).
+FTOL = 1e-10
+#: The most rounds of refinement (a window that keeps moving along a ridge stops there).
+MAX_ROUNDS = 60
 
 
 def _param_property(name: str):
@@ -67,20 +81,119 @@ def _bounds(bounds) -> dict:
     return out
 
 
+def _peaks(score: np.ndarray, count: int) -> np.ndarray:
+    """Up to ``count`` flat indices of the grid's local maxima (finite, >= every neighbour), best first."""
+    padded = np.pad(score, 1, constant_values=-np.inf)
+    peak = np.isfinite(score)
+    for shift in itertools.product((-1, 0, 1), repeat=score.ndim):
+        if any(shift):
+            peak &= score >= padded[tuple(slice(1 + s, 1 + s + n) for s, n in zip(shift, score.shape, strict=True))]
+    index = np.flatnonzero(peak)
+    return index[np.argsort(-score.ravel()[index], kind="stable")][:count]
+
+
+def _refine(objective, v: np.ndarray, f: np.ndarray, h: float, points: int):
+    """Grids about each start in frames that follow the objective, all advanced together.
+
+    ``v`` (w, d) holds the starts in [0, 1] coordinates, ``f`` (w,) their values, ``h`` the
+    spacing of the grid they come from.  Each round evaluates, in one call of ``objective``
+    ((p, d) -> (p,)), a grid of ``points`` a side in each start's frame (its centre plus the
+    columns of B (d, d) times [-1, 1]^d; at first the axes, half-width ``h``), clipped to the
+    bounds.  A start moves to the best point of its grid only when that is strictly better
+    (ties keep it: a flat objective converges).  The next frame is the spread of the grid's
+    ``points`` best points about the new centre: their principal axes, each half-width twice
+    their standard deviation along it, at least one spacing of the grid (2 |B_k| / (points -
+    1), its shortest axis) and at most twice the longest.  About a smooth maximum this shrinks
+    the frame round by round; along a crest where the two smallest eigenvalues cross (a kink:
+    the grasp's two modes swap) the best points line up along it, and the frame turns to
+    follow it, long along it and ever narrower across.  A start stops when every half-width is
+    at most :data:`XTOL`; one that falls within the frame of a better one is dropped.  Never
+    worse than the starts.
+    """
+    w, d = v.shape
+    B = np.broadcast_to(np.eye(d) * float(h), (w, d, d)).copy()
+    t = np.linspace(-1.0, 1.0, points)
+    grid = np.stack(np.meshgrid(*[t] * d, indexing="ij"), -1).reshape(-1, d)  # (q, d), frame units
+    running = np.ones(w, bool)
+    for _ in range(MAX_ROUNDS):
+        if not running.any():
+            break
+        active = np.flatnonzero(running)
+        raw = v[active, None, :] + grid @ np.swapaxes(B[active], -1, -2)  # (a, q, d)
+        trial = np.clip(raw, 0.0, 1.0)
+        values = objective(trial.reshape(-1, d)).reshape(len(active), -1)
+        for k, i in enumerate(active):
+            j = int(np.argmax(values[k]))
+            gain = values[k, j] - f[i]
+            if gain > 0:
+                v[i], f[i] = trial[k, j], values[k, j]
+                edge = np.max(np.abs(grid[j])) == 1.0 and np.all((raw[k, j] > 0.0) & (raw[k, j] < 1.0))
+                if edge and gain > FTOL * abs(f[i]):  # on the frame's edge, inside the bounds: the optimum
+                    B[i] *= np.where(np.abs(grid[j]) == 1.0, 2.0, 1.0)  # may lie beyond; the frame moves
+                    continue  # there, twice as long along the axes whose edge it reached
+            lengths = np.linalg.norm(B[i], axis=0)
+            elite = np.argsort(values[k])[::-1][:points]
+            elite = elite[np.isfinite(values[k, elite])]
+            D = trial[k, elite] - v[i]
+            var, axes = np.linalg.eigh(D.T @ D / max(len(elite), 1))
+            half = np.clip(2.0 * np.sqrt(np.maximum(var, 0.0)), 2.0 * lengths.min() / (points - 1),
+                           0.25 * lengths.max())
+            B[i] = axes * half
+        for i in active:  # a start within the frame of a better one follows the same peak
+            reach = np.linalg.norm(B[i], axis=0).max()
+            if np.any(running & (f > f[i]) & (np.linalg.norm(v - v[i], axis=1) <= reach)):
+                running[i] = False
+        running &= ~np.all(np.linalg.norm(B, axis=1) <= XTOL, axis=1)
+    best = int(np.argmax(f))
+    return v[best], f[best]
+
+
 def most_stable(case: int, bounds: dict, measure: str = "eigenvalue", **overrides) -> Design:
-    """The parameters within ``bounds`` that maximise the smallest eigenvalue of H, as a :class:`Design`.
+    """The parameters within ``bounds`` that maximise the smallest eigenvalue of H.
 
-    ``measure="unit-free"`` maximises :func:`graspstab.design.margin.unit_free_margin`
-    instead, which does not depend on the units of the paper's coordinates.
+    A batched coarse grid (:data:`~graspstab.design.maps.DESIGN_GRID`
+    points a side) gives up to :data:`STARTS` starting points, its best
+    local maxima; about each, a grid of :data:`WINDOW` points a side
+    spanning the neighbouring grid points is evaluated, moved to its best
+    point and shrunk, round after round, every start in one batched call a
+    round (coordinates scaled to [0, 1] between the bounds).  The optimum
+    is located to :data:`XTOL` of each bound's span (1e-6: far finer
+    than a designer sets a placement or a force, and the book's printed
+    digits; below it a smooth maximum is flat to the rounding of the
+    eigenvalues).  The best point seen is returned: never worse than the
+    grid.
 
-    ``bounds`` maps one or two names of :data:`~graspstab.design.maps.PARAMETERS` to (lo, hi), e.g.
-    ``{"phi": (0.3, 1.5), "f_x": (0.5, 10.0)}``; the other parameters keep
-    eq (35) or the overrides (kappa_co, when not bounded, must be given).
-    Points outside the model (condition (20) violated, kappa_co = 0) count
-    as -inf.  A batched coarse grid (:data:`~graspstab.design.maps.DESIGN_GRID` points a side)
-    picks the three best starting points; bounded Nelder-Mead
-    (``scipy.optimize.minimize``, in coordinates scaled to [0, 1]) refines
-    each, and the best point seen is returned: never worse than the grid.
+    Parameters
+    ----------
+    case : int
+        The case of Table 1 (1 to 6).
+    bounds : dict
+        One or two names of :data:`~graspstab.design.maps.PARAMETERS`,
+        each mapped to (lo, hi) with lo < hi, in its SI unit
+        (:data:`~graspstab.design.maps.UNITS`), e.g.
+        ``{"phi": (0.3, 1.5), "f_x": (0.5, 10.0)}``.
+    measure : str
+        ``"eigenvalue"``: the smallest eigenvalue of H (mixed SI units:
+        N/m, N, N m); ``"unit-free"``:
+        :func:`graspstab.design.margin.unit_free_margin`, a pure number
+        that does not depend on the units of the paper's coordinates.
+    **overrides : float
+        The other parameters, fixed (SI units); those not given keep
+        eq (35), and kappa_c = 1/r.  kappa_co must be given when it is
+        not bounded.
+
+    Returns
+    -------
+    Design
+        The parameters at the optimum (every one of the example, SI
+        units), the names varied, and there the smallest eigenvalue of H,
+        the unit-free margin and the verdict of
+        :func:`graspstab.is_stable`.
+
+    Points outside the model (condition (20) violated, kappa_co = 0)
+    count as -inf; bad bounds or overrides raise
+    :class:`~graspstab.errors.GraspError` naming them, and so do bounds
+    within which the model applies nowhere.
     """
     case, measure = _check_case(case), _measure(measure)
     bounds = _bounds(bounds)
@@ -88,40 +201,26 @@ def most_stable(case: int, bounds: dict, measure: str = "eigenvalue", **override
     fixed = _fixed(overrides, names)
     lo = np.array([bounds[n][0] for n in names])
     span = np.array([bounds[n][1] for n in names]) - lo
-    n = DESIGN_GRID[len(names)]
+    d = len(names)
+    n = DESIGN_GRID[d]
     u = np.linspace(0.0, 1.0, n)
-    axes = [u[:, None], u[None, :]] if len(names) == 2 else [u]
+    axes = [u[:, None], u[None, :]] if d == 2 else [u]
     grid = {name: lo[a] + span[a] * axes[a] for a, name in enumerate(names)}
-    score = np.nan_to_num(_evaluate(case, {**fixed, **grid}, measure).values, nan=-np.inf)
-    score = np.broadcast_to(score, (n,) * len(names))
+    score = np.nan_to_num(_evaluate(case, {**fixed, **grid}, measure, decision=False).values, nan=-np.inf)
+    score = np.broadcast_to(score, (n,) * d)
     if not np.any(np.isfinite(score)):
         raise GraspError("bounds", "the model does not apply anywhere within them (condition (20) or kappa_co = 0)")
 
-    def point(v):
-        return {name: float(lo[a] + span[a] * v[a]) for a, name in enumerate(names)}
+    def objective(v):  # (p, d) in [0, 1] -> the measure, -inf outside the model
+        params = {**fixed, **{name: lo[a] + span[a] * v[:, a] for a, name in enumerate(names)}}
+        return np.nan_to_num(_evaluate(case, params, measure, decision=False).values, nan=-np.inf)
 
-    def objective(v):
-        lam = float(_evaluate(case, {**fixed, **point(np.clip(v, 0.0, 1.0))}, measure).values)
-        return np.inf if np.isnan(lam) else -lam
-
-    best_v, best_f = None, np.inf
-    for flat_index in np.argsort(score, axis=None)[::-1][:3]:
-        index = np.unravel_index(flat_index, score.shape)
-        v0 = np.array([u[index[a]] for a in range(len(names))])
-        step = 1.0 / (n - 1)
-        simplex = [v0] + [v0 + np.where(np.arange(len(names)) == a, step if v0[a] + step <= 1 else -step, 0.0)
-                          for a in range(len(names))]
-        res = minimize(objective, v0, method="Nelder-Mead", bounds=[(0.0, 1.0)] * len(names),
-                       options={"initial_simplex": np.array(simplex), "xatol": 1e-10, "fatol": 1e-12,
-                                "maxiter": 300 * len(names)})
-        for v, fv in ((res.x, res.fun), (v0, -score[index])):
-            if fv < best_f:
-                best_v, best_f = np.clip(v, 0.0, 1.0), fv
-    best = point(best_v)
+    starts = _peaks(score, STARTS)
+    v0 = np.stack([u[i] for i in np.unravel_index(starts, score.shape)], -1)  # (starts, d)
+    best_v, _ = _refine(objective, v0, score.ravel()[starts].copy(), 1.0 / (n - 1), WINDOW[d])
+    best = {name: float(lo[a] + span[a] * best_v[a]) for a, name in enumerate(names)}
     values = {**paper.example.parameter_values({**fixed, **best}), **best}  # r varied: kappa_c follows it
     values = {name: values[name] for name in PARAMETERS}
     grasp = paper.example_grasp(case, values["kappa_co"], **{n: values[n] for n in paper.OVERRIDES})
     return Design(case, values, names, float(eigenvalues(grasp)[0]), float(unit_free_margin(grasp)),
                   bool(is_stable(grasp)))
-
-
