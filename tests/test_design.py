@@ -7,6 +7,7 @@ from numpy.testing import assert_allclose
 
 import graspstab as gs
 from graspstab import design, paper
+from graspstab.design.maps import DESIGN_GRID
 from graspstab.design.margin import unit_free_margin
 from graspstab.paper.figures import hessian_mathtext
 
@@ -212,6 +213,167 @@ def test_most_stable_of_one_parameter_and_blank_points_count_as_minus_infinity()
     assert np.isnan(lam[k <= 160.0]).all()
     assert best.smallest_eigenvalue >= np.nanmax(lam) - 1e-9 and 160.0 < best.k <= 1000.0
     assert best.varied == ("k",) and best.f_x == 4.0
+
+
+def _nelder_mead_reference(case, bounds, measure="eigenvalue", **fixed):
+    """The search most_stable made before its batched refinement (kept here as the reference): the three best
+    points of the same coarse grid, each refined by scipy's bounded Nelder-Mead on one grasp at a time (xatol
+    1e-10 in [0, 1] coordinates).  Returns (the measure at the optimum, the optimum in [0, 1] coordinates)."""
+    from scipy.optimize import minimize
+
+    from graspstab.design.maps import _evaluate
+
+    names = list(bounds)
+    lo = np.array([bounds[n][0] for n in names])
+    span = np.array([bounds[n][1] for n in names]) - lo
+    n = DESIGN_GRID[len(names)]
+    u = np.linspace(0.0, 1.0, n)
+    axes = [u[:, None], u[None, :]] if len(names) == 2 else [u]
+    grid = {name: lo[a] + span[a] * axes[a] for a, name in enumerate(names)}
+    score = np.nan_to_num(_evaluate(case, {**fixed, **grid}, measure).values, nan=-np.inf)
+    score = np.broadcast_to(score, (n,) * len(names))
+
+    def objective(v):
+        point = {name: float(lo[a] + span[a] * np.clip(v, 0.0, 1.0)[a]) for a, name in enumerate(names)}
+        lam = float(_evaluate(case, {**fixed, **point}, measure).values)
+        return np.inf if np.isnan(lam) else -lam
+
+    best_v, best_f = None, np.inf
+    for flat_index in np.argsort(score, axis=None)[::-1][:3]:
+        index = np.unravel_index(flat_index, score.shape)
+        v0 = np.array([u[index[a]] for a in range(len(names))])
+        step = 1.0 / (n - 1)
+        simplex = [v0] + [v0 + np.where(np.arange(len(names)) == a, step if v0[a] + step <= 1 else -step, 0.0)
+                          for a in range(len(names))]
+        res = minimize(objective, v0, method="Nelder-Mead", bounds=[(0.0, 1.0)] * len(names),
+                       options={"initial_simplex": np.array(simplex), "xatol": 1e-10, "fatol": 1e-12,
+                                "maxiter": 300 * len(names)})
+        for v, fv in ((res.x, res.fun), (v0, -score[index])):
+            if fv < best_f:
+                best_v, best_f = np.clip(v, 0.0, 1.0), fv
+    return -best_f, best_v
+
+
+def _one_d(case, grid, name, measure, fixed):
+    """A 1-D map along ``name``: stability_map with a second axis of one value (phi, or f_x when phi varies)."""
+    other = "phi" if name != "phi" else "f_x"
+    value = fixed.get(other, paper.PARAMETERS[other])
+    rest = {k: v for k, v in fixed.items() if k != other}
+    return design.stability_map(case, (name, grid[name]), (other, [value]), measure=measure, **rest)[0]
+
+
+def _fine_grid_best(case, bounds, measure="eigenvalue", points=401, **fixed):
+    """The best of a points x points (or points) grid over the bounds, from stability_map (NaN skipped)."""
+    names = list(bounds)
+    axes = [(n, np.linspace(*bounds[n], points)) for n in names]
+    if len(names) == 2:
+        return float(np.nanmax(design.stability_map(case, *axes, measure=measure, **fixed)))
+    return float(np.nanmax(_one_d(case, dict(axes), names[0], measure, fixed)))
+
+
+def _unit(d, bounds):
+    return np.array([(d.parameters[n] - lo) / (hi - lo) for n, (lo, hi) in bounds.items()])
+
+
+#: The design chapter's problems (and the benchmark's), one on a bound of f_x, one 1-D, one unit-free, one with
+#: kappa_co and k (the optimum on k's upper bound), one with blank points.
+PROBLEMS = [
+    (2, {"phi": (0.3, 1.5), "f_x": (0.5, 10.0)}, "eigenvalue", {"kappa_co": 30.0}),
+    (2, {"phi": (0.3, 1.5), "f_x": (2.0, 10.0)}, "eigenvalue", {"kappa_co": 30.0}),
+    (5, {"phi": (0.3, 1.5), "f_x": (2.0, 10.0)}, "eigenvalue", {"kappa_co": 30.0}),
+    (1, {"phi": (0.3, 1.5), "f_x": (2.0, 10.0)}, "eigenvalue", {"kappa_co": 30.0}),
+    (2, {"phi": (0.3, 1.5), "f_x": (2.0, 10.0)}, "unit-free", {"kappa_co": 30.0}),
+    (2, {"kappa_co": (1.0, 100.0), "k": (100.0, 1000.0)}, "eigenvalue", {}),
+    (3, {"phi": (0.3, 1.5)}, "eigenvalue", {"kappa_co": 30.0}),
+    (1, {"k": (50.0, 1000.0)}, "unit-free", {"kappa_co": 30.0, "f_x": 4.0}),
+]
+
+
+@pytest.mark.parametrize("case, bounds, measure, fixed", PROBLEMS)
+def test_most_stable_is_at_least_the_best_of_a_fine_grid_and_of_the_old_nelder_mead(case, bounds, measure, fixed):
+    """Never below the best of a 401 x 401 grid (rounding aside, 1e-12 relative) nor above it by more than
+    the grid's resolution allows; and within 1e-7 (relative) of the serial Nelder-Mead the search replaced,
+    at the same point to 1e-5 of each bound's span (the search's XTOL is 1e-6; a crest where two eigenvalues
+    cross falls off linearly, so the measure may lose its slope times that)."""
+    d = design.most_stable(case, bounds, measure=measure, **fixed)
+    found = d.smallest_eigenvalue if measure == "eigenvalue" else d.unit_free_margin
+    fine = _fine_grid_best(case, bounds, measure, **fixed)
+    assert found >= fine - 1e-12 * abs(fine)
+    assert found <= fine + 2e-3 * abs(fine)
+    old, old_v = _nelder_mead_reference(case, bounds, measure, **fixed)
+    assert found >= old - 1e-7 * abs(old)
+    assert_allclose(_unit(d, bounds), old_v, atol=1e-5)
+
+
+def test_refinement_follows_a_narrow_diagonal_crest_to_its_top():
+    """min of two planes crossing along y = 0.3 + 0.5 x, steep across (1e4) and rising gently along the crest to
+    x = 0.8 (a kink ridge, like two of the grasp's modes swapping): the top is at (0.8, 0.7)."""
+    from graspstab.design.search import _refine
+
+    def objective(v):
+        x, y = v[:, 0], v[:, 1]
+        across = 1e4 * (y - 0.3 - 0.5 * x)
+        return np.minimum(across, -across) - (x - 0.8) ** 2
+
+    starts = np.array([[0.2, 0.4]])
+    v, f = _refine(objective, starts, objective(starts), 1.0 / 80, 17)
+    assert_allclose(v, [0.8, 0.7], atol=1e-5)
+    assert f >= -1e-9
+
+
+def test_refinement_stops_on_a_flat_measure_and_keeps_a_bound():
+    """A constant measure: every point ties, the start stays and the frame shrinks to XTOL in a few rounds;
+    a measure rising towards a bound ends on it exactly."""
+    from graspstab.design import search
+
+    calls = []
+
+    def flat(v):
+        calls.append(len(v))
+        return np.ones(len(v))
+
+    v, f = search._refine(flat, np.array([[0.3, 0.6]]), np.array([1.0]), 1.0 / 80, 17)
+    assert v.tolist() == [0.3, 0.6] and f == 1.0 and len(calls) < 12
+
+    def rising(v):
+        return v[:, 0] - (v[:, 1] - 0.25) ** 2
+
+    v, f = search._refine(rising, np.array([[0.9875, 0.25]]), np.array([0.9875]), 1.0 / 80, 17)
+    assert v[0] == 1.0
+    assert_allclose(v[1], 0.25, atol=1e-6)
+
+
+@pytest.mark.parametrize("case", sorted(paper.CASES))
+def test_one_pass_evaluation_equals_the_public_functions(case):
+    """_evaluate assembles each chunk once; its numbers must be exactly those of eigenvalues, unit_free_margin
+    and the sign-only verdict computed apart, on a grid of more than one chunk with blank points."""
+    from graspstab.core.hessians import chunked
+    from graspstab.core.stability import decide
+    from graspstab.design.maps import _evaluate, _example, _scaled_smallest
+
+    k, kappa = np.linspace(50.0, 1000.0, 120), np.linspace(0.0, 100.0, 80)  # 9600 grasps > one chunk
+    params = {"f_x": 4.0, "k": k[None, :], "kappa_co": kappa[:, None]}
+    grasp, flat, shape = _example(case, params)
+
+    def verdicts(a):
+        out = decide(a.H, a.H_bound).astype(float)
+        for dm in a.sliding_margin:
+            out[~(dm > 0)] = np.nan
+        return out
+
+    decision = chunked(grasp, verdicts, (), gradient=False, bound=True, symmetric=False)
+    blank = flat | np.isnan(decision)
+    expected = {"eigenvalue": gs.eigenvalues(grasp)[..., 0], "unit-free": unit_free_margin(grasp),
+                "verdict": decision}
+    for measure, values in expected.items():
+        ev = _evaluate(case, params, measure)
+        np.testing.assert_array_equal(ev.values, np.where(blank, np.nan, values))
+        np.testing.assert_array_equal(ev.decision, np.where(blank, np.nan, decision))
+        np.testing.assert_array_equal(ev.violates_20, blank & ~flat)
+        if measure != "verdict":
+            np.testing.assert_array_equal(_evaluate(case, params, measure, decision=False).values, ev.values)
+    lam = gs.core.stability.smallest_scaled_eigenvalue(grasp)[0]
+    np.testing.assert_array_equal(_scaled_smallest(case, params), np.where(blank, np.nan, lam))
 
 
 @pytest.mark.parametrize("bounds, overrides, field", [
