@@ -12,7 +12,8 @@ loaded machine slows both alike; the load average is printed before and after. R
 5. one grasp: ``load_grasp(file)`` against one 5 x 5 ``eigvalsh``;
 6. ``python -m graspstab analyze FILE`` as a whole process against ``python -c "import numpy,
    scipy.linalg, jsonschema"`` (wall time of the processes);
-7. ``design.most_stable`` on the design chapter's three problems (seconds, no anchor);
+7. ``design.most_stable`` on the design chapter's three problems (wall seconds, medians after a warm-up;
+   no anchor);
 8. ``dynamics.simulate`` of 1 s of case 2: its time per right-hand side evaluated, against one 5 x 5
    ``eigvalsh``.
 
@@ -89,6 +90,24 @@ def process_seconds(argv: list, repeat: int) -> float:
     return float(np.median(times))
 
 
+#: Row 7: the design chapter's three problems of most_stable, (bounds, case), all at kappa_co = 30 1/m.
+DESIGN_PROBLEMS = [({"phi": (0.3, 1.5), "f_x": (0.5, 10.0)}, 2), ({"phi": (0.3, 1.5), "f_x": (2.0, 10.0)}, 2),
+                   ({"phi": (0.3, 1.5), "f_x": (2.0, 10.0)}, 5)]
+
+
+def design_seconds(repeat: int) -> list:
+    """Row 7: wall seconds of ``design.most_stable`` on each of DESIGN_PROBLEMS, the median of ``repeat``
+    runs interleaved across the problems, after one warm-up call (imports and first-call caches)."""
+    design.most_stable(2, DESIGN_PROBLEMS[0][0], kappa_co=30.0)
+    times = [[] for _ in DESIGN_PROBLEMS]
+    for _ in range(repeat):
+        for k, (limits, case) in enumerate(DESIGN_PROBLEMS):
+            t0 = time.perf_counter()
+            design.most_stable(case, limits, kappa_co=30.0)
+            times[k].append(time.perf_counter() - t0)
+    return [float(np.median(t)) for t in times]
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=1000, help="grid side for rows 1-2 (default 1000: 10^6 grasps)")
@@ -140,13 +159,7 @@ def main(argv=None):
         base = process_seconds([sys.executable, "-c", "import numpy, scipy.linalg, jsonschema"], args.repeat)
         rows[6] = (cli / base, f"analyze process {cli:.3f} s, the imports alone {base:.3f} s")
 
-    problems = [({"phi": (0.3, 1.5), "f_x": (0.5, 10.0)}, 2), ({"phi": (0.3, 1.5), "f_x": (2.0, 10.0)}, 2),
-                ({"phi": (0.3, 1.5), "f_x": (2.0, 10.0)}, 5)]
-    secs = []
-    for limits, case in problems:
-        t0 = time.perf_counter()
-        design.most_stable(case, limits, kappa_co=30.0)
-        secs.append(time.perf_counter() - t0)
+    secs = design_seconds(args.repeat)
     rows[7] = (max(secs), "seconds: " + ", ".join(f"{s:.3f}" for s in secs))
 
     g8 = paper.example_grasp(2, 30.0, inertia=True)

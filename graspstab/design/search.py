@@ -153,15 +153,18 @@ def most_stable(case: int, bounds: dict, measure: str = "eigenvalue", **override
 
     A batched coarse grid (:data:`~graspstab.design.maps.DESIGN_GRID`
     points a side) gives up to :data:`STARTS` starting points, its best
-    local maxima; about each, a grid of :data:`WINDOW` points a side
-    spanning the neighbouring grid points is evaluated, moved to its best
-    point and shrunk, round after round, every start in one batched call a
-    round (coordinates scaled to [0, 1] between the bounds).  The optimum
-    is located to :data:`XTOL` of each bound's span (1e-6: far finer
-    than a designer sets a placement or a force, and the book's printed
-    digits; below it a smooth maximum is flat to the rounding of the
-    eigenvalues).  The best point seen is returned: never worse than the
-    grid.
+    local maxima.  About each, a grid of :data:`WINDOW` points a side,
+    at first spanning the neighbouring grid points, is evaluated, moved
+    to its best point and shrunk, round after round, its axes turned to
+    the spread of its best points (so that it follows a crest where two
+    eigenvalues cross); every start is evaluated in one batched call a
+    round, in coordinates scaled to [0, 1] between the bounds.  The
+    optimum is located to :data:`XTOL` of each bound's span (1e-6: far
+    finer than a designer sets a placement or a force, and than the
+    book's printed digits; below it a smooth maximum is flat to the
+    rounding of the eigenvalues, and on a crest the measure loses at
+    most its slope times that).  The best point seen is returned: never
+    worse than the grid.
 
     Parameters
     ----------
