@@ -20,7 +20,6 @@ import graspstab
 
 #: Modules whose docstrings are still being written (each leaves this set when it is done).
 PENDING: set[str] = {
-    "graspstab.design.search",
 }
 
 SECTION = re.compile(r"^\s*(?P<title>[A-Z][A-Za-z ]+)\n\s*-{3,}\s*$", re.M)
