@@ -18,10 +18,6 @@ import pytest
 
 import graspstab
 
-#: Modules whose docstrings are still being written (each leaves this set when it is done).
-PENDING: set[str] = {
-}
-
 SECTION = re.compile(r"^\s*(?P<title>[A-Z][A-Za-z ]+)\n\s*-{3,}\s*$", re.M)
 
 
@@ -82,18 +78,17 @@ def problems(name: str, fn) -> list[str]:
     return out
 
 
-DOCUMENTED = [m for m in all_modules() if m not in PENDING]
 
 
-@pytest.mark.parametrize("module_name", DOCUMENTED)
+@pytest.mark.parametrize("module_name", all_modules())
 def test_public_functions_document_parameters_and_returns(module_name):
     module = importlib.import_module(module_name)
     found = [p for name, fn in public_callables(module) for p in problems(f"{module_name}.{name}", fn)]
     assert not found, "\n".join(found)
 
 
-def test_every_pending_module_exists():
-    assert PENDING <= set(all_modules()), sorted(PENDING - set(all_modules()))
+def test_every_module_is_checked():
+    assert len(all_modules()) > 40 and "graspstab.core.assembly" in all_modules()
 
 
 def test_the_check_sees_a_missing_section():
