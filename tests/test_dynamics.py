@@ -229,8 +229,10 @@ def test_simulate_with_the_fast_form_follows_the_reference_equations(monkeypatch
             patch.setattr(System, "solved_at", lambda self, state, n=n: self.accelerations(state[:n], state[n:]))
             reference = dynamics.simulate(g, nudge, 0.05, velocity=[1e-3] * len(nudge))
         assert fast.evaluations == reference.evaluations
-        # only the sliding fingertips' Newton starts differ (the reference's event solves again): 1e-17 reached
-        assert_allclose(fast.q, reference.q, rtol=0, atol=1e-15 * np.max(np.abs(reference.q)))
+        # only the sliding fingertips' Newton starts differ (the reference's event solves again): 1e-17 of the
+        # largest reached with Python 3.11, 1e-13 with 3.13 (the integrator carries the rounding along); a
+        # right-hand side off by 1e-7 of itself moves them by some 3e-7 of the largest
+        assert_allclose(fast.q, reference.q, rtol=0, atol=1e-12 * np.max(np.abs(reference.q)))
         assert_allclose(fast.object_normal_force, reference.object_normal_force, rtol=1e-14)
 
 
