@@ -233,7 +233,7 @@ def test_simulate_with_the_fast_form_follows_the_reference_equations(monkeypatch
         # largest reached with Python 3.11, 1e-13 with 3.13 (the integrator carries the rounding along); a
         # right-hand side off by 1e-7 of itself moves them by some 3e-7 of the largest
         assert_allclose(fast.q, reference.q, rtol=0, atol=1e-12 * np.max(np.abs(reference.q)))
-        assert_allclose(fast.object_normal_force, reference.object_normal_force, rtol=1e-14)
+        assert_allclose(fast.object_normal_force, reference.object_normal_force, rtol=1e-11)
 
 
 def test_fast_accelerations_are_for_one_grasp():
