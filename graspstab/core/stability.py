@@ -347,8 +347,18 @@ def _verdict(a, eigen: bool = False) -> np.ndarray:
 
 
 def _verdicts(grasp: Grasp, eigen: bool = False) -> _Verdict:
-    out = chunked(grasp, lambda a: np.moveaxis(_verdict(a, eigen), 0, -1), (3,), dtype=np.int8, bound=True,
-                  symmetric=False)
+    """The verdicts of a batch: by the compiled kernel where it pays (:func:`graspstab.core.kernel.route`),
+    else by numpy, chunk by chunk (the reference; the kernel's verdicts are the same)."""
+    from . import kernel  # late: kernel builds on this module
+
+    count = int(np.prod(grasp.batch_shape))
+    if not eigen and kernel.route(count) == "numba":
+        out = kernel._verdicts_by_kernel(grasp)
+    else:
+        out = chunked(grasp, lambda a: np.moveaxis(_verdict(a, eigen), 0, -1), (3,), dtype=np.int8, bound=True,
+                      symmetric=False)
+        if not eigen:
+            kernel._note_numpy(count)
     return _Verdict(out[..., 0].astype(bool), out[..., 1].astype(bool), out[..., 2])
 
 

@@ -1,0 +1,435 @@
+"""The verdict of :func:`graspstab.core.stability.is_stable`, compiled: an optional numba kernel, fused.
+
+The numpy route assembles H, G and the bound on abs(H) chunk by chunk, some
+150 elementwise operations over the batch, then factors the scaled H.  Here
+one compiled loop does, grasp by grasp, what
+:func:`graspstab.core.assembly.assemble` does after its finger sums (step 2
+and 3 of eq 24: E_coi on both sides, G of eq 37, its scale, H_bound), and what
+:func:`graspstab.core.stability.decide` does with them (D^-1/2 H D^-1/2, the
+L D L^T of S - 2 tau I and of S + 2 tau I), with no array of the batch's size
+but the verdicts.  The finger sums (step 1, ``_object_sums``) stay in numpy:
+they vary over the fingers' own parameters only, a small part of a sweep.
+
+**The same numbers.**  The kernel repeats the numpy route's arithmetic
+operation by operation, in the same order (IEEE arithmetic, no fused
+multiply-add, no reassociation), so that its H, G and tau are the numpy
+route's to the bit (tests/test_kernel.py compares them).  Within 2 tau of the
+boundary it decides nothing: those grasps are handed back to the numpy route
+(:func:`graspstab.core.stability.decide` on their own H, with the eigenvalues
+deciding), so the verdicts are the numpy route's everywhere.
+
+**When it runs** (:func:`route`).  Compiling the kernel costs about a second
+or two, once per process (numba is imported then, not with graspstab: it
+takes a while to import and is an optional extra, ``graspstab[fast]``).  Like
+a JIT, the numpy route runs until the grasps verdicted in this process (in
+batches of at least :data:`MIN_BATCH`) reach :data:`BREAK_EVEN`, the count
+whose numpy time equals the compile time (measured in
+benchmarks/bench_paths.py, row 1); then the kernel is compiled and serves
+every batch of at least :data:`MIN_BATCH` grasps.  A single grasp, and the
+command line's small inputs, never compile it.  ``GRASPSTAB_KERNEL=numpy``
+or ``=numba`` in the environment forces a route (``auto``, the default, is
+the rule above).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+import os
+import sys
+import time
+
+import numpy as np
+
+from ..errors import UsageError
+from .assembly import CHUNK, _finger_shape, _object_sums, assemble
+from .stability import _EPS, EQUILIBRIUM_TOL, NOT_POSITIVE, POSITIVE, ROUNDING, UNDECIDED, decide
+
+#: The environment variable that forces a route: ``numpy``, ``numba`` or ``auto`` (the default).
+ENVIRONMENT = "GRASPSTAB_KERNEL"
+#: Grasps whose numpy verdicts take as long as compiling the kernel (numba's import included), measured
+#: on the paper's case 2 (benchmarks/bench_paths.py reports it): past it, the kernel has paid for itself.
+BREAK_EVEN = 2_000_000
+#: The smallest batch the kernel serves in ``auto`` (below it the call's overheads are the time).
+MIN_BATCH = 1024
+#: What the kernel returns for a grasp within 2 tau of the boundary: decided by the numpy route.
+_BAND = 2
+#: Fields of one object in the kernel's inputs: its contact (kappa_co, n_x, n_y), then its finger sums.
+_CONTACT = 3
+_SUMS = 15 + 12 + 2  # FingerTerms, BoundTerms, arm and F
+_MOMENT = 11  # MomentTerms of one finger
+
+_state = {"kernel": None, "compile_seconds": None, "numpy_grasps": 0}
+
+
+# -- the kernel: plain Python, compiled by numba when it pays (see route) ----------------------------
+# Three functions, not one: numba's compile time grows faster than the length of a function.
+def _object_k(i, v, objs, rolling, H, Hb, G, acc):
+    """Object i's share of H, H_bound, G and of G's scale (acc: F, L), as _combine and _add_object add it."""
+    p = objs[i, 1]
+    gamma = 1.0 if i == 0 else -1.0
+    kappa = v[p]
+    u = -v[p + 1] / kappa
+    w = -v[p + 2] / kappa
+    skip = v[p + 2] == 0.0
+    p += _CONTACT
+    M_zz = 0.0
+    M_zz0 = 0.0
+    q = objs[i, 2]
+    for _ in range(objs[i, 3]):  # [M_ij]_zz finger by finger
+        c0, cu, cv, b0, bu, bv = v[q], v[q + 1], v[q + 2], v[q + 3], v[q + 4], v[q + 5]
+        kx, fy, Kf, lt, e3 = v[q + 6], v[q + 7], v[q + 8], v[q + 9], v[q + 10]
+        ca = c0 + u * cu
+        cb = b0 + u * bu
+        if not skip:  # _affine: the v term only where o_y is not 0
+            ca = ca + w * cv
+            cb = cb + w * bv
+        M_zz = M_zz + (ca * (kx * ca + fy) + cb * (Kf * cb + lt) + e3)
+        M_zz0 = M_zz0 + (c0 * (kx * c0 + fy) + b0 * (Kf * b0 + lt) + e3)
+        q += _MOMENT
+    M_xz = v[p + 3] + u * v[p + 4]
+    M_yz = v[p + 6] + u * v[p + 7]
+    Wf_z = v[p + 11] + u * v[p + 12]
+    if not skip:
+        M_xz = M_xz + w * v[p + 5]
+        M_yz = M_yz + w * v[p + 8]
+        Wf_z = Wf_z + w * v[p + 13]
+    e1 = -gamma / kappa
+    row = 3 if rolling else 3 + i
+    t = gamma * kappa if rolling else kappa
+    E_Mz = M_zz0 - e1 * (v[p + 6] - v[p + 14])
+    H[0, 0] += v[p]
+    H[1, 0] += v[p + 1]
+    H[1, 1] += v[p + 2]
+    H[2, 0] += v[p + 3]
+    H[2, 1] += v[p + 6]
+    H[2, 2] += M_zz0
+    H[row, 0] += M_xz * t
+    H[row, 1] += M_yz * t
+    H[row, 2] += E_Mz * t
+    H[row, row] += M_zz * t * t
+    G[0] += v[p + 9]
+    G[1] += v[p + 10]
+    G[2] += v[p + 11]
+    G[row] += t * Wf_z
+    p += 15  # BoundTerms: M_xx, M_yy, M_yz (3), M_zz (6), f_x_co
+    uu = abs(u)
+    vv = abs(w)
+    e1b = abs(1.0 / kappa)
+    tb = abs(kappa)
+    D0 = v[p + 5]
+    m22 = D0 + uu * v[p + 6]
+    if not skip:
+        m22 = m22 + vv * v[p + 7]
+    m22 = m22 + uu * uu * v[p + 8] + (0.0 if skip else uu * vv * v[p + 9] + vv * vv * v[p + 10])
+    cross = D0 + e1b * (v[p + 2] + v[p + 11])
+    ratio = cross * cross / m22 if m22 > 0 else 0.0
+    Hb[0] += v[p]
+    Hb[1] += v[p + 1]
+    Hb[2] += D0 if D0 >= ratio else (ratio if ratio > D0 else math.nan)  # np.maximum: NaN wins
+    Hb[row] += tb * tb * m22
+    acc[0] = acc[0] + v[p + 13]  # F
+    arm = v[p + 12] + 2.0 / abs(kappa)
+    acc[1] = acc[1] if acc[1] >= arm else (arm if arm > acc[1] else math.nan)  # L
+
+
+def _decide_k(H, Hb, n, rho, S, M, d):
+    """stability.decide on one H (lower triangle): POSITIVE, NOT_POSITIVE, UNDECIDED (S not finite) or _BAND.
+
+    The scales of stability._scales, S = D^-1/2 H D^-1/2 and the L D L^T of _positive_by_ldl, of
+    S - 2 tau I and then S + 2 tau I.
+    """
+    big = abs(H[0, 0])
+    for r in range(1, n):
+        x = abs(H[r, r])
+        big = big if big >= x else (x if x > big else math.nan)
+    s = 0.0
+    for r in range(n):
+        x = abs(H[r, r])
+        d2 = 1.0 / (x if x > 0 else (big if big > 0 else 1.0))
+        s = Hb[r] * d2 if r == 0 else s + Hb[r] * d2
+        d[r] = math.sqrt(d2)
+    tau = rho * s
+    for r in range(n):
+        for c in range(r + 1):
+            S[r, c] = H[r, c] * (d[r] * d[c])
+            if not S[r, c] - S[r, c] == 0.0:  # inf or NaN
+                return UNDECIDED
+    for attempt in range(2):
+        shift = 2.0 * tau if attempt == 0 else -2.0 * tau
+        for r in range(n):
+            for c in range(r + 1):
+                M[r, c] = S[r, c] - shift if r == c else S[r, c]
+        ok = True
+        for k in range(n):
+            dk = M[k, k]
+            if not dk > 0:
+                ok = False
+                break
+            for r in range(k + 1, n):
+                lik = M[r, k] / dk
+                for c in range(k + 1, r + 1):
+                    M[r, c] = M[r, c] - lik * M[c, k]
+        if attempt == 0 and ok:
+            return POSITIVE
+        if attempt == 1 and not ok:
+            return NOT_POSITIVE
+    return _BAND
+
+
+def _kernel(buf, gbase, gm, dest, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out, B_out, G_out, idx, v, mats,
+            vecs):
+    """The verdicts of a batch from its packed inputs (see _pack), written to out (count, 3) int8.
+
+    Per grasp: (in equilibrium, condition 20 at every sliding finger, decision), the decision
+    POSITIVE, NOT_POSITIVE, UNDECIDED (S not finite) or _BAND.  With ``debug`` H (lower
+    triangle), H_bound, G and G's scale are written to H_out, B_out, G_out.  idx, v, mats
+    and vecs are scratch (no allocation in here: it would cost compile time).
+    """
+    ngroups, ndim = gstr.shape
+    for a in range(ndim):
+        idx[a] = 0
+    H, S, M = mats[0], mats[1], mats[2]
+    Hb, G, Gs, d, acc = vecs[0], vecs[1], vecs[2], vecs[3], vecs[4]
+    rolling = n == 4
+    for g in range(out.shape[0]):
+        j = 0
+        for q in range(ngroups):  # the inputs of one shape lie side by side, grasp by grasp
+            o = gbase[q]
+            for a in range(ndim):
+                o += idx[a] * gstr[q, a]
+            for m in range(gm[q]):
+                v[dest[j]] = buf[o + m]
+                j += 1
+        a = ndim - 1  # the next multi-index
+        while a >= 0:
+            idx[a] += 1
+            if idx[a] < shape[a]:
+                break
+            idx[a] = 0
+            a -= 1
+        for r in range(n):
+            Hb[r] = 0.0
+            G[r] = 0.0
+            for c in range(n):
+                H[r, c] = 0.0
+        acc[0] = 0.0
+        acc[1] = 0.0
+        for i in range(2):
+            if objs[i, 0] != 0:
+                _object_k(i, v, objs, rolling, H, Hb, G, acc)
+        F, FL = acc[0], acc[0] * acc[1]
+        Gs[0] = F
+        Gs[1] = F
+        Gs[2] = FL
+        k1, k2 = abs(v[objs[0, 1]]), abs(v[objs[1, 1]])
+        if rolling:
+            Gs[3] = FL * (k1 + k2)
+        else:
+            Gs[3] = FL * k1
+            Gs[4] = FL * k2
+        in_eq = 1
+        for r in range(n):
+            if not abs(G[r]) <= tol * Gs[r]:
+                in_eq = 0
+        sliding = 1
+        for r in range(marg[0], marg[0] + marg[1]):
+            if not v[r] > 0:
+                sliding = 0
+        out[g, 0] = in_eq
+        out[g, 1] = sliding
+        out[g, 2] = _decide_k(H, Hb, n, rho, S, M, d)
+        if debug:
+            for r in range(n):
+                B_out[g, r] = Hb[r]
+                G_out[g, 0, r] = G[r]
+                G_out[g, 1, r] = Gs[r]
+                for c in range(r + 1):
+                    H_out[g, r, c] = H[r, c]
+
+
+_SIGNATURES = {
+    "_object_k": "void(i8, f8[::1], i8[:, ::1], b1, f8[:, ::1], f8[::1], f8[::1], f8[::1])",
+    "_decide_k": "i8(f8[:, ::1], f8[::1], i8, f8, f8[:, ::1], f8[:, ::1], f8[::1])",
+    "_kernel": ("void(f8[::1], i8[::1], i8[::1], i8[::1], i8[:, ::1], i8[::1], i8[:, ::1], i8[::1], i8, f8, f8, b1, "
+                "i1[:, ::1], f8[:, :, ::1], f8[:, ::1], f8[:, :, ::1], i8[::1], f8[::1], f8[:, :, ::1], f8[:, ::1])"),
+}
+
+
+def _available() -> bool:
+    """Whether numba can be imported, without importing it (it takes a while)."""
+    if "numba" in sys.modules:
+        return sys.modules["numba"] is not None
+    try:
+        return importlib.util.find_spec("numba") is not None
+    except (ImportError, ValueError):
+        return False
+
+
+def _compiled():
+    """The kernel compiled by numba (once per process: its import and its compilation, timed)."""
+    if _state["kernel"] is None:
+        t = time.perf_counter()
+        import numba  # here, not at the top: numba is an optional extra and slow to import
+
+        from numba.extending import register_jitable
+
+        # the kernel's calls of its helpers compile them (they stay Python functions for Python);
+        # error_model="numpy": x / 0 is inf or NaN, as in numpy, not ZeroDivisionError;
+        # cache=True: a later process loads the kernel from disk (numba's cache), where it can write one
+        options = {"error_model": "numpy", "nogil": True}
+        for helper in (_object_k, _decide_k):
+            register_jitable(**options)(helper)
+        _state["kernel"] = numba.njit(_SIGNATURES["_kernel"], cache=True, **options)(_kernel)
+        _state["compile_seconds"] = time.perf_counter() - t
+    return _state["kernel"]
+
+
+def route(count: int) -> str:
+    """The route the verdicts of a batch of ``count`` grasps take: ``"numba"`` or ``"numpy"``.
+
+    ``GRASPSTAB_KERNEL`` (environment) forces one: ``numpy``; ``numba``
+    (a UsageError when numba is not installed); ``auto`` or unset, the
+    rule of the module docstring: numba when it can be imported and
+    ``count >= MIN_BATCH`` and either the kernel is compiled already or
+    the grasps verdicted by numpy in this process (batches of at least
+    MIN_BATCH), these included, reach :data:`BREAK_EVEN`.  Asking does
+    not compile the kernel, nor count the grasps.
+
+    Parameters
+    ----------
+    count : int
+        The number of grasps in the batch.
+
+    Returns
+    -------
+    str
+        ``"numba"`` or ``"numpy"``.
+    """
+    mode = os.environ.get(ENVIRONMENT, "auto").strip().lower() or "auto"
+    if mode == "numpy":
+        return "numpy"
+    if mode == "numba":
+        if not _available():
+            raise UsageError(ENVIRONMENT, 'is "numba", but numba is not installed: pip install "graspstab[fast]"')
+        return "numba"
+    if mode != "auto":
+        raise UsageError(ENVIRONMENT, f'must be "numpy", "numba" or "auto" (got {os.environ[ENVIRONMENT]!r})')
+    if count < MIN_BATCH or not _available():
+        return "numpy"
+    if _state["kernel"] is not None or _state["numpy_grasps"] + count >= BREAK_EVEN:
+        return "numba"
+    return "numpy"
+
+
+def _note_numpy(count: int) -> None:
+    """Count a batch verdicted by numpy towards BREAK_EVEN (batches the kernel would serve only)."""
+    if count >= MIN_BATCH:
+        _state["numpy_grasps"] += count
+
+
+# -- the inputs, packed -----------------------------------------------------------------------------
+def _object_inputs(grasp, sums) -> tuple[list, np.ndarray, np.ndarray]:
+    """The kernel's inputs in its order (arrays broadcasting to the batch), the object layout and the margins'.
+
+    Per object: kappa_co, n_x, n_y of its contact; with fingers, its FingerTerms, BoundTerms, arm and F
+    (29 numbers), then the MomentTerms of each finger (11 each); last, condition (20) of each
+    sliding finger.
+    """
+    inputs, objs, margins = [], np.zeros((2, 4), np.int64), []
+    moments = []
+    for i, (obj, sm) in enumerate(zip(grasp.objects, sums, strict=True)):
+        c = obj.contact
+        objs[i, 1] = len(inputs)
+        inputs += [c.curvature, c.normal[..., 0], c.normal[..., 1]]
+        if sm is None:
+            continue
+        S, A = sm.S, sm.A
+        inputs += [S.M_xx, S.M_xy, S.M_yy, *S.M_xz, *S.M_yz, S.Wf_x, S.Wf_y, *S.Wf_z, S.f_x_co,
+                   A.M_xx, A.M_yy, *A.M_yz, *A.M_zz, A.f_x_co, sm.arm, sm.F]
+        objs[i, 0] = 1
+        objs[i, 3] = len(sm.moments)
+        moments.append((i, sm.moments))
+        margins += sm.margins
+    for i, ms in moments:
+        objs[i, 2] = len(inputs)
+        for m in ms:
+            inputs += [*m.cross, *m.dot, m.k_x, m.f_y, m.K, m.l_t, m.e3]
+    marg = np.array([len(inputs), len(margins)], np.int64)
+    return inputs + margins, objs, marg
+
+
+def _pack(inputs: list, shape: tuple):
+    """One float64 buffer for arrays broadcasting to ``shape``: (buf, gbase, gm, dest, gstr).
+
+    The arrays of one shape form a group, stored grasp by grasp with their gm[q] values side by
+    side (none is broadcast to the batch): at batch index idx, group q's values start at
+    ``gbase[q] + sum_a idx[a] gstr[q, a]`` (gstr 0 along a broadcast axis), and its m-th value is
+    input ``dest[gm[0] + ... + gm[q - 1] + m]``.
+    """
+    ndim = len(shape)
+    groups = {}
+    for k, x in enumerate(inputs):
+        x = np.asarray(x, dtype=float)
+        groups.setdefault((1,) * (ndim - x.ndim) + x.shape, []).append((k, x))
+    parts, gbase, gm, dest, offset = [], [], [], [], 0
+    gstr = np.zeros((max(len(groups), 1), ndim), np.int64)
+    for q, (own, members) in enumerate(groups.items()):
+        block = np.stack([np.broadcast_to(x, own) for _, x in members], axis=-1)  # (*own, m)
+        parts.append(block.ravel())
+        gbase.append(offset)
+        gm.append(len(members))
+        dest += [k for k, _ in members]
+        offset += block.size
+        step = len(members)
+        for a in range(ndim - 1, -1, -1):
+            gstr[q, a] = 0 if own[a] == 1 else step
+            step *= own[a]
+    buf = np.concatenate(parts) if parts else np.zeros(1)
+    return buf, np.array(gbase, np.int64), np.array(gm, np.int64), np.array(dest, np.int64), gstr
+
+
+def _run(kernel, grasp, debug: bool = False):
+    """The kernel on a (part of a) batch: verdicts (count, 3) int8, and with ``debug`` H, H_bound, G."""
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        sums = [_object_sums(grasp, i, True) for i in (0, 1)]
+        inputs, objs, marg = _object_inputs(grasp, sums)
+        shape = grasp.batch_shape
+        packed = _pack(inputs, shape)
+    count, n = math.prod(shape), grasp.n_coordinates
+    out = np.empty((count, 3), np.int8)
+    size = count if debug else 1
+    H, B, G = np.zeros((size, n, n)), np.zeros((size, n)), np.zeros((size, 2, n))
+    kernel(*packed, np.array(shape, np.int64), objs, marg, n, EQUILIBRIUM_TOL, ROUNDING * _EPS,
+           debug, out, H, B, G, np.zeros(len(shape), np.int64), np.zeros(len(inputs)), np.zeros((3, n, n)),
+           np.zeros((5, n)))
+    return out, H, B, G
+
+
+def _verdicts_by_kernel(grasp, kernel=None) -> np.ndarray:
+    """(in equilibrium, condition 20, decision) of every grasp of the batch, (*b, 3) int8, by the kernel.
+
+    As :func:`graspstab.core.stability._verdicts` returns them.  The finger sums are made once for
+    the whole batch when they vary over a small part of it (as :func:`~graspstab.core.assembly.assembled`
+    does), else chunk by chunk; the grasps within 2 tau of the boundary are decided by
+    :func:`graspstab.core.stability.decide` on their numpy H.
+    """
+    kernel = _compiled() if kernel is None else kernel
+    shape = grasp.batch_shape
+    out = np.empty(shape + (3,), np.int8)
+    if math.prod(_finger_shape(grasp)) <= 4 * CHUNK:
+        out.reshape(-1, 3)[:] = _run(kernel, grasp)[0]
+    else:
+        for index, part in grasp.chunks(4 * CHUNK):
+            out[index] = _run(kernel, part)[0].reshape(part.batch_shape + (3,))
+    band = np.flatnonzero(out[..., 2] == _BAND)
+    if band.size:
+        at = np.unravel_index(band, shape)
+        a = assemble(grasp.item(at), gradient=False, bound=True, symmetric=False)
+        out.reshape(-1, 3)[band, 2] = decide(a.H, a.H_bound)
+    return out
+
+
+from .args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())
