@@ -86,7 +86,7 @@ def _many_fingers(grasps: list, friction: bool) -> Grasp:
     """The fingers of several random grasps put on one pair of objects (up to 9 fingers each)."""
     fingers = [[], []]
     for g in grasps:
-        for i, j, f in g.fingers:
+        for i, _, f in g.fingers:
             fingers[i].append(dataclasses.replace(f, name=f"{i + 1}{len(fingers[i]) + 1}"))
     objects = tuple(GraspedObject(grasps[0].objects[i].contact, tuple(fingers[i][:9])) for i in range(2))
     return Grasp(objects, friction)

@@ -270,8 +270,8 @@ def _compiled():
     """The kernel compiled by numba (once per process: its import and its compilation, timed)."""
     if _state["kernel"] is None:
         t = time.perf_counter()
-        import numba  # here, not at the top: numba is an optional extra and slow to import
-
+        # here, not at the top: numba is an optional extra, and slow to import
+        import numba
         from numba.extending import register_jitable
 
         # the kernel's calls of its helpers compile them (they stay Python functions for Python);
