@@ -27,6 +27,7 @@ PARTS = {
     "graspstab/paper/example.py": ("tables",),
     "graspstab/paper/claims.py": ("tables",),
     "graspstab/paper/figures.py": ("plot",),
+    "graspstab/core/kernel.py": ("fast",),  # numba, imported when the kernel is compiled
     "graspstab/design/boxes.py": ("tables",),
     "graspstab/design/maps.py": ("plot",),  # contourpy, for the boundary only
     "graspstab/design/plots.py": ("plot",),
