@@ -3,9 +3,12 @@
 Each row times a graspstab path and its anchor interleaved (medians of ``--repeat`` runs), so that a
 loaded machine slows both alike; the load average is printed before and after. Rows:
 
-1. ``is_stable`` on 10^6 grasps (case 2, 1000 kappa_co x 1000 phi) against a single-threaded numba
-   L D L^T of the scaled, stacked H (H computed beforehand; the anchor is skipped without numba:
-   ``pip install numba==0.68.1``); its compile time is reported apart;
+1. ``is_stable`` on 10^6 grasps (case 2, 1000 kappa_co x 1000 phi) on the compiled route
+   (graspstab.core.kernel, GRASPSTAB_KERNEL=numba, warm) against a single-threaded numba L D L^T of the
+   scaled, stacked H (H computed beforehand; both skipped without numba: ``pip install numba==0.68.1``);
+   the compile times are reported apart (the kernel's cold, in a fresh process with an empty numba
+   cache, numba's import included), with is_stable on the numpy route and the break-even batch: the
+   grasps whose numpy time saved pays for the kernel's compile (kernel.BREAK_EVEN is set from it);
 2. ``hessian(g)`` on the same 10^6 grasps against ``numpy.linalg.eigvalsh`` of its result;
 3. ``analyze(g).eigenvalues`` against ``eigenvalues(g)`` (2 x 10^5 grasps);
 4. one grasp: ``analyze(g).stable`` against one 5 x 5 ``eigvalsh``;
@@ -80,6 +83,30 @@ def numba_ldlt():
     return positive
 
 
+def routed(route: str, grasp):
+    """is_stable(grasp) with GRASPSTAB_KERNEL=route (row 1)."""
+    old = os.environ.get("GRASPSTAB_KERNEL")
+    os.environ["GRASPSTAB_KERNEL"] = route
+    try:
+        return gs.is_stable(grasp)
+    finally:
+        if old is None:
+            del os.environ["GRASPSTAB_KERNEL"]
+        else:
+            os.environ["GRASPSTAB_KERNEL"] = old
+
+
+def kernel_compile_seconds() -> float:
+    """graspstab.core.kernel's first-call compile time (numba's import included), in a fresh process with
+    an empty numba cache (row 1)."""
+    code = ("import time; t = time.perf_counter(); from graspstab.core import kernel; kernel._compiled(); "
+            "print(time.perf_counter() - t)")
+    with tempfile.TemporaryDirectory() as cache:
+        r = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True,
+                           env={**os.environ, "NUMBA_CACHE_DIR": cache})
+    return float(r.stdout.split()[-1])
+
+
 def process_seconds(argv: list, repeat: int) -> float:
     times = []
     for _ in range(repeat):
@@ -103,22 +130,30 @@ def main(argv=None):
     d = 1.0 / np.sqrt(np.abs(np.einsum("gii->gi", H)))
     S = np.ascontiguousarray(H * d[:, :, None] * d[:, None, :])
     kernel = numba_ldlt()
-    fns = {"is_stable": lambda: gs.is_stable(g), "hessian": lambda: gs.hessian(g),
-           "eigvalsh of H": lambda: np.linalg.eigvalsh(H)}
+    fns = {"hessian": lambda: gs.hessian(g), "eigvalsh of H": lambda: np.linalg.eigvalsh(H)}
     compile_s = None
     if kernel is not None:
         out = np.empty(len(S), np.bool_)
         t = time.perf_counter()
         kernel(S[:2], out[:2])
         compile_s = time.perf_counter() - t
+        kernel_s = kernel_compile_seconds()
         fns["numba LDL^T"] = lambda: kernel(S, out)
+        fns["is_stable"] = lambda: routed("numba", g)
+        fns["is_stable numpy"] = lambda: routed("numpy", g)
+        routed("numba", g)  # compiled (or loaded from numba's cache) here, outside the timing
     t = interleaved(fns, args.repeat)
     if kernel is not None:
+        count = g.batch_shape[0] * g.batch_shape[1]
+        saved = (t["is_stable numpy"] - t["is_stable"]) / count
+        even = f"{kernel_s / saved:.3g} grasps" if saved > 0 else "never (the kernel is not faster)"
         rows[1] = (t["is_stable"] / t["numba LDL^T"],
-                   f"is_stable {t['is_stable']:.3f} s, numba {t['numba LDL^T']:.3f} s"
-                   f" (+ {compile_s:.2f} s to compile once)")
+                   f"is_stable {t['is_stable']:.3f} s (numpy route {t['is_stable numpy']:.3f} s: "
+                   f"{count / t['is_stable numpy']:.3g} vs {count / t['is_stable']:.3g} grasps/s), "
+                   f"numba {t['numba LDL^T']:.3f} s (+ {compile_s:.2f} s to compile once); the kernel compiles "
+                   f"in {kernel_s:.2f} s cold: break-even {even}")
     else:
-        rows[1] = (None, "numba not installed: anchor skipped")
+        rows[1] = (None, "numba not installed: anchor and kernel skipped")
     rows[2] = (t["hessian"] / t["eigvalsh of H"], f"hessian {t['hessian']:.3f} s, eigvalsh {t['eigvalsh of H']:.3f} s")
 
     g3 = paper.example_grasp(2, np.linspace(1.0, 100.0, 200)[:, None], phi=np.linspace(0.3, 1.5, 1000)[None, :])
