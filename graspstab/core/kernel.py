@@ -18,14 +18,15 @@ boundary it decides nothing: those grasps are handed back to the numpy route
 (:func:`graspstab.core.stability.decide` on their own H, with the eigenvalues
 deciding), so the verdicts are the numpy route's everywhere.
 
-**When it runs** (:func:`route`).  Compiling the kernel costs about a second
-or two, once per process (numba is imported then, not with graspstab: it
-takes a while to import and is an optional extra, ``graspstab[fast]``).  Like
-a JIT, the numpy route runs until the grasps verdicted in this process (in
-batches of at least :data:`MIN_BATCH`) reach :data:`BREAK_EVEN`, the count
-whose numpy time equals the compile time (measured in
-benchmarks/bench_paths.py, row 1); then the kernel is compiled and serves
-every batch of at least :data:`MIN_BATCH` grasps.  A single grasp, and the
+**When it runs** (:func:`route`).  Compiling the kernel costs seconds (about
+5 s of CPU, numba's import included; 16 s on a loaded machine), once per
+process (numba is imported then, not with graspstab: it is slow to import,
+and an optional extra, ``graspstab[fast]``), and the kernel saves less than
+a microsecond per grasp.  Like a JIT, the numpy route runs until the grasps
+verdicted in this process (in batches of at least :data:`MIN_BATCH`) reach
+:data:`BREAK_EVEN`, the count whose numpy time saved equals the compile time
+(benchmarks/bench_paths.py, row 1, measures both); then the kernel is compiled
+and serves every batch of at least :data:`MIN_BATCH` grasps.  A single grasp, and the
 command line's small inputs, never compile it.  ``GRASPSTAB_KERNEL=numpy``
 or ``=numba`` in the environment forces a route (``auto``, the default, is
 the rule above).
@@ -47,9 +48,10 @@ from .stability import _EPS, EQUILIBRIUM_TOL, NOT_POSITIVE, POSITIVE, ROUNDING, 
 
 #: The environment variable that forces a route: ``numpy``, ``numba`` or ``auto`` (the default).
 ENVIRONMENT = "GRASPSTAB_KERNEL"
-#: Grasps whose numpy verdicts take as long as compiling the kernel (numba's import included), measured
-#: on the paper's case 2 (benchmarks/bench_paths.py reports it): past it, the kernel has paid for itself.
-BREAK_EVEN = 2_000_000
+#: Grasps whose numpy time saved by the kernel equals its compile time (numba's import included), measured
+#: on the paper's case 2 grid (benchmarks/bench_paths.py row 1: 4.1e7 with the machine loaded, 2 cores at
+#: load 6-7; compile 15.8 s cold, 3.4 vs 3.0 us per grasp): past it, the kernel has paid for itself.
+BREAK_EVEN = 40_000_000
 #: The smallest batch the kernel serves in ``auto`` (below it the call's overheads are the time).
 MIN_BATCH = 1024
 #: What the kernel returns for a grasp within 2 tau of the boundary: decided by the numpy route.
@@ -63,197 +65,212 @@ _state = {"kernel": None, "compile_seconds": None, "numpy_grasps": 0}
 
 
 # -- the kernel: plain Python, compiled by numba when it pays (see route) ----------------------------
-# Three functions, not one: numba's compile time grows faster than the length of a function.
-def _object_k(i, v, objs, rolling, H, Hb, G, acc):
-    """Object i's share of H, H_bound, G and of G's scale (acc: F, L), as _combine and _add_object add it."""
-    p = objs[i, 1]
-    gamma = 1.0 if i == 0 else -1.0
-    kappa = v[p]
-    u = -v[p + 1] / kappa
-    w = -v[p + 2] / kappa
-    skip = v[p + 2] == 0.0
-    p += _CONTACT
-    M_zz = 0.0
-    M_zz0 = 0.0
-    q = objs[i, 2]
-    for _ in range(objs[i, 3]):  # [M_ij]_zz finger by finger
-        c0, cu, cv, b0, bu, bv = v[q], v[q + 1], v[q + 2], v[q + 3], v[q + 4], v[q + 5]
-        kx, fy, Kf, lt, e3 = v[q + 6], v[q + 7], v[q + 8], v[q + 9], v[q + 10]
-        ca = c0 + u * cu
-        cb = b0 + u * bu
-        if not skip:  # _affine: the v term only where o_y is not 0
-            ca = ca + w * cv
-            cb = cb + w * bv
-        M_zz = M_zz + (ca * (kx * ca + fy) + cb * (Kf * cb + lt) + e3)
-        M_zz0 = M_zz0 + (c0 * (kx * c0 + fy) + b0 * (Kf * b0 + lt) + e3)
-        q += _MOMENT
-    M_xz = v[p + 3] + u * v[p + 4]
-    M_yz = v[p + 6] + u * v[p + 7]
-    Wf_z = v[p + 11] + u * v[p + 12]
-    if not skip:
-        M_xz = M_xz + w * v[p + 5]
-        M_yz = M_yz + w * v[p + 8]
-        Wf_z = Wf_z + w * v[p + 13]
-    e1 = -gamma / kappa
-    row = 3 if rolling else 3 + i
-    t = gamma * kappa if rolling else kappa
-    E_Mz = M_zz0 - e1 * (v[p + 6] - v[p + 14])
-    H[0, 0] += v[p]
-    H[1, 0] += v[p + 1]
-    H[1, 1] += v[p + 2]
-    H[2, 0] += v[p + 3]
-    H[2, 1] += v[p + 6]
-    H[2, 2] += M_zz0
-    H[row, 0] += M_xz * t
-    H[row, 1] += M_yz * t
-    H[row, 2] += E_Mz * t
-    H[row, row] += M_zz * t * t
-    G[0] += v[p + 9]
-    G[1] += v[p + 10]
-    G[2] += v[p + 11]
-    G[row] += t * Wf_z
-    p += 15  # BoundTerms: M_xx, M_yy, M_yz (3), M_zz (6), f_x_co
-    uu = abs(u)
-    vv = abs(w)
-    e1b = abs(1.0 / kappa)
-    tb = abs(kappa)
-    D0 = v[p + 5]
-    m22 = D0 + uu * v[p + 6]
-    if not skip:
-        m22 = m22 + vv * v[p + 7]
-    m22 = m22 + uu * uu * v[p + 8] + (0.0 if skip else uu * vv * v[p + 9] + vv * vv * v[p + 10])
-    cross = D0 + e1b * (v[p + 2] + v[p + 11])
-    ratio = cross * cross / m22 if m22 > 0 else 0.0
-    Hb[0] += v[p]
-    Hb[1] += v[p + 1]
-    Hb[2] += D0 if D0 >= ratio else (ratio if ratio > D0 else math.nan)  # np.maximum: NaN wins
-    Hb[row] += tb * tb * m22
-    acc[0] = acc[0] + v[p + 13]  # F
-    arm = v[p + 12] + 2.0 / abs(kappa)
-    acc[1] = acc[1] if acc[1] >= arm else (arm if arm > acc[1] else math.nan)  # L
+# Three functions, the helpers called once per block of grasps (register_jitable compiles them with the kernel).
+def _object_k(i, V, objs, rolling, H, Hb, G, acc, nb):
+    """Object i's share of H, H_bound, G and of G's scale (acc: F, L), for the grasps 0 .. nb - 1 of a block,
+    as _combine and _add_object add it (V, H, Hb, G, acc: one row per grasp)."""
+    for b in range(nb):
+        p = objs[i, 1]
+        gamma = 1.0 if i == 0 else -1.0
+        kappa = V[b, p]
+        u = -V[b, p + 1] / kappa
+        w = -V[b, p + 2] / kappa
+        skip = V[b, p + 2] == 0.0
+        p += _CONTACT
+        M_zz = 0.0
+        M_zz0 = 0.0
+        q = objs[i, 2]
+        for _ in range(objs[i, 3]):  # [M_ij]_zz finger by finger
+            c0, cu, cv, b0, bu, bv = V[b, q], V[b, q + 1], V[b, q + 2], V[b, q + 3], V[b, q + 4], V[b, q + 5]
+            kx, fy, Kf, lt, e3 = V[b, q + 6], V[b, q + 7], V[b, q + 8], V[b, q + 9], V[b, q + 10]
+            ca = c0 + u * cu
+            cb = b0 + u * bu
+            if not skip:  # _affine: the v term only where o_y is not 0
+                ca = ca + w * cv
+                cb = cb + w * bv
+            M_zz = M_zz + (ca * (kx * ca + fy) + cb * (Kf * cb + lt) + e3)
+            M_zz0 = M_zz0 + (c0 * (kx * c0 + fy) + b0 * (Kf * b0 + lt) + e3)
+            q += _MOMENT
+        M_xz = V[b, p + 3] + u * V[b, p + 4]
+        M_yz = V[b, p + 6] + u * V[b, p + 7]
+        Wf_z = V[b, p + 11] + u * V[b, p + 12]
+        if not skip:
+            M_xz = M_xz + w * V[b, p + 5]
+            M_yz = M_yz + w * V[b, p + 8]
+            Wf_z = Wf_z + w * V[b, p + 13]
+        e1 = -gamma / kappa
+        row = 3 if rolling else 3 + i
+        t = gamma * kappa if rolling else kappa
+        E_Mz = M_zz0 - e1 * (V[b, p + 6] - V[b, p + 14])
+        H[b, 0, 0] += V[b, p]
+        H[b, 1, 0] += V[b, p + 1]
+        H[b, 1, 1] += V[b, p + 2]
+        H[b, 2, 0] += V[b, p + 3]
+        H[b, 2, 1] += V[b, p + 6]
+        H[b, 2, 2] += M_zz0
+        H[b, row, 0] += M_xz * t
+        H[b, row, 1] += M_yz * t
+        H[b, row, 2] += E_Mz * t
+        H[b, row, row] += M_zz * t * t
+        G[b, 0] += V[b, p + 9]
+        G[b, 1] += V[b, p + 10]
+        G[b, 2] += V[b, p + 11]
+        G[b, row] += t * Wf_z
+        p += 15  # BoundTerms: M_xx, M_yy, M_yz (3), M_zz (6), f_x_co
+        uu = abs(u)
+        vv = abs(w)
+        e1b = abs(1.0 / kappa)
+        tb = abs(kappa)
+        D0 = V[b, p + 5]
+        m22 = D0 + uu * V[b, p + 6]
+        if not skip:
+            m22 = m22 + vv * V[b, p + 7]
+        m22 = m22 + uu * uu * V[b, p + 8] + (0.0 if skip else uu * vv * V[b, p + 9] + vv * vv * V[b, p + 10])
+        cross = D0 + e1b * (V[b, p + 2] + V[b, p + 11])
+        ratio = cross * cross / m22 if m22 > 0 else 0.0
+        Hb[b, 0] += V[b, p]
+        Hb[b, 1] += V[b, p + 1]
+        Hb[b, 2] += D0 if D0 >= ratio else (ratio if ratio > D0 else math.nan)  # np.maximum: NaN wins
+        Hb[b, row] += tb * tb * m22
+        acc[b, 0] = acc[b, 0] + V[b, p + 13]  # F
+        arm = V[b, p + 12] + 2.0 / abs(kappa)
+        acc[b, 1] = acc[b, 1] if acc[b, 1] >= arm else (arm if arm > acc[b, 1] else math.nan)  # L
 
 
-def _decide_k(H, Hb, n, rho, S, M, d):
-    """stability.decide on one H (lower triangle): POSITIVE, NOT_POSITIVE, UNDECIDED (S not finite) or _BAND.
+def _decide_k(H, Hb, n, rho, S, M, d, dec, nb):
+    """stability.decide on the H (lower triangle) of the grasps 0 .. nb - 1 of a block, into dec:
+    POSITIVE, NOT_POSITIVE, UNDECIDED (S not finite) or _BAND.
 
     The scales of stability._scales, S = D^-1/2 H D^-1/2 and the L D L^T of _positive_by_ldl, of
     S - 2 tau I and then S + 2 tau I.
     """
-    big = abs(H[0, 0])
-    for r in range(1, n):
-        x = abs(H[r, r])
-        big = big if big >= x else (x if x > big else math.nan)
-    s = 0.0
-    for r in range(n):
-        x = abs(H[r, r])
-        d2 = 1.0 / (x if x > 0 else (big if big > 0 else 1.0))
-        s = Hb[r] * d2 if r == 0 else s + Hb[r] * d2
-        d[r] = math.sqrt(d2)
-    tau = rho * s
-    for r in range(n):
-        for c in range(r + 1):
-            S[r, c] = H[r, c] * (d[r] * d[c])
-            if not S[r, c] - S[r, c] == 0.0:  # inf or NaN
-                return UNDECIDED
-    for attempt in range(2):
-        shift = 2.0 * tau if attempt == 0 else -2.0 * tau
+    for b in range(nb):
+        big = abs(H[b, 0, 0])
+        for r in range(1, n):
+            x = abs(H[b, r, r])
+            big = big if big >= x else (x if x > big else math.nan)
+        s = 0.0
+        for r in range(n):
+            x = abs(H[b, r, r])
+            d2 = 1.0 / (x if x > 0 else (big if big > 0 else 1.0))
+            s = Hb[b, r] * d2 if r == 0 else s + Hb[b, r] * d2
+            d[r] = math.sqrt(d2)
+        tau = rho * s
+        finite = True
         for r in range(n):
             for c in range(r + 1):
-                M[r, c] = S[r, c] - shift if r == c else S[r, c]
-        ok = True
-        for k in range(n):
-            dk = M[k, k]
-            if not dk > 0:
-                ok = False
+                S[r, c] = H[b, r, c] * (d[r] * d[c])
+                if not S[r, c] - S[r, c] == 0.0:  # inf or NaN
+                    finite = False
+        if not finite:
+            dec[b] = UNDECIDED
+            continue
+        dec[b] = _BAND
+        for attempt in range(2):
+            shift = 2.0 * tau if attempt == 0 else -2.0 * tau
+            for r in range(n):
+                for c in range(r + 1):
+                    M[r, c] = S[r, c] - shift if r == c else S[r, c]
+            ok = True
+            for k in range(n):
+                dk = M[k, k]
+                if not dk > 0:
+                    ok = False
+                    break
+                for r in range(k + 1, n):
+                    lik = M[r, k] / dk
+                    for c in range(k + 1, r + 1):
+                        M[r, c] = M[r, c] - lik * M[c, k]
+            if attempt == 0 and ok:
+                dec[b] = POSITIVE
                 break
-            for r in range(k + 1, n):
-                lik = M[r, k] / dk
-                for c in range(k + 1, r + 1):
-                    M[r, c] = M[r, c] - lik * M[c, k]
-        if attempt == 0 and ok:
-            return POSITIVE
-        if attempt == 1 and not ok:
-            return NOT_POSITIVE
-    return _BAND
+            if attempt == 1 and not ok:
+                dec[b] = NOT_POSITIVE
 
 
-def _kernel(buf, gbase, gm, dest, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out, B_out, G_out, idx, v, mats,
-            vecs):
+def _kernel(buf, gbase, gm, dest, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out, B_out, G_out, idx, V,
+            H, S, M, vecs, d, dec):
     """The verdicts of a batch from its packed inputs (see _pack), written to out (count, 3) int8.
 
     Per grasp: (in equilibrium, condition 20 at every sliding finger, decision), the decision
     POSITIVE, NOT_POSITIVE, UNDECIDED (S not finite) or _BAND.  With ``debug`` H (lower
-    triangle), H_bound, G and G's scale are written to H_out, B_out, G_out.  idx, v, mats
-    and vecs are scratch (no allocation in here: it would cost compile time).
+    triangle), H_bound, G and G's scale are written to H_out, B_out, G_out.  idx, V, H, S, M,
+    vecs and dec are scratch (no allocation in here: it would cost compile time); the grasps
+    go in blocks of V.shape[0], so that the helpers are called once a block.
     """
     ngroups, ndim = gstr.shape
+    block = V.shape[0]
     for a in range(ndim):
         idx[a] = 0
-    H, S, M = mats[0], mats[1], mats[2]
-    Hb, G, Gs, d, acc = vecs[0], vecs[1], vecs[2], vecs[3], vecs[4]
+    Hb, G, Gs, acc = vecs[0], vecs[1], vecs[2], vecs[3]
     rolling = n == 4
-    for g in range(out.shape[0]):
-        j = 0
-        for q in range(ngroups):  # the inputs of one shape lie side by side, grasp by grasp
-            o = gbase[q]
-            for a in range(ndim):
-                o += idx[a] * gstr[q, a]
-            for m in range(gm[q]):
-                v[dest[j]] = buf[o + m]
-                j += 1
-        a = ndim - 1  # the next multi-index
-        while a >= 0:
-            idx[a] += 1
-            if idx[a] < shape[a]:
-                break
-            idx[a] = 0
-            a -= 1
-        for r in range(n):
-            Hb[r] = 0.0
-            G[r] = 0.0
-            for c in range(n):
-                H[r, c] = 0.0
-        acc[0] = 0.0
-        acc[1] = 0.0
+    count = out.shape[0]
+    for g0 in range(0, count, block):
+        nb = min(block, count - g0)
+        for b in range(nb):
+            j = 0
+            for q in range(ngroups):  # the inputs of one shape lie side by side, grasp by grasp
+                o = gbase[q]
+                for a in range(ndim):
+                    o += idx[a] * gstr[q, a]
+                for m in range(gm[q]):
+                    V[b, dest[j]] = buf[o + m]
+                    j += 1
+            a = ndim - 1  # the next multi-index
+            while a >= 0:
+                idx[a] += 1
+                if idx[a] < shape[a]:
+                    break
+                idx[a] = 0
+                a -= 1
+            for r in range(n):
+                Hb[b, r] = 0.0
+                G[b, r] = 0.0
+                for c in range(n):
+                    H[b, r, c] = 0.0
+            acc[b, 0] = 0.0
+            acc[b, 1] = 0.0
         for i in range(2):
             if objs[i, 0] != 0:
-                _object_k(i, v, objs, rolling, H, Hb, G, acc)
-        F, FL = acc[0], acc[0] * acc[1]
-        Gs[0] = F
-        Gs[1] = F
-        Gs[2] = FL
-        k1, k2 = abs(v[objs[0, 1]]), abs(v[objs[1, 1]])
-        if rolling:
-            Gs[3] = FL * (k1 + k2)
-        else:
-            Gs[3] = FL * k1
-            Gs[4] = FL * k2
-        in_eq = 1
-        for r in range(n):
-            if not abs(G[r]) <= tol * Gs[r]:
-                in_eq = 0
-        sliding = 1
-        for r in range(marg[0], marg[0] + marg[1]):
-            if not v[r] > 0:
-                sliding = 0
-        out[g, 0] = in_eq
-        out[g, 1] = sliding
-        out[g, 2] = _decide_k(H, Hb, n, rho, S, M, d)
-        if debug:
+                _object_k(i, V, objs, rolling, H, Hb, G, acc, nb)
+        _decide_k(H, Hb, n, rho, S, M, d, dec, nb)
+        for b in range(nb):
+            F, FL = acc[b, 0], acc[b, 0] * acc[b, 1]
+            Gs[b, 0] = F
+            Gs[b, 1] = F
+            Gs[b, 2] = FL
+            k1, k2 = abs(V[b, objs[0, 1]]), abs(V[b, objs[1, 1]])
+            if rolling:
+                Gs[b, 3] = FL * (k1 + k2)
+            else:
+                Gs[b, 3] = FL * k1
+                Gs[b, 4] = FL * k2
+            in_eq = 1
             for r in range(n):
-                B_out[g, r] = Hb[r]
-                G_out[g, 0, r] = G[r]
-                G_out[g, 1, r] = Gs[r]
-                for c in range(r + 1):
-                    H_out[g, r, c] = H[r, c]
+                if not abs(G[b, r]) <= tol * Gs[b, r]:
+                    in_eq = 0
+            sliding = 1
+            for r in range(marg[0], marg[0] + marg[1]):
+                if not V[b, r] > 0:
+                    sliding = 0
+            g = g0 + b
+            out[g, 0] = in_eq
+            out[g, 1] = sliding
+            out[g, 2] = dec[b]
+            if debug:
+                for r in range(n):
+                    B_out[g, r] = Hb[b, r]
+                    G_out[g, 0, r] = G[b, r]
+                    G_out[g, 1, r] = Gs[b, r]
+                    for c in range(r + 1):
+                        H_out[g, r, c] = H[b, r, c]
 
 
-_SIGNATURES = {
-    "_object_k": "void(i8, f8[::1], i8[:, ::1], b1, f8[:, ::1], f8[::1], f8[::1], f8[::1])",
-    "_decide_k": "i8(f8[:, ::1], f8[::1], i8, f8, f8[:, ::1], f8[:, ::1], f8[::1])",
-    "_kernel": ("void(f8[::1], i8[::1], i8[::1], i8[::1], i8[:, ::1], i8[::1], i8[:, ::1], i8[::1], i8, f8, f8, b1, "
-                "i1[:, ::1], f8[:, :, ::1], f8[:, ::1], f8[:, :, ::1], i8[::1], f8[::1], f8[:, :, ::1], f8[:, ::1])"),
-}
+_SIGNATURE = ("void(f8[::1], i8[::1], i8[::1], i8[::1], i8[:, ::1], i8[::1], i8[:, ::1], i8[::1], i8, f8, f8, b1, "
+                "i1[:, ::1], f8[:, :, ::1], f8[:, ::1], f8[:, :, ::1], i8[::1], f8[:, ::1], f8[:, :, ::1], "
+                "f8[:, ::1], f8[:, ::1], f8[:, :, ::1], f8[::1], i8[::1])")
+#: Grasps per block of the kernel (its scratch stays in the processor's first-level caches).
+_BLOCK = 32
 
 
 def _available() -> bool:
@@ -280,7 +297,7 @@ def _compiled():
         options = {"error_model": "numpy", "nogil": True}
         for helper in (_object_k, _decide_k):
             register_jitable(**options)(helper)
-        _state["kernel"] = numba.njit(_SIGNATURES["_kernel"], cache=True, **options)(_kernel)
+        _state["kernel"] = numba.njit(_SIGNATURE, cache=True, **options)(_kernel)
         _state["compile_seconds"] = time.perf_counter() - t
     return _state["kernel"]
 
@@ -400,9 +417,10 @@ def _run(kernel, grasp, debug: bool = False):
     out = np.empty((count, 3), np.int8)
     size = count if debug else 1
     H, B, G = np.zeros((size, n, n)), np.zeros((size, n)), np.zeros((size, 2, n))
-    kernel(*packed, np.array(shape, np.int64), objs, marg, n, EQUILIBRIUM_TOL, ROUNDING * _EPS,
-           debug, out, H, B, G, np.zeros(len(shape), np.int64), np.zeros(len(inputs)), np.zeros((3, n, n)),
-           np.zeros((5, n)))
+    block = max(1, min(_BLOCK, count))
+    kernel(*packed, np.array(shape, np.int64), objs, marg, n, EQUILIBRIUM_TOL, ROUNDING * _EPS, debug, out, H, B, G,
+           np.zeros(len(shape), np.int64), np.zeros((block, len(inputs))), np.zeros((block, n, n)), np.zeros((n, n)),
+           np.zeros((n, n)), np.zeros((4, block, max(n, 2))), np.zeros(n), np.zeros(block, np.int64))
     return out, H, B, G
 
 
