@@ -19,7 +19,7 @@ boundary it decides nothing: those grasps are handed back to the numpy route
 deciding), so the verdicts are the numpy route's everywhere.
 
 **When it runs** (:func:`route`).  Compiling the kernel costs seconds (about
-5 s of CPU, numba's import included; 16 s on a loaded machine), once per
+5 s of CPU, numba's import included; 16-22 s of wall time on a loaded machine), once per
 process (numba is imported then, not with graspstab: it is slow to import,
 and an optional extra, ``graspstab[fast]``), and the kernel saves less than
 a microsecond per grasp.  Like a JIT, the numpy route runs until the grasps
@@ -49,9 +49,10 @@ from .stability import _EPS, EQUILIBRIUM_TOL, NOT_POSITIVE, POSITIVE, ROUNDING, 
 #: The environment variable that forces a route: ``numpy``, ``numba`` or ``auto`` (the default).
 ENVIRONMENT = "GRASPSTAB_KERNEL"
 #: Grasps whose numpy time saved by the kernel equals its compile time (numba's import included), measured
-#: on the paper's case 2 grid (benchmarks/bench_paths.py row 1: 4.1e7 with the machine loaded, 2 cores at
-#: load 6-7; compile 15.8 s cold, 3.4 vs 3.0 us per grasp): past it, the kernel has paid for itself.
-BREAK_EVEN = 40_000_000
+#: on the paper's case 2 grid by benchmarks/bench_paths.py row 1 (2 cores at load 5-6: compile 22.4 s cold,
+#: 3.5 vs 2.4 us per grasp, 2.0e7; an earlier run at load 6-7, with the kernel unblocked, gave 4.1e7):
+#: past it, the kernel has paid for itself.
+BREAK_EVEN = 20_000_000
 #: The smallest batch the kernel serves in ``auto`` (below it the call's overheads are the time).
 MIN_BATCH = 1024
 #: What the kernel returns for a grasp within 2 tau of the boundary: decided by the numpy route.
