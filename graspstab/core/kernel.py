@@ -294,11 +294,15 @@ def _compiled():
 
         # the kernel's calls of its helpers compile them (they stay Python functions for Python);
         # error_model="numpy": x / 0 is inf or NaN, as in numpy, not ZeroDivisionError;
-        # cache=True: a later process loads the kernel from disk (numba's cache), where it can write one
+        # cache=True: a later process loads the kernel from disk (numba's cache), where one can be written
+        # (numba refuses cache=True with a RuntimeError where it finds no folder to write to)
         options = {"error_model": "numpy", "nogil": True}
         for helper in (_object_k, _decide_k):
             register_jitable(**options)(helper)
-        _state["kernel"] = numba.njit(_SIGNATURE, cache=True, **options)(_kernel)
+        try:
+            _state["kernel"] = numba.njit(_SIGNATURE, cache=True, **options)(_kernel)
+        except RuntimeError:
+            _state["kernel"] = numba.njit(_SIGNATURE, **options)(_kernel)
         _state["compile_seconds"] = time.perf_counter() - t
     return _state["kernel"]
 
