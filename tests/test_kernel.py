@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import os
 import subprocess
 import sys
@@ -25,7 +26,7 @@ import pytest
 import graspstab as gs
 from graspstab import paper
 from graspstab.core import kernel, stability
-from graspstab.core.assembly import assemble
+from graspstab.core.assembly import _finger_shape, assemble
 from graspstab.core.model import Grasp, GraspedObject
 from graspstab.errors import UsageError
 from graspstab.verification.random_grasps import random_grasps
@@ -184,8 +185,9 @@ def test_compiled_kernel_takes_batches_of_every_shape_and_chunks_fingers_that_va
     np.testing.assert_array_equal(kernel._verdicts_by_kernel(g0, compiled), numpy_verdicts(g0))  # shape ()
     g1 = paper.example_grasp(5, np.linspace(10.0, 90.0, 17))  # (n,)
     np.testing.assert_array_equal(kernel._verdicts_by_kernel(g1, compiled), numpy_verdicts(g1))
-    # fingers varying over more than 4 CHUNK grasps: their sums are made chunk by chunk
-    big = paper.example_grasp(2, np.linspace(40.0, 60.0, 3)[:, None], phi=np.linspace(0.3, 1.5, 12000)[None, :])
+    # fingers varying over so many grasps that their sums exceed _BUDGET numbers: made chunk by chunk
+    big = paper.example_grasp(2, np.linspace(40.0, 60.0, 3)[:, None], phi=np.linspace(0.3, 1.5, 24000)[None, :])
+    assert math.prod(_finger_shape(big)) * (64 + 12 * len(big.fingers)) > kernel._BUDGET
     np.testing.assert_array_equal(kernel._verdicts_by_kernel(big, compiled), numpy_verdicts(big))
 
 

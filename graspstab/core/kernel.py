@@ -67,23 +67,23 @@ _state = {"kernel": None, "compile_seconds": None, "numpy_grasps": 0}
 
 # -- the kernel: plain Python, compiled by numba when it pays (see route) ----------------------------
 # Three functions, the helpers called once per block of grasps (register_jitable compiles them with the kernel).
-def _object_k(i, V, objs, rolling, H, Hb, G, acc, nb):
+def _object_k(i, buf, off, objs, rolling, H, Hb, G, acc, nb):
     """Object i's share of H, H_bound, G and of G's scale (acc: F, L), for the grasps 0 .. nb - 1 of a block,
-    as _combine and _add_object add it (V, H, Hb, G, acc: one row per grasp)."""
+    as _combine and _add_object add it (H, Hb, G, acc: one row per grasp; the grasp's contacts at
+    buf[off[0, b]:], its finger sums at buf[off[1, b]:], see _pack)."""
     for b in range(nb):
-        p = objs[i, 1]
+        oc, p = off[0, b] + _CONTACT * i, off[1, b] + objs[i, 1]
         gamma = 1.0 if i == 0 else -1.0
-        kappa = V[b, p]
-        u = -V[b, p + 1] / kappa
-        w = -V[b, p + 2] / kappa
-        skip = V[b, p + 2] == 0.0
-        p += _CONTACT
+        kappa = buf[oc]
+        u = -buf[oc + 1] / kappa
+        w = -buf[oc + 2] / kappa
+        skip = buf[oc + 2] == 0.0
         M_zz = 0.0
         M_zz0 = 0.0
-        q = objs[i, 2]
+        q = off[1, b] + objs[i, 2]
         for _ in range(objs[i, 3]):  # [M_ij]_zz finger by finger
-            c0, cu, cv, b0, bu, bv = V[b, q], V[b, q + 1], V[b, q + 2], V[b, q + 3], V[b, q + 4], V[b, q + 5]
-            kx, fy, Kf, lt, e3 = V[b, q + 6], V[b, q + 7], V[b, q + 8], V[b, q + 9], V[b, q + 10]
+            c0, cu, cv, b0, bu, bv = buf[q], buf[q + 1], buf[q + 2], buf[q + 3], buf[q + 4], buf[q + 5]
+            kx, fy, Kf, lt, e3 = buf[q + 6], buf[q + 7], buf[q + 8], buf[q + 9], buf[q + 10]
             ca = c0 + u * cu
             cb = b0 + u * bu
             if not skip:  # _affine: the v term only where o_y is not 0
@@ -92,49 +92,49 @@ def _object_k(i, V, objs, rolling, H, Hb, G, acc, nb):
             M_zz = M_zz + (ca * (kx * ca + fy) + cb * (Kf * cb + lt) + e3)
             M_zz0 = M_zz0 + (c0 * (kx * c0 + fy) + b0 * (Kf * b0 + lt) + e3)
             q += _MOMENT
-        M_xz = V[b, p + 3] + u * V[b, p + 4]
-        M_yz = V[b, p + 6] + u * V[b, p + 7]
-        Wf_z = V[b, p + 11] + u * V[b, p + 12]
+        M_xz = buf[p + 3] + u * buf[p + 4]
+        M_yz = buf[p + 6] + u * buf[p + 7]
+        Wf_z = buf[p + 11] + u * buf[p + 12]
         if not skip:
-            M_xz = M_xz + w * V[b, p + 5]
-            M_yz = M_yz + w * V[b, p + 8]
-            Wf_z = Wf_z + w * V[b, p + 13]
+            M_xz = M_xz + w * buf[p + 5]
+            M_yz = M_yz + w * buf[p + 8]
+            Wf_z = Wf_z + w * buf[p + 13]
         e1 = -gamma / kappa
         row = 3 if rolling else 3 + i
         t = gamma * kappa if rolling else kappa
-        E_Mz = M_zz0 - e1 * (V[b, p + 6] - V[b, p + 14])
-        H[b, 0, 0] += V[b, p]
-        H[b, 1, 0] += V[b, p + 1]
-        H[b, 1, 1] += V[b, p + 2]
-        H[b, 2, 0] += V[b, p + 3]
-        H[b, 2, 1] += V[b, p + 6]
+        E_Mz = M_zz0 - e1 * (buf[p + 6] - buf[p + 14])
+        H[b, 0, 0] += buf[p]
+        H[b, 1, 0] += buf[p + 1]
+        H[b, 1, 1] += buf[p + 2]
+        H[b, 2, 0] += buf[p + 3]
+        H[b, 2, 1] += buf[p + 6]
         H[b, 2, 2] += M_zz0
         H[b, row, 0] += M_xz * t
         H[b, row, 1] += M_yz * t
         H[b, row, 2] += E_Mz * t
         H[b, row, row] += M_zz * t * t
-        G[b, 0] += V[b, p + 9]
-        G[b, 1] += V[b, p + 10]
-        G[b, 2] += V[b, p + 11]
+        G[b, 0] += buf[p + 9]
+        G[b, 1] += buf[p + 10]
+        G[b, 2] += buf[p + 11]
         G[b, row] += t * Wf_z
         p += 15  # BoundTerms: M_xx, M_yy, M_yz (3), M_zz (6), f_x_co
         uu = abs(u)
         vv = abs(w)
         e1b = abs(1.0 / kappa)
         tb = abs(kappa)
-        D0 = V[b, p + 5]
-        m22 = D0 + uu * V[b, p + 6]
+        D0 = buf[p + 5]
+        m22 = D0 + uu * buf[p + 6]
         if not skip:
-            m22 = m22 + vv * V[b, p + 7]
-        m22 = m22 + uu * uu * V[b, p + 8] + (0.0 if skip else uu * vv * V[b, p + 9] + vv * vv * V[b, p + 10])
-        cross = D0 + e1b * (V[b, p + 2] + V[b, p + 11])
+            m22 = m22 + vv * buf[p + 7]
+        m22 = m22 + uu * uu * buf[p + 8] + (0.0 if skip else uu * vv * buf[p + 9] + vv * vv * buf[p + 10])
+        cross = D0 + e1b * (buf[p + 2] + buf[p + 11])
         ratio = cross * cross / m22 if m22 > 0 else 0.0
-        Hb[b, 0] += V[b, p]
-        Hb[b, 1] += V[b, p + 1]
+        Hb[b, 0] += buf[p]
+        Hb[b, 1] += buf[p + 1]
         Hb[b, 2] += D0 if D0 >= ratio else (ratio if ratio > D0 else math.nan)  # np.maximum: NaN wins
         Hb[b, row] += tb * tb * m22
-        acc[b, 0] = acc[b, 0] + V[b, p + 13]  # F
-        arm = V[b, p + 12] + 2.0 / abs(kappa)
+        acc[b, 0] = acc[b, 0] + buf[p + 13]  # F
+        arm = buf[p + 12] + 2.0 / abs(kappa)
         acc[b, 1] = acc[b, 1] if acc[b, 1] >= arm else (arm if arm > acc[b, 1] else math.nan)  # L
 
 
@@ -189,18 +189,18 @@ def _decide_k(H, Hb, n, rho, S, M, d, dec, nb):
                 dec[b] = NOT_POSITIVE
 
 
-def _kernel(buf, gbase, gm, dest, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out, B_out, G_out, idx, V,
-            H, S, M, vecs, d, dec):
+def _kernel(buf, gbase, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out, B_out, G_out, idx, off, H, S, M,
+            vecs, d, dec):
     """The verdicts of a batch from its packed inputs (see _pack), written to out (count, 3) int8.
 
     Per grasp: (in equilibrium, condition 20 at every sliding finger, decision), the decision
     POSITIVE, NOT_POSITIVE, UNDECIDED (S not finite) or _BAND.  With ``debug`` H (lower
-    triangle), H_bound, G and G's scale are written to H_out, B_out, G_out.  idx, V, H, S, M,
-    vecs and dec are scratch (no allocation in here: it would cost compile time); the grasps
-    go in blocks of V.shape[0], so that the helpers are called once a block.
+    triangle), H_bound, G and G's scale are written to H_out, B_out, G_out.  idx, H, S, M,
+    off, vecs, d and dec are scratch (no allocation in here: it would cost compile time); the
+    grasps go in blocks of off.shape[1], so that the helpers are called once a block.
     """
     ngroups, ndim = gstr.shape
-    block = V.shape[0]
+    block = off.shape[1]
     for a in range(ndim):
         idx[a] = 0
     Hb, G, Gs, acc = vecs[0], vecs[1], vecs[2], vecs[3]
@@ -209,14 +209,11 @@ def _kernel(buf, gbase, gm, dest, gstr, shape, objs, marg, n, tol, rho, debug, o
     for g0 in range(0, count, block):
         nb = min(block, count - g0)
         for b in range(nb):
-            j = 0
-            for q in range(ngroups):  # the inputs of one shape lie side by side, grasp by grasp
+            for q in range(ngroups):  # where the grasp's numbers are (see _pack)
                 o = gbase[q]
                 for a in range(ndim):
                     o += idx[a] * gstr[q, a]
-                for m in range(gm[q]):
-                    V[b, dest[j]] = buf[o + m]
-                    j += 1
+                off[q, b] = o
             a = ndim - 1  # the next multi-index
             while a >= 0:
                 idx[a] += 1
@@ -233,14 +230,14 @@ def _kernel(buf, gbase, gm, dest, gstr, shape, objs, marg, n, tol, rho, debug, o
             acc[b, 1] = 0.0
         for i in range(2):
             if objs[i, 0] != 0:
-                _object_k(i, V, objs, rolling, H, Hb, G, acc, nb)
+                _object_k(i, buf, off, objs, rolling, H, Hb, G, acc, nb)
         _decide_k(H, Hb, n, rho, S, M, d, dec, nb)
         for b in range(nb):
             F, FL = acc[b, 0], acc[b, 0] * acc[b, 1]
             Gs[b, 0] = F
             Gs[b, 1] = F
             Gs[b, 2] = FL
-            k1, k2 = abs(V[b, objs[0, 1]]), abs(V[b, objs[1, 1]])
+            k1, k2 = abs(buf[off[0, b]]), abs(buf[off[0, b] + _CONTACT])
             if rolling:
                 Gs[b, 3] = FL * (k1 + k2)
             else:
@@ -252,7 +249,7 @@ def _kernel(buf, gbase, gm, dest, gstr, shape, objs, marg, n, tol, rho, debug, o
                     in_eq = 0
             sliding = 1
             for r in range(marg[0], marg[0] + marg[1]):
-                if not V[b, r] > 0:
+                if not buf[off[1, b] + r] > 0:
                     sliding = 0
             g = g0 + b
             out[g, 0] = in_eq
@@ -267,9 +264,11 @@ def _kernel(buf, gbase, gm, dest, gstr, shape, objs, marg, n, tol, rho, debug, o
                         H_out[g, r, c] = H[b, r, c]
 
 
-_SIGNATURE = ("void(f8[::1], i8[::1], i8[::1], i8[::1], i8[:, ::1], i8[::1], i8[:, ::1], i8[::1], i8, f8, f8, b1, "
-                "i1[:, ::1], f8[:, :, ::1], f8[:, ::1], f8[:, :, ::1], i8[::1], f8[:, ::1], f8[:, :, ::1], "
-                "f8[:, ::1], f8[:, ::1], f8[:, :, ::1], f8[::1], i8[::1])")
+_SIGNATURE = ("void(f8[::1], i8[::1], i8[:, ::1], i8[::1], i8[:, ::1], i8[::1], i8, f8, f8, b1, "
+              "i1[:, ::1], f8[:, :, ::1], f8[:, ::1], f8[:, :, ::1], i8[::1], i8[:, ::1], f8[:, :, ::1], "
+              "f8[:, ::1], f8[:, ::1], f8[:, :, ::1], f8[::1], i8[::1])")
+#: The most numbers (float64) of finger sums packed for one call of the kernel (16 MiB): past it, chunks.
+_BUDGET = 2**21
 #: Grasps per block of the kernel (its scratch stays in the processor's first-level caches).
 _BLOCK = 32
 
@@ -351,22 +350,22 @@ def _note_numpy(count: int) -> None:
 
 
 # -- the inputs, packed -----------------------------------------------------------------------------
-def _object_inputs(grasp, sums) -> tuple[list, np.ndarray, np.ndarray]:
+def _object_inputs(grasp, sums) -> tuple[list, list, np.ndarray, np.ndarray]:
     """The kernel's inputs in its order (arrays broadcasting to the batch), the object layout and the margins'.
 
-    Per object: kappa_co, n_x, n_y of its contact; with fingers, its FingerTerms, BoundTerms, arm and F
-    (29 numbers), then the MomentTerms of each finger (11 each); last, condition (20) of each
-    sliding finger.
+    The contacts: kappa_co, n_x, n_y of object 1's, then of object 2's.  The finger sums: per object
+    with fingers, its FingerTerms, BoundTerms, arm and F (29 numbers, from objs[i, 1]), then the
+    MomentTerms of each finger (11 each, from objs[i, 2]); last, condition (20) of each sliding finger
+    (marg: where, how many).
     """
-    inputs, objs, margins = [], np.zeros((2, 4), np.int64), []
-    moments = []
+    contacts, inputs, objs, margins, moments = [], [], np.zeros((2, 4), np.int64), [], []
     for i, (obj, sm) in enumerate(zip(grasp.objects, sums, strict=True)):
         c = obj.contact
-        objs[i, 1] = len(inputs)
-        inputs += [c.curvature, c.normal[..., 0], c.normal[..., 1]]
+        contacts += [c.curvature, c.normal[..., 0], c.normal[..., 1]]
         if sm is None:
             continue
         S, A = sm.S, sm.A
+        objs[i, 1] = len(inputs)
         inputs += [S.M_xx, S.M_xy, S.M_yy, *S.M_xz, *S.M_yz, S.Wf_x, S.Wf_y, *S.Wf_z, S.f_x_co,
                    A.M_xx, A.M_yy, *A.M_yz, *A.M_zz, A.f_x_co, sm.arm, sm.F]
         objs[i, 0] = 1
@@ -378,53 +377,48 @@ def _object_inputs(grasp, sums) -> tuple[list, np.ndarray, np.ndarray]:
         for m in ms:
             inputs += [*m.cross, *m.dot, m.k_x, m.f_y, m.K, m.l_t, m.e3]
     marg = np.array([len(inputs), len(margins)], np.int64)
-    return inputs + margins, objs, marg
+    return contacts, inputs + margins, objs, marg
 
 
-def _pack(inputs: list, shape: tuple):
-    """One float64 buffer for arrays broadcasting to ``shape``: (buf, gbase, gm, dest, gstr).
+def _pack(groups: list, shape: tuple):
+    """One float64 buffer for groups of arrays broadcasting to ``shape``: (buf, gbase, gstr).
 
-    The arrays of one shape form a group, stored grasp by grasp with their gm[q] values side by
-    side (none is broadcast to the batch): at batch index idx, group q's values start at
-    ``gbase[q] + sum_a idx[a] gstr[q, a]`` (gstr 0 along a broadcast axis), and its m-th value is
-    input ``dest[gm[0] + ... + gm[q - 1] + m]``.
+    The arrays of a group are broadcast to the group's own shape (the broadcast of theirs, not
+    the batch's) and stored grasp by grasp, side by side: at batch index idx, group q's k-th
+    value is ``buf[gbase[q] + sum_a idx[a] gstr[q, a] + k]`` (gstr 0 along a broadcast axis).
     """
     ndim = len(shape)
-    groups = {}
-    for k, x in enumerate(inputs):
-        x = np.asarray(x, dtype=float)
-        groups.setdefault((1,) * (ndim - x.ndim) + x.shape, []).append((k, x))
-    parts, gbase, gm, dest, offset = [], [], [], [], 0
-    gstr = np.zeros((max(len(groups), 1), ndim), np.int64)
-    for q, (own, members) in enumerate(groups.items()):
-        block = np.stack([np.broadcast_to(x, own) for _, x in members], axis=-1)  # (*own, m)
+    parts, gbase, offset = [], [], 0
+    gstr = np.zeros((len(groups), ndim), np.int64)
+    for q, members in enumerate(groups):
+        members = [np.asarray(x, dtype=float) for x in members] or [np.zeros(())]
+        own = np.broadcast_shapes(*(x.shape for x in members))
+        own = (1,) * (ndim - len(own)) + own
+        block = np.stack([np.broadcast_to(x, own) for x in members], axis=-1)  # (*own, m)
         parts.append(block.ravel())
         gbase.append(offset)
-        gm.append(len(members))
-        dest += [k for k, _ in members]
         offset += block.size
         step = len(members)
         for a in range(ndim - 1, -1, -1):
             gstr[q, a] = 0 if own[a] == 1 else step
             step *= own[a]
-    buf = np.concatenate(parts) if parts else np.zeros(1)
-    return buf, np.array(gbase, np.int64), np.array(gm, np.int64), np.array(dest, np.int64), gstr
+    return np.concatenate(parts), np.array(gbase, np.int64), gstr
 
 
 def _run(kernel, grasp, debug: bool = False):
     """The kernel on a (part of a) batch: verdicts (count, 3) int8, and with ``debug`` H, H_bound, G."""
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         sums = [_object_sums(grasp, i, True) for i in (0, 1)]
-        inputs, objs, marg = _object_inputs(grasp, sums)
+        contacts, inputs, objs, marg = _object_inputs(grasp, sums)
         shape = grasp.batch_shape
-        packed = _pack(inputs, shape)
+        packed = _pack([contacts, inputs], shape)
     count, n = math.prod(shape), grasp.n_coordinates
     out = np.empty((count, 3), np.int8)
     size = count if debug else 1
     H, B, G = np.zeros((size, n, n)), np.zeros((size, n)), np.zeros((size, 2, n))
     block = max(1, min(_BLOCK, count))
     kernel(*packed, np.array(shape, np.int64), objs, marg, n, EQUILIBRIUM_TOL, ROUNDING * _EPS, debug, out, H, B, G,
-           np.zeros(len(shape), np.int64), np.zeros((block, len(inputs))), np.zeros((block, n, n)), np.zeros((n, n)),
+           np.zeros(len(shape), np.int64), np.zeros((2, block), np.int64), np.zeros((block, n, n)), np.zeros((n, n)),
            np.zeros((n, n)), np.zeros((4, block, max(n, 2))), np.zeros(n), np.zeros(block, np.int64))
     return out, H, B, G
 
@@ -434,16 +428,17 @@ def _verdicts_by_kernel(grasp, kernel=None) -> np.ndarray:
 
     As :func:`graspstab.core.stability._verdicts` returns them.  The finger sums are made once for
     the whole batch when they vary over a small part of it (as :func:`~graspstab.core.assembly.assembled`
-    does), else chunk by chunk; the grasps within 2 tau of the boundary are decided by
+    does; packed, at most _BUDGET numbers), else chunk by chunk; the grasps within 2 tau of the boundary are decided by
     :func:`graspstab.core.stability.decide` on their numpy H.
     """
     kernel = _compiled() if kernel is None else kernel
     shape = grasp.batch_shape
     out = np.empty(shape + (3,), np.int8)
-    if math.prod(_finger_shape(grasp)) <= 4 * CHUNK:
+    per = 64 + 12 * len(grasp.fingers)  # numbers per grasp of the finger sums' block (_pack), at most
+    if math.prod(_finger_shape(grasp)) * per <= _BUDGET:
         out.reshape(-1, 3)[:] = _run(kernel, grasp)[0]
     else:
-        for index, part in grasp.chunks(4 * CHUNK):
+        for index, part in grasp.chunks(max(1, min(CHUNK, _BUDGET // per))):
             out[index] = _run(kernel, part)[0].reshape(part.batch_shape + (3,))
     band = np.flatnonzero(out[..., 2] == _BAND)
     if band.size:
