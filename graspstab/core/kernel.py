@@ -138,13 +138,16 @@ def _object_k(i, buf, off, objs, rolling, H, Hb, G, acc, nb):
         acc[b, 1] = acc[b, 1] if acc[b, 1] >= arm else (arm if arm > acc[b, 1] else math.nan)  # L
 
 
-def _decide_k(H, Hb, n, rho, S, M, d, dec, nb):
+def _decide_k(H, Hb, n, rho, S, M, w, dec, nb):
     """stability.decide on the H (lower triangle) of the grasps 0 .. nb - 1 of a block, into dec:
     POSITIVE, NOT_POSITIVE, UNDECIDED (S not finite) or _BAND.
 
     The scales of stability._scales, S = D^-1/2 H D^-1/2 and the L D L^T of _positive_by_ldl, of
-    S - 2 tau I and then S + 2 tau I.
+    S - 2 tau I and then (where it is not positive definite) of S + 2 tau I, as numpy computes them:
+    every pivot, a bad one replaced by 1, the grasps of the block side by side (the last index of
+    S, M and w, scratch; rows of w: d_0 .. d_n-1, tau, pivot, l_ik, ok, finite).
     """
+    tau, piv, lik, ok, fin = n, n + 1, n + 2, n + 3, n + 4
     for b in range(nb):
         big = abs(H[b, 0, 0])
         for r in range(1, n):
@@ -155,38 +158,51 @@ def _decide_k(H, Hb, n, rho, S, M, d, dec, nb):
             x = abs(H[b, r, r])
             d2 = 1.0 / (x if x > 0 else (big if big > 0 else 1.0))
             s = Hb[b, r] * d2 if r == 0 else s + Hb[b, r] * d2
-            d[r] = math.sqrt(d2)
-        tau = rho * s
-        finite = True
+            w[r, b] = math.sqrt(d2)
+        w[tau, b] = rho * s
+        finite = 1.0
         for r in range(n):
             for c in range(r + 1):
-                S[r, c] = H[b, r, c] * (d[r] * d[c])
-                if not S[r, c] - S[r, c] == 0.0:  # inf or NaN
-                    finite = False
-        if not finite:
-            dec[b] = UNDECIDED
-            continue
-        dec[b] = _BAND
-        for attempt in range(2):
-            shift = 2.0 * tau if attempt == 0 else -2.0 * tau
-            for r in range(n):
-                for c in range(r + 1):
-                    M[r, c] = S[r, c] - shift if r == c else S[r, c]
-            ok = True
-            for k in range(n):
-                dk = M[k, k]
-                if not dk > 0:
-                    ok = False
-                    break
-                for r in range(k + 1, n):
-                    lik = M[r, k] / dk
-                    for c in range(k + 1, r + 1):
-                        M[r, c] = M[r, c] - lik * M[c, k]
-            if attempt == 0 and ok:
-                dec[b] = POSITIVE
-                break
-            if attempt == 1 and not ok:
+                x = H[b, r, c] * (w[r, b] * w[c, b])
+                S[r, c, b] = x
+                if not x - x == 0.0:  # inf or NaN
+                    finite = 0.0
+        w[fin, b] = finite
+        dec[b] = UNDECIDED
+    for attempt in range(2):
+        sign = 1.0 if attempt == 0 else -1.0
+        for r in range(n):
+            for c in range(r + 1):
+                for b in range(nb):
+                    M[r, c, b] = S[r, c, b] - sign * 2.0 * w[tau, b] if r == c else S[r, c, b]
+        for b in range(nb):
+            w[ok, b] = 1.0
+        for k in range(n):
+            for b in range(nb):
+                x = M[k, k, b]
+                w[ok, b] = w[ok, b] if x > 0 else 0.0
+                w[piv, b] = x if x > 0 else 1.0  # past a bad pivot the verdict is made: the arithmetic finite
+            for r in range(k + 1, n):
+                for b in range(nb):
+                    w[lik, b] = M[r, k, b] / w[piv, b]
+                for c in range(k + 1, r + 1):
+                    for b in range(nb):
+                        M[r, c, b] = M[r, c, b] - w[lik, b] * M[c, k, b]
+        more = False
+        for b in range(nb):
+            if w[fin, b] == 0.0 or dec[b] != UNDECIDED:
+                continue
+            if attempt == 0:
+                if w[ok, b] == 1.0:
+                    dec[b] = POSITIVE
+                else:
+                    more = True
+            elif w[ok, b] == 0.0:
                 dec[b] = NOT_POSITIVE
+            else:
+                dec[b] = _BAND
+        if not more:
+            break
 
 
 def _kernel(buf, gbase, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out, B_out, G_out, idx, off, H, S, M,
@@ -266,7 +282,7 @@ def _kernel(buf, gbase, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out,
 
 _SIGNATURE = ("void(f8[::1], i8[::1], i8[:, ::1], i8[::1], i8[:, ::1], i8[::1], i8, f8, f8, b1, "
               "i1[:, ::1], f8[:, :, ::1], f8[:, ::1], f8[:, :, ::1], i8[::1], i8[:, ::1], f8[:, :, ::1], "
-              "f8[:, ::1], f8[:, ::1], f8[:, :, ::1], f8[::1], i8[::1])")
+              "f8[:, :, ::1], f8[:, :, ::1], f8[:, :, ::1], f8[:, ::1], i8[::1])")
 #: The most numbers (float64) of finger sums packed for one call of the kernel (16 MiB): past it, chunks.
 _BUDGET = 2**21
 #: Grasps per block of the kernel (its scratch stays in the processor's first-level caches).
@@ -418,8 +434,9 @@ def _run(kernel, grasp, debug: bool = False):
     H, B, G = np.zeros((size, n, n)), np.zeros((size, n)), np.zeros((size, 2, n))
     block = max(1, min(_BLOCK, count))
     kernel(*packed, np.array(shape, np.int64), objs, marg, n, EQUILIBRIUM_TOL, ROUNDING * _EPS, debug, out, H, B, G,
-           np.zeros(len(shape), np.int64), np.zeros((2, block), np.int64), np.zeros((block, n, n)), np.zeros((n, n)),
-           np.zeros((n, n)), np.zeros((4, block, max(n, 2))), np.zeros(n), np.zeros(block, np.int64))
+           np.zeros(len(shape), np.int64), np.zeros((2, block), np.int64), np.zeros((block, n, n)),
+           np.zeros((n, n, block)), np.zeros((n, n, block)), np.zeros((4, block, max(n, 2))), np.zeros((n + 5, block)),
+           np.zeros(block, np.int64))
     return out, H, B, G
 
 
