@@ -18,16 +18,17 @@ boundary it decides nothing: those grasps are handed back to the numpy route
 (:func:`graspstab.core.stability.decide` on their own H, with the eigenvalues
 deciding), so the verdicts are the numpy route's everywhere.
 
-**When it runs** (:func:`route`).  Compiling the kernel costs seconds (about
-5 s of CPU, numba's import included; 16-22 s of wall time on a loaded machine), once per
-process (numba is imported then, not with graspstab: it is slow to import,
-and an optional extra, ``graspstab[fast]``), and the kernel saves less than
-a microsecond per grasp.  Like a JIT, the numpy route runs until the grasps
-verdicted in this process (in batches of at least :data:`MIN_BATCH`) reach
+**When it runs** (:func:`route`).  Compiling the kernel costs seconds (8 s
+cold on a 2-core machine at load 2.3, numba's import included; 16-22 s at
+load 5-7), once per process (numba is imported then, not with graspstab: it
+is slow to import, and an optional extra, ``graspstab[fast]``), and the
+kernel saves about half a microsecond per grasp (0.43 against 0.96 us on the
+paper's case 2).  Like a JIT, the numpy route runs until the grasps verdicted
+in this process (in batches of at least :data:`MIN_BATCH`) reach
 :data:`BREAK_EVEN`, the count whose numpy time saved equals the compile time
-(benchmarks/bench_paths.py, row 1, measures both); then the kernel is compiled
-and serves every batch of at least :data:`MIN_BATCH` grasps.  A single grasp, and the
-command line's small inputs, never compile it.  ``GRASPSTAB_KERNEL=numpy``
+(benchmarks/bench_paths.py, row 1, measures both); then the kernel is
+compiled and serves every batch of at least :data:`MIN_BATCH` grasps.  A
+single grasp, and the command line's small inputs, never compile it.  ``GRASPSTAB_KERNEL=numpy``
 or ``=numba`` in the environment forces a route (``auto``, the default, is
 the rule above).
 """
@@ -49,10 +50,9 @@ from .stability import _EPS, EQUILIBRIUM_TOL, NOT_POSITIVE, POSITIVE, ROUNDING, 
 #: The environment variable that forces a route: ``numpy``, ``numba`` or ``auto`` (the default).
 ENVIRONMENT = "GRASPSTAB_KERNEL"
 #: Grasps whose numpy time saved by the kernel equals its compile time (numba's import included), measured
-#: on the paper's case 2 grid by benchmarks/bench_paths.py row 1 (2 cores at load 5-6: compile 22.4 s cold,
-#: 3.5 vs 2.4 us per grasp, 2.0e7; an earlier run at load 6-7, with the kernel unblocked, gave 4.1e7):
-#: past it, the kernel has paid for itself.
-BREAK_EVEN = 20_000_000
+#: on the paper's case 2 grid by benchmarks/bench_paths.py row 1 (2 cores at load 2.3: compile 8.25 s cold,
+#: 0.96 against 0.43 us per grasp: 1.56e7): past it, the kernel has paid for itself.
+BREAK_EVEN = 16_000_000
 #: The smallest batch the kernel serves in ``auto`` (below it the call's overheads are the time).
 MIN_BATCH = 1024
 #: What the kernel returns for a grasp within 2 tau of the boundary: decided by the numpy route.
@@ -323,7 +323,7 @@ def _compiled():
 
 
 def route(count: int) -> str:
-    """The route the verdicts of a batch of ``count`` grasps take: ``"numba"`` or ``"numpy"``.
+    """The route of the verdicts of ``count`` grasps: numba or numpy.
 
     ``GRASPSTAB_KERNEL`` (environment) forces one: ``numpy``; ``numba``
     (a UsageError when numba is not installed); ``auto`` or unset, the
