@@ -112,3 +112,14 @@ def test_an_undecided_range_is_never_reported_stable_with_stiff_springs():
     with pytest.raises(UndecidedError, match=r"no kappa_co in \[1, 100\] is decided unstable"):
         paper.critical_curvature(1, k=1e18)
     assert oracle(paper.example_grasp(1, 51.0, k=1e18)).eigenvalues[0] < -3.0
+
+
+@pytest.mark.parametrize("case, kappa_co", [(2, 78.76478841497037), (1, 50.0001), (4, 30.0), (6, 1e4), (3, 1e9)])
+def test_eigenvalues_with_and_without_vectors_are_right_to_their_stated_error(case, kappa_co):
+    """Near a critical value an eigenvalue is small but not graded (LAPACK's, not redone): its error is
+    LAPACK's n eps norm(H), which eigenvalue_error must cover too; graded ones are Jacobi's."""
+    g = paper.example_grasp(case, kappa_co)
+    a, o = analyze(g), oracle(g)
+    true = np.array([float(x) for x in o.eigenvalues])
+    assert np.all(np.abs(a.eigenvalues - true) <= a.eigenvalue_error)  # without eigenvectors
+    assert np.all(np.abs(a._eig[0] - true) <= a.eigenvalue_error)  # with them

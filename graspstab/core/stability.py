@@ -395,12 +395,18 @@ def accurate_eigvalsh(H: np.ndarray) -> np.ndarray:
         :func:`accurate_eigh` to rounding.
     """
     lam = _eigvalsh(H)
-    big = np.max(np.abs(lam), axis=-1)
-    graded = ~np.all(np.isfinite(lam), axis=-1) | np.any(np.abs(lam) < GRADED * big[..., None], axis=-1)
+    graded = _graded(lam)
     if np.any(graded):
         lam = lam.copy()
         lam[graded] = jacobi_eigh(H[graded])[0]
     return lam
+
+
+def _graded(lam: np.ndarray) -> np.ndarray:
+    """Where LAPACK's eigenvalues ``lam`` (..., n) are to be redone by Jacobi: one below GRADED of the largest,
+    or one not finite."""
+    big = np.max(np.abs(lam), axis=-1)
+    return ~np.all(np.isfinite(lam), axis=-1) | np.any(np.abs(lam) < GRADED * big[..., None], axis=-1)
 
 
 def eigenvalue_error(H: np.ndarray, vectors: np.ndarray, tau: np.ndarray) -> np.ndarray:
@@ -642,16 +648,29 @@ class Analysis:
 
     @cached_property
     def _eigenvalues(self) -> np.ndarray:
-        """The eigenvalues alone (no eigenvectors): LAPACK's, and Jacobi's where H is graded."""
+        """The eigenvalues alone (no eigenvectors): LAPACK's, and Jacobi's where H is graded.
+
+        As :func:`accurate_eigvalsh`, but the graded matrices of all the chunks are gathered
+        and rotated in one batch at the end (Jacobi's cost is mostly per call, not per matrix).
+        """
         n = self.grasp.n_coordinates
+        graded = []  # (the flat indices, the matrices) of each chunk's graded Hessians
 
         def block(a):
             H = _leading(a.H)
             finite = np.all(np.isfinite(H), axis=(-1, -2))
-            return np.where(finite[..., None], accurate_eigvalsh(np.where(finite[..., None, None], H, 0.0)),
-                            np.nan)
+            H0 = np.where(finite[..., None, None], H, 0.0)
+            lam = _eigvalsh(H0)
+            flag = _graded(lam) & finite
+            if np.any(flag):
+                graded.append(H0[flag])
+            return np.concatenate([np.where(finite[..., None], lam, np.nan), flag[..., None]], axis=-1)
 
-        return chunked(self.grasp, block, (n,), gradient=False)
+        out = chunked(self.grasp, block, (n + 1,), gradient=False)
+        lam, flag = out[..., :n], out[..., n] > 0
+        if graded:  # chunks are visited in C order, each's graded matrices in C order: the flags' order
+            lam[flag] = jacobi_eigh(np.concatenate(graded))[0]
+        return lam
 
     @cached_property
     def _eig(self):
@@ -663,6 +682,10 @@ class Analysis:
             H0 = np.where(finite[..., None, None], H, 0.0)
             lam, vec = accurate_eigh(H0)
             err = eigenvalue_error(H0, vec, _scales(a.H, a.H_bound)[1])
+            # LAPACK's eigenvalues (those not redone by Jacobi) are right to about n eps norm(H) only
+            lapack = ~_graded(lam)
+            floor = n * _EPS * np.max(np.abs(lam), axis=-1)
+            err = np.where(lapack[..., None], np.maximum(err, floor[..., None]), err)
             out = np.concatenate([sign_fixed(vec), lam[..., None, :], err[..., None, :]], axis=-2)
             return np.where(finite[..., None, None], out, np.nan)
 
@@ -682,7 +705,11 @@ class Analysis:
 
     @property
     def eigenvalue_error(self) -> np.ndarray:
-        """The float64 rounding of each eigenvalue (:func:`eigenvalue_error`), (..., n): digits below it are noise."""
+        """The float64 rounding of each eigenvalue, (..., n): digits below it are noise.
+
+        :func:`eigenvalue_error` where H is graded (Jacobi's eigenvalues); elsewhere at least
+        n eps max(abs(eigenvalues)), the absolute error of LAPACK's.
+        """
         return self._eig[2]
 
     @property
