@@ -152,29 +152,32 @@ def _document_ok(doc) -> bool:
     Stricter, never looser: anything it does not recognise at once (a subclass, a number out of
     range, ...) makes it say False, and the full check then names the problem or passes the document.
     """
-    stack, count = [(doc, 0)], 0
+    if type(doc) is not dict and type(doc) is not _Keys:
+        return False
+    stack, count, largest = [(doc, 0)], 1, sys.float_info.max
     while stack:
         value, depth = stack.pop()
-        count += 1
-        kind = type(value)
-        if kind is float:
-            if value - value != 0.0:  # inf or nan
-                return False
-        elif kind is str or kind is bool or value is None:
-            continue
-        elif kind is int:
-            if abs(value) > sys.float_info.max:
-                return False
-        elif kind is list:
-            if depth >= MAX_DEPTH:
-                return False
-            stack.extend((v, depth + 1) for v in value)
-        elif kind is dict or kind is _Keys:
-            if depth >= MAX_DEPTH or getattr(value, "duplicates", ()) or not all(type(k) is str for k in value):
-                return False
-            stack.extend((v, depth + 1) for v in value.values())
-        else:
+        if depth >= MAX_DEPTH:
             return False
+        if type(value) is list:
+            items = value
+        else:
+            if getattr(value, "duplicates", ()) or not all(type(k) is str for k in value):
+                return False
+            items = value.values()
+        count += len(value)
+        for v in items:
+            kind = type(v)
+            if kind is float:
+                if v - v != 0.0:  # inf or nan
+                    return False
+            elif kind is list or kind is dict or kind is _Keys:
+                stack.append((v, depth + 1))
+            elif kind is int:
+                if abs(v) > largest:
+                    return False
+            elif not (kind is str or kind is bool or v is None):
+                return False
     return count <= MAX_VALUES
 
 

@@ -159,8 +159,8 @@ class Contact:
     curvature: np.ndarray  # kappa_coi: curvature of object i there, (...), 1/m (< 0: concave)
 
     def __post_init__(self):
-        for f in fields(self):
-            object.__setattr__(self, f.name, _as_float_array(getattr(self, f.name), f.name))
+        for name in _numbers(self):
+            object.__setattr__(self, name, _as_float_array(getattr(self, name), name))
 
 
 @dataclass(frozen=True, eq=False)
@@ -177,9 +177,8 @@ class Finger:
     name: str = ""  # label used in messages, e.g. "11" for finger 1 on object 1
 
     def __post_init__(self):
-        for f in fields(self):
-            if f.name not in ("friction", "name"):
-                object.__setattr__(self, f.name, _as_float_array(getattr(self, f.name), f.name))
+        for name in _numbers(self):
+            object.__setattr__(self, name, _as_float_array(getattr(self, name), name))
         object.__setattr__(self, "friction", _as_bool(self.friction, "friction"))
         if not isinstance(self.name, str):
             raise GraspError("name", f"must be a string (got {describe(self.name)})")
@@ -194,8 +193,19 @@ class Inertia:
     centre: np.ndarray  # the centre of mass in Sigma_oi, (..., 2), m
 
     def __post_init__(self):
-        for f in fields(self):
-            object.__setattr__(self, f.name, _as_float_array(getattr(self, f.name), f.name))
+        for name in _numbers(self):
+            object.__setattr__(self, name, _as_float_array(getattr(self, name), name))
+
+
+_NUMBERS: dict = {}  # record class -> the names of its fields that hold numbers, in order
+
+
+def _numbers(record) -> tuple:
+    """The fields of a record that hold numbers (arrays), in order: what its ``__post_init__`` converts."""
+    names = _NUMBERS.get(type(record))
+    if names is None:
+        names = _NUMBERS[type(record)] = tuple(f.name for f in fields(record) if f.name not in ("friction", "name"))
+    return names
 
 
 @dataclass(frozen=True, eq=False)
