@@ -271,7 +271,12 @@ def grasp_from_dict(doc) -> Grasp:
     Grasp
         A single grasp (batch shape ``()``).
     """
-    if not _document_ok(doc):
+    return _from_dict(doc)
+
+
+def _from_dict(doc, screened: bool = False) -> Grasp:
+    """:func:`grasp_from_dict`; ``screened``: ``_document_ok(doc)`` is known to hold already."""
+    if not (screened or _document_ok(doc)):
         _check_document(doc)  # names the problem (or finds none: then the document is fine)
     errors = [] if _fast_validator().is_valid(doc) else list(_validator().iter_errors(doc))
     form = [e for e in errors if e.validator not in _RANGE_KEYWORDS]
@@ -385,15 +390,24 @@ def load_grasp(path_or_dict) -> Grasp:
     if text.count("[") + text.count("{") > MAX_TEXT_DEPTH and _text_depth(text) > MAX_TEXT_DEPTH:  # (few brackets
         # cannot nest deep: the count, in C, spares most files the scan)
         raise GraspError("", f"nested more than {MAX_DEPTH} levels deep (a grasp file needs 6)", source)
+    try:  # plain numbers first (the usual file): a number beyond the float range sends it to the careful reading
+        plain = json.loads(text, object_pairs_hook=_pairs)
+    except (ValueError, RecursionError):  # bad JSON (a ValueError), an integer too long for int(): read again
+        plain = None
+    screened = plain is not None and _document_ok(plain)
+    if screened:
+        doc = plain
+    else:
+        try:
+            doc = json.loads(text, parse_float=_parse_float, parse_int=_parse_int, object_pairs_hook=_pairs)
+        except json.JSONDecodeError as exc:
+            raise GraspError("", f"not valid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})",
+                             source) from None
+        except RecursionError:
+            raise GraspError("", f"nested more than {MAX_DEPTH} levels deep (a grasp file needs 6)",
+                             source) from None
     try:
-        doc = json.loads(text, parse_float=_parse_float, parse_int=_parse_int, object_pairs_hook=_pairs)
-    except json.JSONDecodeError as exc:
-        raise GraspError("", f"not valid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})",
-                         source) from None
-    except RecursionError:
-        raise GraspError("", f"nested more than {MAX_DEPTH} levels deep (a grasp file needs 6)", source) from None
-    try:
-        return grasp_from_dict(doc)
+        return _from_dict(doc, screened)
     except GraspError as exc:
         raise exc.with_source(source) from None
 
