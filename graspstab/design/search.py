@@ -180,7 +180,7 @@ def most_stable(case: int, bounds: dict, measure: str = "eigenvalue", **override
         N/m, N, N m); ``"unit-free"``:
         :func:`graspstab.design.margin.unit_free_margin`, a pure number
         that does not depend on the units of the paper's coordinates.
-    **overrides : float
+    \\*\\*overrides : float
         The other parameters, fixed (SI units); those not given keep
         eq (35), and kappa_c = 1/r.  kappa_co must be given when it is
         not bounded.
@@ -191,7 +191,7 @@ def most_stable(case: int, bounds: dict, measure: str = "eigenvalue", **override
         The parameters at the optimum (every one of the example, SI
         units), the names varied, and there the smallest eigenvalue of H,
         the unit-free margin and the verdict of
-        :func:`graspstab.is_stable`.
+        :func:`graspstab.core.stability.is_stable`.
 
     Points outside the model (condition (20) violated, kappa_co = 0)
     count as -inf; bad bounds or overrides raise
