@@ -45,11 +45,12 @@ def first_crossings(xs: np.ndarray, D: np.ndarray, f) -> Crossings:
     0 where float64 cannot tell, NaN where the model does not apply
     (:func:`~graspstab.core.stability.decide`, or :func:`~graspstab.core.stability.decision_of`).  In each row, j is the
     first decided-unstable point.  When a decided-stable point i precedes it
-    with no NaN between, the zero is bracketed on [xs[i], xs[j]] and refined by
+    with no NaN between (undecided points between do not break the bracket),
+    the zero is bracketed on [xs[i], xs[j]] and refined by
     Chandrupatla's method (``scipy.optimize.elementwise.find_root``, every row
     at once) to :data:`ROOT_XTOL` on ``f(x, rows)`` (Z at x for those rows);
-    otherwise (unstable from the first valid point, or after an undecided
-    stretch or a NaN gap) xs[j] is returned as it is.  NaN when no point is
+    otherwise (unstable from the first valid point, or after a NaN gap) xs[j]
+    is returned as it is.  NaN when no point is
     decided unstable.
 
     Parameters
@@ -98,7 +99,7 @@ def first_zero(grasps_at, lo: float, hi: float, samples: int = 2001) -> float | 
     sampled at ``samples`` points (one batched call; evenly in log when lo > 0
     and hi / lo > 1000) and the first change
     from decided stable to decided unstable refined (:func:`first_crossings`)
-    to 1e-9.
+    to :data:`ROOT_XTOL`.
 
     Parameters
     ----------
@@ -112,8 +113,10 @@ def first_zero(grasps_at, lo: float, hi: float, samples: int = 2001) -> float | 
     Returns
     -------
     float or None
-        The value (the parameter's unit): ``lo`` when the grasp is already unstable there, the
-        first unstable sample after an undecided stretch, and None when no sample is decided unstable.
+        The value (the parameter's unit): ``lo`` when the grasp is already unstable there; the
+        end of the undecided stretch (located to ROOT_XTOL/4) where float64 cannot tell the sign
+        around the zero; the first unstable sample when no decided-stable sample precedes it (or a
+        NaN gap lies between); None when no sample is decided unstable.
     """
     return crossing(grasps_at, lo, hi, samples).value
 

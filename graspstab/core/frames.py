@@ -106,7 +106,8 @@ def curvature_centre(c: np.ndarray, n: np.ndarray, kappa) -> np.ndarray:
         The outward unit normal there, shape ``(..., 2)``.
     kappa : float or numpy.ndarray
         The curvature there, shape ``(...)``, 1/m (negative where
-        concave; 0, a flat face, puts the centre at infinity).
+        concave; 0, a flat face, gives inf along the normal and NaN where a
+        normal component is 0).
 
     Returns
     -------
@@ -237,12 +238,12 @@ class FingerFrame(NamedTuple):
     o_p_c: np.ndarray  # oi p_cij of eq (2): centre of the object's circle at finger j, (..., 2), m
     co_c_c: np.ndarray  # coi c_cij: finger j's contact point, (..., 2), m
     co_R_c: np.ndarray  # coi R_cij = (oi R_coi)^T oi R_cij, (..., 2, 2)
-    co_p_c: np.ndarray  # coi p_cij of eq (12), (..., 2), m (infinite where the object is flat there)
+    co_p_c: np.ndarray  # coi p_cij of eq (12), (..., 2), m (not finite, inf or NaN, where the object is flat there)
     kappa_c: np.ndarray  # kappa_cij, (...), 1/m
     kappa_f: np.ndarray  # kappa_fij, (...), 1/m
     kappa_t: np.ndarray  # kappa~_ij of eq (2), (...), 1/m (0 where one surface is flat)
     kappa_sum: np.ndarray  # kappa_cij + kappa_fij, (...), 1/m (> 0 for a feasible contact)
-    c_p_f: np.ndarray  # cij p_fij = kappa~^{-1} u_1 of eq (2), (..., 2), m (infinite where a surface is flat)
+    c_p_f: np.ndarray  # cij p_fij = kappa~^{-1} u_1 of eq (2), (..., 2), m ([inf, NaN] where a surface is flat)
     K: np.ndarray  # [k_xij, k_yij], (..., 2), N/m
     f: np.ndarray  # f_ij in Sigma_fij, (..., 2), N
     co_f: np.ndarray  # coi f_ij = coi R_cij f_ij of eq (19), (..., 2), N

@@ -424,7 +424,7 @@ def dumps(grasp: Grasp) -> str:
     -------
     str
         The grasp file's text, JSON indented by 2; ``load_grasp`` reads it
-        back to the same numbers.
+        back to the same numbers, from a file (or ``load_grasp(json.loads(text))``).
     """
     return json.dumps(grasp.to_dict(), indent=2)
 

@@ -67,9 +67,9 @@ def motion_metric(grasp: Grasp) -> np.ndarray:
     Returns
     -------
     numpy.ndarray, shape (..., n, n)
-        Symmetric positive definite, n = 5 (eq 16) or 4 (eq 28); entries in m^2 per unit of each
-        pair of coordinates (m^2 for two lengths, m^2 / rad for a length and alpha_3, m^2 / rad^2
-        for alpha_3 twice).
+        Symmetric positive definite, n = 5 (eq 16) or 4 (eq 28); epsilon^T M epsilon is in m^2,
+        so an entry is m^2 per unit of its pair of coordinates (no unit for two lengths, m / rad
+        for a length and alpha_3, m^2 / rad^2 for alpha_3 twice).
     """
     n = grasp.n_coordinates
     M = np.zeros(grasp.batch_shape + (5, 5))

@@ -102,7 +102,7 @@ def scaled_hessian(H: np.ndarray, H_bound: np.ndarray | None = None):
     Returns
     -------
     S : numpy.ndarray
-        ``(n, n, *b)``, a pure number in every entry (unit diagonal where
+        ``(n, n, *b)``, a pure number in every entry (diagonal +-1, the sign of H_kk, where
         H_kk != 0).
     tau : numpy.ndarray
         The rounding tolerance of S's eigenvalues, shape ``b``, a pure number.

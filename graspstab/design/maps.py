@@ -74,7 +74,7 @@ DEFAULT_RANGES = {"kappa_co": (0.0, 100.0), "phi": (0.3, 1.5), "f_x": (0.5, 10.0
 DEFAULT_POINTS = 201
 #: The measures a map can show.
 MEASURES = ("eigenvalue", "unit-free", "verdict")
-#: Absolute tolerance of :func:`boundary` on the zero, in the x axis' unit.
+#: Absolute tolerance of the refined edge points of :func:`map_data` (``edges``), in the x axis' unit.
 BOUNDARY_XTOL = 1e-9
 #: Points per axis of the grid that starts :func:`~graspstab.design.search.most_stable` (one, two parameters).
 DESIGN_GRID = {1: 1001, 2: 81}
@@ -357,10 +357,11 @@ def boundary(case: int, x="kappa_co", y="phi", **overrides) -> np.ndarray:
     change from stable to unstable is refined on the scaled smallest
     eigenvalue by :func:`graspstab.core.crossings.first_crossings` (the one
     root finder of graspstab, also behind
-    :func:`graspstab.paper.example.critical_curvature`) to :data:`BOUNDARY_XTOL`
-    absolute, in the unit of x.  xs[j] itself when the row is unstable from
-    its first point where the model applies, or after an undecided stretch or
-    a NaN gap (points outside the model); NaN when no point is decided
+    :func:`graspstab.paper.example.critical_curvature`) to
+    :data:`graspstab.core.crossings.ROOT_XTOL` (1e-10) absolute, in the unit
+    of x.  xs[j] itself when no decided-stable point precedes it (the row
+    starts unstable or undecided where the model applies) or a NaN gap
+    (points outside the model) separates them; NaN when no point is decided
     unstable (a zero touched between two grid points without a change of
     sign is not seen).
 
@@ -392,7 +393,7 @@ class StabilityMap(NamedTuple):
     xs: np.ndarray  # its values, (nx,), SI unit UNITS[x]
     y: str  # name of the y parameter (rows)
     ys: np.ndarray  # its values, (ny,), SI unit UNITS[y]
-    measure: str  # "eigenvalue" (mixed SI units) or "unit-free" (a pure number)
+    measure: str  # "eigenvalue" (mixed SI units), "unit-free" (a pure number) or "verdict" (1, -1, 0)
     values: np.ndarray  # the measure, (ny, nx), NaN where the model does not apply
     flat: np.ndarray  # kappa_co == 0 there (bool, (ny, nx))
     violates_20: np.ndarray  # a sliding finger violates condition (20) there (bool, (ny, nx))

@@ -27,7 +27,7 @@ from .margin import unit_free_margin
 #: fraction of each bound's span.
 XTOL = 1e-6
 #: Points a side of each window of :func:`most_stable`'s refinement (one, two parameters): a window
-#: shrinks by (WINDOW - 1) / 2 a round.
+#: shrinks by up to (WINDOW - 1) / 2 a round.
 WINDOW = {1: 33, 2: 17}
 #: The most local maxima of the coarse grid that :func:`most_stable` refines.
 STARTS = 3
@@ -51,7 +51,7 @@ class Design(NamedTuple):
     case: int  # the case of Table 1
     parameters: dict  # every parameter of the example at the optimum, SI units (UNITS), kappa_co included
     varied: tuple  # the names optimised within the bounds, in their order
-    smallest_eigenvalue: float  # of H at the optimum, mixed SI units (N/m, N, N m): what is maximised
+    smallest_eigenvalue: float  # of H at the optimum, mixed SI units (N/m, N, N m): maximised with measure="eigenvalue"
     unit_free_margin: float  # graspstab.design.margin.unit_free_margin at the optimum, a pure number
     stable: bool  # graspstab.is_stable at the optimum: G = 0, condition (20), H positive definite
 
@@ -103,7 +103,7 @@ def _refine(objective, v: np.ndarray, f: np.ndarray, h: float, points: int):
     (ties keep it: a flat objective converges).  The next frame is the spread of the grid's
     ``points`` best points about the new centre: their principal axes, each half-width twice
     their standard deviation along it, at least one spacing of the grid (2 |B_k| / (points -
-    1), its shortest axis) and at most twice the longest.  About a smooth maximum this shrinks
+    1), its shortest axis) and at most a quarter of the longest.  About a smooth maximum this shrinks
     the frame round by round; along a crest where the two smallest eigenvalues cross (a kink:
     the grasp's two modes swap) the best points line up along it, and the frame turns to
     follow it, long along it and ever narrower across.  A start stops when every half-width is

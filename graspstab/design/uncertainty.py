@@ -162,9 +162,10 @@ def robustness(make, spread: dict, samples: int = 10**6, seed: int = 0, schedule
         Run the tasks on that cluster (``client.map``); None runs them
         here, one after the other.
     chunk : int
-        Samples per task, a multiple of :data:`BLOCK`: the memory one
-        task holds (about 2 kB per sample for the paper's example) and
-        the unit a scheduler distributes. It changes no number.
+        Samples per task, a multiple of :data:`BLOCK`: the unit a
+        scheduler distributes (a task works one BLOCK at a time, some
+        0.2-0.7 kB per sample for the paper's example). It changes no
+        number.
 
     Returns
     -------
@@ -177,6 +178,9 @@ def robustness(make, spread: dict, samples: int = 10**6, seed: int = 0, schedule
     UsageError
         Naming the argument (``spread``, ``make``, ``samples``,
         ``seed``, ``chunk``, ``scheduler``) that is not of that form.
+    GraspError
+        When a drawn sample lies outside the model's ranges (keep the
+        spread inside them).
     """
     items = _spread_items(spread)
     if not callable(make):

@@ -582,7 +582,7 @@ class Survival(NamedTuple):
     low: float  # the smallest size tried, m (size 0: even that one failed)
     high: float  # the largest size tried, m (size == high: none failed)
     omega_squared: np.ndarray  # batch + (n,): the linear omega^2, s^-2
-    directions: np.ndarray  # batch + (n, directions): the directions, of size 1 m each
+    directions: np.ndarray  # batch + (n, directions): as given (the default modes scaled to a size of 1 m each)
 
 
 def survivable_nudge(grasp: Grasp, directions=None, *, t_end: float = 0.5, low: float = 5e-5, high: float = 1.28e-2,

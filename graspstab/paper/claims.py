@@ -367,7 +367,7 @@ def parameter_edges(case: int, kappa_co: float = 30.0, search=EDGE_SEARCH):
     For each (name, unit, lo, hi) of ``search``, the grasp at ``kappa_co`` is followed from the value
     of eq (35) up to hi and down to lo, and the first value at which H stops being positive
     definite is found by the package's root finder
-    (:func:`graspstab.core.crossings.first_zero`, to 1e-9).  Returns a pandas DataFrame, one row a
+    (:func:`graspstab.core.crossings.first_zero`, to 1e-10).  Returns a pandas DataFrame, one row a
     parameter: its eq (35) value, the edge below and above (NaN: none in the range searched), the
     nearer one's change relative to eq (35), and the share of the sideways shift alpha_1 in the
     mode that goes soft there (the eigenvector of the smallest eigenvalue at the edge).
