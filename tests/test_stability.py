@@ -128,15 +128,16 @@ def test_eigenvalues_without_vectors_equal_those_with_vectors_to_rounding():
         assert_allclose(lam, np.linalg.eigvalsh(gs.hessian(g)), rtol=0, atol=1e-12 * scale)
 
 
-def test_graded_hessians_get_jacobi_eigenvalues_without_vectors_too():
-    """A stiff spring beside a weak one: LAPACK's absolute error would swamp the small eigenvalue."""
-    from graspstab.core.stability import accurate_eigh, accurate_eigvalsh
+def test_graded_hessians_of_every_chunk_get_jacobi_eigenvalues_without_vectors_too():
+    """kappa_co up to 1e9 (a graded H: LAPACK's absolute error would swamp its small eigenvalue), over
+    more grasps than one chunk holds: the graded ones, gathered from every chunk and rotated in one
+    batch, are put back in their places, with the eigenvalues that come with the eigenvectors."""
+    from graspstab.core.assembly import CHUNK
+    from graspstab.core.stability import _graded
 
-    rng = np.random.default_rng(7)
-    Q, _ = np.linalg.qr(rng.normal(size=(5, 5)))
-    D = np.diag([1e12, 3e8, 1.0, 2e-3, 5e-6])
-    H = D ** 0.5 @ (np.eye(5) + 0.1 * (Q + Q.T)) @ D ** 0.5  # graded, positive definite
-    lam = accurate_eigvalsh(H[None])[0]
-    assert lam[0] < 1e-6 * lam[-1]  # graded: the Jacobi route
-    assert_allclose(lam, accurate_eigh(H[None])[0][0], rtol=1e-13)
-    assert np.all(lam > 0)
+    kappa = np.logspace(0.0, 9.0, 3 * CHUNK + 17)
+    a = gs.analyze(paper.example_grasp(3, kappa))
+    lam = a.eigenvalues
+    graded = _graded(lam)
+    assert graded.sum() > 100 and not graded[: CHUNK // 2].all()  # graded ones in several chunks, not all
+    assert np.all(np.abs(lam - a._eig[0]) <= a.eigenvalue_error)

@@ -369,37 +369,11 @@ def accurate_eigh(H: np.ndarray):
         Unit eigenvectors as columns, ``(..., n, n)``.
     """
     lam, vec = _eigh(H)
-    big = np.max(np.abs(lam), axis=-1)
-    graded = ~np.all(np.isfinite(lam), axis=-1) | np.any(np.abs(lam) < GRADED * big[..., None], axis=-1)
+    graded = _graded(lam)
     if np.any(graded):
         lam, vec = lam.copy(), vec.copy()
         lam[graded], vec[graded] = jacobi_eigh(H[graded])
     return lam, vec
-
-
-def accurate_eigvalsh(H: np.ndarray) -> np.ndarray:
-    """The eigenvalues of :func:`accurate_eigh`, without its eigenvectors where LAPACK's are kept.
-
-    LAPACK's eigenvalues alone (no eigenvectors: about a third of the work); the matrices where
-    one is below GRADED of the largest are redone by :func:`jacobi_eigh`, as in accurate_eigh.
-
-    Parameters
-    ----------
-    H : numpy.ndarray
-        Finite symmetric matrices, ``(..., n, n)``, in any units.
-
-    Returns
-    -------
-    numpy.ndarray
-        Eigenvalues, ascending, ``(..., n)``, in H's units: those of
-        :func:`accurate_eigh` to rounding.
-    """
-    lam = _eigvalsh(H)
-    graded = _graded(lam)
-    if np.any(graded):
-        lam = lam.copy()
-        lam[graded] = jacobi_eigh(H[graded])[0]
-    return lam
 
 
 def _graded(lam: np.ndarray) -> np.ndarray:
@@ -650,8 +624,10 @@ class Analysis:
     def _eigenvalues(self) -> np.ndarray:
         """The eigenvalues alone (no eigenvectors): LAPACK's, and Jacobi's where H is graded.
 
-        As :func:`accurate_eigvalsh`, but the graded matrices of all the chunks are gathered
-        and rotated in one batch at the end (Jacobi's cost is mostly per call, not per matrix).
+        LAPACK's eigenvalues alone (no eigenvectors: about a third of the work); as in
+        :func:`accurate_eigh`, those of a graded H are redone by :func:`jacobi_eigh`, the graded
+        matrices of all the chunks gathered and rotated in one batch at the end (Jacobi's cost
+        is mostly per call, not per matrix).
         """
         n = self.grasp.n_coordinates
         graded = []  # (the flat indices, the matrices) of each chunk's graded Hessians
