@@ -34,6 +34,11 @@ FOREIGN = (TypeError, ValueError, IndexError, AttributeError, KeyError, np.linal
            ZeroDivisionError, RecursionError, OSError)
 
 
+#: Classes of modules that import this one, looked up on first use (an import statement in a function costs
+#: microseconds at every call; as_grasp is called on every public call that takes a grasp).
+_LATE: dict = {}
+
+
 def as_grasp(value, name: str = "grasp"):
     """``value`` as a Grasp: a Grasp as it is, a path or a grasp-file dict through load_grasp.
 
@@ -57,12 +62,16 @@ def as_grasp(value, name: str = "grasp"):
     GraspError
         When the file or dict is not a grasp.
     """
-    # late: grasp_file and model wrap their functions with this module's check_module
-    from .grasp_file import load_grasp
-    from .model import Grasp
+    grasp_class = _LATE.get("Grasp")
+    if grasp_class is None:
+        # late: grasp_file and model wrap their functions with this module's check_module
+        from .model import Grasp as grasp_class
 
-    if isinstance(value, Grasp):
+        _LATE["Grasp"] = grasp_class
+    if isinstance(value, grasp_class):
         return value
+    from .grasp_file import load_grasp
+
     if isinstance(value, dict | str | os.PathLike):
         return load_grasp(value)
     raise UsageError(name, "must be a Grasp, or a grasp file's path or dict (read by graspstab.load_grasp) "

@@ -60,7 +60,13 @@ both are accurate (tests/test_assembly.py, tests/test_flat_contacts.py).
 **Speed.**  The small matrices are held with their rows and columns *first*
 and the batch last, so that every operation runs over contiguous arrays, and
 a large batch is assembled in chunks (:data:`CHUNK`) that fit in the
-processor's cache.
+processor's cache.  The sums over the fingers are kept in plain variables,
+one per entry, so that a single grasp runs the same code on Python floats
+(its 0-d arrays are read as floats; an operation on a 0-d array costs some
+twenty times one on a float), with the same IEEE results: ``_div`` keeps
+numpy's inf and NaN where a float division by zero would raise, and
+``_maximum`` numpy's NaN and ties (tests/test_one_grasp.py holds one grasp
+to the same grasp in a batch, bit for bit).
 """
 
 from __future__ import annotations
@@ -75,6 +81,13 @@ from .model import Grasp, restrict_array
 # restrict_array without the argument checks of its public wrapper (graspstab.core.args.checked): the chunks
 # of assembled() call it for every finger sum, where the checks would cost more than the slicing
 _restrict = getattr(restrict_array, "__wrapped__", restrict_array)
+
+
+def _unchecked(f):
+    """A public function of the package without its argument checks (graspstab.core.args.checked), for the
+    calls made inside the verdict's path (their arguments are the package's own; for one grasp the checks
+    would cost more than the arithmetic)."""
+    return getattr(f, "__wrapped__", f)
 
 #: Grasps assembled at a time (a part of a batch that stays in the processor's cache).
 CHUNK = 8192
@@ -94,6 +107,44 @@ def _filled(H: dict, n: int, shape: tuple, symmetric: bool = True) -> np.ndarray
         if symmetric and r != col:
             out[col, r] = value
     return out
+
+
+def _scalar(x):
+    """x, but a 0-d array as a Python float (the numbers of a single grasp).
+
+    An operation on a 0-d array costs some twenty times one on a float, and the
+    IEEE arithmetic is the same; the divisions go through :func:`_div`, which
+    keeps numpy's inf and NaN where a float division would raise.
+    """
+    return x.item() if x.ndim == 0 else x
+
+
+def _parts(a: np.ndarray) -> tuple:
+    """The two components of a vector field (..., 2), as floats for one vector (see :func:`_scalar`)."""
+    if a.ndim == 1:
+        x, y = a.tolist()
+        return x, y
+    return a[..., 0], a[..., 1]
+
+
+def _maximum(a, b):
+    """np.maximum(a, b), without a ufunc call for floats (a NaN operand is the result, a tie gives b, as in numpy)."""
+    if isinstance(a, float) and isinstance(b, float):
+        return a if a > b or a != a else b
+    return np.maximum(a, b)
+
+
+def _any(x) -> bool:
+    """np.any(x), without its cost for a float (NaN counts as nonzero, as in numpy)."""
+    return bool(x) if isinstance(x, float) else bool(np.any(x))
+
+
+def _div(a, b):
+    """a / b, with numpy's result (inf or NaN, under the caller's errstate) where b is a float 0."""
+    try:
+        return a / b
+    except ZeroDivisionError:
+        return float(np.divide(a, b))
 
 
 def _affine(c0, cu, cv, u, v, skip_v: bool):
@@ -142,7 +193,7 @@ class FingerTerms(NamedTuple):
     docstring); rows and columns x, y (the translation of Sigma_coi) and z (its
     turn).  ``M_zz``, quadratic in the arms, is summed finger by finger
     (:class:`MomentTerms`).  Each field is of its finger's batch shape; summed
-    over the fingers by ``_plus``.
+    over the fingers (field by field, in ``_object_sums``).
     """
 
     M_xx: np.ndarray  # [M_ij]_xx = k_x n_x^2 + K n_y^2, N/m (eqs 19, 23: W K W^T)
@@ -184,23 +235,9 @@ class BoundTerms(NamedTuple):
     f_x_co: np.ndarray
 
 
-def _plus(total, term):
-    """total + term, field by field (through Affine and the tuples)."""
-    if isinstance(term, tuple):
-        return _like(term, [_plus(a, b) for a, b in zip(total, term, strict=True)])
-    return total + term
-
-
 def _like(template: tuple, values: list) -> tuple:
     """A tuple of template's kind (a NamedTuple or a plain tuple) holding values."""
     return type(template)(*values) if hasattr(template, "_fields") else tuple(values)
-
-
-def _zero(kind):
-    """A NamedTuple of kind (FingerTerms, BoundTerms) of zeros, nested as the terms are."""
-    fields = {"M_xz": Affine(0.0, 0.0, 0.0), "M_yz": Affine(0.0, 0.0, 0.0), "Wf_z": Affine(0.0, 0.0, 0.0),
-              "M_zz": (0.0,) * 6}
-    return kind(*(fields.get(name, 0.0) for name in kind._fields))
 
 
 def _each(fn, terms):
@@ -228,8 +265,13 @@ def condition_20(finger) -> np.ndarray:
     numpy.ndarray
         The margin, N/m, of the finger's batch shape (``kappa~`` of eq 2 is 0 when one surface is flat).
     """
-    kc, kf = finger.curvature, finger.finger_curvature
-    return finger.stiffness[..., 1] - kc * kf / (kc + kf) * finger.force[..., 0]
+    return _margin_20(finger)
+
+
+def _margin_20(finger):
+    """:func:`condition_20`'s number (a float for one grasp), without the argument checks of the public name."""
+    kc, kf = _scalar(finger.curvature), _scalar(finger.finger_curvature)
+    return _parts(finger.stiffness)[1] - _div(kc * kf, kc + kf) * _parts(finger.force)[0]
 
 
 class Assembly(NamedTuple):
@@ -270,69 +312,77 @@ def _object_sums(grasp: Grasp, i: int, bound: bool) -> _Sums | None:
     if not obj.fingers:
         return None
     gamma, c = GAMMA[i], obj.contact
-    ncx, ncy = c.normal[..., 0], c.normal[..., 1]
-    S = _zero(FingerTerms)
-    A = _zero(BoundTerms) if bound else None
+    ncx, ncy = _parts(c.normal)
+    cx, cy = _parts(c.position)
+    # the sums, field by field (FingerTerms, BoundTerms), from 0.0; the Affine fields as (at o = 0, d o_x, d o_y)
+    M_xx = M_xy = M_yy = M_xz0 = M_xzu = M_xzv = M_yz0 = M_yzu = M_yzv = 0.0
+    Wf_x = Wf_y = Wf_z0 = Wf_zu = Wf_zv = f_x_co = 0.0
+    B_xx = B_yy = B_yz0 = B_yzu = B_yzv = B_zz0 = B_zzu = B_zzv = B_zzuu = B_zzuv = B_zzvv = B_f = 0.0
     arm, F, margins, moments = 0.0, 0.0, [], []
     for f in obj.fingers:
-        nfx, nfy = f.normal[..., 0], f.normal[..., 1]
-        qx, qy = f.position[..., 0] - c.position[..., 0], f.position[..., 1] - c.position[..., 1]
+        (nfx, nfy), (px, py) = _parts(f.normal), _parts(f.position)
+        qx, qy = px - cx, py - cy
         nx, ny = gamma * (ncx * nfx + ncy * nfy), gamma * (ncx * nfy - ncy * nfx)  # n in Sigma_coi (eq 12)
-        cross = Affine(qx * nfy - qy * nfx, -nfy, nfx)  # c x n, the arm of w_x
-        dot = Affine(qx * nfx + qy * nfy, -nfx, -nfy)  # c . n, the arm of w_t
-        kx, ky, fx, fy = f.stiffness[..., 0], f.stiffness[..., 1], f.force[..., 0], f.force[..., 1]
-        kc, kf = f.curvature, f.finger_curvature
+        a0, au, av = qx * nfy - qy * nfx, -nfy, nfx  # c x n, the arm of w_x (Affine: at o = 0, d o_x, d o_y)
+        b0, bu, bv = qx * nfx + qy * nfy, -nfx, -nfy  # c . n, the arm of w_t
+        (kx, ky), (fx, fy) = _parts(f.stiffness), _parts(f.force)
+        kc, kf = _scalar(f.curvature), _scalar(f.finger_curvature)
         ksum = kc + kf
         if f.friction:  # rolling, eqs (22)-(23): K_ij = diag(k_x, k_y)
-            K, cross_t, e3 = ky, 0.0, fx / ksum
-            Wf = (fx * nx - fy * ny, fx * ny + fy * nx)  # f_x n + f_y t
+            K, cross_t, e3 = ky, 0.0, _div(fx, ksum)
+            Wfx, Wfy = fx * nx - fy * ny, fx * ny + fy * nx  # f_x n + f_y t
             f_n, f_t = fx, fy  # W^fr f = f_x w_x + f_y w_t
         else:  # sliding, eqs (18)-(19)
-            D = condition_20(f)  # k_y - kappa~ f_x: condition (20)
-            K = -(kc * kf / ksum) * fx * ky / D  # the second entry of K^fs_ij, eq (19)
-            cross_t = (kf / ksum) * fx * ky / D  # lambda f_x k_y / D = -K / kappa_c, finite as kappa_c -> 0
-            e3 = fx * (ky / ksum - (kf / ksum) * fx) / D
-            Wf = (fx * nx, fx * ny)  # f_x w_x: a frictionless finger carries no tangential force
+            D = _margin_20(f)  # k_y - kappa~ f_x: condition (20)
+            K = _div(-_div(kc * kf, ksum) * fx * ky, D)  # the second entry of K^fs_ij, eq (19)
+            cross_t = _div(_div(kf, ksum) * fx * ky, D)  # lambda f_x k_y / D = -K / kappa_c, finite as kappa_c -> 0
+            e3 = _div(fx * (_div(ky, ksum) - _div(kf, ksum) * fx), D)
+            Wfx, Wfy = fx * nx, fx * ny  # f_x w_x: a frictionless finger carries no tangential force
             f_n, f_t = fx, 0.0  # W^fs f = f_x w_x
             margins.append(D)
         # [M]_zz = k_x (c x n)^2 + K (c . n)^2 + f_y (c x n) + l_t (c . n) + e3: 2 cross_t w_t e_3 and -c.f
         l_t = 2.0 * cross_t - fx
-        moments.append(MomentTerms(cross, dot, kx, fy, K, l_t, e3))
-        a0, au, av = cross  # c x n at o = 0 and its derivatives in o
-        b0, bu, bv = dot  # c . n likewise
-        terms = FingerTerms(  # the entries of M_ij = k_x w_x w_x^T + K w_t w_t^T + cross_t (w_t e3^T + e3 w_t^T) + ...
-            M_xx=kx * nx * nx + K * ny * ny, M_xy=(kx - K) * nx * ny, M_yy=kx * ny * ny + K * nx * nx,
-            M_xz=Affine(kx * nx * a0 - K * ny * b0 - cross_t * ny, kx * nx * au - K * ny * bu,
-                        kx * nx * av - K * ny * bv),
-            M_yz=Affine(kx * ny * a0 + K * nx * b0 + cross_t * nx, kx * ny * au + K * nx * bu,
-                        kx * ny * av + K * nx * bv),
-            Wf_x=Wf[0], Wf_y=Wf[1],
-            Wf_z=Affine(f_n * a0 + f_t * b0, f_n * au + f_t * bu, f_n * av + f_t * bv),  # f_n (c x n) + f_t (c . n)
-            f_x_co=fx * nx - fy * ny)  # [coi f]_x: s_bij = (gamma / kappa_co) times it
-        S = _plus(S, terms)
-        if bound:
-            A = _plus(A, _bound_terms(terms, kx, K, cross_t, nx, ny, cross, dot, fy, l_t, e3))
+        moments.append(MomentTerms(Affine(a0, au, av), Affine(b0, bu, bv), kx, fy, K, l_t, e3))
+        # the entries of M_ij = k_x w_x w_x^T + K w_t w_t^T + cross_t (w_t e3^T + e3 w_t^T) + ... (FingerTerms)
+        M_xx = M_xx + (kx * nx * nx + K * ny * ny)
+        M_xy = M_xy + (kx - K) * nx * ny
+        M_yy = M_yy + (kx * ny * ny + K * nx * nx)
+        M_xz0 = M_xz0 + (kx * nx * a0 - K * ny * b0 - cross_t * ny)
+        M_xzu = M_xzu + (kx * nx * au - K * ny * bu)
+        M_xzv = M_xzv + (kx * nx * av - K * ny * bv)
+        M_yz0 = M_yz0 + (kx * ny * a0 + K * nx * b0 + cross_t * nx)
+        M_yzu = M_yzu + (kx * ny * au + K * nx * bu)
+        M_yzv = M_yzv + (kx * ny * av + K * nx * bv)
+        Wf_x, Wf_y = Wf_x + Wfx, Wf_y + Wfy
+        Wf_z0 = Wf_z0 + (f_n * a0 + f_t * b0)  # f_n (c x n) + f_t (c . n)
+        Wf_zu = Wf_zu + (f_n * au + f_t * bu)
+        Wf_zv = Wf_zv + (f_n * av + f_t * bv)
+        fco = fx * nx - fy * ny  # [coi f]_x: s_bij = (gamma / kappa_co) times it
+        f_x_co = f_x_co + fco
+        if bound:  # the Gram form with abs() everywhere, abs(arm) <= abs(at_contact) + abs(o_x d_ox) + abs(o_y d_oy)
+            # (BoundTerms; abs(), not np.abs: the same numbers, and for floats without a ufunc call)
+            akx, aK, act, anx, any_ = abs(kx), abs(K), abs(cross_t), abs(nx), abs(ny)
+            a0_, au_, av_, b0_, bu_, bv_ = abs(a0), abs(au), abs(av), abs(b0), abs(bu), abs(bv)
+            la_, lb_ = abs(fy), abs(l_t) + 2.0 * act
+            B_xx = B_xx + (akx * anx * anx + aK * any_ * any_)
+            B_yy = B_yy + (akx * any_ * any_ + aK * anx * anx)
+            B_yz0 = B_yz0 + (akx * any_ * a0_ + aK * anx * b0_ + act * anx)
+            B_yzu = B_yzu + (akx * any_ * au_ + aK * anx * bu_)
+            B_yzv = B_yzv + (akx * any_ * av_ + aK * anx * bv_)
+            B_zz0 = B_zz0 + (akx * a0_ * a0_ + aK * b0_ * b0_ + la_ * a0_ + lb_ * b0_ + abs(e3))
+            B_zzu = B_zzu + (2.0 * (akx * a0_ * au_ + aK * b0_ * bu_) + la_ * au_ + lb_ * bu_)
+            B_zzv = B_zzv + (2.0 * (akx * a0_ * av_ + aK * b0_ * bv_) + la_ * av_ + lb_ * bv_)
+            B_zzuu = B_zzuu + (akx * au_ * au_ + aK * bu_ * bu_)
+            B_zzuv = B_zzuv + 2.0 * (akx * au_ * av_ + aK * bu_ * bv_)
+            B_zzvv = B_zzvv + (akx * av_ * av_ + aK * bv_ * bv_)
+            B_f = B_f + abs(fco)
         F = F + np.hypot(fx, fy)
-        arm = np.maximum(arm, np.hypot(qx, qy))
+        arm = _maximum(arm, float(np.hypot(qx, qy)) if isinstance(qx, float) else np.hypot(qx, qy))
+    S = FingerTerms(M_xx, M_xy, M_yy, Affine(M_xz0, M_xzu, M_xzv), Affine(M_yz0, M_yzu, M_yzv), Wf_x, Wf_y,
+                    Affine(Wf_z0, Wf_zu, Wf_zv), f_x_co)
+    A = BoundTerms(B_xx, B_yy, Affine(B_yz0, B_yzu, B_yzv), (B_zz0, B_zzu, B_zzv, B_zzuu, B_zzuv, B_zzvv),
+                   B_f) if bound else None
     return _Sums(S, A, arm, F, margins, moments)
-
-
-def _bound_terms(terms, kx, K, cross_t, nx, ny, cross, dot, la, lb, X0) -> BoundTerms:
-    """The Gram form of M_ij with abs() everywhere, abs(arm) <= abs(at_contact) + abs(o_x d_ox) + abs(o_y d_oy)."""
-    akx, aK, act, anx, any_ = np.abs(kx), np.abs(K), np.abs(cross_t), np.abs(nx), np.abs(ny)
-    a0_, au_, av_ = (np.abs(x) for x in cross)
-    b0_, bu_, bv_ = (np.abs(x) for x in dot)
-    la_, lb_ = np.abs(la), np.abs(lb) + 2.0 * act
-    return BoundTerms(
-        M_xx=akx * anx * anx + aK * any_ * any_, M_yy=akx * any_ * any_ + aK * anx * anx,
-        M_yz=Affine(akx * any_ * a0_ + aK * anx * b0_ + act * anx, akx * any_ * au_ + aK * anx * bu_,
-                    akx * any_ * av_ + aK * anx * bv_),
-        M_zz=(akx * a0_ * a0_ + aK * b0_ * b0_ + la_ * a0_ + lb_ * b0_ + np.abs(X0),
-              2.0 * (akx * a0_ * au_ + aK * b0_ * bu_) + la_ * au_ + lb_ * bu_,
-              2.0 * (akx * a0_ * av_ + aK * b0_ * bv_) + la_ * av_ + lb_ * bv_,
-              akx * au_ * au_ + aK * bu_ * bu_, 2.0 * (akx * au_ * av_ + aK * bu_ * bv_),
-              akx * av_ * av_ + aK * bv_ * bv_),
-        f_x_co=np.abs(terms.f_x_co))
 
 
 def _add_object(H: dict, G, M: dict, at_contact: dict, Wf, gamma, kappa_co, index: int,
@@ -361,7 +411,7 @@ def _add_object(H: dict, G, M: dict, at_contact: dict, Wf, gamma, kappa_co, inde
     row z at o = 0 ("xz", "yz", "zz"), [W f]_z there ("Wf_z") and sum_j [coi f_ij]_x ("f_x_co");
     ``Wf`` is sum_j W_ij f_ij at o.
     """
-    e1 = -gamma / kappa_co  # E_coi row 2: [0, e1, 1]
+    e1 = _div(-gamma, kappa_co)  # E_coi row 2: [0, e1, 1]
     row, t = (3, gamma * kappa_co) if rolling_objects else (3 + index, kappa_co)  # the arc row of E_coi
     E_Mz = at_contact["zz"] - e1 * (at_contact["yz"] - at_contact["f_x_co"])  # (E M)[2, z] about the contact
     for key, value in (((0, 0), M["xx"]), ((1, 0), M["xy"]), ((1, 1), M["yy"]),  # I_2 M I_2
@@ -387,10 +437,10 @@ def _combine(grasp: Grasp, sums: list, gradient: bool, bound: bool, symmetric: b
             if sm is None:
                 continue
             gamma, c, S = GAMMA[i], obj.contact, sm.S
-            kappa_co = c.curvature
-            ncy = c.normal[..., 1]
-            u, v = -c.normal[..., 0] / kappa_co, -ncy / kappa_co  # o: Sigma_coi seen from the contact point
-            skip_v = not np.any(ncy)
+            kappa_co = _scalar(c.curvature)
+            ncx, ncy = _parts(c.normal)
+            u, v = _div(-ncx, kappa_co), _div(-ncy, kappa_co)  # o: Sigma_coi seen from the contact point
+            skip_v = not _any(ncy)
             M_zz = M_zz_at_contact = 0.0
             for m in sm.moments:  # [M_ij]_zz, finger by finger
                 a, b = m.cross.at(u, v, skip_v), m.dot.at(u, v, skip_v)  # c x n, c . n
@@ -404,8 +454,8 @@ def _combine(grasp: Grasp, sums: list, gradient: bool, bound: bool, symmetric: b
             Wf = (S.Wf_x, S.Wf_y, S.Wf_z.at(u, v, skip_v)) if gradient else None
             _add_object(H, G, M, at_contact, Wf, gamma, kappa_co, i, grasp.object_friction)
             if bound:
-                A, uu, vv = sm.A, np.abs(u), np.abs(v)
-                e1, t = np.abs(1.0 / kappa_co), np.abs(kappa_co)
+                A, uu, vv = sm.A, abs(u), abs(v)
+                e1, t = abs(_div(1.0, kappa_co)), abs(kappa_co)
                 D0, Du, Dv, Duu, Duv, Dvv = A.M_zz
                 m22 = _affine(D0, Du, Dv, uu, vv, skip_v) + uu * uu * Duu + (
                     0.0 if skip_v else uu * vv * Duv + vv * vv * Dvv)
@@ -415,13 +465,16 @@ def _combine(grasp: Grasp, sums: list, gradient: bool, bound: bool, symmetric: b
                 # which the diagonal covers (Gram form: |H_r2| <= sqrt(Hb_22 Hb_rr)) once Hb_22 is at
                 # least its square over Hb_rr
                 cross = D0 + e1 * (A.M_yz.at_contact + A.f_x_co)
-                b22 = np.maximum(D0, np.where(m22 > 0, cross * cross / np.where(m22 > 0, m22, 1.0), 0.0))
+                if isinstance(m22, float):  # one grasp: the same numbers without ufunc calls
+                    b22 = _maximum(D0, cross * cross / m22 if m22 > 0 else 0.0)
+                else:
+                    b22 = np.maximum(D0, np.where(m22 > 0, cross * cross / np.where(m22 > 0, m22, 1.0), 0.0))
                 for k, value in ((0, A.M_xx), (1, A.M_yy), (2, b22), (row, t * t * m22)):
                     Hb[k] = Hb[k] + value if k in Hb else value
             if gradient:  # the longest arm |c_cij| + |c_coi| <= |q| + 2 / |kappa_coi|
                 F = F + sm.F
-                L = np.maximum(L, sm.arm + 2.0 / np.abs(kappa_co))
-            margins += [np.broadcast_to(d, shape) for d in sm.margins]
+                L = _maximum(L, sm.arm + _div(2.0, abs(kappa_co)))
+            margins += [np.asarray(d) if shape == () else np.broadcast_to(d, shape) for d in sm.margins]
     for key in ((0, 0), (1, 0), (1, 1), (2, 0), (2, 1), (2, 2)):  # a grasp without fingers: H = 0
         H.setdefault(key, 0.0)
     out = _filled(H, n, shape, symmetric)
@@ -435,11 +488,11 @@ def _combine(grasp: Grasp, sums: list, gradient: bool, bound: bool, symmetric: b
         G_out = np.zeros((n,) + shape)
         for k, value in G.items():
             G_out[k] = value
-        k1, k2 = (np.abs(o.contact.curvature) for o in grasp.objects)
-        one = np.ones(shape)
+        k1, k2 = (abs(_scalar(o.contact.curvature)) for o in grasp.objects)
+        one = np.ones(shape) if shape else 1.0  # x * 1.0 is x
         FL = F * L * one
-        scale = np.stack([F * one, F * one, FL, FL * (k1 + k2) if grasp.object_friction else FL * k1]
-                         + ([] if grasp.object_friction else [FL * k2]))
+        rows = [F * one, F * one, FL, FL * (k1 + k2) if grasp.object_friction else FL * k1]
+        scale = (np.array if shape == () else np.stack)(rows + ([] if grasp.object_friction else [FL * k2]))
     return Assembly(out, bound_diag, G_out, scale, tuple(margins))
 
 
@@ -512,6 +565,9 @@ def assembled(grasp: Grasp, gradient: bool = True, bound: bool = False, symmetri
     """
     ndim = len(grasp.batch_shape)
     once = None
+    if ndim == 0:  # one grasp
+        yield (Ellipsis,), _unchecked(assemble)(grasp, gradient, bound, symmetric)
+        return
     if int(np.prod(_finger_shape(grasp))) <= 4 * CHUNK:
         with np.errstate(divide="ignore", invalid="ignore"):
             once = [_object_sums(grasp, i, bound) for i in (0, 1)]
@@ -557,7 +613,7 @@ def chunked(grasp: Grasp, block, tail: tuple, dtype=float, gradient: bool = True
         Shape ``(*b, *tail)``.
     """
     out = np.empty(grasp.batch_shape + tail, dtype=dtype)
-    for index, a in assembled(grasp, gradient, bound, symmetric):
+    for index, a in _unchecked(assembled)(grasp, gradient, bound, symmetric):
         out[index] = block(a)
     return out
 

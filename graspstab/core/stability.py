@@ -43,13 +43,14 @@ here too, as before.
 
 from __future__ import annotations
 
+import math
 from functools import cached_property
 from typing import NamedTuple
 
 import numpy as np
 
 from .args import as_grasp
-from .assembly import _leading, assemble, chunked, condition_20, hessian
+from .assembly import _leading, _unchecked, assemble, chunked, condition_20, hessian
 from .model import Grasp
 from .text import VECTOR_NOISE, clean
 
@@ -76,6 +77,23 @@ def _scales(H: np.ndarray, H_bound: np.ndarray | None):
         bound = diag if H_bound is None else H_bound
         tau = ROUNDING * _EPS * np.sum(bound * d2, axis=0)
     return np.sqrt(d2), tau
+
+
+def _scales_one(H: list, H_bound: list | None):
+    """:func:`_scales` for one H (n x n, nested lists of floats): d and tau as lists and a float, the same numbers.
+
+    A grasp's 5 x 5 costs more in numpy calls than in arithmetic; here the same
+    steps in the same order on Python floats (NaN on the diagonal makes ``big`` NaN, as np.max does).
+    """
+    n = len(H)
+    diag = [abs(H[k][k]) for k in range(n)]
+    big = math.nan if any(x != x for x in diag) else max(diag)
+    d2 = [1.0 / (x if x > 0 else (big if big > 0 else 1.0)) for x in diag]
+    bound = diag if H_bound is None else H_bound
+    total = 0.0
+    for b, x in zip(bound, d2, strict=True):
+        total += b * x
+    return [math.sqrt(x) for x in d2], ROUNDING * _EPS * total
 
 
 def scaled_hessian(H: np.ndarray, H_bound: np.ndarray | None = None):
@@ -117,19 +135,27 @@ def _positive_by_ldl(L: list, shift) -> np.ndarray:
 
     From the pivots of its L D L^T factorisation without pivoting: in exact
     arithmetic every pivot is positive exactly when the matrix is positive
-    definite (its leading minors are the pivots' products).
+    definite (its leading minors are the pivots' products).  A batch computes
+    every pivot (a bad one replaced by 1); one grasp (floats) stops at its
+    first bad pivot, with the same answer.
     """
     n = len(L)
     M = [[L[i][j] - shift if i == j else L[i][j] for j in range(i + 1)] for i in range(n)]
-    ok = None
+    one = isinstance(M[0][0], float)  # one grasp, on floats: the first bad pivot makes the verdict
+    ok = True
     for k in range(n):
         d = M[k][k]
-        ok = (d > 0) if ok is None else ok & (d > 0)
-        d = np.where(d > 0, d, 1.0)  # past a bad pivot the verdict is made; keep the arithmetic finite
+        if one:
+            if not d > 0:
+                return False
+        else:
+            ok = ok & (d > 0)
+            d = np.where(d > 0, d, 1.0)  # past a bad pivot the verdict is made; keep the arithmetic finite
         for i in range(k + 1, n):
-            lik = M[i][k] / d
+            row = M[i]
+            lik = row[k] / d
             for j in range(k + 1, i + 1):
-                M[i][j] = M[i][j] - lik * M[j][k]
+                row[j] = row[j] - lik * M[j][k]
     return ok
 
 
@@ -182,6 +208,8 @@ def decide(H: np.ndarray, H_bound: np.ndarray | None = None) -> np.ndarray:
         :func:`decide_by_eigenvalues` gives them.
     """
     n = H.shape[0]
+    if H.ndim == 2:  # one grasp: the same steps on Python floats
+        return _decide_one(H, H_bound)
     d, tau = _scales(H, H_bound)
     with np.errstate(invalid="ignore", over="ignore"):
         L = [[H[i, j] * (d[i] * d[j]) for j in range(i + 1)] for i in range(n)]
@@ -204,6 +232,23 @@ def decide(H: np.ndarray, H_bound: np.ndarray | None = None) -> np.ndarray:
             Bn = None if H_bound is None else H_bound.reshape(n, -1)[:, near]
             out.ravel()[near] = decide_by_eigenvalues(Hn, Bn)
     return out
+
+
+def _decide_one(H: np.ndarray, H_bound: np.ndarray | None) -> np.ndarray:
+    """:func:`decide` for one H (n, n): its steps on Python floats (:func:`_scales_one`, :func:`_positive_by_ldl`)."""
+    n = H.shape[0]
+    h = H.tolist()
+    d, tau = _scales_one(h, None if H_bound is None else H_bound.tolist())
+    L = [[h[i][j] * (d[i] * d[j]) for j in range(i + 1)] for i in range(n)]
+    if not all(math.isfinite(x) for row in L for x in row):
+        verdict = UNDECIDED
+    elif _positive_by_ldl(L, 2.0 * tau):
+        verdict = POSITIVE
+    elif not _positive_by_ldl(L, -2.0 * tau):
+        verdict = NOT_POSITIVE
+    else:  # within 2 tau of the boundary: the eigenvalues decide
+        verdict = decide_by_eigenvalues(H[:, :, None], None if H_bound is None else H_bound[:, None])[0]
+    return np.array(verdict, np.int8)
 
 
 def eigvalsh_finite(H: np.ndarray) -> np.ndarray:
@@ -494,11 +539,14 @@ class _Verdict(NamedTuple):
 
 def _verdict(a, eigen: bool = False) -> np.ndarray:
     """(in equilibrium, condition 20 at every sliding finger, decision) of an Assembly, stacked (3, *b)."""
+    decision = _unchecked(decide_by_eigenvalues if eigen else decide)(a.H, a.H_bound)
+    if a.H.ndim == 2:  # one grasp: the same tests on floats
+        in_eq = all(abs(g) <= EQUILIBRIUM_TOL * s for g, s in zip(a.G.tolist(), a.G_scale.tolist(), strict=True))
+        return np.array([in_eq, all(d > 0 for d in a.sliding_margin), decision], np.int8)
     in_eq = np.all(np.abs(a.G) <= EQUILIBRIUM_TOL * a.G_scale, axis=0)
     sliding_ok = np.ones(a.H.shape[2:], bool)
     for d in a.sliding_margin:
         sliding_ok &= d > 0
-    decision = (decide_by_eigenvalues if eigen else decide)(a.H, a.H_bound)
     return np.stack([in_eq, sliding_ok, decision]).astype(np.int8)
 
 
@@ -507,12 +555,12 @@ def _verdicts(grasp: Grasp, eigen: bool = False) -> _Verdict:
     else by numpy, chunk by chunk (the reference; the kernel's verdicts are the same)."""
     from . import kernel  # late: kernel builds on this module
 
-    count = int(np.prod(grasp.batch_shape))
-    if not eigen and kernel.route(count) == "numba":
+    count = math.prod(grasp.batch_shape)
+    if not eigen and _unchecked(kernel.route)(count) == "numba":
         out = kernel._verdicts_by_kernel(grasp)
     else:
-        out = chunked(grasp, lambda a: np.moveaxis(_verdict(a, eigen), 0, -1), (3,), dtype=np.int8, bound=True,
-                      symmetric=False)
+        out = _unchecked(chunked)(grasp, lambda a: np.moveaxis(_verdict(a, eigen), 0, -1), (3,), dtype=np.int8,
+                                  bound=True, symmetric=False)
         if not eigen:
             kernel._note_numpy(count)
     return _Verdict(out[..., 0].astype(bool), out[..., 1].astype(bool), out[..., 2])
