@@ -37,7 +37,7 @@ TERMS = [
     ("c . n at o = 0", "qx * nfx + qy * nfy", 1),
     # rolling and sliding stiffness, eqs (19), (23)
     ("f_x / (kappa_c + kappa_f), rolling", "_div(fx, ksum)", 1),
-    ("kappa~ f_x in D, condition (20)", "_div(kc * kf, kc + kf) * _parts(finger.force)[0]", 1),
+    ("kappa~ f_x in D, condition (20)", "_div(kappa_c * kappa_f, kappa_c + kappa_f) * f_x", 1),
     ("K^fs_y of eq (19)", "_div(-_div(kc * kf, ksum) * fx * ky, D)", 1),
     ("the cross term lambda f_x k_y / D", "_div(_div(kf, ksum) * fx * ky, D)", 1),
     ("the e3 e3 term of a sliding finger", "_div(fx * (_div(ky, ksum) - _div(kf, ksum) * fx), D)", 1),

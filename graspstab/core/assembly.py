@@ -265,13 +265,13 @@ def condition_20(finger) -> np.ndarray:
     numpy.ndarray
         The margin, N/m, of the finger's batch shape (``kappa~`` of eq 2 is 0 when one surface is flat).
     """
-    return _margin_20(finger)
-
-
-def _margin_20(finger):
-    """:func:`condition_20`'s number (a float for one grasp), without the argument checks of the public name."""
     kc, kf = _scalar(finger.curvature), _scalar(finger.finger_curvature)
-    return _parts(finger.stiffness)[1] - _div(kc * kf, kc + kf) * _parts(finger.force)[0]
+    return _margin_20(_parts(finger.stiffness)[1], kc, kf, _parts(finger.force)[0])
+
+
+def _margin_20(k_y, kappa_c, kappa_f, f_x):
+    """:func:`condition_20`'s number from the finger's numbers (floats for one grasp): k_y - kappa~ f_x."""
+    return k_y - _div(kappa_c * kappa_f, kappa_c + kappa_f) * f_x
 
 
 class Assembly(NamedTuple):
@@ -333,7 +333,7 @@ def _object_sums(grasp: Grasp, i: int, bound: bool) -> _Sums | None:
             Wfx, Wfy = fx * nx - fy * ny, fx * ny + fy * nx  # f_x n + f_y t
             f_n, f_t = fx, fy  # W^fr f = f_x w_x + f_y w_t
         else:  # sliding, eqs (18)-(19)
-            D = _margin_20(f)  # k_y - kappa~ f_x: condition (20)
+            D = _margin_20(ky, kc, kf, fx)  # k_y - kappa~ f_x: condition (20)
             K = _div(-_div(kc * kf, ksum) * fx * ky, D)  # the second entry of K^fs_ij, eq (19)
             cross_t = _div(_div(kf, ksum) * fx * ky, D)  # lambda f_x k_y / D = -K / kappa_c, finite as kappa_c -> 0
             e3 = _div(fx * (_div(ky, ksum) - _div(kf, ksum) * fx), D)
