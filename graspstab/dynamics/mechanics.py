@@ -257,11 +257,12 @@ class System:
     def _restack(self):
         self.beta_guess = [0.0] * len(self.fingers)  # the last sliding betas: Newton's start
         self.stack_guess = 0.0
-        self.last_solved = None  # accelerations_fast's last state and by-products (see there)
+        self.last_solved = None  # accelerations_fast's last state and sliding betas (see there)
         if self.source is None:
             self.stack = None
             self._fast_constants()
             return
+        self._fast = None  # accelerations_fast is for one grasp
         fs = self.fingers
         stacked = {name: np.stack([getattr(fp, name) for fp in fs], -1) for name in _ARRAY_FIELDS}
         on = np.array([fp.on for fp in fs])
@@ -773,20 +774,23 @@ class System:
 
     # -- the integrator's fast form of accelerations, for one grasp ------------------------------
     def _fast_constants(self):
-        """What :meth:`accelerations_fast` reads, as numbers, once per System.
+        """What :meth:`accelerations_fast` reads, as real numbers, once per System.
 
         The fingers in runs of the same object, in their order (the sums keep it), each
-        finger's numbers in one tuple.
+        finger's numbers in one tuple; complex constants as their real and imaginary parts.
         """
         runs = []
         for k, fp in enumerate(self.fingers):
-            numbers = (k, bool(fp.rolling), fp.r, fp.r.conjugate(), fp.p, fp.f, fp.kp, fp.km, fp.pf, fp.rho, fp.rp)
+            numbers = (k, bool(fp.rolling), fp.r.real, fp.r.imag, fp.p.real, fp.p.imag, fp.f.real, fp.f.imag,
+                       fp.kp, fp.km, fp.pf, fp.rho, fp.rp)
             if runs and runs[-1][0] == fp.on:
                 runs[-1][1].append(numbers)
             else:
                 runs.append((fp.on, [numbers]))
-        self._fast = (tuple((i, tuple(group)) for i, group in runs), self.c, self.d, self.kappa, self.mass,
-                      self.moment, self.mass[0] + self.mass[1])
+        (c0, c1), (d0, d1), (k0, k1), (I0, I1) = self.c, self.d, self.kappa, self.moment
+        self._fast = (tuple((i, tuple(group)) for i, group in runs), c0.real, c0.imag, c1.real, c1.imag,
+                      d0.real, d0.imag, d1.real, d1.imag, k0, k1, *self.mass, I0, I1,
+                      I0 * k0 * k0, I1 * k1 * k1, I0 * k0, I1 * k1, self.mass[0] + self.mass[1])
 
     def accelerations_fast(self, state) -> list:
         """eps_ddot at one state of one grasp: simulate's fast form of accelerations.
@@ -797,17 +801,20 @@ class System:
         once for one grasp and for a batch.  This second form exists for
         :func:`graspstab.dynamics.motion.simulate`, which evaluates it some 7000
         times per simulated second: the same equations, term by term in
-        the same order, on Python numbers in one function (each finger's
-        constants read once per System, no lists of lists, the mass
+        the same order, on Python floats in one function (each complex
+        product written out as the real products and sums Python's
+        complex arithmetic does, so the result is the same to the last
+        bit; each finger's constants read once per System; the mass
         matrix's two translations eliminated and the rest, 3 x 3 or 2 x 2,
-        solved by L D L^T written out).  A sliding fingertip's beta comes
-        from the one fast form of eq (17.a), ``_sliding_beta_fast``,
-        started from the last one (as :meth:`springs` does).  What
-        :meth:`forces` needs is kept in ``last_solved``, so that the
-        contact forces at the same state cost no second evaluation
-        (:meth:`solved_at`).  tests/test_dynamics.py checks it against
-        :meth:`accelerations` on the paper's six cases and on random
-        grasps, rolling and sliding, at nonzero velocities.
+        solved by L D L^T written out).  A sliding fingertip's beta is
+        eq (17.a) solved by ``_sliding_beta_fast``'s Newton steps, written
+        out the same way, started from the last one (as :meth:`springs`
+        does).  The state and the betas found are kept in
+        ``last_solved``, so that :meth:`solved_at` gives what
+        :meth:`forces` needs at the same state without solving again.
+        tests/test_dynamics.py checks it against :meth:`accelerations` on
+        the paper's six cases and on random grasps, rolling and sliding,
+        at nonzero velocities.
 
         Parameters
         ----------
@@ -820,87 +827,134 @@ class System:
         list of n float
             eps_ddot, m/s^2 and rad/s^2.
         """
-        if self.source is not None:
+        return self._evaluate(state, None)
+
+    def _evaluate(self, state, betas):
+        """accelerations_fast at ``state``; with ``betas`` also its by-products.
+
+        ``betas`` None: each sliding fingertip's beta by Newton's method from
+        ``beta_guess`` (updated), the state and the betas kept in
+        ``last_solved``, and eps_ddot returned.  ``betas`` a list (what
+        ``last_solved`` keeps at this state): those betas, no Newton, and
+        (eps_ddot, by-products) returned as :meth:`solved_at` describes.
+        Complex numbers z are carried as (z_r, z_i): x + iy times u + iv is
+        (x u - y v, x v + y u), a float t times z is (t z_r, t z_i), exactly
+        what Python's complex arithmetic computes.
+        """
+        fast = self._fast
+        if fast is None:
             raise UsageError("state", "accelerations_fast is for one grasp; a batch takes accelerations")
-        runs, (c0, c1), (d0, d1), (k0, k1), (m0, m1), (I0, I1), mt = self._fast
+        runs, c0r, c0i, c1r, c1i, d0r, d0i, d1r, d1i, k0, k1, m0, m1, I0, I1, I0kk, I1kk, I0k, I1k, mt = fast
         n = self.n
         if n == 5:
             a1, a2, a3, a4, a5, v1, v2, v3, v4, v5 = state
         else:
             a1, a2, a3, a4, v1, v2, v3, v4 = state
             a5, v5 = -a4, -v4
-        # eq (6.b): the turns, and the rotations as exp(i theta) - 1
+        sin, cos, tol = math.sin, math.cos, BETA_TOL
+        # eq (6.b): the turns, and the rotations as exp(i theta) - 1 = (x, y), exp(i theta) = (1 + x, y)
         z0 = a3 + k0 * a4
         z1 = a3 + k1 * a5
-        h = math.sin(0.5 * a3)
-        e3m1 = complex(-2.0 * h * h, math.sin(a3))
-        h = math.sin(0.5 * z0)
-        ez0m1 = complex(-2.0 * h * h, math.sin(z0))
-        h = math.sin(0.5 * z1)
-        ez1m1 = complex(-2.0 * h * h, math.sin(z1))
-        e3, ez0, ez1 = 1.0 + e3m1, 1.0 + ez0m1, 1.0 + ez1m1
-        a = a1 + 1j * a2
+        h = sin(0.5 * a3)
+        e3x, e3y = -2.0 * h * h, sin(a3)
+        h = sin(0.5 * z0)
+        f0x, f0y = -2.0 * h * h, sin(z0)
+        h = sin(0.5 * z1)
+        f1x, f1y = -2.0 * h * h, sin(z1)
+        e3r, e0r, e1r = 1.0 + e3x, 1.0 + f0x, 1.0 + f1x
+        Rc0r, Rc0i = e3r * c0r - e3y * c0i, e3r * c0i + e3y * c0r  # Rot(alpha_3) c_co1
+        Rc1r, Rc1i = e3r * c1r - e3y * c1i, e3r * c1i + e3y * c1r
         # the fingertips: eqs (6.a), (11.a), (13), beta of (21) or (17.a), and dU/dalpha
-        sin = math.sin
+        keep = betas is not None
         guesses = self.beta_guess
-        total, g3 = 0.0, 0.0
+        total_r, total_i, g3 = 0.0, 0.0, 0.0
         gs = [0.0, 0.0]
         states, forces = [], []
         for i, group in runs:
-            if i == 0:
-                at, em, e, zi, ec, ki = a - e3m1 * c0, ez0m1, ez0, z0, (e3 * c0).conjugate(), k0
+            if i == 0:  # a - (Rot(alpha_3) - I) c_coi, Rot(zeta_i) - I, Rot(zeta_i), zeta_i, kappa_coi
+                atr, ati = a1 - (e3x * c0r - e3y * c0i), a2 - (e3x * c0i + e3y * c0r)
+                emx, emy, er, zi, ki, Rcr, Rci = f0x, f0y, e0r, z0, k0, Rc0r, Rc0i
             else:
-                at, em, e, zi, ec, ki = a - e3m1 * c1, ez1m1, ez1, z1, (e3 * c1).conjugate(), k1
+                atr, ati = a1 - (e3x * c1r - e3y * c1i), a2 - (e3x * c1i + e3y * c1r)
+                emx, emy, er, zi, ki, Rcr, Rci = f1x, f1y, e1r, z1, k1, Rc1r, Rc1i
             g = gs[i]
-            for k, rolling, r, rconj, p, f, kp, km, pf, rho, rp in group:
-                moved = at + em * p  # (6.a) and (11.a)
-                dxc = rconj * moved  # (11.a): R^T [...]
-                base = f + kp * dxc + km * dxc.conjugate()  # K (x0 + dxc)
+            for k, rolling, rr, ri, pr, pi, fr, fi, kp, km, pf, rho, rp in group:
+                mr = atr + (emx * pr - emy * pi)  # moved: (6.a) and (11.a)
+                mi = ati + (emx * pi + emy * pr)
+                dr = rr * mr + ri * mi  # dxc = R^T moved (11.a)
+                di = rr * mi - ri * mr
+                br = fr + kp * dr + km * dr  # base = K (x0 + dxc), K v = kp v + km conj(v)
+                bi = fi + kp * di - km * di
                 if rolling:
                     beta = rho * zi  # (21)
-                else:
-                    guess = guesses[k]
-                    beta = guesses[k] = _sliding_beta_fast(pf, kp, km, base, guess if type(guess) is float else 0.0)
+                elif keep:
+                    beta = betas[k]
+                else:  # (17.a): Newton on dU/dbeta = pf Im(ew), as _sliding_beta_fast
+                    beta = guesses[k]
+                    if type(beta) is not float:
+                        beta = 0.0
+                    for _ in range(BETA_ITERATIONS):
+                        h = 0.5 * beta
+                        sh = sin(h)
+                        ch = cos(h)
+                        sb = 2.0 * sh * ch
+                        x = -2.0 * sh * sh
+                        ux, uy = pf * x, pf * sb
+                        wr = br + kp * ux + km * ux
+                        wi = bi + kp * uy - km * uy
+                        cb = 1.0 + x
+                        step = (cb * wi - sb * wr) / (pf * (kp - km * (1.0 - 2.0 * sb * sb)) - (cb * wr + sb * wi))
+                        beta = beta - step
+                        if -tol <= step <= tol:
+                            break
+                    guesses[k] = beta
                 h = sin(0.5 * beta)
-                ebm1 = complex(-2.0 * h * h, sin(beta))
-                u = pf * ebm1
-                w = base + kp * u + km * u.conjugate()
-                ew = (1.0 + ebm1).conjugate() * w
-                wc = r * w  # the spring's force in Sigma_c axes
-                g_zeta = ((e * p).conjugate() * wc).imag + rp * ew.imag  # + (dU/dbeta)(dbeta/dzeta), eq (21)
-                states.append((beta, ebm1, moved, dxc + u, w, ew))
-                forces.append(wc)
-                total = total + wc
-                g3 = g3 + (g_zeta - (ec * wc).imag)
+                bx, by = -2.0 * h * h, sin(beta)  # exp(i beta) - 1
+                ux, uy = pf * bx, pf * by
+                wr = br + kp * ux + km * ux  # w = base + K pf (exp(i beta) - 1)
+                wi = bi + kp * uy - km * uy
+                cb = 1.0 + bx
+                ewi = cb * wi - by * wr  # ew = exp(-i beta) w
+                wcr, wci = rr * wr - ri * wi, rr * wi + ri * wr  # R w: the spring's force in Sigma_c axes
+                # Im(conj(Rot(zeta_i) p) R w) + (dU/dbeta)(dbeta/dzeta), eq (21)
+                g_zeta = ((er * pr - emy * pi) * wci - (er * pi + emy * pr) * wcr) + rp * ewi
+                total_r, total_i = total_r + wcr, total_i + wci
+                g3 = g3 + (g_zeta - (Rcr * wci - Rci * wcr))
                 g = g + ki * g_zeta
+                if keep:
+                    states.append((beta, complex(bx, by), complex(mr, mi), complex(dr + ux, di + uy),
+                                   complex(wr, wi), complex(cb * wr + by * wi, ewi)))
+                    forces.append(complex(wcr, wci))
             gs[i] = g
         gs0, gs1 = gs
         # the objects' Jacobians (eq 6) and the velocity terms (dJ_i/dt) alpha_dot
-        Rc0, Rc1 = e3 * c0, e3 * c1
-        Rd0, Rd1 = ez0 * d0, ez1 * d1
-        iRd0, iRd1 = 1j * Rd0, 1j * Rd1
-        J02, J12 = iRd0 - 1j * Rc0, iRd1 - 1j * Rc1
-        J03, J14 = k0 * iRd0, k1 * iRd1
+        Rd0r, Rd0i = e0r * d0r - f0y * d0i, e0r * d0i + f0y * d0r  # Rot(zeta_1) d_1
+        Rd1r, Rd1i = e1r * d1r - f1y * d1i, e1r * d1i + f1y * d1r
+        J02r, J02i = Rc0i - Rd0i, Rd0r - Rc0r  # i Rd - i Rc
+        J12r, J12i = Rc1i - Rd1i, Rd1r - Rc1r
+        J03r, J03i = -(k0 * Rd0i), k0 * Rd0r  # kappa i Rd
+        J14r, J14i = -(k1 * Rd1i), k1 * Rd1r
         zd0, zd1 = v3 + k0 * v4, v3 + k1 * v5
         vv = v3 * v3
-        conv0 = Rc0 * vv - Rd0 * (zd0 * zd0)
-        conv1 = Rc1 * vv - Rd1 * (zd1 * zd1)
-        mc0, mc1 = m0 * conv0, m1 * conv1
-        r1 = -(total.real + (mc0.real + mc1.real))
-        r2 = -(total.imag + (mc0.imag + mc1.imag))
-        r3 = -(g3 + ((J02.conjugate() * mc0).real + (J12.conjugate() * mc1).real))
-        r4 = -(gs0 + (J03.conjugate() * mc0).real)
-        r5 = -(gs1 + (J14.conjugate() * mc1).real)
-        # M in alpha (_mass_alpha)
-        M02 = m0 * J02.real + m1 * J12.real
-        M12 = m0 * J02.imag + m1 * J12.imag
-        M22 = m0 * (J02.conjugate() * J02).real + m1 * (J12.conjugate() * J12).real + I0 + I1
-        M33 = m0 * (J03.conjugate() * J03).real + I0 * k0 * k0
-        M44 = m1 * (J14.conjugate() * J14).real + I1 * k1 * k1
-        M23 = m0 * (J02.conjugate() * J03).real + I0 * k0
-        M24 = m1 * (J12.conjugate() * J14).real + I1 * k1
-        M03, M13 = m0 * J03.real, m0 * J03.imag
-        M04, M14 = m1 * J14.real, m1 * J14.imag
+        zz0, zz1 = zd0 * zd0, zd1 * zd1
+        cv0r, cv0i = Rc0r * vv - Rd0r * zz0, Rc0i * vv - Rd0i * zz0
+        cv1r, cv1i = Rc1r * vv - Rd1r * zz1, Rc1i * vv - Rd1i * zz1
+        mc0r, mc0i, mc1r, mc1i = m0 * cv0r, m0 * cv0i, m1 * cv1r, m1 * cv1i
+        r1 = -(total_r + (mc0r + mc1r))
+        r2 = -(total_i + (mc0i + mc1i))
+        r3 = -(g3 + ((J02r * mc0r + J02i * mc0i) + (J12r * mc1r + J12i * mc1i)))
+        r4 = -(gs0 + (J03r * mc0r + J03i * mc0i))
+        r5 = -(gs1 + (J14r * mc1r + J14i * mc1i))
+        # M in alpha (_mass_alpha): Re(conj(J_l) J_m) = J_lr J_mr + J_li J_mi
+        M02 = m0 * J02r + m1 * J12r
+        M12 = m0 * J02i + m1 * J12i
+        M22 = m0 * (J02r * J02r + J02i * J02i) + m1 * (J12r * J12r + J12i * J12i) + I0 + I1
+        M33 = m0 * (J03r * J03r + J03i * J03i) + I0kk
+        M44 = m1 * (J14r * J14r + J14i * J14i) + I1kk
+        M23 = m0 * (J02r * J03r + J02i * J03i) + I0k
+        M24 = m1 * (J12r * J14r + J12i * J14i) + I1k
+        M03, M13 = m0 * J03r, m0 * J03i
+        M04, M14 = m1 * J14r, m1 * J14i
         # solve_mass: the translations eliminated (M_11 = M_22 = mt, M_12 = 0), then L D L^T
         if n == 5:
             S22 = M22 - (M02 * M02 + M12 * M12) / mt
@@ -943,16 +997,23 @@ class System:
             x0 = (r1 - (M02 * y0 + N03 * y1)) / mt
             x1 = (r2 - (M12 * y0 + N13 * y1)) / mt
             qdd = [x0, x1, y0, y1]
-        self.last_solved = (state, ([a1, a2, a3, a4, a5], (z0, z1), e3m1, (ez0m1, ez1m1), states, forces,
-                                    (J02, J03, Rc0, Rd0), (J12, J14, Rc1, Rd1), (conv0, conv1), qdd))
-        return qdd
+        if not keep:
+            self.last_solved = (state, guesses[:])
+            return qdd
+        Rc0, Rc1, Rd0, Rd1 = complex(Rc0r, Rc0i), complex(Rc1r, Rc1i), complex(Rd0r, Rd0i), complex(Rd1r, Rd1i)
+        return qdd, ([a1, a2, a3, a4, a5], (z0, z1), complex(e3x, e3y), (complex(f0x, f0y), complex(f1x, f1y)),
+                     states, forces, (complex(J02r, J02i), complex(J03r, J03i), Rc0, Rd0),
+                     (complex(J12r, J12i), complex(J14r, J14i), Rc1, Rd1),
+                     (complex(cv0r, cv0i), complex(cv1r, cv1i)))
 
     def solved_at(self, state):
-        """What :meth:`forces` needs at ``state``, from accelerations_fast.
+        """What :meth:`forces` needs at ``state``, from the fast form.
 
-        The by-products of the last :meth:`accelerations_fast` when it was
-        at this very state (as the integrator's event is, right after the
-        step's last right-hand side), else of a new evaluation.
+        When the last :meth:`accelerations_fast` was at this very state (as
+        the integrator's event is, right after the step's last right-hand
+        side), its sliding betas are reused (no Newton steps); else it is
+        evaluated first.  The by-products are then the fast form's own
+        numbers at those betas.
 
         Parameters
         ----------
@@ -970,7 +1031,8 @@ class System:
         if last is None or last[0] != state:
             self.accelerations_fast(state)
             last = self.last_solved
-        alpha, zeta, e3m1, ezm1, states, forces, (J02, J03, Rc0, Rd0), (J12, J14, Rc1, Rd1), convs, qdd = last[1]
+        qdd, (alpha, zeta, e3m1, ezm1, states, forces, (J02, J03, Rc0, Rd0), (J12, J14, Rc1, Rd1), convs) = \
+            self._evaluate(state, last[1])
         k0, k1 = self.kappa
         jac = [([1.0, 1j, J02, J03, 0.0], [0.0, 0.0, 1.0, k0, 0.0], Rc0, Rd0),
                ([1.0, 1j, J12, 0.0, J14], [0.0, 0.0, 1.0, 0.0, k1], Rc1, Rd1)]
