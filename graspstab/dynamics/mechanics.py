@@ -922,8 +922,8 @@ class System:
                 g3 = g3 + (g_zeta - (Rcr * wci - Rci * wcr))
                 g = g + ki * g_zeta
                 if keep:
-                    states.append((beta, complex(bx, by), complex(mr, mi), complex(dr + ux, di + uy),
-                                   complex(wr, wi), complex(cb * wr + by * wi, ewi)))
+                    states.append(FingerState(beta, complex(bx, by), complex(mr, mi), complex(dr + ux, di + uy),
+                                              complex(wr, wi), complex(cb * wr + by * wi, ewi)))
                     forces.append(complex(wcr, wci))
             gs[i] = g
         gs0, gs1 = gs
@@ -1037,7 +1037,7 @@ class System:
         jac = [([1.0, 1j, J02, J03, 0.0], [0.0, 0.0, 1.0, k0, 0.0], Rc0, Rd0),
                ([1.0, 1j, J12, 0.0, J14], [0.0, 0.0, 1.0, 0.0, k1], Rc1, Rd1)]
         cfg = Configuration(alpha, zeta, e3m1, ezm1)  # alpha: all 5 (eq 27 when they roll)
-        return qdd, (jac, list(convs), [FingerState(*s) for s in states], forces, cfg)
+        return qdd, (jac, list(convs), states, forces, cfg)
 
     # -- the contact forces ----------------------------------------------------------------------
     def forces(self, q, qd, solved=None) -> dict:
@@ -1080,7 +1080,7 @@ class System:
         _, push = self._finger_forces(wc)  # the fingers' force on each object
         on_object, acc = [], []
         for i, (J, _, _, _) in enumerate(jac):
-            a_i = sum(J[k] * add[k] for k in range(5)) + convs[i]  # x_gi''
+            a_i = J[0] * add[0] + J[1] * add[1] + J[2] * add[2] + J[3] * add[3] + J[4] * add[4] + convs[i]  # x_gi''
             acc.append(a_i)
             on_object.append(self.mass[i] * a_i - push[i])
         normal = 1.0 + cfg.e3m1  # Rot(alpha_3) u_1: from object 1 to object 2

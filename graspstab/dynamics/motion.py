@@ -29,6 +29,7 @@ from ..core.model import Grasp
 from ..core.stability import analyze, generalized_eigh
 from ..core.text import number
 from ..errors import GraspError, UsageError
+from ..exact.energy import _beta_curvature
 from .linear import mass_matrix, modes, nudge_size, omega_squared
 from .mechanics import System
 
@@ -78,9 +79,8 @@ def _margin_values(system: System, forces: dict, scale, friction_coefficient) ->
     """Each assumption's margin, > 0 while it holds, in units of the force scale (numbers or arrays)."""
     out = [forces["object_normal"] / scale]
     out += [fn / scale for fn in forces["finger_normal"]]
-    curvatures = system.second_derivative_in_beta(forces["states"])
-    out += [h / (fp.pf * fp.pf * (fp.kp + abs(fp.km))) for fp, h in zip(system.fingers, curvatures, strict=True)
-            if not fp.rolling]
+    out += [_beta_curvature(fp.pf, fp.kp, fp.km, s.ew, s.beta) / (fp.pf * fp.pf * (fp.kp + abs(fp.km)))
+            for fp, s in zip(system.fingers, system.finger_states(forces["states"]), strict=True) if not fp.rolling]
     if friction_coefficient is not None:
         mu = friction_coefficient
         out += [(mu * fn - abs(ft)) / scale for fp, fn, ft in
@@ -392,9 +392,11 @@ def simulate(grasp: Grasp, nudge, t_end: float, *, velocity=None, samples: int |
     atol = _tolerances(system, M0, size, w_max, rtol)
     scale = _force_scale(system)
 
-    def rhs(t, y):  # the fast form of System.accelerations (tested against it)
+    fast = system.accelerations_fast
+
+    def rhs(t, y):  # the fast form of System.accelerations (tested against it); solve_ivp makes the list an array
         state = y.tolist()
-        return np.array(state[n:] + system.accelerations_fast(state))
+        return state[n:] + fast(state)
 
     assumptions = _assumptions(system, friction_coefficient)
 
