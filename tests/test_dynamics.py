@@ -216,6 +216,58 @@ def test_forces_from_the_fast_forms_by_products_are_the_reference_forces(random_
             assert_allclose(found[key], reference[key], rtol=1e-15, atol=1e-15 * scale, err_msg=key)
 
 
+def test_by_products_at_the_last_state_reuse_its_betas_to_the_last_bit(random_equilibria):
+    """solved_at right after accelerations_fast at the same state (simulate's event after a step) reuses the
+    sliding betas kept in last_solved: the same numbers, to the last bit, as a System that solves that state anew
+    from the same Newton start; sliding and rolling fingertips and objects."""
+    rng = np.random.default_rng(23)
+    grasps = [example(c) for c in (1, 2, 5)] + random_equilibria[:3]
+    assert any(not f.friction for g in grasps for _, _, f in g.fingers)
+    for g in grasps:
+        n = g.n_coordinates
+        a, b = [(rng.normal(size=2 * n) * np.concatenate([SCALE[:n], 30 * SCALE[:n]])).tolist() for _ in range(2)]
+        again, anew = System(g), System(g)
+        again.accelerations_fast(a)
+        anew.accelerations_fast(a)  # both start Newton at b from a's betas
+        qdd = again.accelerations_fast(b)
+        reused = again.solved_at(b)
+        fresh = anew.solved_at(b)  # b is not anew's last state: it is evaluated first
+        assert reused[0] == qdd == fresh[0]
+        assert reused[1] == fresh[1]
+
+
+def test_the_events_margins_are_the_assumptions_of_the_reference_forces_to_rounding(random_equilibria):
+    """What simulate's event evaluates (motion._margin_values of the forces from solved_at's by-products) is each
+    assumption's margin written out from the reference System.forces: the objects' and the fingertips' normal
+    forces, eq (17.b) at the sliding fingertips (second_derivative_in_beta), friction; all six cases and random
+    grasps, with and without a friction coefficient."""
+    from graspstab.dynamics import motion
+
+    rng = np.random.default_rng(24)
+    for g in [example(c) for c in range(1, 7)] + random_equilibria[:3]:
+        n = g.n_coordinates
+        q = (rng.normal(size=n) * SCALE[:n]).tolist()
+        qd = (rng.normal(size=n) * SCALE[:n] * 30).tolist()
+        ref = System(g)
+        F = ref.forces(q, qd)
+        scale = motion._force_scale(ref)
+        curvature = ref.second_derivative_in_beta(F["states"])
+        fast = System(g)
+        fast.accelerations_fast(q + qd)
+        for mu in (None, 0.6):
+            expected = [F["object_normal"] / scale] + [fn / scale for fn in F["finger_normal"]]
+            expected += [h / (fp.pf ** 2 * (fp.kp + abs(fp.km))) for fp, h in zip(ref.fingers, curvature, strict=True)
+                         if not fp.rolling]
+            if mu is not None:
+                expected += [(mu * fn - abs(ft)) / scale for fp, fn, ft in
+                             zip(ref.fingers, F["finger_normal"], F["finger_tangential"], strict=True) if fp.rolling]
+                if n == 4:
+                    expected.append((mu * F["object_normal"] - abs(F["object_tangential"])) / scale)
+            found = motion._margin_values(fast, fast.forces(q, qd, solved=fast.solved_at(q + qd)), scale, mu)
+            assert len(found) == len(expected) == len(motion._assumptions(fast, mu))
+            assert_allclose(found, expected, rtol=1e-14, atol=1e-15 * np.max(np.abs(expected)))
+
+
 def test_simulate_with_the_fast_form_follows_the_reference_equations(monkeypatch):
     """A run of simulate against one whose right-hand side and events are System.accelerations and
     System.forces (the reference): the same samples to rounding, sliding and rolling objects."""

@@ -326,7 +326,8 @@ def simulate(grasp: Grasp, nudge, t_end: float, *, velocity=None, samples: int |
     :meth:`~graspstab.dynamics.mechanics.System.accelerations_fast`,
     tested against the reference
     :meth:`~graspstab.dynamics.mechanics.System.accelerations`; the
-    event reuses its by-products at the end of each step.
+    event, at the end of each step, reuses the sliding fingertips' betas
+    of the step's last right-hand side (no Newton steps again).
 
     Parameters
     ----------
