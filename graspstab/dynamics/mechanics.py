@@ -913,17 +913,17 @@ class System:
                 ux, uy = pf * bx, pf * by
                 wr = br + kp * ux + km * ux  # w = base + K pf (exp(i beta) - 1)
                 wi = bi + kp * uy - km * uy
-                cb = 1.0 + bx
-                ewi = cb * wi - by * wr  # ew = exp(-i beta) w
                 wcr, wci = rr * wr - ri * wi, rr * wi + ri * wr  # R w: the spring's force in Sigma_c axes
-                # Im(conj(Rot(zeta_i) p) R w) + (dU/dbeta)(dbeta/dzeta), eq (21)
-                g_zeta = ((er * pr - emy * pi) * wci - (er * pi + emy * pr) * wcr) + rp * ewi
+                g_zeta = (er * pr - emy * pi) * wci - (er * pi + emy * pr) * wcr  # Im(conj(Rot(zeta_i) p) R w)
+                if rolling:  # + (dU/dbeta)(dbeta/dzeta), eq (21): dU/dbeta = pf Im(ew), ew = exp(-i beta) w
+                    g_zeta = g_zeta + rp * ((1.0 + bx) * wi - by * wr)  # (rp = 0 at a sliding fingertip)
                 total_r, total_i = total_r + wcr, total_i + wci
                 g3 = g3 + (g_zeta - (Rcr * wci - Rci * wcr))
                 g = g + ki * g_zeta
                 if keep:
+                    cb = 1.0 + bx
                     states.append(FingerState(beta, complex(bx, by), complex(mr, mi), complex(dr + ux, di + uy),
-                                              complex(wr, wi), complex(cb * wr + by * wi, ewi)))
+                                              complex(wr, wi), complex(cb * wr + by * wi, cb * wi - by * wr)))
                     forces.append(complex(wcr, wci))
             gs[i] = g
         gs0, gs1 = gs
