@@ -804,7 +804,8 @@ class System:
         the same order, on Python floats in one function (each complex
         product written out as the real products and sums Python's
         complex arithmetic does, so the result is the same to the last
-        bit; each finger's constants read once per System; the mass
+        bit, up to the sign of a zero; each finger's constants read once
+        per System, complex ones as their two parts; the mass
         matrix's two translations eliminated and the rest, 3 x 3 or 2 x 2,
         solved by L D L^T written out).  A sliding fingertip's beta is
         eq (17.a) solved by ``_sliding_beta_fast``'s Newton steps, written
@@ -838,8 +839,10 @@ class System:
         ``last_solved`` keeps at this state): those betas, no Newton, and
         (eps_ddot, by-products) returned as :meth:`solved_at` describes.
         Complex numbers z are carried as (z_r, z_i): x + iy times u + iv is
-        (x u - y v, x v + y u), a float t times z is (t z_r, t z_i), exactly
-        what Python's complex arithmetic computes.
+        (x u - y v, x v + y u) and a float t times z is (t z_r, t z_i), the
+        numbers Python's complex arithmetic computes (its t z_r - 0 z_i is
+        t z_r but for the sign of a zero); tests/test_dynamics.py compares
+        the results with :meth:`accelerations`'s.
         """
         fast = self._fast
         if fast is None:
