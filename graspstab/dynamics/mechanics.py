@@ -34,11 +34,11 @@ equilibrium, U - U(0) = sum_ij f_ij^T d_ij + 1/2 d_ij^T K_ij d_ij with d_ij = de
 (13), so that a nudge's energy is not lost in the rounding of U(0).  Likewise eq (17.a) has one
 implementation, :func:`graspstab.exact.energy.sliding_beta`; the beta of a sliding fingertip here
 comes from its fast form on these complex numbers, which sits next to it in graspstab.exact.energy
-(``_sliding_beta_fast``) and is tested against it (simulate's right-hand side,
-:meth:`System.accelerations_fast`, writes the same Newton steps out on floats, checked against
-:meth:`System.accelerations`, which calls it).  tests/test_dynamics.py checks the fast U against
-:func:`graspstab.exact.energy.potential_energy`, dU/deps against finite differences of it, M
-against finite differences of the objects' poses from
+(``_sliding_beta_fast``) and is tested against it; simulate's right-hand side,
+:meth:`~graspstab.dynamics.mechanics.System.accelerations_fast`, writes the same Newton steps out
+on floats, checked against :meth:`~graspstab.dynamics.mechanics.System.accelerations`, which calls
+it.  tests/test_dynamics.py checks the fast U against :func:`graspstab.exact.energy.potential_energy`,
+dU/deps against finite differences of it, M against finite differences of the objects' poses from
 :func:`graspstab.exact.displacement.object_transform`, and the contact forces against Newton's
 third law and the balance of moments.
 """
