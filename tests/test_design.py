@@ -144,6 +144,19 @@ def test_boundary_along_kappa_co_is_critical_curvature_for_each_phi(case):
     assert_allclose(b, [np.nan if e is None else e for e in expected], rtol=0, atol=1e-8, equal_nan=True)
 
 
+@pytest.mark.parametrize("axis", ["y", "x"])
+def test_boundary_of_a_grid_with_one_row_or_one_column_is_found(axis):
+    """A single row (or column) has no contour lines to trace, but its boundary is the row's first zero."""
+    kappas = ("kappa_co", np.linspace(1.0, 100.0, 2001))
+    if axis == "y":
+        d = design.map_data(2, kappas, ("phi", [0.8]))
+        assert d.edges == [] and d.boundary.shape == (1,)
+        assert_allclose(d.boundary[0], paper.critical_curvature(2, 1.0, 100.0, phi=0.8), rtol=0, atol=1e-8)
+    else:
+        d = design.map_data(2, ("phi", [0.8]), kappas)
+        assert d.edges == [] and d.boundary.shape == (2001,)
+
+
 @pytest.mark.parametrize("case", [1, 2, 5])
 def test_boundary_along_kappa_co_is_critical_curvature_for_each_f_x(case):
     fx = np.array([1.0, 2.0, 3.0, 4.0])

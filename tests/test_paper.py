@@ -471,3 +471,13 @@ def test_table1_display_typesets_the_hessian_column_and_keeps_the_dataframe():
     assert "$A(H^{fr}_{11} + H^{fs}_{12}$ ${} + H^{fs}_{23} + H^{fr}_{24})A^T$" in rows[6]  # breakable
     assert "^fs" not in md and "H11" not in md
     assert shown.frame.equals(paper.table1())  # the DataFrame API, ASCII, unchanged
+
+
+@pytest.mark.parametrize("n", [3, 6, 4.0, "5"])
+def test_the_named_motions_need_4_or_5_coordinates_and_say_so_in_one_line(n):
+    from graspstab.errors import UsageError
+    from graspstab.paper import modes
+
+    with pytest.raises(UsageError, match=r"^n: must be") as info:
+        modes.basis(n)
+    assert "\n" not in str(info.value)

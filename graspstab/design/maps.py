@@ -454,11 +454,14 @@ def _edge_lines(xs: np.ndarray, ys: np.ndarray, Z: np.ndarray, f) -> list:
     on its own segment by Chandrupatla's method (``scipy.optimize.elementwise.find_root``, every
     vertex at once) to :data:`BOUNDARY_XTOL`.  So every edge of the stable region that the grid
     resolves is drawn, whichever way it runs (across the rows, along them, closed), each of its
-    points an exact zero.  NaN points (outside the model) end a line.
+    points an exact zero.  NaN points (outside the model) end a line.  A grid of
+    one row or one column has no lines: an empty list.
     """
     import contourpy  # contourpy (graspstab[plot], with matplotlib) only when a boundary is drawn
 
     Zm = np.ma.masked_invalid(np.asarray(Z, float))
+    if min(Zm.shape) < 2:  # one row or one column: no line to trace (the boundary of each row is still found)
+        return []
     if Zm.count() == 0 or not (np.ma.max(Zm) > 0 and np.ma.min(Zm) < 0):
         return []
     lines = [ln for ln in contourpy.contour_generator(xs, ys, Zm).lines(0.0) if len(ln) >= 2]

@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import UsageError, describe
+
 #: The named motions, in the order of the coordinates they come from.
 MOTIONS = ("sideways shift", "vertical shift", "common turn", "rolling", "sliding")
 #: A motion is named in a mode when it holds at least this share of it.
@@ -27,20 +29,25 @@ def basis(n: int) -> np.ndarray:
     Parameters
     ----------
     n : int
-        The number of coordinates, 5 or 4 (else ValueError).
+        The number of coordinates, 5 or 4.
 
     Returns
     -------
     numpy.ndarray
         Shape ``(n, n)``, column k the motion ``MOTIONS[k]`` (unit
         steps of the coordinates: m, but rad for the common turn).
+
+    Raises
+    ------
+    UsageError
+        When n is neither 4 nor 5.
     """
     if n == 5:
         return np.array([[1.0, 0, 0, 0, 0], [0, 1, 0, 0, 0], [0, 0, 1, 0, 0],
                          [0, 0, 0, 1, -1], [0, 0, 0, 1, 1]]).T
     if n == 4:
         return np.eye(4)  # alpha_4 of eq (28) is rolling: alpha = A^T eps puts alpha_5 = -alpha_4
-    raise ValueError(f"n must be 4 or 5 (got {n})")
+    raise UsageError("n", f"must be 4 or 5, the number of coordinates (got {describe(n)})")
 
 
 def motion_shares(vectors: np.ndarray, metric: np.ndarray) -> np.ndarray:
@@ -107,3 +114,8 @@ def branch_name(shares: np.ndarray) -> str:
     """
     first, last = mode_name(shares[0]), mode_name(shares[-1])
     return first if first == last else f"{first}, then {last}"
+
+
+from ..core.args import check_module  # noqa: E402 - after the definitions it wraps
+
+check_module(globals())
