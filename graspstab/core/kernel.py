@@ -71,13 +71,26 @@ def _object_k(i, buf, off, objs, rolling, H, Hb, G, acc, nb):
     """Object i's share of H, H_bound, G and of G's scale (acc: F, L), for the grasps 0 .. nb - 1 of a block,
     as _combine and _add_object add it (H, Hb, G, acc: one row per grasp; the grasp's contacts at
     buf[off[0, b]:], its finger sums at buf[off[1, b]:], see _pack)."""
+    gamma = 1.0 if i == 0 else -1.0
+    row = 3 if rolling else 3 + i
+    last = -1
+    kappa = u = w = e1 = t = uu = vv = e1b = tb = arm0 = 0.0
+    skip = False
     for b in range(nb):
         oc, p = off[0, b] + _CONTACT * i, off[1, b] + objs[i, 1]
-        gamma = 1.0 if i == 0 else -1.0
-        kappa = buf[oc]
-        u = -buf[oc + 1] / kappa
-        w = -buf[oc + 2] / kappa
-        skip = buf[oc + 2] == 0.0
+        if oc != last:  # the terms of the contact alone, made again only when it is not the last grasp's
+            last = oc
+            kappa = buf[oc]
+            u = -buf[oc + 1] / kappa
+            w = -buf[oc + 2] / kappa
+            skip = buf[oc + 2] == 0.0
+            e1 = -gamma / kappa
+            t = gamma * kappa if rolling else kappa
+            uu = abs(u)
+            vv = abs(w)
+            e1b = abs(1.0 / kappa)
+            tb = abs(kappa)
+            arm0 = 2.0 / abs(kappa)
         M_zz = 0.0
         M_zz0 = 0.0
         q = off[1, b] + objs[i, 2]
@@ -99,29 +112,22 @@ def _object_k(i, buf, off, objs, rolling, H, Hb, G, acc, nb):
             M_xz = M_xz + w * buf[p + 5]
             M_yz = M_yz + w * buf[p + 8]
             Wf_z = Wf_z + w * buf[p + 13]
-        e1 = -gamma / kappa
-        row = 3 if rolling else 3 + i
-        t = gamma * kappa if rolling else kappa
         E_Mz = M_zz0 - e1 * (buf[p + 6] - buf[p + 14])
-        H[b, 0, 0] += buf[p]
-        H[b, 1, 0] += buf[p + 1]
-        H[b, 1, 1] += buf[p + 2]
-        H[b, 2, 0] += buf[p + 3]
-        H[b, 2, 1] += buf[p + 6]
-        H[b, 2, 2] += M_zz0
-        H[b, row, 0] += M_xz * t
-        H[b, row, 1] += M_yz * t
-        H[b, row, 2] += E_Mz * t
-        H[b, row, row] += M_zz * t * t
-        G[b, 0] += buf[p + 9]
-        G[b, 1] += buf[p + 10]
-        G[b, 2] += buf[p + 11]
-        G[b, row] += t * Wf_z
+        H[0, 0, b] += buf[p]
+        H[1, 0, b] += buf[p + 1]
+        H[1, 1, b] += buf[p + 2]
+        H[2, 0, b] += buf[p + 3]
+        H[2, 1, b] += buf[p + 6]
+        H[2, 2, b] += M_zz0
+        H[row, 0, b] += M_xz * t
+        H[row, 1, b] += M_yz * t
+        H[row, 2, b] += E_Mz * t
+        H[row, row, b] += M_zz * t * t
+        G[0, b] += buf[p + 9]
+        G[1, b] += buf[p + 10]
+        G[2, b] += buf[p + 11]
+        G[row, b] += t * Wf_z
         p += 15  # BoundTerms: M_xx, M_yy, M_yz (3), M_zz (6), f_x_co
-        uu = abs(u)
-        vv = abs(w)
-        e1b = abs(1.0 / kappa)
-        tb = abs(kappa)
         D0 = buf[p + 5]
         m22 = D0 + uu * buf[p + 6]
         if not skip:
@@ -129,13 +135,13 @@ def _object_k(i, buf, off, objs, rolling, H, Hb, G, acc, nb):
         m22 = m22 + uu * uu * buf[p + 8] + (0.0 if skip else uu * vv * buf[p + 9] + vv * vv * buf[p + 10])
         cross = D0 + e1b * (buf[p + 2] + buf[p + 11])
         ratio = cross * cross / m22 if m22 > 0 else 0.0
-        Hb[b, 0] += buf[p]
-        Hb[b, 1] += buf[p + 1]
-        Hb[b, 2] += D0 if D0 >= ratio else (ratio if ratio > D0 else math.nan)  # np.maximum: NaN wins
-        Hb[b, row] += tb * tb * m22
-        acc[b, 0] = acc[b, 0] + buf[p + 13]  # F
-        arm = buf[p + 12] + 2.0 / abs(kappa)
-        acc[b, 1] = acc[b, 1] if acc[b, 1] >= arm else (arm if arm > acc[b, 1] else math.nan)  # L
+        Hb[0, b] += buf[p]
+        Hb[1, b] += buf[p + 1]
+        Hb[2, b] += D0 if D0 >= ratio else (ratio if ratio > D0 else math.nan)  # np.maximum: NaN wins
+        Hb[row, b] += tb * tb * m22
+        acc[0, b] = acc[0, b] + buf[p + 13]  # F
+        arm = buf[p + 12] + arm0
+        acc[1, b] = acc[1, b] if acc[1, b] >= arm else (arm if arm > acc[1, b] else math.nan)  # L
 
 
 def _decide_k(H, Hb, n, rho, S, M, w, dec, nb):
@@ -147,28 +153,31 @@ def _decide_k(H, Hb, n, rho, S, M, w, dec, nb):
     every pivot, a bad one replaced by 1, the grasps of the block side by side (the last index of
     S, M and w, scratch; rows of w: d_0 .. d_n-1, tau, pivot, l_ik, ok, finite).
     """
-    tau, piv, lik, ok, fin = n, n + 1, n + 2, n + 3, n + 4
-    for b in range(nb):
-        big = abs(H[b, 0, 0])
-        for r in range(1, n):
-            x = abs(H[b, r, r])
-            big = big if big >= x else (x if x > big else math.nan)
-        s = 0.0
-        for r in range(n):
-            x = abs(H[b, r, r])
-            d2 = 1.0 / (x if x > 0 else (big if big > 0 else 1.0))
-            s = Hb[b, r] * d2 if r == 0 else s + Hb[b, r] * d2
+    tau, piv, lik, ok, fin, big, acc = n, n + 1, n + 2, n + 3, n + 4, n + 5, n + 6
+    for b in range(nb):  # row by row, the grasps side by side (vectorised)
+        w[big, b] = abs(H[0, 0, b])
+    for r in range(1, n):
+        for b in range(nb):
+            x = abs(H[r, r, b])
+            y = w[big, b]
+            w[big, b] = y if y >= x else (x if x > y else math.nan)  # np.max: NaN wins
+    for r in range(n):
+        for b in range(nb):
+            x = abs(H[r, r, b])
+            y = w[big, b]
+            d2 = 1.0 / (x if x > 0 else (y if y > 0 else 1.0))
+            w[acc, b] = Hb[r, b] * d2 if r == 0 else w[acc, b] + Hb[r, b] * d2
             w[r, b] = math.sqrt(d2)
-        w[tau, b] = rho * s
-        finite = 1.0
-        for r in range(n):
-            for c in range(r + 1):
-                x = H[b, r, c] * (w[r, b] * w[c, b])
-                S[r, c, b] = x
-                if not x - x == 0.0:  # inf or NaN
-                    finite = 0.0
-        w[fin, b] = finite
+    for b in range(nb):
+        w[tau, b] = rho * w[acc, b]
+        w[fin, b] = 1.0
         dec[b] = UNDECIDED
+    for r in range(n):
+        for c in range(r + 1):
+            for b in range(nb):
+                x = H[r, c, b] * (w[r, b] * w[c, b])
+                S[r, c, b] = x
+                w[fin, b] = w[fin, b] if x - x == 0.0 else 0.0  # inf or NaN: not finite
     for attempt in range(2):
         sign = 1.0 if attempt == 0 else -1.0
         for r in range(n):
@@ -237,31 +246,34 @@ def _kernel(buf, gbase, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out,
                     break
                 idx[a] = 0
                 a -= 1
-            for r in range(n):
-                Hb[b, r] = 0.0
-                G[b, r] = 0.0
-                for c in range(n):
-                    H[b, r, c] = 0.0
-            acc[b, 0] = 0.0
-            acc[b, 1] = 0.0
+        for r in range(n):  # the sums, zero (row by row: contiguous)
+            for b in range(nb):
+                Hb[r, b] = 0.0
+                G[r, b] = 0.0
+            for c in range(r + 1):
+                for b in range(nb):
+                    H[r, c, b] = 0.0
+        for b in range(nb):
+            acc[0, b] = 0.0
+            acc[1, b] = 0.0
         for i in range(2):
             if objs[i, 0] != 0:
                 _object_k(i, buf, off, objs, rolling, H, Hb, G, acc, nb)
         _decide_k(H, Hb, n, rho, S, M, d, dec, nb)
         for b in range(nb):
-            F, FL = acc[b, 0], acc[b, 0] * acc[b, 1]
-            Gs[b, 0] = F
-            Gs[b, 1] = F
-            Gs[b, 2] = FL
+            F, FL = acc[0, b], acc[0, b] * acc[1, b]
+            Gs[0, b] = F
+            Gs[1, b] = F
+            Gs[2, b] = FL
             k1, k2 = abs(buf[off[0, b]]), abs(buf[off[0, b] + _CONTACT])
             if rolling:
-                Gs[b, 3] = FL * (k1 + k2)
+                Gs[3, b] = FL * (k1 + k2)
             else:
-                Gs[b, 3] = FL * k1
-                Gs[b, 4] = FL * k2
+                Gs[3, b] = FL * k1
+                Gs[4, b] = FL * k2
             in_eq = 1
             for r in range(n):
-                if not abs(G[b, r]) <= tol * Gs[b, r]:
+                if not abs(G[r, b]) <= tol * Gs[r, b]:
                     in_eq = 0
             sliding = 1
             for r in range(marg[0], marg[0] + marg[1]):
@@ -273,11 +285,11 @@ def _kernel(buf, gbase, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out,
             out[g, 2] = dec[b]
             if debug:
                 for r in range(n):
-                    B_out[g, r] = Hb[b, r]
-                    G_out[g, 0, r] = G[b, r]
-                    G_out[g, 1, r] = Gs[b, r]
+                    B_out[g, r] = Hb[r, b]
+                    G_out[g, 0, r] = G[r, b]
+                    G_out[g, 1, r] = Gs[r, b]
                     for c in range(r + 1):
-                        H_out[g, r, c] = H[b, r, c]
+                        H_out[g, r, c] = H[r, c, b]
 
 
 _SIGNATURE = ("void(f8[::1], i8[::1], i8[:, ::1], i8[::1], i8[:, ::1], i8[::1], i8, f8, f8, b1, "
@@ -434,8 +446,8 @@ def _run(kernel, grasp, debug: bool = False):
     H, B, G = np.zeros((size, n, n)), np.zeros((size, n)), np.zeros((size, 2, n))
     block = max(1, min(_BLOCK, count))
     kernel(*packed, np.array(shape, np.int64), objs, marg, n, EQUILIBRIUM_TOL, ROUNDING * _EPS, debug, out, H, B, G,
-           np.zeros(len(shape), np.int64), np.zeros((2, block), np.int64), np.zeros((block, n, n)),
-           np.zeros((n, n, block)), np.zeros((n, n, block)), np.zeros((4, block, max(n, 2))), np.zeros((n + 5, block)),
+           np.zeros(len(shape), np.int64), np.zeros((2, block), np.int64), np.zeros((n, n, block)),
+           np.zeros((n, n, block)), np.zeros((n, n, block)), np.zeros((4, max(n, 2), block)), np.zeros((n + 7, block)),
            np.zeros(block, np.int64))
     return out, H, B, G
 
