@@ -59,7 +59,7 @@ MIN_BATCH = 1024
 _BAND = 2
 #: Fields of one object in the kernel's inputs: its contact (kappa_co, n_x, n_y), then its finger sums.
 _CONTACT = 3
-_SUMS = 15 + 12 + 2  # FingerTerms, BoundTerms, arm and F
+_SUMS = 15 + 12 + 3  # FingerTerms, BoundTerms, arm, F and [M_ij]_zz at o = 0
 _MOMENT = 11  # MomentTerms of one finger
 
 _state = {"kernel": None, "compile_seconds": None, "numpy_grasps": 0}
@@ -92,7 +92,7 @@ def _object_k(i, buf, off, objs, rolling, H, Hb, G, acc, nb):
             tb = abs(kappa)
             arm0 = 2.0 / abs(kappa)
         M_zz = 0.0
-        M_zz0 = 0.0
+        M_zz0 = buf[p + 29]  # [M_ij]_zz summed at o = 0: made in numpy (see _object_inputs)
         q = off[1, b] + objs[i, 2]
         for _ in range(objs[i, 3]):  # [M_ij]_zz finger by finger
             c0, cu, cv, b0, bu, bv = buf[q], buf[q + 1], buf[q + 2], buf[q + 3], buf[q + 4], buf[q + 5]
@@ -103,7 +103,6 @@ def _object_k(i, buf, off, objs, rolling, H, Hb, G, acc, nb):
                 ca = ca + w * cv
                 cb = cb + w * bv
             M_zz = M_zz + (ca * (kx * ca + fy) + cb * (Kf * cb + lt) + e3)
-            M_zz0 = M_zz0 + (c0 * (kx * c0 + fy) + b0 * (Kf * b0 + lt) + e3)
             q += _MOMENT
         M_xz = buf[p + 3] + u * buf[p + 4]
         M_yz = buf[p + 6] + u * buf[p + 7]
@@ -378,11 +377,21 @@ def _note_numpy(count: int) -> None:
 
 
 # -- the inputs, packed -----------------------------------------------------------------------------
+def _moment_at_contact(moments):
+    """sum_j [M_ij]_zz at o = 0 (the arms from the objects' contact point), as _combine sums it: it
+    varies over the fingers' parameters only, so it is made here, once per finger sums, not per grasp."""
+    total = 0.0
+    for m in moments:
+        a0, b0 = m.cross.at_contact, m.dot.at_contact
+        total = total + (a0 * (m.k_x * a0 + m.f_y) + b0 * (m.K * b0 + m.l_t) + m.e3)
+    return total
+
+
 def _object_inputs(grasp, sums) -> tuple[list, list, np.ndarray, np.ndarray]:
     """The kernel's inputs in its order (arrays broadcasting to the batch), the object layout and the margins'.
 
     The contacts: kappa_co, n_x, n_y of object 1's, then of object 2's.  The finger sums: per object
-    with fingers, its FingerTerms, BoundTerms, arm and F (29 numbers, from objs[i, 1]), then the
+    with fingers, its FingerTerms, BoundTerms, arm, F and [M_ij]_zz at o = 0 (30 numbers, from objs[i, 1]), then the
     MomentTerms of each finger (11 each, from objs[i, 2]); last, condition (20) of each sliding finger
     (marg: where, how many).
     """
@@ -395,7 +404,7 @@ def _object_inputs(grasp, sums) -> tuple[list, list, np.ndarray, np.ndarray]:
         S, A = sm.S, sm.A
         objs[i, 1] = len(inputs)
         inputs += [S.M_xx, S.M_xy, S.M_yy, *S.M_xz, *S.M_yz, S.Wf_x, S.Wf_y, *S.Wf_z, S.f_x_co,
-                   A.M_xx, A.M_yy, *A.M_yz, *A.M_zz, A.f_x_co, sm.arm, sm.F]
+                   A.M_xx, A.M_yy, *A.M_yz, *A.M_zz, A.f_x_co, sm.arm, sm.F, _moment_at_contact(sm.moments)]
         objs[i, 0] = 1
         objs[i, 3] = len(sm.moments)
         moments.append((i, sm.moments))
