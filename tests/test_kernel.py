@@ -282,3 +282,93 @@ def test_graspstab_and_a_small_is_stable_do_not_import_numba(tmp_path):
                        env={**env, "PYTHONPATH": str(ROOT)}, timeout=120)
     assert r.returncode == 0, r.stderr[-2000:]
     assert json.loads(r.stdout.splitlines()[-1]) is False
+
+
+# -- the decision alone, on matrices made to fail at each pivot ------------------------------------
+def _failing_at(n: int, k: int, rng, margin: float) -> np.ndarray:
+    """A symmetric n x n matrix whose leading k x k block is positive definite and whose (k + 1)-th
+    leading minor has the sign of ``margin`` (its Schur complement is ``margin`` times the diagonal
+    entry's size): the L D L^T's first pivot not > 0 is the k-th (counted from 0) when margin < 0."""
+    B = rng.normal(size=(n, n))
+    A = B @ B.T + n * np.eye(n)
+    if k:
+        schur = A[k, :k] @ np.linalg.solve(A[:k, :k], A[:k, k])
+    else:
+        schur = 0.0
+    A[k, k] = schur + margin * (1.0 + abs(schur))
+    scale = np.exp(rng.uniform(-8.0, 8.0, n))  # mixed units: the scaling D^-1/2 H D^-1/2 matters
+    return A * np.sqrt(scale)[:, None] * np.sqrt(scale)[None, :]
+
+
+def _decision_cases(n: int, seed: int = 11):
+    """H (n, n, m), H_bound (n, m) and the first bad pivot meant for each matrix (None: none, or too
+    near 0 to tell from the minors): for every pivot k, matrices failing first at k, far from and
+    within 2 tau of the boundary, positive definite ones, and last one with an inf (undecided)."""
+    rng = np.random.default_rng(seed)
+    Hs, meant = [], []
+    for k in range(n):
+        for margin in (-0.5, -1e-3, -1e-15, 1e-15, 1e-3, 0.5):
+            Hs.append(_failing_at(n, k, rng, margin))
+            meant.append(k if margin <= -1e-3 else None)  # near 0 the minors' signs are rounding's
+    H = np.stack(Hs, axis=-1)
+    bound = np.abs(np.stack([H[r, r] for r in range(n)])) * rng.uniform(1.0, 50.0, (n, H.shape[-1]))
+    H[1, 0, -1] = np.inf
+    return H, bound, meant
+
+
+def _decide_block(fn, H, Hb):
+    """The kernel's decision (fn: kernel._decide_k, plain or compiled) on H (n, n, m), called as the kernel calls it."""
+    n, m = H.shape[0], H.shape[-1]
+    dec = np.zeros(m, np.int64)
+    with np.errstate(invalid="ignore"):  # inf - inf, the finite test, in plain Python
+        fn(np.ascontiguousarray(H), np.ascontiguousarray(Hb), n, stability.ROUNDING * stability._EPS,
+           np.zeros((n, n, m)), np.zeros((n, n, m)), np.zeros((n + 7, m)), dec, m)
+    return dec
+
+
+def _numpy_decision(H, Hb):
+    """stability.decide's sign-only verdict, with _BAND where it turns to the eigenvalues."""
+    n = H.shape[0]
+    d, tau = stability._scales(H, Hb)
+    with np.errstate(all="ignore"):
+        L = [[H[i, j] * (d[i] * d[j]) for j in range(i + 1)] for i in range(n)]
+        finite = np.all([np.isfinite(x) for row in L for x in row], axis=0)
+        pos = stability._positive_by_ldl(L, 2.0 * tau)
+        neg = ~stability._positive_by_ldl(L, -2.0 * tau)
+    out = np.where(pos, stability.POSITIVE, np.where(neg, stability.NOT_POSITIVE, kernel._BAND))
+    return np.where(finite, out, stability.UNDECIDED)
+
+
+def _check_decisions(fn, n):
+    H, Hb, meant = _decision_cases(n)
+    for j, k in enumerate(meant[:-1]):  # the leading minors (by eigenvalues): the first bad pivot is k
+        if k is not None:
+            assert np.all(np.linalg.eigvalsh(H[:k, :k, j]) > 0) and np.linalg.eigvalsh(H[:k + 1, :k + 1, j])[0] < 0
+    expected = _numpy_decision(H, Hb)
+    assert {stability.POSITIVE, stability.NOT_POSITIVE, kernel._BAND, stability.UNDECIDED} <= set(expected.tolist())
+    np.testing.assert_array_equal(_decide_block(fn, H, Hb), expected)
+
+
+@pytest.mark.parametrize("n", [4, 5])
+def test_python_decision_equals_numpy_with_the_first_bad_pivot_at_every_position(n):
+    _check_decisions(kernel._decide_k, n)
+
+
+@needs_numba
+@pytest.mark.parametrize("n", [4, 5])
+def test_compiled_decision_equals_numpy_with_the_first_bad_pivot_at_every_position(n):
+    import numba
+
+    _check_decisions(numba.njit(error_model="numpy")(kernel._decide_k), n)
+
+
+@needs_numba
+def test_compiled_kernel_equals_numpy_with_the_contact_varying_fastest_and_blocks_cut_anywhere(compiled):
+    """kappa_co along the last (fastest) axis: the contact's own terms are made again at every grasp;
+    45 x 7 grasps: blocks end at every place in a row.  Fingers varying along the first axis."""
+    g = paper.example_grasp(2, np.linspace(1.0, 100.0, 45)[None, :], phi=np.linspace(0.3, 1.5, 7)[:, None])
+    _assert_assembly_bit_for_bit(g, compiled)
+    np.testing.assert_array_equal(kernel._verdicts_by_kernel(g, compiled), numpy_verdicts(g))
+    g4 = paper.example_grasp(5, np.linspace(1.0, 100.0, 45)[None, :], phi=np.linspace(0.3, 1.5, 7)[:, None])
+    _assert_assembly_bit_for_bit(g4, compiled)
+    np.testing.assert_array_equal(kernel._verdicts_by_kernel(g4, compiled), numpy_verdicts(g4))

@@ -66,7 +66,8 @@ _state = {"kernel": None, "compile_seconds": None, "numpy_grasps": 0}
 
 
 # -- the kernel: plain Python, compiled by numba when it pays (see route) ----------------------------
-# Three functions, the helpers called once per block of grasps (register_jitable compiles them with the kernel).
+# Three functions, the helpers called once per block of grasps (register_jitable compiles them with the kernel;
+# called once per grasp, a helper that takes arrays costs numba's reference counts, more than its work).
 def _object_k(i, buf, off, objs, rolling, H, Hb, G, acc, nb):
     """Object i's share of H, H_bound, G and of G's scale (acc: F, L), for the grasps 0 .. nb - 1 of a block,
     as _combine and _add_object add it (H, Hb, G, acc: one row per grasp; the grasp's contacts at
@@ -76,8 +77,9 @@ def _object_k(i, buf, off, objs, rolling, H, Hb, G, acc, nb):
     last = -1
     kappa = u = w = e1 = t = uu = vv = e1b = tb = arm0 = 0.0
     skip = False
+    at_sums, at_moments, fingers = objs[i, 1], objs[i, 2], objs[i, 3]  # read once, not per grasp
     for b in range(nb):
-        oc, p = off[0, b] + _CONTACT * i, off[1, b] + objs[i, 1]
+        oc, p = off[0, b] + _CONTACT * i, off[1, b] + at_sums
         if oc != last:  # the terms of the contact alone, made again only when it is not the last grasp's
             last = oc
             kappa = buf[oc]
@@ -93,8 +95,8 @@ def _object_k(i, buf, off, objs, rolling, H, Hb, G, acc, nb):
             arm0 = 2.0 / abs(kappa)
         M_zz = 0.0
         M_zz0 = buf[p + 29]  # [M_ij]_zz summed at o = 0: made in numpy (see _object_inputs)
-        q = off[1, b] + objs[i, 2]
-        for _ in range(objs[i, 3]):  # [M_ij]_zz finger by finger
+        q = off[1, b] + at_moments
+        for _ in range(fingers):  # [M_ij]_zz finger by finger
             c0, cu, cv, b0, bu, bv = buf[q], buf[q + 1], buf[q + 2], buf[q + 3], buf[q + 4], buf[q + 5]
             kx, fy, Kf, lt, e3 = buf[q + 6], buf[q + 7], buf[q + 8], buf[q + 9], buf[q + 10]
             ca = c0 + u * cu
@@ -150,7 +152,11 @@ def _decide_k(H, Hb, n, rho, S, M, w, dec, nb):
     The scales of stability._scales, S = D^-1/2 H D^-1/2 and the L D L^T of _positive_by_ldl, of
     S - 2 tau I and then (where it is not positive definite) of S + 2 tau I, as numpy computes them:
     every pivot, a bad one replaced by 1, the grasps of the block side by side (the last index of
-    S, M and w, scratch; rows of w: d_0 .. d_n-1, tau, pivot, l_ik, ok, finite).
+    H (n, n, nb), Hb (n, nb) and of the scratch S, M and w; rows of w: d_0 .. d_n-1, tau, pivot,
+    l_ik, ok, finite, max abs(H_kk), the sum of tau), row by row so that the loops over the
+    block vectorise.  (An early exit at the first bad pivot, grasp by grasp, gives the same
+    verdicts but was slower: the failing pivot is mostly the 4th or 5th, and the loop no longer
+    vectorises.)
     """
     tau, piv, lik, ok, fin, big, acc = n, n + 1, n + 2, n + 3, n + 4, n + 5, n + 6
     for b in range(nb):  # row by row, the grasps side by side (vectorised)
