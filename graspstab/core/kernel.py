@@ -192,10 +192,17 @@ def _decide_k(H, Hb, n, rho, S, M, w, dec, nb):
         for b in range(nb):
             w[ok, b] = 1.0
         for k in range(n):
+            alive = False
             for b in range(nb):
                 x = M[k, k, b]
                 w[ok, b] = w[ok, b] if x > 0 else 0.0
                 w[piv, b] = x if x > 0 else 1.0  # past a bad pivot the verdict is made: the arithmetic finite
+            for b in range(nb):
+                if w[ok, b] != 0.0:
+                    alive = True
+                    break
+            if not alive:  # every grasp of the block has had a bad pivot: their verdicts are made
+                break
             for r in range(k + 1, n):
                 for b in range(nb):
                     w[lik, b] = M[r, k, b] / w[piv, b]
