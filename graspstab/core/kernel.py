@@ -2,13 +2,23 @@
 
 The numpy route assembles H, G and the bound on abs(H) chunk by chunk, some
 150 elementwise operations over the batch, then factors the scaled H.  Here
-one compiled loop does, grasp by grasp, what
+one compiled loop does, block by block of 32 grasps, what
 :func:`graspstab.core.assembly.assemble` does after its finger sums (step 2
 and 3 of eq 24: E_coi on both sides, G of eq 37, its scale, H_bound), and what
 :func:`graspstab.core.stability.decide` does with them (D^-1/2 H D^-1/2, the
 L D L^T of S - 2 tau I and of S + 2 tau I), with no array of the batch's size
-but the verdicts.  The finger sums (step 1, ``_object_sums``) stay in numpy:
-they vary over the fingers' own parameters only, a small part of a sweep.
+but the verdicts.  The finger sums (step 1, ``_object_sums``) stay in numpy,
+and so does their [M_ij]_zz at the contact point: they vary over the fingers'
+own parameters only, a small part of a sweep; a contact's own terms (o, its
+divisions by kappa_co) are made once for the grasps in a row that share it.
+The scratch of a block holds its grasps side by side (the last index), so
+that the scaling and the factorizations run as vectorised loops over the
+block: every pivot of every grasp, as numpy factors, but stopped once every
+grasp of the block has had a bad pivot (their verdicts made).  Stopping each
+grasp at its own first bad pivot gives the same verdicts, and was slower:
+the loop no longer vectorises, and the pivot that fails is mostly the 4th or
+the 5th.  Numba's reference counts make a helper that takes arrays cost more
+than its work when called once a grasp: the helpers are called once a block.
 
 **The same numbers.**  The kernel repeats the numpy route's arithmetic
 operation by operation, in the same order (IEEE arithmetic, no fused
@@ -18,12 +28,12 @@ boundary it decides nothing: those grasps are handed back to the numpy route
 (:func:`graspstab.core.stability.decide` on their own H, with the eigenvalues
 deciding), so the verdicts are the numpy route's everywhere.
 
-**When it runs** (:func:`route`).  Compiling the kernel costs seconds (8 s
-cold on a 2-core machine at load 2.3, numba's import included; 16-22 s at
-load 5-7), once per process (numba is imported then, not with graspstab: it
+**When it runs** (:func:`route`).  Compiling the kernel costs seconds (9.6 s
+cold on a 2-core machine at load 2.0, numba's import included; 17.8 s at
+load 2.8), once per process (numba is imported then, not with graspstab: it
 is slow to import, and an optional extra, ``graspstab[fast]``), and the
-kernel saves about half a microsecond per grasp (0.43 against 0.96 us on the
-paper's case 2).  Like a JIT, the numpy route runs until the grasps verdicted
+kernel saves about half a microsecond per grasp (0.58 against 1.16 us on the
+paper's case 2 at load 2.0, is_stable on either route).  Like a JIT, the numpy route runs until the grasps verdicted
 in this process (in batches of at least :data:`MIN_BATCH`) reach
 :data:`BREAK_EVEN`, the count whose numpy time saved equals the compile time
 (benchmarks/bench_paths.py, row 1, measures both); then the kernel is
@@ -50,9 +60,10 @@ from .stability import _EPS, EQUILIBRIUM_TOL, NOT_POSITIVE, POSITIVE, ROUNDING, 
 #: The environment variable that forces a route: ``numpy``, ``numba`` or ``auto`` (the default).
 ENVIRONMENT = "GRASPSTAB_KERNEL"
 #: Grasps whose numpy time saved by the kernel equals its compile time (numba's import included), measured
-#: on the paper's case 2 grid by benchmarks/bench_paths.py row 1 (2 cores at load 2.3: compile 8.25 s cold,
-#: 0.96 against 0.43 us per grasp: 1.56e7): past it, the kernel has paid for itself.
-BREAK_EVEN = 16_000_000
+#: on the paper's case 2 grid by benchmarks/bench_paths.py row 1 (2 cores at load 2.0: compile 9.59 s cold,
+#: 1.155 against 0.579 us per grasp: 1.66e7; at load 2.8, 17.8 s and 1.80 against 0.70 us: 1.62e7): past it,
+#: the kernel has paid for itself.
+BREAK_EVEN = 16_600_000
 #: The smallest batch the kernel serves in ``auto`` (below it the call's overheads are the time).
 MIN_BATCH = 1024
 #: What the kernel returns for a grasp within 2 tau of the boundary: decided by the numpy route.
@@ -70,8 +81,9 @@ _state = {"kernel": None, "compile_seconds": None, "numpy_grasps": 0}
 # called once per grasp, a helper that takes arrays costs numba's reference counts, more than its work).
 def _object_k(i, buf, off, objs, rolling, H, Hb, G, acc, nb):
     """Object i's share of H, H_bound, G and of G's scale (acc: F, L), for the grasps 0 .. nb - 1 of a block,
-    as _combine and _add_object add it (H, Hb, G, acc: one row per grasp; the grasp's contacts at
-    buf[off[0, b]:], its finger sums at buf[off[1, b]:], see _pack)."""
+    as _combine and _add_object add it (H, Hb, G, acc: the grasp b at the last index; its contacts at
+    buf[off[0, b]:], its finger sums at buf[off[1, b]:], see _pack).  The contact's own terms are
+    made again only where its contact is not the previous grasp's."""
     gamma = 1.0 if i == 0 else -1.0
     row = 3 if rolling else 3 + i
     last = -1
