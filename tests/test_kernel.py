@@ -321,8 +321,7 @@ def _decide_block(fn, H, Hb):
     n, m = H.shape[0], H.shape[-1]
     dec = np.zeros(m, np.int64)
     with np.errstate(invalid="ignore"):  # inf - inf, the finite test, in plain Python
-        fn(np.ascontiguousarray(H), np.ascontiguousarray(Hb), n, stability.ROUNDING * stability._EPS,
-           np.zeros((n, n, m)), np.zeros((n, n, m)), np.zeros((n + 7, m)), dec, m)
+        fn(np.ascontiguousarray(H), np.ascontiguousarray(Hb), n, stability.ROUNDING * stability._EPS, dec, m)
     return dec
 
 
@@ -359,6 +358,7 @@ def test_python_decision_equals_numpy_with_the_first_bad_pivot_at_every_position
 def test_compiled_decision_equals_numpy_with_the_first_bad_pivot_at_every_position(n):
     import numba
 
+    kernel._compiled()  # registers the kernel's scalar helpers with numba (_verdict5, _pd5, ...)
     _check_decisions(numba.njit(error_model="numpy")(kernel._decide_k), n)
 
 

@@ -77,252 +77,363 @@ _state = {"kernel": None, "compile_seconds": None, "numpy_grasps": 0}
 
 
 # -- the kernel: plain Python, compiled by numba when it pays (see route) ----------------------------
-# Three functions, the helpers called once per block of grasps (register_jitable compiles them with the kernel;
-# called once per grasp, a helper that takes arrays costs numba's reference counts, more than its work).
-def _object_k(i, buf, off, objs, rolling, H, Hb, G, acc, nb):
-    """Object i's share of H, H_bound, G and of G's scale (acc: F, L), for the grasps 0 .. nb - 1 of a block,
-    as _combine and _add_object add it (H, Hb, G, acc: the grasp b at the last index; its contacts at
-    buf[off[0, b]:], its finger sums at buf[off[1, b]:], see _pack).  The contact's own terms are
-    made again only where its contact is not the previous grasp's."""
-    gamma = 1.0 if i == 0 else -1.0
-    row = 3 if rolling else 3 + i
-    last = -1
-    kappa = u = w = e1 = t = uu = vv = e1b = tb = arm0 = 0.0
-    skip = False
-    at_sums, at_moments, fingers = objs[i, 1], objs[i, 2], objs[i, 3]  # read once, not per grasp
+def _pd5(shift, a00, a10, a11, a20, a21, a22, a30, a31, a32, a33, a40, a41, a42, a43, a44):
+    """Whether the L D L^T of the 5 x 5 A - shift I (lower triangle, row by row) has every pivot > 0,
+    stopping at the first that is not: _positive_by_ldl's operations, in its order, in scalars."""
+    a00 = a00 - shift
+    if not a00 > 0:
+        return False
+    a11 = a11 - shift
+    a22 = a22 - shift
+    a33 = a33 - shift
+    a44 = a44 - shift
+    lik = a10 / a00
+    a11 = a11 - lik * a10
+    lik = a20 / a00
+    a21 = a21 - lik * a10
+    a22 = a22 - lik * a20
+    lik = a30 / a00
+    a31 = a31 - lik * a10
+    a32 = a32 - lik * a20
+    a33 = a33 - lik * a30
+    lik = a40 / a00
+    a41 = a41 - lik * a10
+    a42 = a42 - lik * a20
+    a43 = a43 - lik * a30
+    a44 = a44 - lik * a40
+    if not a11 > 0:
+        return False
+    lik = a21 / a11
+    a22 = a22 - lik * a21
+    lik = a31 / a11
+    a32 = a32 - lik * a21
+    a33 = a33 - lik * a31
+    lik = a41 / a11
+    a42 = a42 - lik * a21
+    a43 = a43 - lik * a31
+    a44 = a44 - lik * a41
+    if not a22 > 0:
+        return False
+    lik = a32 / a22
+    a33 = a33 - lik * a32
+    lik = a42 / a22
+    a43 = a43 - lik * a32
+    a44 = a44 - lik * a42
+    if not a33 > 0:
+        return False
+    lik = a43 / a33
+    a44 = a44 - lik * a43
+    return a44 > 0
+
+
+def _pd4(shift, a00, a10, a11, a20, a21, a22, a30, a31, a32, a33):
+    """_pd5 for a 4 x 4 A."""
+    a00 = a00 - shift
+    if not a00 > 0:
+        return False
+    a11 = a11 - shift
+    a22 = a22 - shift
+    a33 = a33 - shift
+    lik = a10 / a00
+    a11 = a11 - lik * a10
+    lik = a20 / a00
+    a21 = a21 - lik * a10
+    a22 = a22 - lik * a20
+    lik = a30 / a00
+    a31 = a31 - lik * a10
+    a32 = a32 - lik * a20
+    a33 = a33 - lik * a30
+    if not a11 > 0:
+        return False
+    lik = a21 / a11
+    a22 = a22 - lik * a21
+    lik = a31 / a11
+    a32 = a32 - lik * a21
+    a33 = a33 - lik * a31
+    if not a22 > 0:
+        return False
+    lik = a32 / a22
+    a33 = a33 - lik * a32
+    return a33 > 0
+
+
+def _verdict5(rho, h00, h10, h11, h20, h21, h22, h30, h31, h32, h33, h40, h41, h42, h43, h44, g0, g1, g2, g3, g4):
+    """stability.decide on one 5 x 5 H (lower triangle h_rc, row by row) and its H_bound g_r, in
+    scalars: POSITIVE, NOT_POSITIVE, UNDECIDED (S not finite) or _BAND; the scales of
+    stability._scales, S = D^-1/2 H D^-1/2, then _pd5 of S - 2 tau I and, where it fails and
+    no diagonal entry of S + 2 tau I is <= 0 (its pivot would be: what L D L^T subtracts from
+    a diagonal entry, l_ik^2 d_k, is >= 0), of S + 2 tau I, as numpy computes them."""
+    x0 = abs(h00)
+    x1 = abs(h11)
+    x2 = abs(h22)
+    x3 = abs(h33)
+    x4 = abs(h44)
+    y = x0
+    y = y if y >= x1 else (x1 if x1 > y else math.nan)  # np.max: NaN wins
+    y = y if y >= x2 else (x2 if x2 > y else math.nan)  # np.max: NaN wins
+    y = y if y >= x3 else (x3 if x3 > y else math.nan)  # np.max: NaN wins
+    y = y if y >= x4 else (x4 if x4 > y else math.nan)  # np.max: NaN wins
+    e0 = 1.0 / (x0 if x0 > 0 else (y if y > 0 else 1.0))
+    e1 = 1.0 / (x1 if x1 > 0 else (y if y > 0 else 1.0))
+    e2 = 1.0 / (x2 if x2 > 0 else (y if y > 0 else 1.0))
+    e3 = 1.0 / (x3 if x3 > 0 else (y if y > 0 else 1.0))
+    e4 = 1.0 / (x4 if x4 > 0 else (y if y > 0 else 1.0))
+    acc = g0 * e0
+    acc = acc + g1 * e1
+    acc = acc + g2 * e2
+    acc = acc + g3 * e3
+    acc = acc + g4 * e4
+    d0 = math.sqrt(e0)
+    d1 = math.sqrt(e1)
+    d2 = math.sqrt(e2)
+    d3 = math.sqrt(e3)
+    d4 = math.sqrt(e4)
+    s00 = h00 * (d0 * d0)
+    s10 = h10 * (d1 * d0)
+    s11 = h11 * (d1 * d1)
+    s20 = h20 * (d2 * d0)
+    s21 = h21 * (d2 * d1)
+    s22 = h22 * (d2 * d2)
+    s30 = h30 * (d3 * d0)
+    s31 = h31 * (d3 * d1)
+    s32 = h32 * (d3 * d2)
+    s33 = h33 * (d3 * d3)
+    s40 = h40 * (d4 * d0)
+    s41 = h41 * (d4 * d1)
+    s42 = h42 * (d4 * d2)
+    s43 = h43 * (d4 * d3)
+    s44 = h44 * (d4 * d4)
+    zero = ((s00 - s00) + (s10 - s10) + (s11 - s11) + (s20 - s20) + (s21 - s21) + (s22 - s22) + (s30 - s30) +
+            (s31 - s31) + (s32 - s32) + (s33 - s33) + (s40 - s40) + (s41 - s41) + (s42 - s42) + (s43 - s43) +
+            (s44 - s44))  # 0 where every entry is finite, NaN where one is inf or NaN
+    if not zero == 0.0:
+        return UNDECIDED  # inf or NaN: not finite
+    two = 2.0 * (rho * acc)  # sign * 2.0 * tau with sign 1; with sign -1, its negation (exact)
+    if _pd5(two, s00, s10, s11, s20, s21, s22, s30, s31, s32, s33, s40, s41, s42, s43, s44):
+        return POSITIVE
+    if not (s00 + two > 0 and s11 + two > 0 and s22 + two > 0 and s33 + two > 0 and s44 + two > 0):
+        return NOT_POSITIVE
+    band = _pd5(-two, s00, s10, s11, s20, s21, s22, s30, s31, s32, s33, s40, s41, s42, s43, s44)
+    return _BAND if band else NOT_POSITIVE
+
+
+def _verdict4(rho, h00, h10, h11, h20, h21, h22, h30, h31, h32, h33, g0, g1, g2, g3):
+    """stability.decide on one 4 x 4 H (lower triangle h_rc, row by row) and its H_bound g_r, in
+    scalars: POSITIVE, NOT_POSITIVE, UNDECIDED (S not finite) or _BAND; the scales of
+    stability._scales, S = D^-1/2 H D^-1/2, then _pd4 of S - 2 tau I and, where it fails and
+    no diagonal entry of S + 2 tau I is <= 0 (its pivot would be: what L D L^T subtracts from
+    a diagonal entry, l_ik^2 d_k, is >= 0), of S + 2 tau I, as numpy computes them."""
+    x0 = abs(h00)
+    x1 = abs(h11)
+    x2 = abs(h22)
+    x3 = abs(h33)
+    y = x0
+    y = y if y >= x1 else (x1 if x1 > y else math.nan)  # np.max: NaN wins
+    y = y if y >= x2 else (x2 if x2 > y else math.nan)  # np.max: NaN wins
+    y = y if y >= x3 else (x3 if x3 > y else math.nan)  # np.max: NaN wins
+    e0 = 1.0 / (x0 if x0 > 0 else (y if y > 0 else 1.0))
+    e1 = 1.0 / (x1 if x1 > 0 else (y if y > 0 else 1.0))
+    e2 = 1.0 / (x2 if x2 > 0 else (y if y > 0 else 1.0))
+    e3 = 1.0 / (x3 if x3 > 0 else (y if y > 0 else 1.0))
+    acc = g0 * e0
+    acc = acc + g1 * e1
+    acc = acc + g2 * e2
+    acc = acc + g3 * e3
+    d0 = math.sqrt(e0)
+    d1 = math.sqrt(e1)
+    d2 = math.sqrt(e2)
+    d3 = math.sqrt(e3)
+    s00 = h00 * (d0 * d0)
+    s10 = h10 * (d1 * d0)
+    s11 = h11 * (d1 * d1)
+    s20 = h20 * (d2 * d0)
+    s21 = h21 * (d2 * d1)
+    s22 = h22 * (d2 * d2)
+    s30 = h30 * (d3 * d0)
+    s31 = h31 * (d3 * d1)
+    s32 = h32 * (d3 * d2)
+    s33 = h33 * (d3 * d3)
+    zero = ((s00 - s00) + (s10 - s10) + (s11 - s11) + (s20 - s20) + (s21 - s21) + (s22 - s22) + (s30 - s30) +
+            (s31 - s31) + (s32 - s32) + (s33 - s33))  # 0 where every entry is finite, NaN where one is inf or NaN
+    if not zero == 0.0:
+        return UNDECIDED  # inf or NaN: not finite
+    two = 2.0 * (rho * acc)  # sign * 2.0 * tau with sign 1; with sign -1, its negation (exact)
+    if _pd4(two, s00, s10, s11, s20, s21, s22, s30, s31, s32, s33):
+        return POSITIVE
+    if not (s00 + two > 0 and s11 + two > 0 and s22 + two > 0 and s33 + two > 0):
+        return NOT_POSITIVE
+    band = _pd4(-two, s00, s10, s11, s20, s21, s22, s30, s31, s32, s33)
+    return _BAND if band else NOT_POSITIVE
+
+
+
+def _decide_k(H, Hb, n, rho, dec, nb):
+    """stability.decide on a stack of H (lower triangle; H (n, n, nb), Hb (n, nb): the grasp at the last
+    index), into dec: POSITIVE, NOT_POSITIVE, UNDECIDED (S not finite) or _BAND, grasp by grasp as the
+    kernel decides each (_verdict5, _verdict4)."""
     for b in range(nb):
-        oc, p = off[0, b] + _CONTACT * i, off[1, b] + at_sums
-        if oc != last:  # the terms of the contact alone, made again only when it is not the last grasp's
-            last = oc
-            kappa = buf[oc]
-            u = -buf[oc + 1] / kappa
-            w = -buf[oc + 2] / kappa
-            skip = buf[oc + 2] == 0.0
-            e1 = -gamma / kappa
-            t = gamma * kappa if rolling else kappa
-            uu = abs(u)
-            vv = abs(w)
-            e1b = abs(1.0 / kappa)
-            tb = abs(kappa)
-            arm0 = 2.0 / abs(kappa)
-        M_zz = 0.0
-        M_zz0 = buf[p + 29]  # [M_ij]_zz summed at o = 0: made in numpy (see _object_inputs)
-        q = off[1, b] + at_moments
-        for _ in range(fingers):  # [M_ij]_zz finger by finger
-            c0, cu, cv, b0, bu, bv = buf[q], buf[q + 1], buf[q + 2], buf[q + 3], buf[q + 4], buf[q + 5]
-            kx, fy, Kf, lt, e3 = buf[q + 6], buf[q + 7], buf[q + 8], buf[q + 9], buf[q + 10]
-            ca = c0 + u * cu
-            cb = b0 + u * bu
-            if not skip:  # _affine: the v term only where o_y is not 0
-                ca = ca + w * cv
-                cb = cb + w * bv
-            M_zz = M_zz + (ca * (kx * ca + fy) + cb * (Kf * cb + lt) + e3)
-            q += _MOMENT
-        M_xz = buf[p + 3] + u * buf[p + 4]
-        M_yz = buf[p + 6] + u * buf[p + 7]
-        Wf_z = buf[p + 11] + u * buf[p + 12]
-        if not skip:
-            M_xz = M_xz + w * buf[p + 5]
-            M_yz = M_yz + w * buf[p + 8]
-            Wf_z = Wf_z + w * buf[p + 13]
-        E_Mz = M_zz0 - e1 * (buf[p + 6] - buf[p + 14])
-        H[0, 0, b] += buf[p]
-        H[1, 0, b] += buf[p + 1]
-        H[1, 1, b] += buf[p + 2]
-        H[2, 0, b] += buf[p + 3]
-        H[2, 1, b] += buf[p + 6]
-        H[2, 2, b] += M_zz0
-        H[row, 0, b] += M_xz * t
-        H[row, 1, b] += M_yz * t
-        H[row, 2, b] += E_Mz * t
-        H[row, row, b] += M_zz * t * t
-        G[0, b] += buf[p + 9]
-        G[1, b] += buf[p + 10]
-        G[2, b] += buf[p + 11]
-        G[row, b] += t * Wf_z
-        p += 15  # BoundTerms: M_xx, M_yy, M_yz (3), M_zz (6), f_x_co
-        D0 = buf[p + 5]
-        m22 = D0 + uu * buf[p + 6]
-        if not skip:
-            m22 = m22 + vv * buf[p + 7]
-        m22 = m22 + uu * uu * buf[p + 8] + (0.0 if skip else uu * vv * buf[p + 9] + vv * vv * buf[p + 10])
-        cross = D0 + e1b * (buf[p + 2] + buf[p + 11])
-        ratio = cross * cross / m22 if m22 > 0 else 0.0
-        Hb[0, b] += buf[p]
-        Hb[1, b] += buf[p + 1]
-        Hb[2, b] += D0 if D0 >= ratio else (ratio if ratio > D0 else math.nan)  # np.maximum: NaN wins
-        Hb[row, b] += tb * tb * m22
-        acc[0, b] = acc[0, b] + buf[p + 13]  # F
-        arm = buf[p + 12] + arm0
-        acc[1, b] = acc[1, b] if acc[1, b] >= arm else (arm if arm > acc[1, b] else math.nan)  # L
+        if n == 5:
+            dec[b] = _verdict5(rho, H[0, 0, b], H[1, 0, b], H[1, 1, b], H[2, 0, b], H[2, 1, b], H[2, 2, b],
+                               H[3, 0, b], H[3, 1, b], H[3, 2, b], H[3, 3, b], H[4, 0, b], H[4, 1, b],
+                               H[4, 2, b], H[4, 3, b], H[4, 4, b], Hb[0, b], Hb[1, b], Hb[2, b], Hb[3, b], Hb[4, b])
+        else:
+            dec[b] = _verdict4(rho, H[0, 0, b], H[1, 0, b], H[1, 1, b], H[2, 0, b], H[2, 1, b], H[2, 2, b],
+                               H[3, 0, b], H[3, 1, b], H[3, 2, b], H[3, 3, b], Hb[0, b], Hb[1, b], Hb[2, b], Hb[3, b])
 
 
-def _decide_k(H, Hb, n, rho, S, M, w, dec, nb):
-    """stability.decide on the H (lower triangle) of the grasps 0 .. nb - 1 of a block, into dec:
-    POSITIVE, NOT_POSITIVE, UNDECIDED (S not finite) or _BAND.
-
-    The scales of stability._scales, S = D^-1/2 H D^-1/2 and the L D L^T of _positive_by_ldl, of
-    S - 2 tau I and then (where it is not positive definite) of S + 2 tau I, as numpy computes them:
-    every pivot, a bad one replaced by 1, the grasps of the block side by side (the last index of
-    H (n, n, nb), Hb (n, nb) and of the scratch S, M and w; rows of w: d_0 .. d_n-1, tau, pivot,
-    l_ik, ok, finite, max abs(H_kk), the sum of tau), row by row so that the loops over the
-    block vectorise.  (An early exit at the first bad pivot, grasp by grasp, gives the same
-    verdicts but was slower: the failing pivot is mostly the 4th or 5th, and the loop no longer
-    vectorises.)
-    """
-    tau, piv, lik, ok, fin, big, acc = n, n + 1, n + 2, n + 3, n + 4, n + 5, n + 6
-    for b in range(nb):  # row by row, the grasps side by side (vectorised)
-        w[big, b] = abs(H[0, 0, b])
-    for r in range(1, n):
-        for b in range(nb):
-            x = abs(H[r, r, b])
-            y = w[big, b]
-            w[big, b] = y if y >= x else (x if x > y else math.nan)  # np.max: NaN wins
-    for r in range(n):
-        for b in range(nb):
-            x = abs(H[r, r, b])
-            y = w[big, b]
-            d2 = 1.0 / (x if x > 0 else (y if y > 0 else 1.0))
-            w[acc, b] = Hb[r, b] * d2 if r == 0 else w[acc, b] + Hb[r, b] * d2
-            w[r, b] = math.sqrt(d2)
-    for b in range(nb):
-        w[tau, b] = rho * w[acc, b]
-        w[fin, b] = 1.0
-        dec[b] = UNDECIDED
-    for r in range(n):
-        for c in range(r + 1):
-            for b in range(nb):
-                x = H[r, c, b] * (w[r, b] * w[c, b])
-                S[r, c, b] = x
-                w[fin, b] = w[fin, b] if x - x == 0.0 else 0.0  # inf or NaN: not finite
-    for attempt in range(2):
-        sign = 1.0 if attempt == 0 else -1.0
-        for r in range(n):
-            for c in range(r + 1):
-                for b in range(nb):
-                    M[r, c, b] = S[r, c, b] - sign * 2.0 * w[tau, b] if r == c else S[r, c, b]
-        for b in range(nb):
-            w[ok, b] = 1.0
-        for k in range(n):
-            alive = False
-            for b in range(nb):
-                x = M[k, k, b]
-                w[ok, b] = w[ok, b] if x > 0 else 0.0
-                w[piv, b] = x if x > 0 else 1.0  # past a bad pivot the verdict is made: the arithmetic finite
-            for b in range(nb):
-                if w[ok, b] != 0.0:
-                    alive = True
-                    break
-            if not alive:  # every grasp of the block has had a bad pivot: their verdicts are made
-                break
-            for r in range(k + 1, n):
-                for b in range(nb):
-                    w[lik, b] = M[r, k, b] / w[piv, b]
-                for c in range(k + 1, r + 1):
-                    for b in range(nb):
-                        M[r, c, b] = M[r, c, b] - w[lik, b] * M[c, k, b]
-        more = False
-        for b in range(nb):
-            if w[fin, b] == 0.0 or dec[b] != UNDECIDED:
-                continue
-            if attempt == 0:
-                if w[ok, b] == 1.0:
-                    dec[b] = POSITIVE
-                else:
-                    more = True
-            elif w[ok, b] == 0.0:
-                dec[b] = NOT_POSITIVE
-            else:
-                dec[b] = _BAND
-        if not more:
-            break
-
-
-def _kernel(buf, gbase, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out, B_out, G_out, idx, off, H, S, M,
-            vecs, d, dec):
+def _kernel(buf, gbase, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out, B_out, G_out, idx, cst, last):
     """The verdicts of a batch from its packed inputs (see _pack), written to out (count, 3) int8.
 
     Per grasp: (in equilibrium, condition 20 at every sliding finger, decision), the decision
     POSITIVE, NOT_POSITIVE, UNDECIDED (S not finite) or _BAND.  With ``debug`` H (lower
-    triangle), H_bound, G and G's scale are written to H_out, B_out, G_out.  idx, H, S, M,
-    off, vecs, d and dec are scratch (no allocation in here: it would cost compile time); the
-    grasps go in blocks of off.shape[1], so that the helpers are called once a block.
+    triangle), H_bound, G and G's scale are written to H_out, B_out, G_out.  Grasp by grasp,
+    H, H_bound and G in scalars (what _combine and _add_object add, object by object: rows 0-2
+    shared, the row of object i, 3 + i, or 3 for both when rolling), then _verdict5 or
+    _verdict4.  idx (ndim,), cst (2, 11) and last (2,) are scratch (no allocation in here: it
+    would cost compile time): a contact's own terms (cst[i]) are made again only where its
+    contact (last[i]) is not the previous grasp's.
     """
     ngroups, ndim = gstr.shape
-    block = off.shape[1]
     for a in range(ndim):
         idx[a] = 0
-    Hb, G, Gs, acc = vecs[0], vecs[1], vecs[2], vecs[3]
+    last[0] = -1
+    last[1] = -1
     rolling = n == 4
     count = out.shape[0]
-    for g0 in range(0, count, block):
-        nb = min(block, count - g0)
-        for b in range(nb):
-            for q in range(ngroups):  # where the grasp's numbers are (see _pack)
-                o = gbase[q]
-                for a in range(ndim):
-                    o += idx[a] * gstr[q, a]
-                off[q, b] = o
-            a = ndim - 1  # the next multi-index
-            while a >= 0:
-                idx[a] += 1
-                if idx[a] < shape[a]:
-                    break
-                idx[a] = 0
-                a -= 1
-        for r in range(n):  # the sums, zero (row by row: contiguous)
-            for b in range(nb):
-                Hb[r, b] = 0.0
-                G[r, b] = 0.0
-            for c in range(r + 1):
-                for b in range(nb):
-                    H[r, c, b] = 0.0
-        for b in range(nb):
-            acc[0, b] = 0.0
-            acc[1, b] = 0.0
+    for g in range(count):
+        oc, of = gbase[0], gbase[1]  # where the grasp's numbers are (see _pack)
+        for a in range(ndim):
+            oc += idx[a] * gstr[0, a]
+            of += idx[a] * gstr[1, a]
+        a = ndim - 1  # the next multi-index
+        while a >= 0:
+            idx[a] += 1
+            if idx[a] < shape[a]:
+                break
+            idx[a] = 0
+            a -= 1
+        h00 = h10 = h11 = h20 = h21 = h22 = 0.0  # rows 0-2 of H, both objects'
+        p0 = p1 = p2 = pp = 0.0  # row 3 of H (object 1's; both objects' when rolling)
+        q0 = q1 = q2 = qq = 0.0  # row 4 of H (object 2's, sliding)
+        g0 = g1 = g2 = gp = gq = 0.0  # G
+        b0 = b1 = b2 = bp = bq = 0.0  # H_bound
+        F = Lm = 0.0  # G's scale: F, L
         for i in range(2):
-            if objs[i, 0] != 0:
-                _object_k(i, buf, off, objs, rolling, H, Hb, G, acc, nb)
-        _decide_k(H, Hb, n, rho, S, M, d, dec, nb)
-        for b in range(nb):
-            F, FL = acc[0, b], acc[0, b] * acc[1, b]
-            Gs[0, b] = F
-            Gs[1, b] = F
-            Gs[2, b] = FL
-            k1, k2 = abs(buf[off[0, b]]), abs(buf[off[0, b] + _CONTACT])
-            if rolling:
-                Gs[3, b] = FL * (k1 + k2)
+            if objs[i, 0] == 0:
+                continue
+            c = oc + _CONTACT * i
+            if c != last[i]:  # the terms of the contact alone, made again only when it is not the last grasp's
+                last[i] = c
+                gamma = 1.0 if i == 0 else -1.0
+                kappa = buf[c]
+                cst[i, 0] = -buf[c + 1] / kappa  # u
+                cst[i, 1] = -buf[c + 2] / kappa  # w
+                cst[i, 2] = 1.0 if buf[c + 2] == 0.0 else 0.0  # skip
+                cst[i, 3] = -gamma / kappa  # e1
+                cst[i, 4] = gamma * kappa if rolling else kappa  # t
+                cst[i, 5] = abs(cst[i, 0])  # uu
+                cst[i, 6] = abs(cst[i, 1])  # vv
+                cst[i, 7] = abs(1.0 / kappa)  # e1b
+                cst[i, 8] = abs(kappa)  # tb
+                cst[i, 9] = 2.0 / abs(kappa)  # arm0
+            u, w, skip, e1, t = cst[i, 0], cst[i, 1], cst[i, 2] != 0.0, cst[i, 3], cst[i, 4]
+            uu, vv, e1b, tb, arm0 = cst[i, 5], cst[i, 6], cst[i, 7], cst[i, 8], cst[i, 9]
+            p = of + objs[i, 1]
+            M_zz = 0.0
+            M_zz0 = buf[p + 29]  # [M_ij]_zz summed at o = 0: made in numpy (see _object_inputs)
+            q = of + objs[i, 2]
+            for _ in range(objs[i, 3]):  # [M_ij]_zz finger by finger
+                c0, cu, cv, f0, fu, fv = buf[q], buf[q + 1], buf[q + 2], buf[q + 3], buf[q + 4], buf[q + 5]
+                kx, fy, Kf, lt, e3 = buf[q + 6], buf[q + 7], buf[q + 8], buf[q + 9], buf[q + 10]
+                ca = c0 + u * cu
+                cb = f0 + u * fu
+                if not skip:  # _affine: the v term only where o_y is not 0
+                    ca = ca + w * cv
+                    cb = cb + w * fv
+                M_zz = M_zz + (ca * (kx * ca + fy) + cb * (Kf * cb + lt) + e3)
+                q += _MOMENT
+            M_xz = buf[p + 3] + u * buf[p + 4]
+            M_yz = buf[p + 6] + u * buf[p + 7]
+            Wf_z = buf[p + 11] + u * buf[p + 12]
+            if not skip:
+                M_xz = M_xz + w * buf[p + 5]
+                M_yz = M_yz + w * buf[p + 8]
+                Wf_z = Wf_z + w * buf[p + 13]
+            E_Mz = M_zz0 - e1 * (buf[p + 6] - buf[p + 14])
+            h00 += buf[p]
+            h10 += buf[p + 1]
+            h11 += buf[p + 2]
+            h20 += buf[p + 3]
+            h21 += buf[p + 6]
+            h22 += M_zz0
+            g0 += buf[p + 9]
+            g1 += buf[p + 10]
+            g2 += buf[p + 11]
+            p += 15  # BoundTerms: M_xx, M_yy, M_yz (3), M_zz (6), f_x_co
+            D0 = buf[p + 5]
+            m22 = D0 + uu * buf[p + 6]
+            if not skip:
+                m22 = m22 + vv * buf[p + 7]
+            m22 = m22 + uu * uu * buf[p + 8] + (0.0 if skip else uu * vv * buf[p + 9] + vv * vv * buf[p + 10])
+            cross = D0 + e1b * (buf[p + 2] + buf[p + 11])
+            ratio = cross * cross / m22 if m22 > 0 else 0.0
+            b0 += buf[p]
+            b1 += buf[p + 1]
+            b2 += D0 if D0 >= ratio else (ratio if ratio > D0 else math.nan)  # np.maximum: NaN wins
+            F = F + buf[p + 13]
+            arm = buf[p + 12] + arm0
+            Lm = Lm if Lm >= arm else (arm if arm > Lm else math.nan)  # L
+            if i == 0 or rolling:  # the object's row: 3 (both, rolling), else 3 + i
+                p0 += M_xz * t
+                p1 += M_yz * t
+                p2 += E_Mz * t
+                pp += M_zz * t * t
+                gp += t * Wf_z
+                bp += tb * tb * m22
             else:
-                Gs[3, b] = FL * k1
-                Gs[4, b] = FL * k2
-            in_eq = 1
-            for r in range(n):
-                if not abs(G[r, b]) <= tol * Gs[r, b]:
-                    in_eq = 0
-            sliding = 1
-            for r in range(marg[0], marg[0] + marg[1]):
-                if not buf[off[1, b] + r] > 0:
-                    sliding = 0
-            g = g0 + b
-            out[g, 0] = in_eq
-            out[g, 1] = sliding
-            out[g, 2] = dec[b]
-            if debug:
-                for r in range(n):
-                    B_out[g, r] = Hb[r, b]
-                    G_out[g, 0, r] = G[r, b]
-                    G_out[g, 1, r] = Gs[r, b]
-                    for c in range(r + 1):
-                        H_out[g, r, c] = H[r, c, b]
+                q0 += M_xz * t
+                q1 += M_yz * t
+                q2 += E_Mz * t
+                qq += M_zz * t * t
+                gq += t * Wf_z
+                bq += tb * tb * m22
+        if rolling:
+            dec = _verdict4(rho, h00, h10, h11, h20, h21, h22, p0, p1, p2, pp, b0, b1, b2, bp)
+        else:
+            dec = _verdict5(rho, h00, h10, h11, h20, h21, h22, p0, p1, p2, pp, q0, q1, q2, 0.0, qq,
+                            b0, b1, b2, bp, bq)
+        FL = F * Lm
+        k1, k2 = abs(buf[oc]), abs(buf[oc + _CONTACT])
+        s3 = FL * (k1 + k2) if rolling else FL * k1
+        s4 = FL * k2
+        in_eq = abs(g0) <= tol * F and abs(g1) <= tol * F and abs(g2) <= tol * FL and abs(gp) <= tol * s3
+        if not rolling:
+            in_eq = in_eq and abs(gq) <= tol * s4
+        sliding = 1
+        for r in range(marg[0], marg[0] + marg[1]):
+            if not buf[of + r] > 0:
+                sliding = 0
+        out[g, 0] = 1 if in_eq else 0
+        out[g, 1] = sliding
+        out[g, 2] = dec
+        if debug:
+            H_out[g, 0, 0], H_out[g, 1, 0], H_out[g, 1, 1] = h00, h10, h11
+            H_out[g, 2, 0], H_out[g, 2, 1], H_out[g, 2, 2] = h20, h21, h22
+            H_out[g, 3, 0], H_out[g, 3, 1], H_out[g, 3, 2], H_out[g, 3, 3] = p0, p1, p2, pp
+            B_out[g, 0], B_out[g, 1], B_out[g, 2], B_out[g, 3] = b0, b1, b2, bp
+            G_out[g, 0, 0], G_out[g, 0, 1], G_out[g, 0, 2], G_out[g, 0, 3] = g0, g1, g2, gp
+            G_out[g, 1, 0], G_out[g, 1, 1], G_out[g, 1, 2], G_out[g, 1, 3] = F, F, FL, s3
+            if not rolling:
+                H_out[g, 4, 0], H_out[g, 4, 1], H_out[g, 4, 2], H_out[g, 4, 3], H_out[g, 4, 4] = q0, q1, q2, 0.0, qq
+                B_out[g, 4] = bq
+                G_out[g, 0, 4] = gq
+                G_out[g, 1, 4] = s4
 
 
 _SIGNATURE = ("void(f8[::1], i8[::1], i8[:, ::1], i8[::1], i8[:, ::1], i8[::1], i8, f8, f8, b1, "
-              "i1[:, ::1], f8[:, :, ::1], f8[:, ::1], f8[:, :, ::1], i8[::1], i8[:, ::1], f8[:, :, ::1], "
-              "f8[:, :, ::1], f8[:, :, ::1], f8[:, :, ::1], f8[:, ::1], i8[::1])")
+              "i1[:, ::1], f8[:, :, ::1], f8[:, ::1], f8[:, :, ::1], i8[::1], f8[:, ::1], i8[::1])")
 #: The most numbers (float64) of finger sums packed for one call of the kernel (16 MiB): past it, chunks.
 _BUDGET = 2**21
-#: Grasps per block of the kernel (its scratch stays in the processor's first-level caches).
-_BLOCK = 32
 
 
 def _available() -> bool:
@@ -348,7 +459,7 @@ def _compiled():
         # cache=True: a later process loads the kernel from disk (numba's cache), where one can be written
         # (numba refuses cache=True with a RuntimeError where it finds no folder to write to)
         options = {"error_model": "numpy", "nogil": True}
-        for helper in (_object_k, _decide_k):
+        for helper in (_decide_k, _verdict5, _verdict4, _pd5, _pd4):
             register_jitable(**options)(helper)
         try:
             _state["kernel"] = numba.njit(_SIGNATURE, cache=True, **options)(_kernel)
@@ -478,11 +589,8 @@ def _run(kernel, grasp, debug: bool = False):
     out = np.empty((count, 3), np.int8)
     size = count if debug else 1
     H, B, G = np.zeros((size, n, n)), np.zeros((size, n)), np.zeros((size, 2, n))
-    block = max(1, min(_BLOCK, count))
     kernel(*packed, np.array(shape, np.int64), objs, marg, n, EQUILIBRIUM_TOL, ROUNDING * _EPS, debug, out, H, B, G,
-           np.zeros(len(shape), np.int64), np.zeros((2, block), np.int64), np.zeros((n, n, block)),
-           np.zeros((n, n, block)), np.zeros((n, n, block)), np.zeros((4, max(n, 2), block)), np.zeros((n + 7, block)),
-           np.zeros(block, np.int64))
+           np.zeros(len(shape), np.int64), np.zeros((2, 11)), np.zeros(2, np.int64))
     return out, H, B, G
 
 
