@@ -73,6 +73,9 @@ _CONTACT = 3
 _SUMS = 15 + 12 + 3  # FingerTerms, BoundTerms, arm, F and [M_ij]_zz at o = 0
 _MOMENT = 11  # MomentTerms of one finger
 
+#: Offsets into the kernel's buffer are made unsigned: numba then checks no negative index (wraparound).
+_u = np.uint64
+
 _state = {"kernel": None, "compile_seconds": None, "numpy_grasps": 0}
 
 
@@ -289,7 +292,7 @@ def _kernel(buf, gbase, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out,
     triangle), H_bound, G and G's scale are written to H_out, B_out, G_out.  Grasp by grasp,
     H, H_bound and G in scalars (what _combine and _add_object add, object by object: rows 0-2
     shared, the row of object i, 3 + i, or 3 for both when rolling), then _verdict5 or
-    _verdict4.  idx (ndim,), cst (2, 11) and last (2,) are scratch (no allocation in here: it
+    _verdict4.  idx (ndim,), cst (2, 14) and last (2,) are scratch (no allocation in here: it
     would cost compile time): a contact's own terms (cst[i]) are made again only where its
     contact (last[i]) is not the previous grasp's.
     """
@@ -336,52 +339,58 @@ def _kernel(buf, gbase, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out,
                 cst[i, 7] = abs(1.0 / kappa)  # e1b
                 cst[i, 8] = abs(kappa)  # tb
                 cst[i, 9] = 2.0 / abs(kappa)  # arm0
+                cst[i, 10] = cst[i, 5] * cst[i, 5]  # uu * uu, tb * tb, ...: as (uu * uu) * x multiplies
+                cst[i, 11] = cst[i, 5] * cst[i, 6]
+                cst[i, 12] = cst[i, 6] * cst[i, 6]
+                cst[i, 13] = cst[i, 8] * cst[i, 8]
             u, w, skip, e1, t = cst[i, 0], cst[i, 1], cst[i, 2] != 0.0, cst[i, 3], cst[i, 4]
-            uu, vv, e1b, tb, arm0 = cst[i, 5], cst[i, 6], cst[i, 7], cst[i, 8], cst[i, 9]
-            p = of + objs[i, 1]
+            uu, vv, e1b, arm0 = cst[i, 5], cst[i, 6], cst[i, 7], cst[i, 9]
+            uuuu, uuvv, vvvv, tbtb = cst[i, 10], cst[i, 11], cst[i, 12], cst[i, 13]
+            p = _u(of + objs[i, 1])  # unsigned: numba checks no wraparound
             M_zz = 0.0
-            M_zz0 = buf[p + 29]  # [M_ij]_zz summed at o = 0: made in numpy (see _object_inputs)
-            q = of + objs[i, 2]
+            M_zz0 = buf[p + _u(29)]  # [M_ij]_zz summed at o = 0: made in numpy (see _object_inputs)
+            q = _u(of + objs[i, 2])
             for _ in range(objs[i, 3]):  # [M_ij]_zz finger by finger
-                c0, cu, cv, f0, fu, fv = buf[q], buf[q + 1], buf[q + 2], buf[q + 3], buf[q + 4], buf[q + 5]
-                kx, fy, Kf, lt, e3 = buf[q + 6], buf[q + 7], buf[q + 8], buf[q + 9], buf[q + 10]
+                c0, cu, cv = buf[q], buf[q + _u(1)], buf[q + _u(2)]
+                f0, fu, fv = buf[q + _u(3)], buf[q + _u(4)], buf[q + _u(5)]
+                kx, fy, Kf, lt, e3 = buf[q + _u(6)], buf[q + _u(7)], buf[q + _u(8)], buf[q + _u(9)], buf[q + _u(10)]
                 ca = c0 + u * cu
                 cb = f0 + u * fu
                 if not skip:  # _affine: the v term only where o_y is not 0
                     ca = ca + w * cv
                     cb = cb + w * fv
                 M_zz = M_zz + (ca * (kx * ca + fy) + cb * (Kf * cb + lt) + e3)
-                q += _MOMENT
-            M_xz = buf[p + 3] + u * buf[p + 4]
-            M_yz = buf[p + 6] + u * buf[p + 7]
-            Wf_z = buf[p + 11] + u * buf[p + 12]
+                q += _u(_MOMENT)
+            M_xz = buf[p + _u(3)] + u * buf[p + _u(4)]
+            M_yz = buf[p + _u(6)] + u * buf[p + _u(7)]
+            Wf_z = buf[p + _u(11)] + u * buf[p + _u(12)]
             if not skip:
-                M_xz = M_xz + w * buf[p + 5]
-                M_yz = M_yz + w * buf[p + 8]
-                Wf_z = Wf_z + w * buf[p + 13]
-            E_Mz = M_zz0 - e1 * (buf[p + 6] - buf[p + 14])
+                M_xz = M_xz + w * buf[p + _u(5)]
+                M_yz = M_yz + w * buf[p + _u(8)]
+                Wf_z = Wf_z + w * buf[p + _u(13)]
+            E_Mz = M_zz0 - e1 * (buf[p + _u(6)] - buf[p + _u(14)])
             h00 += buf[p]
-            h10 += buf[p + 1]
-            h11 += buf[p + 2]
-            h20 += buf[p + 3]
-            h21 += buf[p + 6]
+            h10 += buf[p + _u(1)]
+            h11 += buf[p + _u(2)]
+            h20 += buf[p + _u(3)]
+            h21 += buf[p + _u(6)]
             h22 += M_zz0
-            g0 += buf[p + 9]
-            g1 += buf[p + 10]
-            g2 += buf[p + 11]
-            p += 15  # BoundTerms: M_xx, M_yy, M_yz (3), M_zz (6), f_x_co
-            D0 = buf[p + 5]
-            m22 = D0 + uu * buf[p + 6]
+            g0 += buf[p + _u(9)]
+            g1 += buf[p + _u(10)]
+            g2 += buf[p + _u(11)]
+            p += _u(15)  # BoundTerms: M_xx, M_yy, M_yz (3), M_zz (6), f_x_co
+            D0 = buf[p + _u(5)]
+            m22 = D0 + uu * buf[p + _u(6)]
             if not skip:
-                m22 = m22 + vv * buf[p + 7]
-            m22 = m22 + uu * uu * buf[p + 8] + (0.0 if skip else uu * vv * buf[p + 9] + vv * vv * buf[p + 10])
-            cross = D0 + e1b * (buf[p + 2] + buf[p + 11])
+                m22 = m22 + vv * buf[p + _u(7)]
+            m22 = m22 + uuuu * buf[p + _u(8)] + (0.0 if skip else uuvv * buf[p + _u(9)] + vvvv * buf[p + _u(10)])
+            cross = D0 + e1b * (buf[p + _u(2)] + buf[p + _u(11)])
             ratio = cross * cross / m22 if m22 > 0 else 0.0
             b0 += buf[p]
-            b1 += buf[p + 1]
+            b1 += buf[p + _u(1)]
             b2 += D0 if D0 >= ratio else (ratio if ratio > D0 else math.nan)  # np.maximum: NaN wins
-            F = F + buf[p + 13]
-            arm = buf[p + 12] + arm0
+            F = F + buf[p + _u(13)]
+            arm = buf[p + _u(12)] + arm0
             Lm = Lm if Lm >= arm else (arm if arm > Lm else math.nan)  # L
             if i == 0 or rolling:  # the object's row: 3 (both, rolling), else 3 + i
                 p0 += M_xz * t
@@ -389,14 +398,14 @@ def _kernel(buf, gbase, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out,
                 p2 += E_Mz * t
                 pp += M_zz * t * t
                 gp += t * Wf_z
-                bp += tb * tb * m22
+                bp += tbtb * m22
             else:
                 q0 += M_xz * t
                 q1 += M_yz * t
                 q2 += E_Mz * t
                 qq += M_zz * t * t
                 gq += t * Wf_z
-                bq += tb * tb * m22
+                bq += tbtb * m22
         if rolling:
             dec = _verdict4(rho, h00, h10, h11, h20, h21, h22, p0, p1, p2, pp, b0, b1, b2, bp)
         else:
@@ -590,7 +599,7 @@ def _run(kernel, grasp, debug: bool = False):
     size = count if debug else 1
     H, B, G = np.zeros((size, n, n)), np.zeros((size, n)), np.zeros((size, 2, n))
     kernel(*packed, np.array(shape, np.int64), objs, marg, n, EQUILIBRIUM_TOL, ROUNDING * _EPS, debug, out, H, B, G,
-           np.zeros(len(shape), np.int64), np.zeros((2, 11)), np.zeros(2, np.int64))
+           np.zeros(len(shape), np.int64), np.zeros((2, 14)), np.zeros(2, np.int64))
     return out, H, B, G
 
 
