@@ -415,13 +415,15 @@ def _kernel(buf, gbase, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out,
         k1, k2 = abs(buf[oc]), abs(buf[oc + _CONTACT])
         s3 = FL * (k1 + k2) if rolling else FL * k1
         s4 = FL * k2
-        in_eq = abs(g0) <= tol * F and abs(g1) <= tol * F and abs(g2) <= tol * FL and abs(gp) <= tol * s3
+        in_eq = (abs(g0) <= tol * F) & (abs(g1) <= tol * F) & (abs(g2) <= tol * FL) & (abs(gp) <= tol * s3)
         if not rolling:
-            in_eq = in_eq and abs(gq) <= tol * s4
-        sliding = 1
-        for r in range(marg[0], marg[0] + marg[1]):
-            if not buf[of + r] > 0:
+            in_eq = in_eq & (abs(gq) <= tol * s4)
+        sliding = 1  # (no short-circuit above: no branches)
+        m = _u(of + marg[0])
+        for _ in range(marg[1]):
+            if not buf[m] > 0:
                 sliding = 0
+            m += _u(1)
         out[g, 0] = 1 if in_eq else 0
         out[g, 1] = sliding
         out[g, 2] = dec
