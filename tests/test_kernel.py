@@ -372,3 +372,39 @@ def test_compiled_kernel_equals_numpy_with_the_contact_varying_fastest_and_block
     g4 = paper.example_grasp(5, np.linspace(1.0, 100.0, 45)[None, :], phi=np.linspace(0.3, 1.5, 7)[:, None])
     _assert_assembly_bit_for_bit(g4, compiled)
     np.testing.assert_array_equal(kernel._verdicts_by_kernel(g4, compiled), numpy_verdicts(g4))
+
+
+def _negative_diagonal_cases(n: int, seed: int = 5):
+    """H (n, n, m) and H_bound: positive definite matrices but for one diagonal entry made negative, each
+    position in turn (scaled by its own size, that entry of S is -1 however small it was)."""
+    rng = np.random.default_rng(seed)
+    Hs = []
+    for r in range(n):
+        for value in (-1.0, -1e-9):
+            B = rng.normal(size=(n, n))
+            A = B @ B.T + n * np.eye(n)
+            A[r, r] = value * A[r, r]
+            scale = np.exp(rng.uniform(-8.0, 8.0, n))
+            Hs.append(A * np.sqrt(scale)[:, None] * np.sqrt(scale)[None, :])
+    H = np.stack(Hs, axis=-1)
+    bound = np.abs(np.stack([H[r, r] for r in range(n)])) * rng.uniform(1.0, 50.0, (n, H.shape[-1]))
+    return H, bound
+
+
+@pytest.mark.parametrize("n", [4, 5])
+def test_decision_where_a_diagonal_entry_of_S_plus_2_tau_I_is_not_positive_is_numpys_not_positive(n):
+    """The kernel skips the second L D L^T where a diagonal entry of S + 2 tau I is <= 0: the
+    verdicts are still numpy's (both factorizations), NOT_POSITIVE, plain and compiled."""
+    H, Hb = _negative_diagonal_cases(n)
+    d, tau = stability._scales(H, Hb)
+    diag = np.stack([H[r, r] * (d[r] * d[r]) for r in range(n)])
+    assert np.all(np.any(diag + 2.0 * tau <= 0, axis=0))  # the skip is taken for every matrix
+    expected = _numpy_decision(H, Hb)
+    assert set(expected.tolist()) == {stability.NOT_POSITIVE}
+    np.testing.assert_array_equal(_decide_block(kernel._decide_k, H, Hb), expected)
+    if HAS_NUMBA:
+        import numba
+
+        kernel._compiled()  # registers the kernel's scalar helpers with numba
+        np.testing.assert_array_equal(_decide_block(numba.njit(error_model="numpy")(kernel._decide_k), H, Hb),
+                                      expected)

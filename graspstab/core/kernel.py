@@ -2,7 +2,7 @@
 
 The numpy route assembles H, G and the bound on abs(H) chunk by chunk, some
 150 elementwise operations over the batch, then factors the scaled H.  Here
-one compiled loop does, block by block of 32 grasps, what
+one compiled loop does, grasp by grasp, what
 :func:`graspstab.core.assembly.assemble` does after its finger sums (step 2
 and 3 of eq 24: E_coi on both sides, G of eq 37, its scale, H_bound), and what
 :func:`graspstab.core.stability.decide` does with them (D^-1/2 H D^-1/2, the
@@ -11,14 +11,19 @@ but the verdicts.  The finger sums (step 1, ``_object_sums``) stay in numpy,
 and so does their [M_ij]_zz at the contact point: they vary over the fingers'
 own parameters only, a small part of a sweep; a contact's own terms (o, its
 divisions by kappa_co) are made once for the grasps in a row that share it.
-The scratch of a block holds its grasps side by side (the last index), so
-that the scaling and the factorizations run as vectorised loops over the
-block: every pivot of every grasp, as numpy factors, but stopped once every
-grasp of the block has had a bad pivot (their verdicts made).  Stopping each
-grasp at its own first bad pivot gives the same verdicts, and was slower:
-the loop no longer vectorises, and the pivot that fails is mostly the 4th or
-the 5th.  Numba's reference counts make a helper that takes arrays cost more
-than its work when called once a grasp: the helpers are called once a block.
+A grasp's H (its lower triangle), H_bound and G are plain local variables,
+not arrays, and so are its scaled S and the L D L^T of each shift
+(``_verdict5``, ``_verdict4``: 5 coordinates when the objects slide,
+4 when they roll), which stops at the first pivot that is not > 0 (the
+verdict is made there).  The second factorization, of S + 2 tau I, runs
+only where the first fails, and not where a diagonal entry of S + 2 tau I
+is already <= 0 (a pivot of it would be: L D L^T subtracts l_ik^2 d_k >= 0
+from a diagonal entry).  The offsets into the packed inputs are unsigned
+integers, so that numba checks no negative index on each read.  (A first
+version held 32 grasps side by side in scratch arrays and factored them as
+vectorised loops over the block, every pivot, as numpy does: 1.9-2.3 times as
+slow.  Inlining the decision into the loop at numba's level, rather than
+calling it, saves a further ~9% of the loop but doubles the compile time.)
 
 **The same numbers.**  The kernel repeats the numpy route's arithmetic
 operation by operation, in the same order (IEEE arithmetic, no fused
@@ -28,18 +33,19 @@ boundary it decides nothing: those grasps are handed back to the numpy route
 (:func:`graspstab.core.stability.decide` on their own H, with the eigenvalues
 deciding), so the verdicts are the numpy route's everywhere.
 
-**When it runs** (:func:`route`).  Compiling the kernel costs seconds (9.6 s
-cold on a 2-core machine at load 2.0, numba's import included; 17.8 s at
-load 2.8), once per process (numba is imported then, not with graspstab: it
-is slow to import, and an optional extra, ``graspstab[fast]``), and the
-kernel saves about half a microsecond per grasp (0.58 against 1.16 us on the
-paper's case 2 at load 2.0, is_stable on either route).  Like a JIT, the numpy route runs until the grasps verdicted
-in this process (in batches of at least :data:`MIN_BATCH`) reach
-:data:`BREAK_EVEN`, the count whose numpy time saved equals the compile time
-(benchmarks/bench_paths.py, row 1, measures both); then the kernel is
-compiled and serves every batch of at least :data:`MIN_BATCH` grasps.  A
-single grasp, and the command line's small inputs, never compile it.  ``GRASPSTAB_KERNEL=numpy``
-or ``=numba`` in the environment forces a route (``auto``, the default, is
+**When it runs** (:func:`route`).  Compiling the kernel costs seconds (8.8 s
+cold on a 2-core machine at load 1.6-2.0, numba's import included), once per
+process (numba is imported then, not with graspstab: it is slow to import,
+and an optional extra, ``graspstab[fast]``), and the kernel saves most of a
+microsecond per grasp (0.21 against 1.06 us on the paper's case 2 at that
+load, is_stable on either route).  Like a JIT, the numpy route runs until
+the grasps verdicted in this process (in batches of at least
+:data:`MIN_BATCH`) reach :data:`BREAK_EVEN`, the count whose numpy time
+saved equals the compile time (benchmarks/bench_paths.py, row 1, measures
+both); then the kernel is compiled and serves every batch of at least
+:data:`MIN_BATCH` grasps.  A single grasp, and the command line's small
+inputs, never compile it.  ``GRASPSTAB_KERNEL=numpy`` or ``=numba`` in the
+environment forces a route (``auto``, the default, is
 the rule above).
 """
 
@@ -60,10 +66,10 @@ from .stability import _EPS, EQUILIBRIUM_TOL, NOT_POSITIVE, POSITIVE, ROUNDING, 
 #: The environment variable that forces a route: ``numpy``, ``numba`` or ``auto`` (the default).
 ENVIRONMENT = "GRASPSTAB_KERNEL"
 #: Grasps whose numpy time saved by the kernel equals its compile time (numba's import included), measured
-#: on the paper's case 2 grid by benchmarks/bench_paths.py row 1 (2 cores at load 2.0: compile 9.59 s cold,
-#: 1.155 against 0.579 us per grasp: 1.66e7; at load 2.8, 17.8 s and 1.80 against 0.70 us: 1.62e7): past it,
-#: the kernel has paid for itself.
-BREAK_EVEN = 16_600_000
+#: on the paper's case 2 grid by benchmarks/bench_paths.py row 1 (2 cores at load 1.6-2.0: compile 8.80 s cold,
+#: 1.059 against 0.209 us per grasp: 1.04e7; the block kernel before it, 1.66e7): past it, the kernel has paid
+#: for itself.
+BREAK_EVEN = 10_400_000
 #: The smallest batch the kernel serves in ``auto`` (below it the call's overheads are the time).
 MIN_BATCH = 1024
 #: What the kernel returns for a grasp within 2 tau of the boundary: decided by the numpy route.
