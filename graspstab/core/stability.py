@@ -558,6 +558,8 @@ def _verdicts(grasp: Grasp, eigen: bool = False) -> _Verdict:
     count = math.prod(grasp.batch_shape)
     if not eigen and _unchecked(kernel.route)(count) == "numba":
         out = kernel._verdicts_by_kernel(grasp)
+    elif grasp.batch_shape == ():  # one grasp: one assembly, no chunks
+        out = _verdict(_unchecked(assemble)(grasp, gradient=True, bound=True, symmetric=False), eigen)
     else:
         out = _unchecked(chunked)(grasp, lambda a: np.moveaxis(_verdict(a, eigen), 0, -1), (3,), dtype=np.int8,
                                   bound=True, symmetric=False)
