@@ -208,7 +208,7 @@ def test_forces_from_the_fast_forms_by_products_are_the_reference_forces(random_
         reference = System(g).forces(q, qd)
         fast = System(g)
         fast.accelerations_fast(q + qd)
-        solved = fast.solved_at(q + qd)  # the same state: no second evaluation
+        solved = fast.solved_at(q + qd)  # the same state: its betas reused, no Newton steps
         assert fast.last_solved[0] == q + qd
         found = fast.forces(q, qd, solved=solved)
         for key in ("finger_normal", "finger_tangential", "object_normal", "object_tangential", "qdd"):

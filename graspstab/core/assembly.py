@@ -66,7 +66,9 @@ one per entry, so that a single grasp runs the same code on Python floats
 twenty times one on a float), with the same IEEE results: ``_div`` keeps
 numpy's inf and NaN where a float division by zero would raise, and
 ``_maximum`` numpy's NaN and ties (tests/test_one_grasp.py holds one grasp
-to the same grasp in a batch, bit for bit).
+to a batch of copies of it, bit for bit).  The verdict of one grasp
+(:func:`graspstab.core.stability.decide`) takes the same steps on nested
+lists.
 """
 
 from __future__ import annotations
@@ -247,7 +249,7 @@ def _each(fn, terms):
     return fn(terms)
 
 
-def condition_20(finger) -> np.ndarray:
+def condition_20(finger) -> float | np.ndarray:
     """``k_yij - kappa~_ij f_xij`` of a finger: condition (20) asks that it be positive.
 
     The one computation of condition (20) that the verdict uses (the sliding
@@ -262,8 +264,10 @@ def condition_20(finger) -> np.ndarray:
 
     Returns
     -------
-    numpy.ndarray
-        The margin, N/m, of the finger's batch shape (``kappa~`` of eq 2 is 0 when one surface is flat).
+    float or numpy.ndarray
+        The margin, N/m, of the finger's batch shape: a float when the
+        finger's numbers are single values (``kappa~`` of eq 2 is 0 when
+        one surface is flat).
     """
     kc, kf = _scalar(finger.curvature), _scalar(finger.finger_curvature)
     return _margin_20(_parts(finger.stiffness)[1], kc, kf, _parts(finger.force)[0])

@@ -18,12 +18,14 @@ not arrays, and so are its scaled S and the L D L^T of each shift
 verdict is made there).  The second factorization, of S + 2 tau I, runs
 only where the first fails, and not where a diagonal entry of S + 2 tau I
 is already <= 0 (a pivot of it would be: L D L^T subtracts l_ik^2 d_k >= 0
-from a diagonal entry).  The offsets into the packed inputs are unsigned
-integers, so that numba checks no negative index on each read.  (A first
+from a diagonal entry).  The offsets into the finger sums, the moments and
+the margins are unsigned integers, so that numba checks no negative index
+on those reads (the contact's few reads keep signed offsets).  (A first
 version held 32 grasps side by side in scratch arrays and factored them as
 vectorised loops over the block, every pivot, as numpy does: 1.9-2.3 times as
 slow.  Inlining the decision into the loop at numba's level, rather than
-calling it, saves a further ~9% of the loop but doubles the compile time.)
+calling it, saved a further ~9% of the loop but doubled the compile time
+when it was tried; it was not kept.)
 
 **The same numbers.**  The kernel repeats the numpy route's arithmetic
 operation by operation, in the same order (IEEE arithmetic, no fused

@@ -130,7 +130,7 @@ def scaled_hessian(H: np.ndarray, H_bound: np.ndarray | None = None):
         return H * d[:, None] * d[None, :], tau
 
 
-def _positive_by_ldl(L: list, shift) -> np.ndarray:
+def _positive_by_ldl(L: list, shift) -> np.ndarray | bool:
     """Whether S - shift I is positive definite, S given by its lower triangle L[i][j] (j <= i), batched.
 
     From the pivots of its L D L^T factorisation without pivoting: in exact

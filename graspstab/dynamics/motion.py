@@ -401,7 +401,7 @@ def simulate(grasp: Grasp, nudge, t_end: float, *, velocity=None, samples: int |
 
     assumptions = _assumptions(system, friction_coefficient)
 
-    def values(y):  # the forces at the state the last right-hand side saw cost no second evaluation
+    def values(y):  # at the state the last right-hand side saw: its sliding betas reused, no Newton steps
         state = y.tolist()
         forces = system.forces(state[:n], state[n:], solved=system.solved_at(state))
         return _margin_values(system, forces, scale, friction_coefficient)
