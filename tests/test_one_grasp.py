@@ -1,7 +1,9 @@
 """One grasp goes through the engine on Python floats: the same numbers, to the bit, as in a batch.
 
-For a single grasp the engine (graspstab.core.assembly) works on floats instead of 0-d arrays, and
-the verdict (graspstab.core.stability.decide) on nested lists; a division by zero still gives
+For a single grasp the engine (graspstab.core.assembly) works on floats instead of 0-d arrays;
+the verdict takes them as lists (assembly._assemble_one) to the kernel's scalar decision run as plain
+Python (kernel._verdict5, _verdict4; within 2 tau of the boundary the eigenvalues decide), and
+stability.decide of one H works on nested lists; a division by zero still gives
 numpy's inf or NaN (assembly._div), np.maximum keeps its NaN and ties (assembly._maximum), and the
 L D L^T of one grasp stops at its first bad pivot.  Each test puts the grasp into a batch of three
 copies, which the engine computes on arrays, and compares the bytes.
@@ -127,3 +129,45 @@ def test_the_float_helpers_give_numpys_numbers():
         x = np.array([1.0, -0.0, nan])
         assert _bytes(assembly._maximum(x, 0.0)) == _bytes(np.maximum(x, 0.0))
     assert assembly._any(nan) and not assembly._any(0.0) and assembly._any(np.array([0.0, 2.0]))
+
+
+@pytest.mark.parametrize(("name", "g"), GRASPS, ids=[n for n, _ in GRASPS])
+def test_the_float_assembly_of_one_grasp_holds_the_batchs_numbers(name, g):
+    """_assemble_one (the verdict's lists of floats) against the batch's arrays, bit for bit."""
+    with np.errstate(all="ignore"):
+        many = assembly.assemble(_batched(g), gradient=True, bound=True, symmetric=False)
+    lower, H_bound, G, scale, margins = assembly._assemble_one(g)
+    rows, cols = np.tril_indices(g.n_coordinates)
+    assert _bytes(np.array(lower)) == _bytes(many.H[rows, cols, 0]), f"{name}: H"
+    for mine, theirs, field in ((H_bound, many.H_bound, "H_bound"), (G, many.G, "G"), (scale, many.G_scale, "G_scale")):
+        assert _bytes(np.array(mine, dtype=float)) == _bytes(theirs[:, 0]), f"{name}: {field}"
+    assert _bytes(np.array(margins, dtype=float)) == _bytes(np.array([m[0] for m in many.sliding_margin])), name
+
+
+def _at_the_boundary(case: int) -> Grasp:
+    """The paper's case at its critical kappa_co to the last bit (bisection on the sign of lambda_min of S)."""
+    def stable(k):
+        return bool(stability.smallest_scaled_eigenvalue(paper.example_grasp(case, k))[0] > 0)
+
+    lo, hi = 1.0, 500.0
+    first = stable(lo)
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if stable(mid) == first else (lo, mid)
+    return paper.example_grasp(case, lo)
+
+
+@pytest.mark.parametrize("case", [1, 2, 3, 4, 5])
+def test_one_grasp_within_2_tau_of_the_boundary_is_decided_as_in_a_batch(case):
+    """The scalar decision hands such a grasp to the eigenvalues (the kernel's _BAND), as decide does."""
+    from graspstab.core import kernel
+
+    g = _at_the_boundary(case)
+    lower, H_bound, *_ = assembly._assemble_one(g)
+    scalar = kernel._verdict5 if g.n_coordinates == 5 else kernel._verdict4
+    assert scalar(stability.ROUNDING * stability._EPS, *lower, *H_bound) == kernel._BAND  # the band is reached
+    one, many = stability._verdicts(g), stability._verdicts(_batched(g))
+    for field in ("in_equilibrium", "sliding_ok", "decision"):
+        assert (getattr(one, field) == getattr(many, field)).all(), f"case {case}: {field}"
+    a = assembly.assemble(g, gradient=False, bound=True, symmetric=False)
+    assert one.decision == stability.decide(a.H, a.H_bound)

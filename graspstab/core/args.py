@@ -187,6 +187,7 @@ def checked(func):
     keyword_only = {p.name for p in params if p.kind is p.KEYWORD_ONLY}
     required = [(index.get(p.name, len(params)), p.name) for p in params if p.default is p.empty]
     slot = {name: index.get(name) for name in checks}
+    needed = max((i for i, _ in required), default=-1) + 1  # the positional arguments a call without keywords needs
 
     def check(name, value):
         """``value`` checked for argument ``name``; the grasp it stands for, or value itself."""
@@ -203,6 +204,8 @@ def checked(func):
     def is_simple(args, kwargs) -> bool:
         if not simple or len(args) > len(positional):
             return False
+        if not kwargs:  # every required argument given by position
+            return len(args) >= needed
         for key in kwargs:
             if key not in keyword_only and index.get(key, len(args)) < len(args) or \
                     key not in keyword_only and key not in index:

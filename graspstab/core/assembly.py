@@ -73,6 +73,7 @@ lists.
 
 from __future__ import annotations
 
+import contextlib
 from typing import NamedTuple
 
 import numpy as np
@@ -142,11 +143,12 @@ def _any(x) -> bool:
 
 
 def _div(a, b):
-    """a / b, with numpy's result (inf or NaN, under the caller's errstate) where b is a float 0."""
+    """a / b, with numpy's result (inf or NaN, without a warning, as every caller asks) where b is a float 0."""
     try:
         return a / b
     except ZeroDivisionError:
-        return float(np.divide(a, b))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return float(np.divide(a, b))
 
 
 def _affine(c0, cu, cv, u, v, skip_v: bool):
@@ -323,14 +325,21 @@ def _object_sums(grasp: Grasp, i: int, bound: bool) -> _Sums | None:
     Wf_x = Wf_y = Wf_z0 = Wf_zu = Wf_zv = f_x_co = 0.0
     B_xx = B_yy = B_yz0 = B_yzu = B_yzv = B_zz0 = B_zzu = B_zzv = B_zzuu = B_zzuv = B_zzvv = B_f = 0.0
     arm, F, margins, moments = 0.0, 0.0, [], []
+    one = grasp.batch_shape == ()  # a single grasp (every number a float): the norms at the end, in one call
+    norms = ([], []) if one else None  # the (x, y) of each finger's force and arm, for np.hypot
     for f in obj.fingers:
-        (nfx, nfy), (px, py) = _parts(f.normal), _parts(f.position)
+        if one:
+            (nfx, nfy), (px, py), (kx, ky), (fx, fy) = (f.normal.tolist(), f.position.tolist(),
+                                                        f.stiffness.tolist(), f.force.tolist())
+            kc, kf = f.curvature.item(), f.finger_curvature.item()
+        else:
+            (nfx, nfy), (px, py) = _parts(f.normal), _parts(f.position)
+            (kx, ky), (fx, fy) = _parts(f.stiffness), _parts(f.force)
+            kc, kf = _scalar(f.curvature), _scalar(f.finger_curvature)
         qx, qy = px - cx, py - cy
         nx, ny = gamma * (ncx * nfx + ncy * nfy), gamma * (ncx * nfy - ncy * nfx)  # n in Sigma_coi (eq 12)
         a0, au, av = qx * nfy - qy * nfx, -nfy, nfx  # c x n, the arm of w_x (Affine: at o = 0, d o_x, d o_y)
         b0, bu, bv = qx * nfx + qy * nfy, -nfx, -nfy  # c . n, the arm of w_t
-        (kx, ky), (fx, fy) = _parts(f.stiffness), _parts(f.force)
-        kc, kf = _scalar(f.curvature), _scalar(f.finger_curvature)
         ksum = kc + kf
         if f.friction:  # rolling, eqs (22)-(23): K_ij = diag(k_x, k_y)
             K, cross_t, e3 = ky, 0.0, _div(fx, ksum)
@@ -380,8 +389,17 @@ def _object_sums(grasp: Grasp, i: int, bound: bool) -> _Sums | None:
             B_zzuv = B_zzuv + 2.0 * (akx * au_ * av_ + aK * bu_ * bv_)
             B_zzvv = B_zzvv + (akx * av_ * av_ + aK * bv_ * bv_)
             B_f = B_f + abs(fco)
-        F = F + np.hypot(fx, fy)
-        arm = _maximum(arm, float(np.hypot(qx, qy)) if isinstance(qx, float) else np.hypot(qx, qy))
+        if one:
+            norms[0].extend((fx, qx))
+            norms[1].extend((fy, qy))
+        else:
+            F = F + np.hypot(fx, fy)
+            arm = _maximum(arm, np.hypot(qx, qy))
+    if one:  # F and arm as above, from the norms of one np.hypot call (force, arm, force, arm, ...)
+        values = np.hypot(*norms).tolist()
+        for k in range(0, len(values), 2):
+            F = F + values[k]
+            arm = _maximum(arm, values[k + 1])
     S = FingerTerms(M_xx, M_xy, M_yy, Affine(M_xz0, M_xzu, M_xzv), Affine(M_yz0, M_yzu, M_yzv), Wf_x, Wf_y,
                     Affine(Wf_z0, Wf_zu, Wf_zv), f_x_co)
     A = BoundTerms(B_xx, B_yy, Affine(B_yz0, B_yzu, B_yzv), (B_zz0, B_zzu, B_zzv, B_zzuu, B_zzuv, B_zzvv),
@@ -430,13 +448,22 @@ def _add_object(H: dict, G, M: dict, at_contact: dict, Wf, gamma, kappa_co, inde
             G[k] = G[k] + value if k in G else value
 
 
-def _combine(grasp: Grasp, sums: list, gradient: bool, bound: bool, symmetric: bool = True) -> Assembly:
-    """Step 3 of eq (24): H (and G, H_bound) of a small batch from its objects' sums (broadcast to its shape)."""
+_AS_IS = contextlib.nullcontext()
+#: The (row, col) of an n x n lower triangle, row by row (n = 5 or 4).
+_LOWER = {n: tuple((r, c) for r in range(n) for c in range(r + 1)) for n in (4, 5)}
+
+
+def _combine(grasp: Grasp, sums: list, gradient: bool, bound: bool, symmetric: bool = True, floats: bool = False):
+    """Step 3 of eq (24): H (and G, H_bound) of a small batch from its objects' sums (broadcast to its shape).
+
+    An :class:`Assembly`; with ``floats`` (one grasp, G and the bound asked for) the same numbers as
+    Python floats instead (:func:`_assemble_one`)."""
     n = grasp.n_coordinates
     shape = grasp.batch_shape
     H, G, Hb = {}, ({} if gradient else None), ({} if bound else None)
     F, L, margins = 0.0, 0.0, []
-    with np.errstate(divide="ignore", invalid="ignore"):  # D = 0 (the edge of condition 20) gives inf/nan
+    # D = 0 (the edge of condition 20) gives inf/nan; on floats, through _div (no errstate needed)
+    with _AS_IS if floats else np.errstate(divide="ignore", invalid="ignore"):
         for i, (obj, sm) in enumerate(zip(grasp.objects, sums, strict=True)):
             if sm is None:
                 continue
@@ -478,9 +505,16 @@ def _combine(grasp: Grasp, sums: list, gradient: bool, bound: bool, symmetric: b
             if gradient:  # the longest arm |c_cij| + |c_coi| <= |q| + 2 / |kappa_coi|
                 F = F + sm.F
                 L = _maximum(L, sm.arm + _div(2.0, abs(kappa_co)))
-            margins += [np.asarray(d) if shape == () else np.broadcast_to(d, shape) for d in sm.margins]
+            margins += sm.margins if floats else [
+                np.asarray(d) if shape == () else np.broadcast_to(d, shape) for d in sm.margins]
     for key in ((0, 0), (1, 0), (1, 1), (2, 0), (2, 1), (2, 2)):  # a grasp without fingers: H = 0
         H.setdefault(key, 0.0)
+    if floats:  # the arrays' numbers below, as floats (x * 1.0 is x)
+        k1, k2 = (abs(_scalar(o.contact.curvature)) for o in grasp.objects)
+        FL = F * L * 1.0
+        scale = [F * 1.0, F * 1.0, FL, FL * (k1 + k2) if grasp.object_friction else FL * k1]
+        return ([H.get(key, 0.0) for key in _LOWER[n]], [Hb.get(k, 0.0) for k in range(n)],
+                [G.get(k, 0.0) for k in range(n)], scale if grasp.object_friction else scale + [FL * k2], margins)
     out = _filled(H, n, shape, symmetric)
     bound_diag = None
     if bound:
@@ -534,6 +568,17 @@ def assemble(grasp: Grasp, gradient: bool = True, bound: bool = False, symmetric
     with np.errstate(divide="ignore", invalid="ignore"):
         sums = [_object_sums(grasp, i, bound) for i in (0, 1)]
     return _combine(grasp, sums, gradient, bound, symmetric)
+
+
+def _assemble_one(grasp: Grasp) -> tuple:
+    """``assemble(grasp, gradient=True, bound=True, symmetric=False)`` of a single grasp, as Python floats.
+
+    The same numbers, without the arrays: ``(H, H_bound, G, G_scale, margins)``, lists of
+    floats, H's the lower triangle row by row (the one-grasp verdict,
+    :func:`graspstab.core.stability._verdict_one`, reads them).
+    """
+    # (no errstate: on floats the divisions by zero are _div's, which keeps numpy's quiet inf and NaN)
+    return _combine(grasp, [_object_sums(grasp, i, True) for i in (0, 1)], True, True, False, floats=True)
 
 
 def _finger_shape(grasp: Grasp) -> tuple:

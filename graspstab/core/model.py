@@ -45,6 +45,7 @@ For example:
 
 from __future__ import annotations
 
+import math
 import numbers
 from dataclasses import dataclass, field, fields, replace
 from typing import NamedTuple
@@ -536,6 +537,52 @@ def _stacked_fingers(objects) -> _Stacked | None:
     return _Stacked(*numbers, np.array([not f.friction for f in fingers]))
 
 
+def _single_ok(g: Grasp) -> bool:
+    """Whether :func:`_validate` would pass ``g``, decided fast on Python floats, for a single grasp.
+
+    Every rule of ``_validate``, on the floats of a grasp whose numbers are single values and
+    whose records are of the model's own types, without inertia: stricter, never looser.
+    Anything else (a batch, a subclass, an inertia, a number near a limit where the fast
+    norm could round otherwise) makes it say False, and the full checks then name the
+    problem or pass the grasp.  A comparison with NaN is False, so a NaN fails every range;
+    an infinity fails them too.
+    """
+    objects = g.objects
+    if len(objects) != 2:
+        return False
+    for obj in objects:
+        if type(obj) is not GraspedObject or type(obj.contact) is not Contact or obj.inertia is not None or \
+                len(obj.fingers) > MAX_FINGERS:
+            return False
+        c = obj.contact
+        if c.position.shape != (2,) or c.normal.shape != (2,) or c.curvature.shape != ():
+            return False
+        (px, py), (nx, ny), k = c.position.tolist(), c.normal.tolist(), c.curvature.item()
+        # the unit normal to half its tolerance: math.hypot and np.hypot differ by an ulp at most
+        if not (abs(px) <= MAX_LENGTH and abs(py) <= MAX_LENGTH and abs(math.hypot(nx, ny) - 1.0) <= 0.5 *
+                UNIT_NORMAL_TOL and MIN_CONTACT_CURVATURE <= abs(k) <= MAX_CURVATURE):
+            return False
+        for f in obj.fingers:
+            if type(f) is not Finger or len(f.name) > MAX_NAME or f.curvature.shape != () or \
+                    f.finger_curvature.shape != () or f.position.shape != (2,) or f.normal.shape != (2,) or \
+                    f.stiffness.shape != (2,) or f.force.shape != (2,):
+                return False
+            (px, py), (nx, ny) = f.position.tolist(), f.normal.tolist()
+            (kx, ky), (fx, fy) = f.stiffness.tolist(), f.force.tolist()
+            kc, kf = f.curvature.item(), f.finger_curvature.item()
+            lo, hi = STIFFNESS_RANGE
+            if not (abs(px) <= MAX_LENGTH and abs(py) <= MAX_LENGTH and
+                    abs(math.hypot(nx, ny) - 1.0) <= 0.5 * UNIT_NORMAL_TOL and
+                    abs(kc) <= MAX_CURVATURE and abs(kf) <= MAX_CURVATURE and
+                    lo <= kx <= hi and lo <= ky <= hi and 0.0 < kx and 0.0 < ky and
+                    0.0 <= fx <= MAX_FORCE and abs(fy) <= MAX_FORCE and
+                    kc + kf >= MIN_CURVATURE_SUM and (kc != 0.0 or kf != 0.0)):
+                return False
+            if not f.friction and not abs(fy) <= 0.5 * TANGENTIAL_FORCE_TOL * math.hypot(fx, fy):
+                return False
+    return objects[0].contact.curvature.item() + objects[1].contact.curvature.item() > 0.0
+
+
 def _validate(g: Grasp) -> tuple[int, ...]:
     """Check what the model needs of a grasp; return its batch shape.
 
@@ -551,7 +598,15 @@ def _validate(g: Grasp) -> tuple[int, ...]:
     :data:`MAX_CURVATURE`, :data:`MIN_CONTACT_CURVATURE`, :data:`MIN_CURVATURE_SUM`,
     :data:`STIFFNESS_RANGE`, :data:`MAX_FORCE`, :data:`MASS_RANGE`, :data:`MOMENT_RANGE`), and an
     object holds at most :data:`MAX_FINGERS` fingers, each named in at most :data:`MAX_NAME` characters.
+    A single grasp that :func:`_single_ok` passes (the same rules, on floats) is not checked again.
     """
+    if _single_ok(g):
+        return ()
+    return _validate_fully(g)
+
+
+def _validate_fully(g: Grasp) -> tuple[int, ...]:
+    """:func:`_validate`'s checks, every one in numpy (the reference: they name the problem)."""
     if len(g.objects) != 2:
         raise GraspError("objects", f"must hold exactly two objects (got {len(g.objects)})")
     shapes = []

@@ -50,7 +50,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .args import as_grasp
-from .assembly import _leading, _unchecked, assemble, chunked, condition_20, hessian
+from .assembly import _assemble_one, _leading, _unchecked, assemble, chunked, condition_20, hessian
 from .model import Grasp
 from .text import VECTOR_NOISE, clean
 
@@ -550,15 +550,54 @@ def _verdict(a, eigen: bool = False) -> np.ndarray:
     return np.stack([in_eq, sliding_ok, decision]).astype(np.int8)
 
 
+#: The kernel's scalar decisions (graspstab.core.kernel._verdict5, _verdict4, run as plain Python), once imported.
+_SCALAR = {}
+
+
+def _verdict_one(grasp: Grasp) -> tuple:
+    """:func:`_verdict` of a single grasp, on Python floats: (in equilibrium, condition 20, decision): two bools
+    and an int.
+
+    Its assembly's numbers as floats (:func:`graspstab.core.assembly._assemble_one`), decided by the
+    kernel's own scalar steps (:func:`graspstab.core.kernel._verdict5` and ``_verdict4``, the
+    operations of :func:`decide` in its order, here as plain Python: no numba); within 2 tau of the
+    boundary, by the eigenvalues (:func:`decide_by_eigenvalues`), as :func:`decide` does.
+    """
+    if not _SCALAR:
+        _kernel_module()
+    lower, H_bound, G, scale, margins = _assemble_one(grasp)
+    n = len(H_bound)
+    decision = _SCALAR[n](ROUNDING * _EPS, *lower, *H_bound)
+    if decision == _SCALAR["band"]:  # within 2 tau of the boundary: the eigenvalues decide
+        Hn = np.zeros((n, n, 1))
+        Hn[np.tril_indices(n)] = np.array(lower)[:, None]
+        decision = decide_by_eigenvalues(Hn, np.array(H_bound)[:, None])[0]
+    in_eq = all(abs(g) <= EQUILIBRIUM_TOL * s for g, s in zip(G, scale, strict=True))
+    return in_eq, all(d > 0 for d in margins), int(decision)
+
+
+def _kernel_module():
+    """graspstab.core.kernel, with its scalar decisions and its route in _SCALAR (imported at the first verdict, not
+    with this module: it builds on this one; an import statement costs microseconds on every call)."""
+    if not _SCALAR:
+        from . import kernel
+
+        _SCALAR.update({5: kernel._verdict5, 4: kernel._verdict4, "band": kernel._BAND,
+                        "route": _unchecked(kernel.route), "kernel": kernel})
+    return _SCALAR["kernel"]
+
+
 def _verdicts(grasp: Grasp, eigen: bool = False) -> _Verdict:
     """The verdicts of a batch: by the compiled kernel where it pays (:func:`graspstab.core.kernel.route`),
     else by numpy, chunk by chunk (the reference; the kernel's verdicts are the same)."""
-    from . import kernel  # late: kernel builds on this module
-
+    kernel = _kernel_module()
     count = math.prod(grasp.batch_shape)
-    if not eigen and _unchecked(kernel.route)(count) == "numba":
+    if not eigen and _SCALAR["route"](count) == "numba":
         out = kernel._verdicts_by_kernel(grasp)
-    elif grasp.batch_shape == ():  # one grasp: one assembly, no chunks
+    elif grasp.batch_shape == () and not eigen:  # one grasp: one assembly, on floats, no chunks
+        in_eq, sliding_ok, decision = _verdict_one(grasp)
+        return _Verdict(np.array(in_eq), np.array(sliding_ok), np.array(decision, np.int8))
+    elif grasp.batch_shape == ():
         out = _verdict(_unchecked(assemble)(grasp, gradient=True, bound=True, symmetric=False), eigen)
     else:
         out = _unchecked(chunked)(grasp, lambda a: np.moveaxis(_verdict(a, eigen), 0, -1), (3,), dtype=np.int8,
@@ -663,7 +702,8 @@ class Analysis:
     @cached_property
     def stable(self) -> np.ndarray:
         """All three: in equilibrium, condition (20), positive definite, bool (...)."""
-        return self.in_equilibrium & self.sliding_ok & self.positive_definite
+        c = self._conditions  # (the three, without three more cached properties for one grasp)
+        return c.in_equilibrium & c.sliding_ok & (c.decision == POSITIVE)
 
     @cached_property
     def hessian(self) -> np.ndarray:
