@@ -66,9 +66,12 @@ one per entry, so that a single grasp runs the same code on Python floats
 twenty times one on a float), with the same IEEE results: ``_div`` keeps
 numpy's inf and NaN where a float division by zero would raise, and
 ``_maximum`` numpy's NaN and ties (tests/test_one_grasp.py holds one grasp
-to a batch of copies of it, bit for bit).  The verdict of one grasp
-(:func:`graspstab.core.stability.decide`) takes the same steps on nested
-lists.
+to a batch of copies of it, bit for bit).  The verdict of one grasp reads
+these floats as lists (``_assemble_one``: no arrays are made) and decides
+with the compiled kernel's own scalar steps, run as plain Python
+(``_verdict5`` and ``_verdict4`` of :mod:`graspstab.core.kernel`, in
+``graspstab.core.stability._verdict_one``); :func:`graspstab.core.stability.decide`
+of one H takes its steps on nested lists.
 """
 
 from __future__ import annotations
