@@ -506,7 +506,7 @@ _CURVATURE_WHY = f"a radius of curvature of at least {_g(1e9 / MAX_CURVATURE)} n
 
 
 class _Stacked(NamedTuple):
-    """The numbers of all the fingers of one grasp, stacked along a first axis (what the checks read)."""
+    """The numbers of all the fingers of a grasp (or a small batch), stacked along a first axis (what the checks read)."""
 
     position: np.ndarray
     normal: np.ndarray
@@ -517,11 +517,19 @@ class _Stacked(NamedTuple):
     frictionless: np.ndarray  # bool, per finger
 
 
+#: The most numbers per field that :func:`_stacked_fingers` stacks (a larger batch is checked finger by finger).
+_STACK_LIMIT = 1 << 16
+
+
 def _stacked_fingers(objects) -> _Stacked | None:
-    """All the fingers of a single grasp, stacked; None for a batch, a record of another type or few fingers.
+    """All the fingers of a grasp or a small batch, stacked along a first axis (each field raveled); None
+    for a record of another type, few fingers, a field that is not a vector of 2 where it should be, a
+    finger whose curvatures do not broadcast, or more than :data:`_STACK_LIMIT` numbers a field.
 
     Every rule of the checks is elementwise, so the stack passes them exactly when each finger does:
-    one pass over all the fingers instead of one per finger.
+    one pass over all the fingers instead of one per finger.  The rules that read two fields together
+    find them aligned: a finger's two curvatures broadcast to one shape, and ``frictionless`` one
+    bool per force vector.
     """
     try:
         fingers = [f for o in objects for f in o.fingers]
@@ -529,12 +537,30 @@ def _stacked_fingers(objects) -> _Stacked | None:
         return None
     if len(fingers) < 2 or not all(type(f) is Finger for f in fingers):
         return None
+    vectors = ("position", "normal", "stiffness", "force")
+    sizes = dict.fromkeys(vectors + ("curvature",), 0)  # the numbers of each field, counted before any copy
     for f in fingers:
-        if f.curvature.ndim or f.finger_curvature.ndim or any(
-                getattr(f, name).shape != (2,) for name in ("position", "normal", "stiffness", "force")):
+        if any(getattr(f, name).ndim == 0 or getattr(f, name).shape[-1] != 2 for name in vectors):
             return None
-    numbers = (np.array([getattr(f, name) for f in fingers]) for name in _Stacked._fields[:-1])
-    return _Stacked(*numbers, np.array([not f.friction for f in fingers]))
+        for name in vectors:
+            sizes[name] += getattr(f, name).size
+        try:
+            sizes["curvature"] += math.prod(np.broadcast_shapes(f.curvature.shape, f.finger_curvature.shape))
+        except ValueError:
+            return None
+    if max(sizes.values()) > _STACK_LIMIT:
+        return None
+    parts = {name: [] for name in _Stacked._fields}
+    for f in fingers:
+        for name in vectors:
+            parts[name].append(getattr(f, name).reshape(-1, 2))
+        kc, kf = f.curvature, f.finger_curvature
+        if kc.shape != kf.shape:
+            kc, kf = np.broadcast_arrays(kc, kf)
+        parts["curvature"].append(kc.reshape(-1))
+        parts["finger_curvature"].append(kf.reshape(-1))
+        parts["frictionless"].append(np.full(len(parts["force"][-1]), not f.friction))
+    return _Stacked(*(np.concatenate(parts[name]) for name in _Stacked._fields))
 
 
 def _single_ok(g: Grasp) -> bool:
@@ -705,13 +731,13 @@ def _validate_fully(g: Grasp) -> tuple[int, ...]:
                     "equilibrium")
 
     stacked = _stacked_fingers(g.objects)
-    if stacked is not None:  # one grasp: all its fingers' numbers checked together, each rule once for all
+    if stacked is not None:  # all the fingers' numbers checked together, each rule once for all
         known = len(shapes)
         try:
             check_finger(stacked, "fingers", stacked.frictionless)
         except GraspError:
             stacked = None  # one is wrong: the finger-by-finger checks below name it
-        del shapes[known:]  # the stacked arrays' shapes are not the batch's (a single grasp: ())
+        del shapes[known:]  # the stacked arrays' shapes are not the batch's: each finger's are added below
     for i, obj in enumerate(g.objects):
         if not isinstance(obj, GraspedObject):
             raise GraspError(f"objects[{i}]", f"must be a GraspedObject (got {describe(obj)})")
@@ -752,6 +778,9 @@ def _validate_fully(g: Grasp) -> tuple[int, ...]:
                 raise GraspError(f"{base}.name", f"at most {MAX_NAME} characters (got {len(f.name)})")
             if stacked is None:
                 check_finger(f, base, not f.friction)
+            else:  # its numbers were checked in the stack; its shapes make the batch's
+                shapes += [getattr(f, name).shape[:-1] for name in ("position", "normal", "stiffness", "force")]
+                shapes += [f.curvature.shape, f.finger_curvature.shape]
     total = g.objects[0].contact.curvature + g.objects[1].contact.curvature
     if (total <= 0).any():
         raise GraspError(

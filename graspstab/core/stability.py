@@ -267,6 +267,8 @@ def eigvalsh_finite(H: np.ndarray) -> np.ndarray:
         Their eigenvalues, ascending, ``(..., n)``, in H's units.
     """
     finite = np.all(np.isfinite(H), axis=(-1, -2))
+    if finite.all():  # the usual batch: no copies
+        return _eigvalsh(H)
     return np.where(finite[..., None], _eigvalsh(np.where(finite[..., None, None], H, 0.0)), np.nan)
 
 
@@ -725,12 +727,14 @@ class Analysis:
         def block(a):
             H = _leading(a.H)
             finite = np.all(np.isfinite(H), axis=(-1, -2))
-            H0 = np.where(finite[..., None, None], H, 0.0)
+            everywhere = finite.all()  # the usual chunk: no copies
+            H0 = H if everywhere else np.where(finite[..., None, None], H, 0.0)
             lam = _eigvalsh(H0)
             flag = _graded(lam) & finite
             if np.any(flag):
                 graded.append(H0[flag])
-            return np.concatenate([np.where(finite[..., None], lam, np.nan), flag[..., None]], axis=-1)
+            return np.concatenate([lam if everywhere else np.where(finite[..., None], lam, np.nan), flag[..., None]],
+                                  axis=-1)
 
         out = chunked(self.grasp, block, (n + 1,), gradient=False)
         lam, flag = out[..., :n], out[..., n] > 0

@@ -1,4 +1,8 @@
-"""The fast acceptance of a single grasp (model._single_ok) is never looser than the full checks.
+"""The model's fast checks answer as its full checks: a single grasp on floats, a small batch in one stack.
+
+The last test: a small batch's fingers are checked together (model._stacked_fingers, every rule once
+over all of them); a number past a limit at one grasp of one finger gets the error the
+finger-by-finger checks give.  The others:
 
 graspstab.core.model._validate passes a single grasp that ``_single_ok`` accepts without running its
 numpy checks (``_validate_fully``, the reference that names every problem).  Here each number of
@@ -98,3 +102,36 @@ def test_the_fast_check_leaves_the_rest_to_the_full_checks():
     tilted = _with(g, 0, None, dataclasses.replace(o.contact, normal=np.array(o.contact.normal) * off))
     assert not model._single_ok(tilted) and model._validate(tilted) == ()  # within the tolerance: valid
     assert not model._single_ok(Grasp._unchecked((g.objects[0],), g.object_friction, ()))
+
+
+def _messages(g: Grasp):
+    """What _validate_fully says of g: its batch shape, or the GraspError's words."""
+    try:
+        return model._validate_fully(g)
+    except GraspError as exc:
+        return str(exc)
+
+
+def test_a_small_batch_is_checked_in_one_stack_with_the_finger_by_finger_answer(monkeypatch):
+    """Each number of each finger of a batch moved past a limit at one grasp: the stacked check (the batch's
+    fingers in one pass) refuses it, and the error names what the finger-by-finger checks name."""
+    base = paper.example_grasp(2, 30.0, phi=np.linspace(0.3, 1.5, 7), f_x=np.linspace(1.0, 4.0, 7)[:, None])
+    assert model._stacked_fingers(base.objects) is not None  # the stack is the path taken
+    cases = [base]
+    for i, o in enumerate(base.objects):
+        for j, f in enumerate(o.fingers):
+            for field in ("position", "normal", "curvature", "finger_curvature", "stiffness", "force"):
+                value = np.array(getattr(f, field), dtype=float)
+                for probe in (math.nan, -1.0, 2e9, 0.0):
+                    new = value.copy()
+                    new.flat[new.size // 2] = probe
+                    cases.append(_with(base, i, j, dataclasses.replace(f, **{field: new})))
+            if f.friction:  # a tangential force on a finger made frictionless, in one grasp of the batch
+                force = np.array(np.broadcast_to(f.force, base.batch_shape + (2,)))
+                force[3, 2, 1] = 0.5
+                cases.append(_with(base, i, j, dataclasses.replace(f, force=force, friction=False)))
+    stacked = [_messages(g) for g in cases]
+    monkeypatch.setattr(model, "_stacked_fingers", lambda objects: None)
+    by_finger = [_messages(g) for g in cases]
+    assert stacked == by_finger
+    assert stacked[0] == base.batch_shape and sum(isinstance(m, str) for m in stacked) > 50
