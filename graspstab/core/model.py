@@ -506,7 +506,7 @@ _CURVATURE_WHY = f"a radius of curvature of at least {_g(1e9 / MAX_CURVATURE)} n
 
 
 class _Stacked(NamedTuple):
-    """The numbers of all the fingers of a grasp (or a small batch), stacked along a first axis (what the checks read)."""
+    """The numbers of all the fingers of a grasp (or a small batch), stacked (what the checks read)."""
 
     position: np.ndarray
     normal: np.ndarray
