@@ -454,6 +454,7 @@ def _add_object(H: dict, G, M: dict, at_contact: dict, Wf, gamma, kappa_co, inde
 _AS_IS = contextlib.nullcontext()
 #: The (row, col) of an n x n lower triangle, row by row (n = 5 or 4).
 _LOWER = {n: tuple((r, c) for r in range(n) for c in range(r + 1)) for n in (4, 5)}
+_ZEROS = (0.0,) * 15  # the default of each entry (map(dict.get, keys, _ZEROS))
 
 
 def _combine(grasp: Grasp, sums: list, gradient: bool, bound: bool, symmetric: bool = True, floats: bool = False):
@@ -477,7 +478,9 @@ def _combine(grasp: Grasp, sums: list, gradient: bool, bound: bool, symmetric: b
             skip_v = not _any(ncy)
             M_zz = M_zz_at_contact = 0.0
             for m in sm.moments:  # [M_ij]_zz, finger by finger
-                a, b = m.cross.at(u, v, skip_v), m.dot.at(u, v, skip_v)  # c x n, c . n
+                cr, dt = m.cross, m.dot  # c x n, c . n at o (Affine.at, written out: it is the hottest loop)
+                a = cr.at_contact + u * cr.d_ox if skip_v else cr.at_contact + u * cr.d_ox + v * cr.d_oy
+                b = dt.at_contact + u * dt.d_ox if skip_v else dt.at_contact + u * dt.d_ox + v * dt.d_oy
                 M_zz = M_zz + (a * (m.k_x * a + m.f_y) + b * (m.K * b + m.l_t) + m.e3)
                 a0, b0 = m.cross.at_contact, m.dot.at_contact  # the arms from the contact point
                 M_zz_at_contact = M_zz_at_contact + (a0 * (m.k_x * a0 + m.f_y) + b0 * (m.K * b0 + m.l_t) + m.e3)
@@ -516,8 +519,9 @@ def _combine(grasp: Grasp, sums: list, gradient: bool, bound: bool, symmetric: b
         k1, k2 = (abs(_scalar(o.contact.curvature)) for o in grasp.objects)
         FL = F * L * 1.0
         scale = [F * 1.0, F * 1.0, FL, FL * (k1 + k2) if grasp.object_friction else FL * k1]
-        return ([H.get(key, 0.0) for key in _LOWER[n]], [Hb.get(k, 0.0) for k in range(n)],
-                [G.get(k, 0.0) for k in range(n)], scale if grasp.object_friction else scale + [FL * k2], margins)
+        zeros = _ZEROS[:len(_LOWER[n])]
+        return (list(map(H.get, _LOWER[n], zeros)), list(map(Hb.get, range(n), zeros)),
+                list(map(G.get, range(n), zeros)), scale if grasp.object_friction else scale + [FL * k2], margins)
     out = _filled(H, n, shape, symmetric)
     bound_diag = None
     if bound:
