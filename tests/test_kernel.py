@@ -49,9 +49,10 @@ def compiled():
     return kernel._compiled()
 
 
-def _assert_assembly_bit_for_bit(grasp, fn):
-    """The kernel's H (lower triangle), H_bound, G and G's scale are the numpy assembly's, bit for bit."""
-    _, H, B, G = kernel._run(fn, grasp, debug=True)
+def _assert_assembly_bit_for_bit(grasp, fn, threads=None):
+    """The kernel's H (lower triangle), H_bound, G and G's scale are the numpy assembly's, bit for bit
+    (the grasps cut into blocks for ``threads`` threads, by default as many as _run takes)."""
+    _, H, B, G = kernel._run(fn, grasp, debug=True, threads=threads)
     n = grasp.n_coordinates
     a = assemble(grasp, bound=True, symmetric=False)
     np.testing.assert_array_equal(H, np.tril(np.moveaxis(a.H, (0, 1), (-2, -1)).reshape(-1, n, n)))
@@ -112,6 +113,14 @@ def _edge_of_condition_20(rolling: bool) -> Grasp:
 # -- the kernel's code as plain Python: always run --------------------------------------------------
 def test_python_kernel_assembles_the_numpy_H_G_and_bound_bit_for_bit_on_case_2():
     _assert_assembly_bit_for_bit(_grid(2, 5, 3), kernel._kernel)
+
+
+def test_python_kernel_in_threads_assembles_and_decides_as_numpy_wherever_the_blocks_are_cut():
+    g = _grid(2, 5, 3)  # 17 x 3 grasps: with 3 threads, 12 blocks, cut inside rows and empty ones
+    for threads in (2, 3, 20):
+        _assert_assembly_bit_for_bit(g, kernel._kernel, threads)
+        out = kernel._run(kernel._kernel, g, threads=threads)[0]
+        np.testing.assert_array_equal(out, kernel._run(kernel._kernel, g, threads=1)[0])
 
 
 def test_python_kernel_gives_the_numpy_verdicts_on_a_small_grid_of_each_case():
@@ -189,6 +198,69 @@ def test_compiled_kernel_takes_batches_of_every_shape_and_chunks_fingers_that_va
     big = paper.example_grasp(2, np.linspace(40.0, 60.0, 3)[:, None], phi=np.linspace(0.3, 1.5, 24000)[None, :])
     assert math.prod(_finger_shape(big)) * (64 + 12 * len(big.fingers)) > kernel._BUDGET
     np.testing.assert_array_equal(kernel._verdicts_by_kernel(big, compiled), numpy_verdicts(big))
+
+
+@needs_numba
+@pytest.mark.parametrize("threads", [1, 2, 3, 7])
+def test_compiled_kernel_numbers_and_verdicts_are_numpys_for_any_number_of_threads(threads, compiled):
+    """The blocks of grasps run in threads (cut anywhere in a row, the contact varying fastest or
+    slowest): H, H_bound, G bit for bit and the verdicts are numpy's, whatever the count."""
+    grids = [paper.example_grasp(2, np.linspace(1.0, 100.0, 45)[None, :], phi=np.linspace(0.3, 1.5, 7)[:, None]),
+             paper.example_grasp(5, np.linspace(1.0, 100.0, 45)[None, :], phi=np.linspace(0.3, 1.5, 7)[:, None]),
+             _grid(3), _batched(random_grasps(1, seed=4)[0], 5, 9)]
+    for g in grids:
+        _assert_assembly_bit_for_bit(g, compiled, threads)
+        out = kernel._run(compiled, g, threads=threads)[0].reshape(g.batch_shape + (3,))
+        raw = numpy_verdicts(g)
+        band = out[..., 2] == kernel._BAND
+        np.testing.assert_array_equal(out[~band], raw[~band])
+
+
+@needs_numba
+def test_numba_set_num_threads_sets_the_kernels_threads_and_its_verdicts_do_not_change(compiled):
+    import numba
+
+    count = 4 * kernel._PER_THREAD
+    g = paper.example_grasp(2, np.linspace(1.0, 100.0, 512)[:, None], phi=np.linspace(0.3, 1.5, 256)[None, :])
+    before = numba.get_num_threads()
+    results = {}
+    try:
+        for threads in sorted({1, min(2, numba.config.NUMBA_NUM_THREADS)}):
+            numba.set_num_threads(threads)
+            assert kernel._threads(count) == threads
+            results[threads] = kernel._verdicts_by_kernel(g, compiled)
+    finally:
+        numba.set_num_threads(before)
+    assert kernel._threads(kernel.MIN_BATCH) == 1  # a small batch: no thread started
+    reference = numpy_verdicts(g)
+    for out in results.values():
+        np.testing.assert_array_equal(out, reference)
+
+
+@needs_numba
+def test_is_stable_under_NUMBA_NUM_THREADS_1_and_2_gives_the_same_verdicts_as_the_numpy_route(tmp_path):
+    """In fresh processes (the kernel's threads as numba counts them from the environment), on 300 x 300
+    grasps: enough for two threads; the analysis's arrays equal the numpy route's, bit for bit."""
+    code = ("import json, sys, numpy as np\nfrom graspstab import paper, analyze\nfrom graspstab.core import kernel\n"
+            "g = paper.example_grasp(2, np.linspace(1.0, 100.0, 300)[:, None],"
+            " phi=np.linspace(0.3, 1.5, 300)[None, :])\n"
+            "a = analyze(g)\n"
+            "np.save(sys.argv[1], np.stack([a.in_equilibrium, a.sliding_ok, a.positive_definite, a.undecided,"
+            " a.stable]))\n"
+            "print(json.dumps(kernel._threads(g.batch_shape[0] * g.batch_shape[1])))\n")
+    env = {k: v for k, v in os.environ.items() if k not in (kernel.ENVIRONMENT, "NUMBA_NUM_THREADS")}
+    saved = {}
+    for route, threads in (("numpy", "1"), ("numba", "1"), ("numba", "2")):
+        f = tmp_path / f"{route}{threads}.npy"
+        r = subprocess.run([sys.executable, "-c", code, str(f)], capture_output=True, text=True, cwd=tmp_path,
+                           env={**env, "PYTHONPATH": str(ROOT), kernel.ENVIRONMENT: route,
+                                "NUMBA_NUM_THREADS": threads}, timeout=300)
+        assert r.returncode == 0, r.stderr[-2000:]
+        assert json.loads(r.stdout.splitlines()[-1]) == int(threads)
+        saved[route, threads] = np.load(f)
+    assert saved["numpy", "1"][4].any() and not saved["numpy", "1"][4].all()  # both verdicts occur
+    np.testing.assert_array_equal(saved["numba", "1"], saved["numpy", "1"])
+    np.testing.assert_array_equal(saved["numba", "2"], saved["numpy", "1"])
 
 
 @needs_numba

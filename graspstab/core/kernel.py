@@ -58,6 +58,7 @@ import math
 import os
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -292,8 +293,10 @@ def _decide_k(H, Hb, n, rho, dec, nb):
                                H[3, 0, b], H[3, 1, b], H[3, 2, b], H[3, 3, b], Hb[0, b], Hb[1, b], Hb[2, b], Hb[3, b])
 
 
-def _kernel(buf, gbase, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out, B_out, G_out, idx, cst, last):
-    """The verdicts of a batch from its packed inputs (see _pack), written to out (count, 3) int8.
+def _kernel(buf, gbase, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out, B_out, G_out, idx, cst, last,
+            start, stop):
+    """The verdicts of grasps start to stop - 1 of a batch from its packed inputs (see _pack), written to
+    out (count, 3) int8.
 
     Per grasp: (in equilibrium, condition 20 at every sliding finger, decision), the decision
     POSITIVE, NOT_POSITIVE, UNDECIDED (S not finite) or _BAND.  With ``debug`` H (lower
@@ -301,17 +304,20 @@ def _kernel(buf, gbase, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out,
     H, H_bound and G in scalars (what _combine and _add_object add, object by object: rows 0-2
     shared, the row of object i, 3 + i, or 3 for both when rolling), then _verdict5 or
     _verdict4.  idx (ndim,), cst (2, 14) and last (2,) are scratch (no allocation in here: it
-    would cost compile time): a contact's own terms (cst[i]) are made again only where its
-    contact (last[i]) is not the previous grasp's.
+    would cost compile time), the caller's own (calls on other grasps may run at the same time,
+    in other threads: they share only the inputs, read, and out, written at their own rows):
+    a contact's own terms (cst[i]) are made again only where its contact (last[i]) is not the
+    previous grasp's.  The grasps' numbers do not depend on start and stop.
     """
     ngroups, ndim = gstr.shape
-    for a in range(ndim):
-        idx[a] = 0
+    rest = start  # the multi-index of grasp start (C order)
+    for a in range(ndim - 1, -1, -1):
+        idx[a] = rest % shape[a] if shape[a] > 0 else 0
+        rest = rest // shape[a] if shape[a] > 0 else 0
     last[0] = -1
     last[1] = -1
     rolling = n == 4
-    count = out.shape[0]
-    for g in range(count):
+    for g in range(start, stop):
         oc, of = gbase[0], gbase[1]  # where the grasp's numbers are (see _pack)
         for a in range(ndim):
             oc += idx[a] * gstr[0, a]
@@ -450,9 +456,13 @@ def _kernel(buf, gbase, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out,
 
 
 _SIGNATURE = ("void(f8[::1], i8[::1], i8[:, ::1], i8[::1], i8[:, ::1], i8[::1], i8, f8, f8, b1, "
-              "i1[:, ::1], f8[:, :, ::1], f8[:, ::1], f8[:, :, ::1], i8[::1], f8[:, ::1], i8[::1])")
+              "i1[:, ::1], f8[:, :, ::1], f8[:, ::1], f8[:, :, ::1], i8[::1], f8[:, ::1], i8[::1], i8, i8)")
 #: The most numbers (float64) of finger sums packed for one call of the kernel (16 MiB): past it, chunks.
 _BUDGET = 2**21
+#: The fewest grasps per thread (and per block) when the kernel runs in several threads.
+_PER_THREAD = 2**15
+#: Blocks of grasps per thread (handed out in turn: a thread slowed by other work takes fewer).
+_BLOCKS = 4
 
 
 def _available() -> bool:
@@ -597,8 +607,24 @@ def _pack(groups: list, shape: tuple):
     return np.concatenate(parts), np.array(gbase, np.int64), gstr
 
 
-def _run(kernel, grasp, debug: bool = False):
-    """The kernel on a (part of a) batch: verdicts (count, 3) int8, and with ``debug`` H, H_bound, G."""
+def _threads(count: int) -> int:
+    """How many threads run the kernel on ``count`` grasps: numba's number of threads
+    (NUMBA_NUM_THREADS, numba.set_num_threads; by default the cores), at most one per
+    _PER_THREAD grasps (starting a thread costs more than a few grasps)."""
+    if count < 2 * _PER_THREAD:
+        return 1
+    import numba
+
+    return max(1, min(numba.get_num_threads(), count // _PER_THREAD))
+
+
+def _run(kernel, grasp, debug: bool = False, threads: int | None = None):
+    """The kernel on a (part of a) batch: verdicts (count, 3) int8, and with ``debug`` H, H_bound, G.
+
+    The grasps are cut into contiguous blocks, _BLOCKS per thread (``threads``, by default
+    :func:`_threads`), run by Python threads (the compiled kernel releases the GIL), each with
+    its own scratch: the verdicts and numbers do not depend on the cut.
+    """
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         sums = [_object_sums(grasp, i, True) for i in (0, 1)]
         contacts, inputs, objs, marg = _object_inputs(grasp, sums)
@@ -608,8 +634,20 @@ def _run(kernel, grasp, debug: bool = False):
     out = np.empty((count, 3), np.int8)
     size = count if debug else 1
     H, B, G = np.zeros((size, n, n)), np.zeros((size, n)), np.zeros((size, 2, n))
-    kernel(*packed, np.array(shape, np.int64), objs, marg, n, EQUILIBRIUM_TOL, ROUNDING * _EPS, debug, out, H, B, G,
-           np.zeros(len(shape), np.int64), np.zeros((2, 14)), np.zeros(2, np.int64))
+    args = (*packed, np.array(shape, np.int64), objs, marg, n, EQUILIBRIUM_TOL, ROUNDING * _EPS, debug, out, H, B, G)
+
+    def block(start, stop):
+        kernel(*args, np.zeros(len(shape), np.int64), np.zeros((2, 14)), np.zeros(2, np.int64), start, stop)
+
+    threads = _threads(count) if threads is None else threads
+    if threads <= 1:
+        block(0, count)
+    else:
+        blocks = min(threads * _BLOCKS, max(threads, count // _PER_THREAD))
+        cut = [count * k // blocks for k in range(blocks + 1)]
+        with ThreadPoolExecutor(threads) as pool:
+            for done in [pool.submit(block, a, b) for a, b in zip(cut[:-1], cut[1:], strict=True)]:
+                done.result()  # (an error in a block is raised here)
     return out, H, B, G
 
 
