@@ -35,12 +35,28 @@ boundary it decides nothing: those grasps are handed back to the numpy route
 (:func:`graspstab.core.stability.decide` on their own H, with the eigenvalues
 deciding), so the verdicts are the numpy route's everywhere.
 
-**When it runs** (:func:`route`).  Compiling the kernel costs seconds (8.8 s
-cold on a 2-core machine at load 1.6-2.0, numba's import included), once per
-process (numba is imported then, not with graspstab: it is slow to import,
-and an optional extra, ``graspstab[fast]``), and the kernel saves most of a
-microsecond per grasp (0.21 against 1.06 us on the paper's case 2 at that
-load, is_stable on either route).  Like a JIT, the numpy route runs until
+**Threads.**  The kernel is compiled single-threaded and releases the GIL; a
+batch of at least 2 x :data:`_PER_THREAD` grasps is cut into contiguous
+blocks (:data:`_BLOCKS` per thread, handed out in turn, each block with its
+own scratch), run by Python threads, as many as numba's thread count
+(``NUMBA_NUM_THREADS``, ``numba.set_num_threads``; the cores by default).  A
+grasp's numbers depend on its own inputs alone, so H, G, tau and the
+verdicts are the same for any count and cut (tests/test_kernel.py: 1 to 7
+threads, and 1 and 2 from the environment).  (numba's ``prange`` over the
+same blocks, ``parallel=True``, was tried: no faster, up to 6 s more to
+compile cold (10.3-17.7 s against 8.7-14.8 s, run in turn), and its
+threading layers are not safe everywhere: the built-in workqueue terminates
+the process when two Python threads call it at once, GNU OpenMP when a
+forked child calls it; it was not kept.)
+
+**When it runs** (:func:`route`).  Compiling the kernel costs seconds (6.9-14.4
+s cold on a 2-core machine at load 0.9-2.1, median 7.9 s, numba's import
+included), once per process (numba is imported then, not with graspstab: it
+is slow to import, and an optional extra, ``graspstab[fast]``), and the
+kernel saves most of a microsecond per grasp (median 0.88 us: 0.13-0.18
+against 0.89-1.17 us on the paper's case 2 at load 0.9-1.5, two threads,
+0.31 against 1.16-1.23 at load 1.5-2.1, where the other core is busy;
+is_stable on either route).  Like a JIT, the numpy route runs until
 the grasps verdicted in this process (in batches of at least
 :data:`MIN_BATCH`) reach :data:`BREAK_EVEN`, the count whose numpy time
 saved equals the compile time (benchmarks/bench_paths.py, row 1, measures
@@ -69,10 +85,11 @@ from .stability import _EPS, EQUILIBRIUM_TOL, NOT_POSITIVE, POSITIVE, ROUNDING, 
 #: The environment variable that forces a route: ``numpy``, ``numba`` or ``auto`` (the default).
 ENVIRONMENT = "GRASPSTAB_KERNEL"
 #: Grasps whose numpy time saved by the kernel equals its compile time (numba's import included), measured
-#: on the paper's case 2 grid by benchmarks/bench_paths.py row 1 (2 cores at load 1.6-2.0: compile 8.80 s cold,
-#: 1.059 against 0.209 us per grasp: 1.04e7; the block kernel before it, 1.66e7): past it, the kernel has paid
+#: on the paper's case 2 grid by benchmarks/bench_paths.py row 1 (2 cores at load 0.9-2.1, the kernel in two
+#: threads, 9 runs: compile 6.9-14.4 s cold, saved 0.74-1.00 us per grasp, break-even 7.4e6-1.7e7, median
+#: 1.02e7; the kernel in one thread, 1.04e7; the block kernel before it, 1.66e7): past it, the kernel has paid
 #: for itself.
-BREAK_EVEN = 10_400_000
+BREAK_EVEN = 10_200_000
 #: The smallest batch the kernel serves in ``auto`` (below it the call's overheads are the time).
 MIN_BATCH = 1024
 #: What the kernel returns for a grasp within 2 tau of the boundary: decided by the numpy route.
