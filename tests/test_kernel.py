@@ -222,19 +222,38 @@ def test_numba_set_num_threads_sets_the_kernels_threads_and_its_verdicts_do_not_
 
     count = 4 * kernel._PER_THREAD
     g = paper.example_grasp(2, np.linspace(1.0, 100.0, 512)[:, None], phi=np.linspace(0.3, 1.5, 256)[None, :])
+    # and fingers varying over the whole batch: its chunks run in the threads
+    chunked = paper.example_grasp(5, np.linspace(40.0, 60.0, 3)[:, None],
+                                  phi=np.linspace(0.3, 1.5, 3 * 24000).reshape(3, 24000))
+    assert math.prod(_finger_shape(chunked)) * (64 + 12 * len(chunked.fingers)) > kernel._BUDGET
     before = numba.get_num_threads()
     results = {}
     try:
         for threads in sorted({1, min(2, numba.config.NUMBA_NUM_THREADS)}):
             numba.set_num_threads(threads)
             assert kernel._threads(count) == threads
-            results[threads] = kernel._verdicts_by_kernel(g, compiled)
+            results[threads] = [kernel._verdicts_by_kernel(x, compiled) for x in (g, chunked)]
     finally:
         numba.set_num_threads(before)
     assert kernel._threads(kernel.MIN_BATCH) == 1  # a small batch: no thread started
-    reference = numpy_verdicts(g)
-    for out in results.values():
-        np.testing.assert_array_equal(out, reference)
+    reference = [numpy_verdicts(x) for x in (g, chunked)]
+    for outs in results.values():
+        for out, ref in zip(outs, reference, strict=True):
+            np.testing.assert_array_equal(out, ref)
+
+
+@needs_numba
+def test_compiled_kernel_called_from_two_python_threads_at_once_gives_numpys_verdicts_in_each(compiled):
+    """Two callers at once (each cutting its batch for two threads): nothing shared but the compiled code."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    grids = [paper.example_grasp(case, np.linspace(1.0, 100.0, 300)[:, None], phi=np.linspace(0.3, 1.5, 250)[None, :])
+             for case in (2, 5)]
+    assert min(kernel._threads(math.prod(g.batch_shape)) for g in grids) == min(2, kernel._threads(10**9))
+    with ThreadPoolExecutor(2) as pool:
+        outs = list(pool.map(lambda g: kernel._verdicts_by_kernel(g, compiled), grids))
+    for g, out in zip(grids, outs, strict=True):
+        np.testing.assert_array_equal(out, numpy_verdicts(g))
 
 
 @needs_numba

@@ -673,8 +673,9 @@ def _verdicts_by_kernel(grasp, kernel=None) -> np.ndarray:
 
     As :func:`graspstab.core.stability._verdicts` returns them.  The finger sums are made once for
     the whole batch when they vary over a small part of it (as :func:`~graspstab.core.assembly.assembled`
-    does; packed, at most _BUDGET numbers), else chunk by chunk; the grasps within 2 tau of the boundary are decided by
-    :func:`graspstab.core.stability.decide` on their numpy H.
+    does; packed, at most _BUDGET numbers) and its grasps cut into blocks for threads (:func:`_run`), else
+    chunk by chunk, the chunks in threads (each chunk's finger sums, numpy's, then the kernel on it); the grasps
+    within 2 tau of the boundary are decided by :func:`graspstab.core.stability.decide` on their numpy H.
     """
     kernel = _compiled() if kernel is None else kernel
     shape = grasp.batch_shape
@@ -683,8 +684,20 @@ def _verdicts_by_kernel(grasp, kernel=None) -> np.ndarray:
     if math.prod(_finger_shape(grasp)) * per <= _BUDGET:
         out.reshape(-1, 3)[:] = _run(kernel, grasp)[0]
     else:
-        for index, part in grasp.chunks(max(1, min(CHUNK, _BUDGET // per))):
-            out[index] = _run(kernel, part)[0].reshape(part.batch_shape + (3,))
+        size = max(1, min(CHUNK, _BUDGET // per))  # below _PER_THREAD: at most as many threads as chunks
+        threads = _threads(math.prod(shape))
+
+        def chunk(item):
+            index, part = item
+            out[index] = _run(kernel, part, threads=1)[0].reshape(part.batch_shape + (3,))
+
+        if threads <= 1:
+            for item in grasp.chunks(size):
+                chunk(item)
+        else:
+            with ThreadPoolExecutor(threads) as pool:
+                for done in [pool.submit(chunk, item) for item in grasp.chunks(size)]:
+                    done.result()
     band = np.flatnonzero(out[..., 2] == _BAND)
     if band.size:
         at = np.unravel_index(band, shape)
