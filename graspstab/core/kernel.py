@@ -35,12 +35,28 @@ boundary it decides nothing: those grasps are handed back to the numpy route
 (:func:`graspstab.core.stability.decide` on their own H, with the eigenvalues
 deciding), so the verdicts are the numpy route's everywhere.
 
-**When it runs** (:func:`route`).  Compiling the kernel costs seconds (8.8 s
-cold on a 2-core machine at load 1.6-2.0, numba's import included), once per
-process (numba is imported then, not with graspstab: it is slow to import,
-and an optional extra, ``graspstab[fast]``), and the kernel saves most of a
-microsecond per grasp (0.21 against 1.06 us on the paper's case 2 at that
-load, is_stable on either route).  Like a JIT, the numpy route runs until
+**Threads.**  The kernel is compiled single-threaded and releases the GIL; a
+batch of at least 2 x :data:`_PER_THREAD` grasps is cut into contiguous
+blocks (:data:`_BLOCKS` per thread, handed out in turn, each block with its
+own scratch), run by Python threads, as many as numba's thread count
+(``NUMBA_NUM_THREADS``, ``numba.set_num_threads``; the cores by default).  A
+grasp's numbers depend on its own inputs alone, so H, G, tau and the
+verdicts are the same for any count and cut (tests/test_kernel.py: 1 to 7
+threads, and 1 and 2 from the environment).  (numba's ``prange`` over the
+same blocks, ``parallel=True``, was tried: no faster, up to 6 s more to
+compile cold (10.3-17.7 s against 8.7-14.8 s, run in turn), and its
+threading layers are not safe everywhere: the built-in workqueue terminates
+the process when two Python threads call it at once, GNU OpenMP when a
+forked child calls it; it was not kept.)
+
+**When it runs** (:func:`route`).  Compiling the kernel costs seconds (6.9-14.4
+s cold on a 2-core machine at load 0.9-2.1, median 7.9 s, numba's import
+included), once per process (numba is imported then, not with graspstab: it
+is slow to import, and an optional extra, ``graspstab[fast]``), and the
+kernel saves most of a microsecond per grasp (median 0.88 us: 0.13-0.18
+against 0.89-1.17 us on the paper's case 2 at load 0.9-1.5, two threads,
+0.31 against 1.16-1.23 at load 1.5-2.1, where the other core is busy;
+is_stable on either route).  Like a JIT, the numpy route runs until
 the grasps verdicted in this process (in batches of at least
 :data:`MIN_BATCH`) reach :data:`BREAK_EVEN`, the count whose numpy time
 saved equals the compile time (benchmarks/bench_paths.py, row 1, measures
@@ -58,6 +74,7 @@ import math
 import os
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -68,10 +85,11 @@ from .stability import _EPS, EQUILIBRIUM_TOL, NOT_POSITIVE, POSITIVE, ROUNDING, 
 #: The environment variable that forces a route: ``numpy``, ``numba`` or ``auto`` (the default).
 ENVIRONMENT = "GRASPSTAB_KERNEL"
 #: Grasps whose numpy time saved by the kernel equals its compile time (numba's import included), measured
-#: on the paper's case 2 grid by benchmarks/bench_paths.py row 1 (2 cores at load 1.6-2.0: compile 8.80 s cold,
-#: 1.059 against 0.209 us per grasp: 1.04e7; the block kernel before it, 1.66e7): past it, the kernel has paid
+#: on the paper's case 2 grid by benchmarks/bench_paths.py row 1 (2 cores at load 0.9-2.1, the kernel in two
+#: threads, 9 runs: compile 6.9-14.4 s cold, saved 0.74-1.00 us per grasp, break-even 7.4e6-1.7e7, median
+#: 1.02e7; the kernel in one thread, 1.04e7; the block kernel before it, 1.66e7): past it, the kernel has paid
 #: for itself.
-BREAK_EVEN = 10_400_000
+BREAK_EVEN = 10_200_000
 #: The smallest batch the kernel serves in ``auto`` (below it the call's overheads are the time).
 MIN_BATCH = 1024
 #: What the kernel returns for a grasp within 2 tau of the boundary: decided by the numpy route.
@@ -292,8 +310,10 @@ def _decide_k(H, Hb, n, rho, dec, nb):
                                H[3, 0, b], H[3, 1, b], H[3, 2, b], H[3, 3, b], Hb[0, b], Hb[1, b], Hb[2, b], Hb[3, b])
 
 
-def _kernel(buf, gbase, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out, B_out, G_out, idx, cst, last):
-    """The verdicts of a batch from its packed inputs (see _pack), written to out (count, 3) int8.
+def _kernel(buf, gbase, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out, B_out, G_out, idx, cst, last,
+            start, stop):
+    """The verdicts of grasps start to stop - 1 of a batch from its packed inputs (see _pack), written to
+    out (count, 3) int8.
 
     Per grasp: (in equilibrium, condition 20 at every sliding finger, decision), the decision
     POSITIVE, NOT_POSITIVE, UNDECIDED (S not finite) or _BAND.  With ``debug`` H (lower
@@ -301,17 +321,20 @@ def _kernel(buf, gbase, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out,
     H, H_bound and G in scalars (what _combine and _add_object add, object by object: rows 0-2
     shared, the row of object i, 3 + i, or 3 for both when rolling), then _verdict5 or
     _verdict4.  idx (ndim,), cst (2, 14) and last (2,) are scratch (no allocation in here: it
-    would cost compile time): a contact's own terms (cst[i]) are made again only where its
-    contact (last[i]) is not the previous grasp's.
+    would cost compile time), the caller's own (calls on other grasps may run at the same time,
+    in other threads: they share only the inputs, read, and out, written at their own rows):
+    a contact's own terms (cst[i]) are made again only where its contact (last[i]) is not the
+    previous grasp's.  The grasps' numbers do not depend on start and stop.
     """
     ngroups, ndim = gstr.shape
-    for a in range(ndim):
-        idx[a] = 0
+    rest = start  # the multi-index of grasp start (C order)
+    for a in range(ndim - 1, -1, -1):
+        idx[a] = rest % shape[a] if shape[a] > 0 else 0
+        rest = rest // shape[a] if shape[a] > 0 else 0
     last[0] = -1
     last[1] = -1
     rolling = n == 4
-    count = out.shape[0]
-    for g in range(count):
+    for g in range(start, stop):
         oc, of = gbase[0], gbase[1]  # where the grasp's numbers are (see _pack)
         for a in range(ndim):
             oc += idx[a] * gstr[0, a]
@@ -450,9 +473,13 @@ def _kernel(buf, gbase, gstr, shape, objs, marg, n, tol, rho, debug, out, H_out,
 
 
 _SIGNATURE = ("void(f8[::1], i8[::1], i8[:, ::1], i8[::1], i8[:, ::1], i8[::1], i8, f8, f8, b1, "
-              "i1[:, ::1], f8[:, :, ::1], f8[:, ::1], f8[:, :, ::1], i8[::1], f8[:, ::1], i8[::1])")
+              "i1[:, ::1], f8[:, :, ::1], f8[:, ::1], f8[:, :, ::1], i8[::1], f8[:, ::1], i8[::1], i8, i8)")
 #: The most numbers (float64) of finger sums packed for one call of the kernel (16 MiB): past it, chunks.
 _BUDGET = 2**21
+#: The fewest grasps per thread (and per block) when the kernel runs in several threads.
+_PER_THREAD = 2**15
+#: Blocks of grasps per thread (handed out in turn: a thread slowed by other work takes fewer).
+_BLOCKS = 4
 
 
 def _available() -> bool:
@@ -597,8 +624,24 @@ def _pack(groups: list, shape: tuple):
     return np.concatenate(parts), np.array(gbase, np.int64), gstr
 
 
-def _run(kernel, grasp, debug: bool = False):
-    """The kernel on a (part of a) batch: verdicts (count, 3) int8, and with ``debug`` H, H_bound, G."""
+def _threads(count: int) -> int:
+    """How many threads run the kernel on ``count`` grasps: numba's number of threads
+    (NUMBA_NUM_THREADS, numba.set_num_threads; by default the cores), at most one per
+    _PER_THREAD grasps (starting a thread costs more than a few grasps)."""
+    if count < 2 * _PER_THREAD:
+        return 1
+    import numba
+
+    return max(1, min(numba.get_num_threads(), count // _PER_THREAD))
+
+
+def _run(kernel, grasp, debug: bool = False, threads: int | None = None):
+    """The kernel on a (part of a) batch: verdicts (count, 3) int8, and with ``debug`` H, H_bound, G.
+
+    The grasps are cut into contiguous blocks, _BLOCKS per thread (``threads``, by default
+    :func:`_threads`), run by Python threads (the compiled kernel releases the GIL), each with
+    its own scratch: the verdicts and numbers do not depend on the cut.
+    """
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         sums = [_object_sums(grasp, i, True) for i in (0, 1)]
         contacts, inputs, objs, marg = _object_inputs(grasp, sums)
@@ -608,8 +651,20 @@ def _run(kernel, grasp, debug: bool = False):
     out = np.empty((count, 3), np.int8)
     size = count if debug else 1
     H, B, G = np.zeros((size, n, n)), np.zeros((size, n)), np.zeros((size, 2, n))
-    kernel(*packed, np.array(shape, np.int64), objs, marg, n, EQUILIBRIUM_TOL, ROUNDING * _EPS, debug, out, H, B, G,
-           np.zeros(len(shape), np.int64), np.zeros((2, 14)), np.zeros(2, np.int64))
+    args = (*packed, np.array(shape, np.int64), objs, marg, n, EQUILIBRIUM_TOL, ROUNDING * _EPS, debug, out, H, B, G)
+
+    def block(start, stop):
+        kernel(*args, np.zeros(len(shape), np.int64), np.zeros((2, 14)), np.zeros(2, np.int64), start, stop)
+
+    threads = _threads(count) if threads is None else threads
+    if threads <= 1:
+        block(0, count)
+    else:
+        blocks = min(threads * _BLOCKS, max(threads, count // _PER_THREAD))
+        cut = [count * k // blocks for k in range(blocks + 1)]
+        with ThreadPoolExecutor(threads) as pool:
+            for done in [pool.submit(block, a, b) for a, b in zip(cut[:-1], cut[1:], strict=True)]:
+                done.result()  # (an error in a block is raised here)
     return out, H, B, G
 
 
@@ -618,8 +673,9 @@ def _verdicts_by_kernel(grasp, kernel=None) -> np.ndarray:
 
     As :func:`graspstab.core.stability._verdicts` returns them.  The finger sums are made once for
     the whole batch when they vary over a small part of it (as :func:`~graspstab.core.assembly.assembled`
-    does; packed, at most _BUDGET numbers), else chunk by chunk; the grasps within 2 tau of the boundary are decided by
-    :func:`graspstab.core.stability.decide` on their numpy H.
+    does; packed, at most _BUDGET numbers) and its grasps cut into blocks for threads (:func:`_run`), else
+    chunk by chunk, the chunks in threads (each chunk's finger sums, numpy's, then the kernel on it); the grasps
+    within 2 tau of the boundary are decided by :func:`graspstab.core.stability.decide` on their numpy H.
     """
     kernel = _compiled() if kernel is None else kernel
     shape = grasp.batch_shape
@@ -628,8 +684,20 @@ def _verdicts_by_kernel(grasp, kernel=None) -> np.ndarray:
     if math.prod(_finger_shape(grasp)) * per <= _BUDGET:
         out.reshape(-1, 3)[:] = _run(kernel, grasp)[0]
     else:
-        for index, part in grasp.chunks(max(1, min(CHUNK, _BUDGET // per))):
-            out[index] = _run(kernel, part)[0].reshape(part.batch_shape + (3,))
+        size = max(1, min(CHUNK, _BUDGET // per))  # below _PER_THREAD: at most as many threads as chunks
+        threads = _threads(math.prod(shape))
+
+        def chunk(item):
+            index, part = item
+            out[index] = _run(kernel, part, threads=1)[0].reshape(part.batch_shape + (3,))
+
+        if threads <= 1:
+            for item in grasp.chunks(size):
+                chunk(item)
+        else:
+            with ThreadPoolExecutor(threads) as pool:
+                for done in [pool.submit(chunk, item) for item in grasp.chunks(size)]:
+                    done.result()
     band = np.flatnonzero(out[..., 2] == _BAND)
     if band.size:
         at = np.unravel_index(band, shape)
