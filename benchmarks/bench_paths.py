@@ -11,8 +11,9 @@ loaded machine slows both alike; the load average is printed before and after. R
    grasps whose numpy time saved pays for the kernel's compile (kernel.BREAK_EVEN is set from it);
 2. ``hessian(g)`` on the same 10^6 grasps against ``numpy.linalg.eigvalsh`` of its result;
 3. ``analyze(g).eigenvalues`` against ``eigenvalues(g)`` (2 x 10^5 grasps);
-4. one grasp: ``analyze(g).stable`` against one 5 x 5 ``eigvalsh``;
-5. one grasp: ``load_grasp(file)`` against one 5 x 5 ``eigvalsh``;
+4. one grasp: ``analyze(g).stable`` against one 5 x 5 ``eigvalsh`` (bursts of each in turn, 30 rounds: the
+   median of the rounds' ratios);
+5. one grasp: ``load_grasp(file)`` against one 5 x 5 ``eigvalsh`` (the same way);
 6. ``python -m graspstab analyze FILE`` as a whole process against ``python -c "import numpy,
    scipy.linalg, jsonschema"`` (wall time of the processes);
 7. ``design.most_stable`` on the design chapter's three problems (wall seconds, medians after a warm-up;
@@ -50,6 +51,19 @@ def per_call(fn, seconds: float = 0.3) -> float:
         fn()
         n += 1
     return (time.perf_counter() - t0) / n
+
+
+def per_call_ratio(fn, anchor, rounds: int = 30, seconds: float = 0.02):
+    """(ratio, fn's seconds per call, anchor's): bursts of each, about ``seconds`` long, in turn, ``rounds``
+    times; the median of the rounds' ratios, and of each one's time per call (rows 4 and 5: a change of the
+    machine's speed during the run slows both alike)."""
+    ratios, mine, theirs = [], [], []
+    for _ in range(rounds):
+        a, b = per_call(fn, seconds), per_call(anchor, seconds)
+        ratios.append(a / b)
+        mine.append(a)
+        theirs.append(b)
+    return float(np.median(ratios)), float(np.median(mine)), float(np.median(theirs))
 
 
 def numba_ldlt():
@@ -182,14 +196,16 @@ def main(argv=None):
 
     one = paper.example_grasp(2, 30.0)
     H1 = gs.hessian(one)
-    eig1 = per_call(lambda: np.linalg.eigvalsh(H1))
-    a1 = per_call(lambda: bool(gs.analyze(one).stable))
-    rows[4] = (a1 / eig1, f"analyze(g).stable {a1 * 1e6:.0f} us, eigvalsh 5x5 {eig1 * 1e6:.1f} us")
+    def eig1():
+        return np.linalg.eigvalsh(H1)
+
+    ratio, a1, e1 = per_call_ratio(lambda: bool(gs.analyze(one).stable), eig1)
+    rows[4] = (ratio, f"analyze(g).stable {a1 * 1e6:.0f} us, eigvalsh 5x5 {e1 * 1e6:.1f} us (medians)")
     with tempfile.TemporaryDirectory() as tmp:
         f = Path(tmp) / "g.json"
         f.write_text(grasp_file.dumps(one))
-        load = per_call(lambda: grasp_file.load_grasp(f))
-        rows[5] = (load / eig1, f"load_grasp {load * 1e6:.0f} us")
+        ratio, load, e1 = per_call_ratio(lambda: grasp_file.load_grasp(f), eig1)
+        rows[5] = (ratio, f"load_grasp {load * 1e6:.0f} us, eigvalsh 5x5 {e1 * 1e6:.1f} us (medians)")
         cli = process_seconds([sys.executable, "-m", "graspstab", "analyze", str(f)], args.repeat)
         base = process_seconds([sys.executable, "-c", "import numpy, scipy.linalg, jsonschema"], args.repeat)
         rows[6] = (cli / base, f"analyze process {cli:.3f} s, the imports alone {base:.3f} s")

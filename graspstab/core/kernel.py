@@ -64,7 +64,10 @@ both); then the kernel is compiled and serves every batch of at least
 :data:`MIN_BATCH` grasps.  A single grasp, and the command line's small
 inputs, never compile it.  ``GRASPSTAB_KERNEL=numpy`` or ``=numba`` in the
 environment forces a route (``auto``, the default, is
-the rule above).
+the rule above).  The decisions ``_verdict5`` and ``_verdict4`` also run
+uncompiled, as plain Python, for a single grasp on the numpy route
+(:func:`graspstab.core.stability._verdict_one`, on the floats of
+``graspstab.core.assembly._assemble_one``).
 """
 
 from __future__ import annotations
