@@ -6,8 +6,10 @@ finger-by-finger checks give.  The others:
 
 graspstab.core.model._validate passes a single grasp that ``_single_ok`` accepts without running its
 numpy checks (``_validate_fully``, the reference that names every problem).  Here each number of
-each record of a set of grasps is moved to values on, inside and outside every limit, and NaN and
-infinity; whatever the fast check accepts, the full checks must accept too.  Both kinds of outcome
+each record of a set of grasps is moved to each range limit and one ulp either side, and to NaN
+and infinity; a normal's length and a frictionless finger's tangential force are moved either side
+of their tolerances (and of the half the fast check holds them to), a name to its longest and
+past it; whatever the fast check accepts, the full checks must accept too.  Both kinds of outcome
 must be seen (the probe reaches the limits) and the fast check must accept the valid grasps (else it
 would never be the path taken).
 """
@@ -31,6 +33,10 @@ _LIMITS = (model.MAX_LENGTH, model.MAX_CURVATURE, model.MIN_CONTACT_CURVATURE, m
            *model.STIFFNESS_RANGE, model.MAX_FORCE)
 _PROBES = sorted({s * v for x in _LIMITS for v in (x, math.nextafter(x, 0.0), math.nextafter(x, math.inf))
                   for s in (1.0, -1.0)} | {0.0, -0.0, 1e-300, math.nan, math.inf, -math.inf, 0.5, 2.0})
+
+
+#: Multiples of a tolerance (either side of it and of its half, and its sign flipped) the variants reach.
+_TOLERANCE_STEPS = (0.0, 0.4, 0.499, 0.5, 0.501, 0.6, 0.999, 1.0, 1.001, 1.5, -0.5, -1.0, -1.001)
 
 
 def _bases():
@@ -73,6 +79,18 @@ def _variants(g: Grasp):
                         yield _with(g, i, j, dataclasses.replace(rec, **{field: new}))
             if j is not None and rec.friction:
                 yield _with(g, i, j, dataclasses.replace(rec, friction=False))  # a tangential force, frictionless
+            # the two tolerances the fast check holds at half their size: a normal's length, and a
+            # frictionless finger's tangential force over its force's norm
+            for k in _TOLERANCE_STEPS:
+                yield _with(g, i, j, dataclasses.replace(rec, normal=np.asarray(rec.normal) * (
+                    1.0 + k * model.UNIT_NORMAL_TOL)))
+                if j is not None:
+                    fx = float(np.asarray(rec.force)[0])
+                    yield _with(g, i, j, dataclasses.replace(rec, friction=False, force=np.array(
+                        [fx, k * model.TANGENTIAL_FORCE_TOL * fx])))
+            if j is not None:  # a name at its limit and past it
+                for size in (model.MAX_NAME, model.MAX_NAME + 1):
+                    yield _with(g, i, j, dataclasses.replace(rec, name="x" * size))
 
 
 @pytest.mark.parametrize("index", range(len(_bases())))
@@ -102,6 +120,21 @@ def test_the_fast_check_leaves_the_rest_to_the_full_checks():
     tilted = _with(g, 0, None, dataclasses.replace(o.contact, normal=np.array(o.contact.normal) * off))
     assert not model._single_ok(tilted) and model._validate(tilted) == ()  # within the tolerance: valid
     assert not model._single_ok(Grasp._unchecked((g.objects[0],), g.object_friction, ()))
+    f = o.fingers[0]
+    for count in (model.MAX_FINGERS, model.MAX_FINGERS + 1):  # the most fingers an object may have, and one more
+        crowded = Grasp._unchecked((GraspedObject(o.contact, (f,) * count), g.objects[1]), g.object_friction, ())
+        assert model._single_ok(crowded) == _full(crowded) == (count == model.MAX_FINGERS)
+
+
+def test_a_number_that_broadcasts_to_nothing_is_still_checked():
+    """A finger whose curvature is an empty array and whose finger curvature is NaN or out of range: the stacked
+    check must not let the bad number vanish in the broadcast (the finger-by-finger checks refuse it)."""
+    g = paper.example_grasp(2, 30.0, phi=np.linspace(0.3, 1.5, 3))
+    f = g.objects[0].fingers[0]
+    for bad in (math.nan, 5e9):
+        odd = _with(g, 0, 0, dataclasses.replace(f, curvature=np.zeros(0), finger_curvature=bad))
+        with pytest.raises(GraspError, match="finger_curvature"):
+            model._validate_fully(odd)
 
 
 def _messages(g: Grasp):

@@ -499,3 +499,48 @@ def test_decision_where_a_diagonal_entry_of_S_plus_2_tau_I_is_not_positive_is_nu
         kernel._compiled()  # registers the kernel's scalar helpers with numba
         np.testing.assert_array_equal(_decide_block(numba.njit(error_model="numpy")(kernel._decide_k), H, Hb),
                                       expected)
+
+
+def test_an_interrupt_while_the_threads_run_cancels_what_has_not_started():
+    """A signal handler's exception in the calling thread (as Ctrl-C or SIGALRM) leaves kernel._in_threads at once:
+    the items not yet started are cancelled, not waited for (40 items of 0.05 s in 2 threads: 1 s in all)."""
+    import signal
+    import time as clock
+
+    class Stop(Exception):
+        pass
+
+    def handler(signum, frame):
+        raise Stop
+
+    started = []
+
+    def item(k):
+        started.append(k)
+        clock.sleep(0.05)
+
+    old = signal.signal(signal.SIGALRM, handler)
+    signal.setitimer(signal.ITIMER_REAL, 0.12)
+    t0 = clock.perf_counter()
+    try:
+        with pytest.raises(Stop):
+            kernel._in_threads(2, item, [(k,) for k in range(40)])
+        left = clock.perf_counter() - t0
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+    clock.sleep(0.2)  # the items running at the interrupt finish
+    assert left < 0.5 and len(started) < 20
+
+
+def test_the_threads_run_in_the_calling_thread_when_none_can_start(monkeypatch):
+    """Where the pool refuses work (the interpreter shutting down), every item still runs, in turn."""
+    import concurrent.futures
+
+    def refuse(self, fn, *args, **kwargs):
+        raise RuntimeError("cannot schedule new futures after interpreter shutdown")
+
+    monkeypatch.setattr(concurrent.futures.ThreadPoolExecutor, "submit", refuse)
+    seen = []
+    kernel._in_threads(2, lambda k: seen.append(k), [(k,) for k in range(5)])
+    assert seen == [0, 1, 2, 3, 4]

@@ -67,7 +67,8 @@ twenty times one on a float), with the same IEEE results: ``_div`` keeps
 numpy's inf and NaN where a float division by zero would raise, and
 ``_maximum`` numpy's NaN and ties (tests/test_one_grasp.py holds one grasp
 to a batch of copies of it, bit for bit).  The verdict of one grasp reads
-these floats as lists (``_assemble_one``: no arrays are made) and decides
+these floats as lists (``_assemble_one``: no arrays but one ``np.hypot``
+per object) and decides
 with the compiled kernel's own scalar steps, run as plain Python
 (``_verdict5`` and ``_verdict4`` of :mod:`graspstab.core.kernel`, in
 ``graspstab.core.stability._verdict_one``); :func:`graspstab.core.stability.decide`
@@ -580,7 +581,8 @@ def assemble(grasp: Grasp, gradient: bool = True, bound: bool = False, symmetric
 def _assemble_one(grasp: Grasp) -> tuple:
     """``assemble(grasp, gradient=True, bound=True, symmetric=False)`` of a single grasp, as Python floats.
 
-    The same numbers, without the arrays: ``(H, H_bound, G, G_scale, margins)``, lists of
+    The same numbers, without the arrays (one ``np.hypot`` per object aside):
+    ``(H, H_bound, G, G_scale, margins)``, lists of
     floats, H's the lower triangle row by row (the one-grasp verdict,
     :func:`graspstab.core.stability._verdict_one`, reads them).
     """

@@ -41,8 +41,9 @@ blocks (:data:`_BLOCKS` per thread, handed out in turn, each block with its
 own scratch), run by Python threads, as many as numba's thread count
 (``NUMBA_NUM_THREADS``, ``numba.set_num_threads``; the cores by default).  A
 grasp's numbers depend on its own inputs alone, so H, G, tau and the
-verdicts are the same for any count and cut (tests/test_kernel.py: 1 to 7
-threads, and 1 and 2 from the environment).  (numba's ``prange`` over the
+verdicts are the same for any count and cut (tests/test_kernel.py: 1, 2, 3
+and 7 threads, and 1 and 2 from the environment).  An interrupt in the
+calling thread cancels the blocks not yet started.  (numba's ``prange`` over the
 same blocks, ``parallel=True``, was tried: no faster, up to 6 s more to
 compile cold (10.3-17.7 s against 8.7-14.8 s, run in turn), and its
 threading layers are not safe everywhere: the built-in workqueue terminates
@@ -56,7 +57,10 @@ is slow to import, and an optional extra, ``graspstab[fast]``), and the
 kernel saves most of a microsecond per grasp (median 0.88 us: 0.13-0.18
 against 0.89-1.17 us on the paper's case 2 at load 0.9-1.5, two threads,
 0.31 against 1.16-1.23 at load 1.5-2.1, where the other core is busy;
-is_stable on either route).  Like a JIT, the numpy route runs until
+is_stable on either route; nine runs of benchmarks/bench_paths.py row 1
+while the threads were written; three runs on the code released with them:
+0.157-0.198 against 1.02-1.16 us at load 0.6-1.0, compile 7.3-9.2 s,
+break-even 0.74-1.05e7).  Like a JIT, the numpy route runs until
 the grasps verdicted in this process (in batches of at least
 :data:`MIN_BATCH`) reach :data:`BREAK_EVEN`, the count whose numpy time
 saved equals the compile time (benchmarks/bench_paths.py, row 1, measures
@@ -93,6 +97,8 @@ ENVIRONMENT = "GRASPSTAB_KERNEL"
 #: 1.02e7; the kernel in one thread, 1.04e7; the block kernel before it, 1.66e7): past it, the kernel has paid
 #: for itself.
 BREAK_EVEN = 10_200_000
+#: ROUNDING eps, the scale of tau, as a Python float (the scalar decisions also run as plain Python).
+_RHO = float(ROUNDING * _EPS)
 #: The smallest batch the kernel serves in ``auto`` (below it the call's overheads are the time).
 MIN_BATCH = 1024
 #: What the kernel returns for a grasp within 2 tau of the boundary: decided by the numpy route.
@@ -654,7 +660,7 @@ def _run(kernel, grasp, debug: bool = False, threads: int | None = None):
     out = np.empty((count, 3), np.int8)
     size = count if debug else 1
     H, B, G = np.zeros((size, n, n)), np.zeros((size, n)), np.zeros((size, 2, n))
-    args = (*packed, np.array(shape, np.int64), objs, marg, n, EQUILIBRIUM_TOL, ROUNDING * _EPS, debug, out, H, B, G)
+    args = (*packed, np.array(shape, np.int64), objs, marg, n, EQUILIBRIUM_TOL, _RHO, debug, out, H, B, G)
 
     def block(start, stop):
         kernel(*args, np.zeros(len(shape), np.int64), np.zeros((2, 14)), np.zeros(2, np.int64), start, stop)
@@ -665,10 +671,31 @@ def _run(kernel, grasp, debug: bool = False, threads: int | None = None):
     else:
         blocks = min(threads * _BLOCKS, max(threads, count // _PER_THREAD))
         cut = [count * k // blocks for k in range(blocks + 1)]
-        with ThreadPoolExecutor(threads) as pool:
-            for done in [pool.submit(block, a, b) for a, b in zip(cut[:-1], cut[1:], strict=True)]:
-                done.result()  # (an error in a block is raised here)
+        _in_threads(threads, block, list(zip(cut[:-1], cut[1:], strict=True)))
     return out, H, B, G
+
+
+def _in_threads(threads: int, fn, items: list) -> None:
+    """fn(*item) for every item, in a pool of ``threads`` threads; an error in one is raised here.
+
+    An exception in the calling thread (KeyboardInterrupt, a signal handler's) cancels the items not
+    yet started instead of waiting for them all; where no thread can be started (the interpreter
+    shutting down), the items run here, in turn.
+    """
+    try:
+        pool = ThreadPoolExecutor(threads)
+        futures = [pool.submit(fn, *item) for item in items]
+    except RuntimeError:  # "cannot schedule new futures after interpreter shutdown"
+        for item in items:
+            fn(*item)
+        return
+    try:
+        for done in futures:
+            done.result()
+    except BaseException:
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
 
 
 def _verdicts_by_kernel(grasp, kernel=None) -> np.ndarray:
@@ -690,17 +717,14 @@ def _verdicts_by_kernel(grasp, kernel=None) -> np.ndarray:
         size = max(1, min(CHUNK, _BUDGET // per))  # below _PER_THREAD: at most as many threads as chunks
         threads = _threads(math.prod(shape))
 
-        def chunk(item):
-            index, part = item
+        def chunk(index, part):
             out[index] = _run(kernel, part, threads=1)[0].reshape(part.batch_shape + (3,))
 
         if threads <= 1:
-            for item in grasp.chunks(size):
-                chunk(item)
+            for index, part in grasp.chunks(size):
+                chunk(index, part)
         else:
-            with ThreadPoolExecutor(threads) as pool:
-                for done in [pool.submit(chunk, item) for item in grasp.chunks(size)]:
-                    done.result()
+            _in_threads(threads, chunk, list(grasp.chunks(size)))
     band = np.flatnonzero(out[..., 2] == _BAND)
     if band.size:
         at = np.unravel_index(band, shape)

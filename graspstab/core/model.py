@@ -514,7 +514,7 @@ class _Stacked(NamedTuple):
     finger_curvature: np.ndarray
     stiffness: np.ndarray
     force: np.ndarray
-    frictionless: np.ndarray  # bool, per finger
+    frictionless: np.ndarray  # bool, one per stacked force vector (its finger's)
 
 
 #: The most numbers per field that :func:`_stacked_fingers` stacks (a larger batch is checked finger by finger).
@@ -545,9 +545,12 @@ def _stacked_fingers(objects) -> _Stacked | None:
         for name in vectors:
             sizes[name] += getattr(f, name).size
         try:
-            sizes["curvature"] += math.prod(np.broadcast_shapes(f.curvature.shape, f.finger_curvature.shape))
+            both = math.prod(np.broadcast_shapes(f.curvature.shape, f.finger_curvature.shape))
         except ValueError:
             return None
+        if both == 0 and f.curvature.size + f.finger_curvature.size:  # broadcast to nothing: a number would
+            return None  # vanish from the checks (the finger-by-finger ones check each field whole)
+        sizes["curvature"] += both
     if max(sizes.values()) > _STACK_LIMIT:
         return None
     parts = {name: [] for name in _Stacked._fields}

@@ -569,7 +569,7 @@ def _verdict_one(grasp: Grasp) -> tuple:
         _kernel_module()
     lower, H_bound, G, scale, margins = _assemble_one(grasp)
     n = len(H_bound)
-    decision = _SCALAR[n](ROUNDING * _EPS, *lower, *H_bound)
+    decision = _SCALAR[n](_SCALAR["rho"], *lower, *H_bound)  # (rho a Python float: the steps stay on floats)
     if decision == _SCALAR["band"]:  # within 2 tau of the boundary: the eigenvalues decide
         Hn = np.zeros((n, n, 1))
         Hn[np.tril_indices(n)] = np.array(lower)[:, None]
@@ -584,7 +584,7 @@ def _kernel_module():
     if not _SCALAR:
         from . import kernel
 
-        _SCALAR.update({5: kernel._verdict5, 4: kernel._verdict4, "band": kernel._BAND,
+        _SCALAR.update({5: kernel._verdict5, 4: kernel._verdict4, "band": kernel._BAND, "rho": kernel._RHO,
                         "route": _unchecked(kernel.route), "kernel": kernel})
     return _SCALAR["kernel"]
 
