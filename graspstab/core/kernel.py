@@ -59,8 +59,8 @@ against 0.89-1.17 us on the paper's case 2 at load 0.9-1.5, two threads,
 0.31 against 1.16-1.23 at load 1.5-2.1, where the other core is busy;
 is_stable on either route; nine runs of benchmarks/bench_paths.py row 1
 while the threads were written; three runs on the code released with them:
-0.157-0.198 against 1.02-1.16 us at load 0.6-1.0, compile 7.3-9.2 s,
-break-even 0.74-1.05e7).  Like a JIT, the numpy route runs until
+0.142-0.162 against 1.01-1.15 us at load 1.1-1.6, compile 7.9-12.3 s,
+break-even 0.92-1.35e7).  Like a JIT, the numpy route runs until
 the grasps verdicted in this process (in batches of at least
 :data:`MIN_BATCH`) reach :data:`BREAK_EVEN`, the count whose numpy time
 saved equals the compile time (benchmarks/bench_paths.py, row 1, measures
