@@ -70,7 +70,7 @@ to a batch of copies of it, bit for bit).  The verdict of one grasp reads
 these floats as lists (``_assemble_one``: no arrays but one ``np.hypot``
 per object) and decides
 with the compiled kernel's own scalar steps, run as plain Python
-(``_verdict5`` and ``_verdict4`` of :mod:`graspstab.core.kernel`, in
+(``_verdict5`` and ``_verdict4`` of ``graspstab.core.kernel``, in
 ``graspstab.core.stability._verdict_one``); :func:`graspstab.core.stability.decide`
 of one H takes its steps on nested lists.
 """

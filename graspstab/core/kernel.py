@@ -70,7 +70,7 @@ inputs, never compile it.  ``GRASPSTAB_KERNEL=numpy`` or ``=numba`` in the
 environment forces a route (``auto``, the default, is
 the rule above).  The decisions ``_verdict5`` and ``_verdict4`` also run
 uncompiled, as plain Python, for a single grasp on the numpy route
-(:func:`graspstab.core.stability._verdict_one`, on the floats of
+(``graspstab.core.stability._verdict_one``, on the floats of
 ``graspstab.core.assembly._assemble_one``).
 """
 
