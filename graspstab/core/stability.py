@@ -539,12 +539,10 @@ class _Verdict(NamedTuple):
     decision: np.ndarray
 
 
-def _verdict(a, eigen: bool = False) -> np.ndarray:
-    """(in equilibrium, condition 20 at every sliding finger, decision) of an Assembly, stacked (3, *b)."""
-    decision = _unchecked(decide_by_eigenvalues if eigen else decide)(a.H, a.H_bound)
-    if a.H.ndim == 2:  # one grasp: the same tests on floats
-        in_eq = all(abs(g) <= EQUILIBRIUM_TOL * s for g, s in zip(a.G.tolist(), a.G_scale.tolist(), strict=True))
-        return np.array([in_eq, all(d > 0 for d in a.sliding_margin), decision], np.int8)
+def _verdict(a) -> np.ndarray:
+    """(in equilibrium, condition 20 at every sliding finger, decision) of an Assembly of a batch, stacked (3, *b)
+    (one grasp: :func:`_verdict_one`)."""
+    decision = _unchecked(decide)(a.H, a.H_bound)
     in_eq = np.all(np.abs(a.G) <= EQUILIBRIUM_TOL * a.G_scale, axis=0)
     sliding_ok = np.ones(a.H.shape[2:], bool)
     for d in a.sliding_margin:
@@ -589,23 +587,20 @@ def _kernel_module():
     return _SCALAR["kernel"]
 
 
-def _verdicts(grasp: Grasp, eigen: bool = False) -> _Verdict:
+def _verdicts(grasp: Grasp) -> _Verdict:
     """The verdicts of a batch: by the compiled kernel where it pays (:func:`graspstab.core.kernel.route`),
     else by numpy, chunk by chunk (the reference; the kernel's verdicts are the same)."""
     kernel = _kernel_module()
     count = math.prod(grasp.batch_shape)
-    if not eigen and _SCALAR["route"](count) == "numba":
+    if _SCALAR["route"](count) == "numba":
         out = kernel._verdicts_by_kernel(grasp)
-    elif grasp.batch_shape == () and not eigen:  # one grasp: one assembly, on floats, no chunks
+    elif grasp.batch_shape == ():  # one grasp: one assembly, on floats, no chunks
         in_eq, sliding_ok, decision = _verdict_one(grasp)
         return _Verdict(np.array(in_eq), np.array(sliding_ok), np.array(decision, np.int8))
-    elif grasp.batch_shape == ():
-        out = _verdict(_unchecked(assemble)(grasp, gradient=True, bound=True, symmetric=False), eigen)
     else:
-        out = _unchecked(chunked)(grasp, lambda a: np.moveaxis(_verdict(a, eigen), 0, -1), (3,), dtype=np.int8,
+        out = _unchecked(chunked)(grasp, lambda a: np.moveaxis(_verdict(a), 0, -1), (3,), dtype=np.int8,
                                   bound=True, symmetric=False)
-        if not eigen:
-            kernel._note_numpy(count)
+        kernel._note_numpy(count)
     return _Verdict(out[..., 0].astype(bool), out[..., 1].astype(bool), out[..., 2])
 
 
