@@ -13,6 +13,10 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.model import Contact, Finger, Grasp, GraspedObject
+from ..errors import UsageError, describe
+
+#: The most grasps random_grasps makes in one call (a list of Python records: about 10 kB each).
+MAX_GRASPS = 10**6
 
 
 def _unit(rng) -> np.ndarray:
@@ -100,6 +104,8 @@ def random_grasps(n: int, seed: int = 0, concave_probability: float = 0.3) -> li
     list of Grasp
         n single grasps; the first k are the same whatever n.
     """
+    if not 0 <= n <= MAX_GRASPS:  # (a huge n would fill the memory, one record at a time, uninterruptibly slowly)
+        raise UsageError("n", f"must be from 0 to {MAX_GRASPS} (got {describe(n)})")
     rng = np.random.default_rng(seed)
     return [random_grasp(rng, concave_probability) for _ in range(n)]
 
